@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(covey VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the simulators are benchmarked, and Debug is 10x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(COVEY_WERROR "Treat warnings as errors" OFF)
+option(COVEY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COVEY_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+option(COVEY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(COVEY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(COVEY_WITH_TORCH "Build the learning code (needs LibTorch)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(COVEY_WERROR)
+  add_compile_options(-Werror)
+endif()
+# Reference-exact simulation: a fused multiply-add rounds once where numpy rounds twice, and
+# contact forces amplify that last-bit difference about 1000-fold per step. Never fuse.
+add_compile_options(-ffp-contract=off -fno-fast-math)
+if(COVEY_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(COVEY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+if(COVEY_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()
+
+# The simulation library: core, env, envs. Never links LibTorch, so it builds fast.
+file(GLOB_RECURSE COVEY_SIM_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/covey/core/*.cpp
+  ${PROJECT_SOURCE_DIR}/covey/env/*.cpp
+  ${PROJECT_SOURCE_DIR}/covey/envs/*.cpp)
+add_library(covey_sim STATIC ${COVEY_SIM_SOURCES})
+target_include_directories(covey_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+
+file(GLOB_RECURSE COVEY_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/covey/*.cpp)
+add_executable(covey ${COVEY_APP_SOURCES})
+target_link_libraries(covey PRIVATE covey_sim CLI11::CLI11)
+
+if(COVEY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE COVEY_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(covey_tests ${COVEY_TEST_SOURCES})
+  target_link_libraries(covey_tests PRIVATE covey_sim GTest::gtest GTest::gtest_main)
+  target_compile_definitions(covey_tests PRIVATE
+    COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    COVEY_BINARY="$<TARGET_FILE:covey>")
+  add_dependencies(covey_tests covey)
+  include(GoogleTest)
+  gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(COVEY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB_RECURSE COVEY_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  if(COVEY_BENCH_SOURCES)
+    add_executable(covey_bench ${COVEY_BENCH_SOURCES})
+    target_link_libraries(covey_bench PRIVATE covey_sim benchmark::benchmark)
+  endif()
+endif()

@@ -1,0 +1,74 @@
+#include "covey/core/json_fields.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "covey/core/error.h"
+
+namespace covey {
+
+namespace {
+std::string kind(const nlohmann::json& v) { return v.type_name(); }
+}  // namespace
+
+const nlohmann::json& json_field(const nlohmann::json& object, const std::string& key, const std::string& path) {
+  if (!object.is_object()) throw InputError(path + " must be an object, got " + kind(object));
+  auto it = object.find(key);
+  if (it == object.end()) throw InputError((path.empty() ? "" : path + ".") + key + " is missing");
+  return *it;
+}
+
+const nlohmann::json* json_optional_field(const nlohmann::json& object, const std::string& key,
+                                          const std::string& path) {
+  if (!object.is_object()) throw InputError(path + " must be an object, got " + kind(object));
+  auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
+double json_number(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_number()) throw InputError(path + " must be a number, got " + value.dump());
+  const double v = value.get<double>();
+  if (!std::isfinite(v)) throw InputError(path + " must be finite, got " + value.dump());
+  return v;
+}
+
+int64_t json_integer(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_number_integer()) throw InputError(path + " must be an integer, got " + value.dump());
+  return value.get<int64_t>();
+}
+
+std::string json_string(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_string()) throw InputError(path + " must be a string, got " + value.dump());
+  return value.get<std::string>();
+}
+
+const nlohmann::json& json_array(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_array()) throw InputError(path + " must be an array, got " + kind(value));
+  return value;
+}
+
+std::vector<double> json_numbers(const nlohmann::json& value, const std::string& path, long size) {
+  json_array(value, path);
+  if (size >= 0 && value.size() != static_cast<size_t>(size)) {
+    throw InputError(path + " must have " + std::to_string(size) + " numbers, got " + std::to_string(value.size()));
+  }
+  std::vector<double> out;
+  out.reserve(value.size());
+  for (size_t i = 0; i < value.size(); ++i) out.push_back(json_number(value[i], path + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+nlohmann::json read_json_file(const std::string& filename) {
+  std::ifstream in(filename);
+  if (!in) throw InputError("cannot read " + filename);
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(filename + ": malformed JSON: " + e.what());
+  }
+}
+
+}  // namespace covey

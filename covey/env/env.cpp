@@ -1,0 +1,30 @@
+#include "covey/env/env.h"
+
+namespace covey {
+
+EnvOutputs::EnvOutputs(const EnvSpec& spec) {
+  groups.resize(spec.groups.size());
+  slot.groups.resize(spec.groups.size());
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    const auto n = static_cast<size_t>(group.num_agents());
+    Group& b = groups[g];
+    b.obs.assign(n * group.obs_size(), 0.0f);
+    b.reward.assign(n, 0.0);
+    b.terminated.assign(n, 0);
+    b.truncated.assign(n, 0);
+    b.active.assign(n, 0);
+    if (group.has_action_mask) b.action_mask.assign(n * group.action_space.n(), 0);
+    slot.groups[g] = {b.obs.data(), b.reward.data(), b.terminated.data(), b.truncated.data(), b.active.data(),
+                      group.has_action_mask ? b.action_mask.data() : nullptr};
+  }
+  state.assign(spec.state_size(), 0.0f);
+  metrics.assign(spec.num_metrics(), 0.0);
+  positions.assign(spec.num_agents() * spec.position_dim, 0.0f);
+  slot.state = state.data();
+  slot.metrics = metrics.data();
+  slot.positions = spec.position_dim > 0 ? positions.data() : nullptr;
+  slot.episode_end = &episode_end;
+}
+
+}  // namespace covey

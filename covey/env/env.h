@@ -1,0 +1,88 @@
+// Env: one simulated world, written by an env author; everything else is the framework's job.
+//
+// Contract:
+//  - The env writes its outputs into an OutputSlot it is handed: views into buffers someone else
+//    owns (a VectorEnv's batch slot, or a tool's local arrays). It never allocates them and never
+//    keeps the pointers beyond the call.
+//  - reset(seed, out) starts an episode: writes observations, the global state, active masks,
+//    action masks, positions, and zeroes the episode metrics. It does not touch rewards or the
+//    terminated/truncated flags (so a same-step auto-reset keeps the last step's). The seed alone
+//    fixes the start.
+//  - step(actions, out) advances one step. Actions are already validated against the spec (a
+//    discrete action is in range and legal; a Box action is finite and inside its bounds). It
+//    writes everything reset writes plus rewards, terminated (the task ended: do not bootstrap),
+//    truncated (time limit: bootstrap from the observation), the episode metrics so far, and
+//    *episode_end (the episode is over: reset before stepping again).
+//  - An inactive agent slot (active == 0) has zero reward, its flags false, and its action ignored.
+//  - save_state() captures the full world as JSON; load_state() validates and restores it (throws
+//    InputError naming the bad field and leaves the env unchanged); observe() writes the outputs
+//    reset would write, for the current state.
+//  - Stepping allocates nothing, builds no strings and makes no per-agent virtual calls.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "covey/env/spec.h"
+
+namespace covey {
+
+struct GroupOutputs {
+  float* obs = nullptr;           // [agents, obs_size]
+  double* reward = nullptr;       // [agents]
+  uint8_t* terminated = nullptr;  // [agents]
+  uint8_t* truncated = nullptr;   // [agents]
+  uint8_t* active = nullptr;      // [agents]
+  uint8_t* action_mask = nullptr; // [agents, n] when the group has_action_mask, else null
+};
+
+struct OutputSlot {
+  std::vector<GroupOutputs> groups;  // one per spec group, same order
+  float* state = nullptr;            // [state_size]
+  double* metrics = nullptr;         // [num_metrics]
+  float* positions = nullptr;        // [num_agents, position_dim] when position_dim > 0
+  uint8_t* episode_end = nullptr;    // [1]
+};
+
+// One group's actions for one env: exactly one pointer is set, by the group's space.
+struct GroupActions {
+  const int32_t* discrete = nullptr;  // [agents]
+  const float* box = nullptr;         // [agents, action_size]
+};
+using ActionSlot = std::vector<GroupActions>;  // one per spec group
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvSpec& spec() const = 0;
+  virtual void reset(uint64_t seed, const OutputSlot& out) = 0;
+  virtual void step(const ActionSlot& actions, const OutputSlot& out) = 0;
+  virtual void observe(const OutputSlot& out) const = 0;
+  virtual nlohmann::json save_state() const = 0;
+  virtual void load_state(const nlohmann::json& state) = 0;
+};
+
+// Buffers for ONE env, laid out as a spec asks, with an OutputSlot pointing into them. For tools
+// and tests; VectorEnv owns batched buffers instead.
+struct EnvOutputs {
+  explicit EnvOutputs(const EnvSpec& spec);
+  EnvOutputs(const EnvOutputs&) = delete;
+  EnvOutputs& operator=(const EnvOutputs&) = delete;
+
+  struct Group {
+    std::vector<float> obs;
+    std::vector<double> reward;
+    std::vector<uint8_t> terminated, truncated, active, action_mask;
+  };
+  std::vector<Group> groups;
+  std::vector<float> state;
+  std::vector<double> metrics;
+  std::vector<float> positions;
+  uint8_t episode_end = 0;
+  OutputSlot slot;
+};
+
+}  // namespace covey

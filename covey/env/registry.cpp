@@ -1,0 +1,38 @@
+#include "covey/env/registry.h"
+
+#include "covey/core/error.h"
+
+namespace covey {
+
+const std::vector<ParamDef>& framework_params() {
+  static const std::vector<ParamDef> params = {
+      ParamDef::boolean("strict_actions", false,
+                        "reject Box actions outside their bounds instead of clipping them"),
+  };
+  return params;
+}
+
+const EnvEntry& find_env(const std::string& name) {
+  const auto& all = env_registry();
+  std::vector<std::string> names;
+  for (const auto& e : all) {
+    if (e.name == name) return e;
+    names.push_back(e.name);
+  }
+  std::string msg = "unknown env '" + name + "'";
+  const std::string near = nearest_name(name, names);
+  if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+  msg += "; valid envs:";
+  for (const auto& n : names) msg += " " + n;
+  throw InputError(msg);
+}
+
+EnvFactory::EnvFactory(const std::string& name, const std::map<std::string, std::string>& params)
+    : entry_(&find_env(name)) {
+  std::vector<ParamDef> defs = entry_->params;
+  defs.insert(defs.end(), framework_params().begin(), framework_params().end());
+  params_ = resolve_params("env " + name, defs, params);
+  spec_ = entry_->make(params_)->spec();
+}
+
+}  // namespace covey

@@ -1,0 +1,47 @@
+// The env registry: every env by name ("mpe/simple_spread"), with its typed parameters.
+//
+// An EnvFactory resolves and validates parameters once (InputError for an unknown env, listing the
+// valid names, or a bad parameter) and then makes any number of identical envs. Every env also
+// accepts the framework parameter strict_actions (reject out-of-bounds Box actions instead of
+// clipping them), which the tools read from the factory.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "covey/core/params.h"
+#include "covey/env/env.h"
+
+namespace covey {
+
+struct EnvEntry {
+  std::string name;
+  std::string summary;  // one line
+  std::vector<ParamDef> params;
+  std::function<std::unique_ptr<Env>(const ParamValues&)> make;
+};
+
+// All registered envs, sorted by name. Defined in covey/envs/all_envs.cpp.
+const std::vector<EnvEntry>& env_registry();
+const EnvEntry& find_env(const std::string& name);
+// The parameters every env accepts besides its own.
+const std::vector<ParamDef>& framework_params();
+
+class EnvFactory {
+ public:
+  EnvFactory(const std::string& name, const std::map<std::string, std::string>& params);
+  std::unique_ptr<Env> make() const { return entry_->make(params_); }
+  const EnvSpec& spec() const { return spec_; }
+  const ParamValues& params() const { return params_; }
+  bool strict_actions() const { return params_.get_bool("strict_actions"); }
+
+ private:
+  const EnvEntry* entry_;
+  ParamValues params_;
+  EnvSpec spec_;
+};
+
+}  // namespace covey

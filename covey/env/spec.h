@@ -1,0 +1,60 @@
+// EnvSpec: everything a learner, a runner or a tool needs to know about an env without running it.
+//
+// Agents of one role share an AgentGroup: one observation shape, one action space, and buffers
+// (and usually a policy) of their own. Agents are ordered group by group: the env's global agent
+// order is groups[0].agents, then groups[1].agents, and so on; per-agent arrays that are not per
+// group (positions) follow that order.
+//
+// Observations are float32 arrays of obs_shape per agent; the global state (for centralised
+// critics) is a float32 array of state_shape. Rewards are float64 (reference-exact; learners
+// narrow them). The metrics are the episode metrics the env reports (collisions, success, ...):
+// their value at the step an episode ends is that episode's figure.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "covey/core/spaces.h"
+
+namespace covey {
+
+struct AgentGroup {
+  std::string name;
+  std::vector<std::string> agents;
+  std::vector<int64_t> obs_shape;
+  Space action_space;
+  // Discrete action spaces only: the env writes a [agents, n] 0/1 mask of legal actions.
+  bool has_action_mask = false;
+
+  int64_t num_agents() const { return static_cast<int64_t>(agents.size()); }
+  int64_t obs_size() const { return shape_size(obs_shape); }
+  // Elements per agent in an action buffer: 1 for Discrete, the Box size otherwise.
+  int64_t action_size() const { return action_space.size(); }
+};
+
+struct MetricDef {
+  std::string name;
+  std::string doc;
+};
+
+struct EnvSpec {
+  std::string name;  // registry name, "mpe/simple_spread"
+  std::vector<AgentGroup> groups;
+  std::vector<int64_t> state_shape;
+  int64_t episode_limit = 0;  // steps after which every agent is truncated
+  std::vector<MetricDef> metrics;
+  // When > 0 the env writes each agent's position, [num_agents, position_dim] in global agent
+  // order (spatial communication topologies use them).
+  int64_t position_dim = 0;
+
+  int64_t num_agents() const;
+  int64_t state_size() const { return shape_size(state_shape); }
+  int64_t num_metrics() const { return static_cast<int64_t>(metrics.size()); }
+  std::vector<std::string> agent_names() const;  // global agent order
+  // Index of the group holding `agent`, and the agent's index inside it; -1 if there is none.
+  int group_of(const std::string& agent, int64_t* index_in_group = nullptr) const;
+  int metric_index(const std::string& metric) const;  // -1 if absent
+};
+
+}  // namespace covey

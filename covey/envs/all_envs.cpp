@@ -1,0 +1,19 @@
+// The env registry's contents: every family registers its envs here.
+#include <algorithm>
+
+#include "covey/env/registry.h"
+#include "covey/envs/mpe/register.h"
+
+namespace covey {
+
+const std::vector<EnvEntry>& env_registry() {
+  static const std::vector<EnvEntry> all = [] {
+    std::vector<EnvEntry> entries;
+    mpe::register_envs(entries);
+    std::sort(entries.begin(), entries.end(), [](const EnvEntry& a, const EnvEntry& b) { return a.name < b.name; });
+    return entries;
+  }();
+  return all;
+}
+
+}  // namespace covey

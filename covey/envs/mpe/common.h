@@ -1,0 +1,36 @@
+// Small formulas the MPE scenarios share, written as the reference evaluates them.
+#pragma once
+
+#include <cmath>
+
+#include "covey/envs/mpe/world.h"
+
+namespace covey::mpe {
+
+// np.sqrt(np.sum(np.square(p_a - p_b))).
+inline double distance(const World& w, int a, int b) {
+  const double dx = w.px[a] - w.px[b];
+  const double dy = w.py[a] - w.py[b];
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+// Scenario.is_collision: distance below the sum of sizes.
+inline bool is_collision(const World& w, int a, int b) { return distance(w, a, b) < w.size[a] + w.size[b]; }
+
+// Appends to a float32 observation: the double value cast as numpy's astype(np.float32).
+inline void put(float*& out, double value) { *out++ = static_cast<float>(value); }
+inline void put_vel(float*& out, const World& w, int i) {
+  put(out, w.vx[i]);
+  put(out, w.vy[i]);
+}
+inline void put_pos(float*& out, const World& w, int i) {
+  put(out, w.px[i]);
+  put(out, w.py[i]);
+}
+// other.p_pos - self.p_pos
+inline void put_rel(float*& out, const World& w, int other, int self) {
+  put(out, w.px[other] - w.px[self]);
+  put(out, w.py[other] - w.py[self]);
+}
+
+}  // namespace covey::mpe

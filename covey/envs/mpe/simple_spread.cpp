@@ -1,0 +1,93 @@
+#include "covey/envs/mpe/simple_spread.h"
+
+#include <algorithm>
+#include <string>
+
+#include "covey/envs/mpe/common.h"
+
+namespace covey::mpe {
+
+std::vector<ParamDef> SimpleSpread::params() {
+  return {
+      ParamDef::integer("N", 3, 1, 64, "number of agents and of landmarks"),
+      ParamDef::real("local_ratio", 0.5, 0.0, 1.0, "weight of the local (collision) reward against the global one"),
+  };
+}
+
+SimpleSpread::SimpleSpread(const ParamValues& params)
+    : n_(static_cast<int>(params.get_int("N"))), local_ratio_(params.get_double("local_ratio")) {}
+
+void SimpleSpread::build(World& world) const {
+  world.dim_c = 2;
+  for (int i = 0; i < n_; ++i) world.add_agent("agent_" + std::to_string(i), 0.15, true, /*silent=*/true);
+  for (int i = 0; i < n_; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.05, false);
+}
+
+int SimpleSpread::obs_size(const World& world, int) const {
+  return 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + world.dim_c * (world.num_agents - 1);
+}
+
+void SimpleSpread::reset(World& world, RandomSource& random) {
+  for (int i = 0; i < world.num_entities(); ++i) {
+    world.px[i] = random.uniform(-1, +1);
+    world.py[i] = random.uniform(-1, +1);
+    world.vx[i] = 0.0;
+    world.vy[i] = 0.0;
+  }
+  std::fill(world.c.begin(), world.c.end(), 0.0);
+}
+
+void SimpleSpread::observe(const World& world, int agent, float* out) const {
+  put_vel(out, world, agent);
+  put_pos(out, world, agent);
+  for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
+  for (int o = 0; o < world.num_agents; ++o) {
+    if (o != agent) put_rel(out, world, o, agent);
+  }
+  for (int o = 0; o < world.num_agents; ++o) {
+    if (o == agent) continue;
+    for (int k = 0; k < world.dim_c; ++k) put(out, world.c[static_cast<size_t>(o) * world.dim_c + k]);
+  }
+}
+
+double SimpleSpread::global_reward(const World& world) const {
+  double reward = 0;
+  for (int l = world.num_agents; l < world.num_entities(); ++l) {
+    double nearest = distance(world, 0, l);
+    for (int a = 1; a < world.num_agents; ++a) nearest = std::min(nearest, distance(world, a, l));
+    reward -= nearest;
+  }
+  return reward;
+}
+
+double SimpleSpread::reward(const World& world, int agent) const {
+  double reward = 0;
+  for (int a = 0; a < world.num_agents; ++a) {
+    if (a != agent && is_collision(world, a, agent)) reward -= 1.0;
+  }
+  return reward;
+}
+
+std::vector<MetricDef> SimpleSpread::metrics() const {
+  return {
+      {"collisions", "colliding agent pairs, summed over the episode's steps"},
+      {"landmarks_covered", "landmarks with an agent within 0.1 at the episode's last step"},
+      {"min_dist_sum", "sum over landmarks of the nearest agent's distance at the last step"},
+  };
+}
+
+void SimpleSpread::update_metrics(const World& world, double* metrics) const {
+  for (int a = 0; a < world.num_agents; ++a) {
+    for (int b = a + 1; b < world.num_agents; ++b) metrics[0] += is_collision(world, a, b);
+  }
+  metrics[1] = 0;
+  metrics[2] = 0;
+  for (int l = world.num_agents; l < world.num_entities(); ++l) {
+    double nearest = distance(world, 0, l);
+    for (int a = 1; a < world.num_agents; ++a) nearest = std::min(nearest, distance(world, a, l));
+    metrics[1] += nearest < 0.1;
+    metrics[2] += nearest;
+  }
+}
+
+}  // namespace covey::mpe

@@ -1,0 +1,105 @@
+#include "covey/envs/mpe/simple_tag.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "covey/envs/mpe/common.h"
+
+namespace covey::mpe {
+
+std::vector<ParamDef> SimpleTag::params() {
+  return {
+      ParamDef::integer("num_good", 1, 1, 64, "number of good (fleeing) agents"),
+      ParamDef::integer("num_adversaries", 3, 1, 64, "number of adversaries (chasers)"),
+      ParamDef::integer("num_obstacles", 2, 0, 64, "number of fixed obstacles"),
+  };
+}
+
+SimpleTag::SimpleTag(const ParamValues& params)
+    : num_good_(static_cast<int>(params.get_int("num_good"))),
+      num_adversaries_(static_cast<int>(params.get_int("num_adversaries"))),
+      num_obstacles_(static_cast<int>(params.get_int("num_obstacles"))) {}
+
+void SimpleTag::build(World& world) const {
+  world.dim_c = 2;
+  for (int i = 0; i < num_adversaries_; ++i) {
+    world.add_agent("adversary_" + std::to_string(i), 0.075, true, true, true, 3.0, 1.0);
+  }
+  for (int i = 0; i < num_good_; ++i) world.add_agent("agent_" + std::to_string(i), 0.05, true, true, true, 4.0, 1.3);
+  for (int i = 0; i < num_obstacles_; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.2, true);
+}
+
+int SimpleTag::obs_size(const World& world, int agent) const {
+  const int other_good = num_good_ - (agent >= num_adversaries_ ? 1 : 0);
+  return 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + 2 * other_good;
+}
+
+void SimpleTag::reset(World& world, RandomSource& random) {
+  for (int i = 0; i < world.num_agents; ++i) {
+    world.px[i] = random.uniform(-1, +1);
+    world.py[i] = random.uniform(-1, +1);
+    world.vx[i] = 0.0;
+    world.vy[i] = 0.0;
+  }
+  std::fill(world.c.begin(), world.c.end(), 0.0);
+  for (int i = world.num_agents; i < world.num_entities(); ++i) {
+    world.px[i] = random.uniform(-0.9, +0.9);
+    world.py[i] = random.uniform(-0.9, +0.9);
+    world.vx[i] = 0.0;
+    world.vy[i] = 0.0;
+  }
+}
+
+void SimpleTag::observe(const World& world, int agent, float* out) const {
+  put_vel(out, world, agent);
+  put_pos(out, world, agent);
+  for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
+  for (int o = 0; o < world.num_agents; ++o) {
+    if (o != agent) put_rel(out, world, o, agent);
+  }
+  for (int o = num_adversaries_; o < world.num_agents; ++o) {
+    if (o != agent) put_vel(out, world, o);
+  }
+}
+
+double boundary_penalty(double x) {
+  if (x < 0.9) return 0;
+  if (x < 1.0) return (x - 0.9) * 10;
+  return std::min(std::exp(2 * x - 2), 10.0);
+}
+
+int SimpleTag::tags(const World& world) const {
+  int count = 0;
+  for (int g = num_adversaries_; g < world.num_agents; ++g) {
+    for (int a = 0; a < num_adversaries_; ++a) count += is_collision(world, g, a);
+  }
+  return count;
+}
+
+double SimpleTag::reward(const World& world, int agent) const {
+  double reward = 0;
+  if (agent < num_adversaries_) return reward + 10 * tags(world);
+  for (int a = 0; a < num_adversaries_; ++a) {
+    if (is_collision(world, a, agent)) reward -= 10;
+  }
+  reward -= boundary_penalty(std::abs(world.px[agent]));
+  reward -= boundary_penalty(std::abs(world.py[agent]));
+  return reward;
+}
+
+std::vector<MetricDef> SimpleTag::metrics() const {
+  return {
+      {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"},
+      {"out_of_bounds_steps", "good-agent steps spent with |x| or |y| above 1"},
+  };
+}
+
+void SimpleTag::update_metrics(const World& world, double* metrics) const {
+  metrics[0] += tags(world);
+  for (int g = num_adversaries_; g < world.num_agents; ++g) {
+    metrics[1] += std::abs(world.px[g]) > 1.0 || std::abs(world.py[g]) > 1.0;
+  }
+}
+
+}  // namespace covey::mpe

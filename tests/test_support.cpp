@@ -1,0 +1,72 @@
+#include "tests/test_support.h"
+
+#include "covey/env/actions.h"
+
+namespace covey::testing {
+
+SingleEnv::SingleEnv(const std::string& name, const std::map<std::string, std::string>& params)
+    : factory(name, params), env(factory.make()), outputs(env->spec()) {
+  const EnvSpec& spec = env->spec();
+  discrete.resize(spec.groups.size());
+  box.resize(spec.groups.size());
+  actions.resize(spec.groups.size());
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    if (group.action_space.is_discrete()) {
+      discrete[g].assign(group.num_agents(), 0);
+      actions[g].discrete = discrete[g].data();
+    } else {
+      box[g].assign(group.num_agents() * group.action_size(), 0.0f);
+      actions[g].box = box[g].data();
+    }
+  }
+}
+
+void SingleEnv::step(const nlohmann::json& json_actions) {
+  const EnvSpec& spec = env->spec();
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    for (int64_t i = 0; i < group.num_agents(); ++i) {
+      const auto& a = json_actions.at(group.agents[i]);
+      if (group.action_space.is_discrete()) {
+        discrete[g][i] = a.get<int32_t>();
+      } else {
+        for (int64_t k = 0; k < group.action_size(); ++k) box[g][i * group.action_size() + k] = a.at(k).get<float>();
+      }
+    }
+    if (group.action_space.is_discrete()) {
+      check_discrete_actions(group, discrete[g].data(), outputs.slot.groups[g].action_mask, 1);
+    } else {
+      check_box_actions(group, box[g].data(), 1, factory.strict_actions());
+    }
+  }
+  env->step(actions, outputs.slot);
+}
+
+std::vector<float> SingleEnv::obs(const std::string& agent) const {
+  int64_t index = 0;
+  const int g = env->spec().group_of(agent, &index);
+  const int64_t size = env->spec().groups.at(g).obs_size();
+  const float* begin = outputs.groups[g].obs.data() + index * size;
+  return {begin, begin + size};
+}
+
+double SingleEnv::reward(const std::string& agent) const {
+  int64_t index = 0;
+  const int g = env->spec().group_of(agent, &index);
+  return outputs.groups.at(g).reward[index];
+}
+
+bool SingleEnv::truncated(const std::string& agent) const {
+  int64_t index = 0;
+  const int g = env->spec().group_of(agent, &index);
+  return outputs.groups.at(g).truncated[index];
+}
+
+bool SingleEnv::terminated(const std::string& agent) const {
+  int64_t index = 0;
+  const int g = env->spec().group_of(agent, &index);
+  return outputs.groups.at(g).terminated[index];
+}
+
+}  // namespace covey::testing
