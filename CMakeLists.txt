@@ -53,6 +53,7 @@ target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Thr
 file(GLOB_RECURSE COVEY_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/covey/*.cpp)
 add_executable(covey ${COVEY_APP_SOURCES})
 target_link_libraries(covey PRIVATE covey_sim CLI11::CLI11)
+target_include_directories(covey PRIVATE ${PROJECT_SOURCE_DIR})
 
 if(COVEY_BUILD_TESTS)
   enable_testing()
@@ -63,7 +64,6 @@ if(COVEY_BUILD_TESTS)
   target_compile_definitions(covey_tests PRIVATE
     COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     COVEY_BINARY="$<TARGET_FILE:covey>")
-  add_dependencies(covey_tests covey)
   include(GoogleTest)
   gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -1,2 +1,33 @@
+// covey: the command-line program. Thin over the library: parse, dispatch, map errors to exit codes.
+#include <exception>
 #include <iostream>
-int main() { std::cout << "covey\n"; return 0; }
+
+#include "apps/covey/commands.h"
+#include "covey/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"covey: cooperative multi-agent reinforcement learning for vehicle teams"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every subcommand");
+  covey::cli::add_envs_command(app);
+  covey::cli::add_rollout_command(app);
+  covey::cli::add_replay_command(app);
+  covey::cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and usage
+    return 2;
+  } catch (const covey::InputError& e) {
+    std::cerr << "covey: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "covey: failed: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

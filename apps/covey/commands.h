@@ -1,0 +1,17 @@
+// The covey command line: one function per subcommand, each adding itself to the CLI11 app.
+//
+// A subcommand's callback does its work and returns normally on success. It throws InputError
+// for bad input (main maps it to exit code 2, and CLI11 parse errors too) and anything else for
+// a failure (exit code 1). Errors go to stderr, results to stdout.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace covey::cli {
+
+void add_envs_command(CLI::App& app);
+void add_rollout_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+}  // namespace covey::cli
