@@ -61,6 +61,8 @@ if(COVEY_BUILD_TESTS)
   file(GLOB_RECURSE COVEY_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
   add_executable(covey_tests ${COVEY_TEST_SOURCES})
   target_link_libraries(covey_tests PRIVATE covey_sim GTest::gtest GTest::gtest_main)
+  # The CLI tests run the covey program, so it must be built first.
+  add_dependencies(covey_tests covey)
   target_compile_definitions(covey_tests PRIVATE
     COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     COVEY_BINARY="$<TARGET_FILE:covey>")

@@ -1,8 +1,49 @@
 #include "tests/test_support.h"
 
+#include <algorithm>
+
 #include "covey/env/actions.h"
 
 namespace covey::testing {
+
+std::vector<std::filesystem::path> recorded_files(const std::string& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(data_path(dir))) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string mpe_env_name(const std::string& reference_env) {
+  return "mpe/" + reference_env.substr(0, reference_env.rfind("_v"));
+}
+
+std::map<std::string, std::string> reference_params(const nlohmann::json& episode) {
+  std::map<std::string, std::string> params;
+  for (const auto& [key, value] : episode.at("env_kwargs").items()) {
+    params[key] = value.is_boolean() ? (value.get<bool>() ? "true" : "false") : value.dump();
+  }
+  return params;
+}
+
+std::string underscored(std::string name) {
+  std::replace(name.begin(), name.end(), ' ', '_');
+  return name;
+}
+
+nlohmann::json reference_start_state(const nlohmann::json& episode) {
+  nlohmann::json state;
+  state["entities"] = nlohmann::json::array();
+  for (auto e : episode.at("initial_state")) {
+    e["name"] = underscored(e.at("name").get<std::string>());
+    state["entities"].push_back(e);
+  }
+  for (const char* hidden : {"goal", "goals", "key"}) {
+    if (episode.contains(hidden)) state[hidden] = episode[hidden];
+  }
+  return state;
+}
 
 SingleEnv::SingleEnv(const std::string& name, const std::map<std::string, std::string>& params)
     : factory(name, params), env(factory.make()), outputs(env->spec()) {

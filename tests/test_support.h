@@ -1,9 +1,12 @@
-// Helpers shared by the test suite: where the data lives, and stepping one env from JSON actions.
+// Helpers shared by the test suite: where the data lives, stepping one env from JSON actions, and
+// reading the recorded reference episodes (tests/data/mpe/*.json, schema in each file).
 #pragma once
 
 #include <map>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +16,17 @@
 namespace covey::testing {
 
 inline std::string data_path(const std::string& relative) { return std::string(COVEY_TEST_DATA_DIR) + "/" + relative; }
+
+// The *.json files under data_path(dir), sorted by name.
+std::vector<std::filesystem::path> recorded_files(const std::string& dir);
+// A recorded episode's reference env as covey names it: "simple_spread_v3" -> "mpe/simple_spread".
+std::string mpe_env_name(const std::string& reference_env);
+// A recorded episode's env_kwargs as covey parameters ({"N": "3", "continuous_actions": "false"}).
+std::map<std::string, std::string> reference_params(const nlohmann::json& episode);
+// The reference's entity name as covey writes it: spaces become underscores ("agent 0" -> "agent_0").
+std::string underscored(std::string name);
+// A recorded episode's initial_state and hidden choices (goal, goals, key) as a covey state JSON.
+nlohmann::json reference_start_state(const nlohmann::json& episode);
 
 // One env with its own output buffers and action arrays.
 struct SingleEnv {

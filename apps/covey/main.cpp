@@ -3,9 +3,11 @@
 #include <iostream>
 
 #include "apps/covey/commands.h"
+#include "covey/core/blas_check.h"
 #include "covey/core/error.h"
 
 int main(int argc, char** argv) {
+  covey::warn_if_blas_is_slow();
   CLI::App app{"covey: cooperative multi-agent reinforcement learning for vehicle teams"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");

@@ -66,7 +66,8 @@ nlohmann::json read_json_file(const std::string& filename) {
   text << in.rdbuf();
   try {
     return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number no double can hold (1e400).
     throw InputError(filename + ": malformed JSON: " + e.what());
   }
 }

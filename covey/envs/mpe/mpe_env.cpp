@@ -10,6 +10,8 @@ std::vector<ParamDef> common_params() {
   return {
       ParamDef::integer("max_cycles", 25, 1, 1'000'000, "steps after which every agent is truncated"),
       ParamDef::boolean("continuous_actions", false, "Box actions instead of Discrete ones"),
+      ParamDef::boolean("reference_seeding", false,
+                        "reset(seed) draws from numpy's PCG64 as PettingZoo does, giving its start for that seed"),
   };
 }
 

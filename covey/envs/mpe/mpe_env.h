@@ -7,6 +7,11 @@
 // their name prefix (adversary_0 -> "adversary"), the global state is every agent's observation
 // concatenated in agent order (as SimpleEnv.state()), and positions are agents' p_pos.
 //
+// reset(seed) draws from FastRandom(seed) by default. With reference_seeding=true it draws from
+// NumpyRandom(seed), the generator PettingZoo's reset(seed=seed) hands the scenario, so the
+// scenario's draws (in the reference's order) give the very start the reference gives for that
+// seed and episodes can be compared one for one. Either way a seed fixes the start.
+//
 // A Scenario provides:
 //   static std::vector<ParamDef> params();            its parameters besides max_cycles etc.
 //   explicit Scenario(const ParamValues&);
@@ -30,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "covey/core/error.h"
+#include "covey/core/numpy_random.h"
 #include "covey/core/params.h"
 #include "covey/core/random.h"
 #include "covey/env/env.h"
@@ -37,7 +43,7 @@
 
 namespace covey::mpe {
 
-// Parameters every MPE env has (max_cycles, continuous_actions).
+// Parameters every MPE env has (max_cycles, continuous_actions, reference_seeding).
 std::vector<ParamDef> common_params();
 // Builds the spec from a finalized world (groups by name prefix, spaces as simple_env.py).
 EnvSpec build_spec(const std::string& name, const World& world, bool continuous, int64_t max_cycles,
@@ -54,7 +60,8 @@ class MpeEnv final : public Env {
   MpeEnv(const std::string& name, const ParamValues& params)
       : scenario_(params),
         continuous_(params.get_bool("continuous_actions")),
-        max_cycles_(params.get_int("max_cycles")) {
+        max_cycles_(params.get_int("max_cycles")),
+        reference_seeding_(params.get_bool("reference_seeding")) {
     scenario_.build(world_);
     world_.finalize();
     std::vector<int> obs_sizes;
@@ -71,8 +78,13 @@ class MpeEnv final : public Env {
   const EnvSpec& spec() const override { return spec_; }
 
   void reset(uint64_t seed, const OutputSlot& out) override {
-    FastRandom random(seed);
-    scenario_.reset(world_, random);
+    if (reference_seeding_) {
+      NumpyRandom random(seed);
+      scenario_.reset(world_, random);
+    } else {
+      FastRandom random(seed);
+      scenario_.reset(world_, random);
+    }
     steps_ = 0;
     for (int64_t m = 0; m < spec_.num_metrics(); ++m) out.metrics[m] = 0.0;
     observe(out);
@@ -161,6 +173,7 @@ class MpeEnv final : public Env {
   EnvSpec spec_;
   bool continuous_;
   int64_t max_cycles_;
+  bool reference_seeding_;
   int64_t steps_ = 0;
   std::vector<int> agent_group_, agent_index_;
 };

@@ -45,8 +45,12 @@ void World::finalize() {
       // A pair of which neither side moves contributes nothing.
       if (!collide[a] || !collide[b] || (!movable[a] && !movable[b])) continue;
       const double dist_min = size[a] + size[b];
-      pairs_.push_back({a, b, dist_min, (dist_min + kFarGap) * (dist_min + kFarGap)});
+      pairs_.push_back({a, b, dist_min, (dist_min + kFarGap) * (dist_min + kFarGap), movable[a] != 0, movable[b] != 0});
     }
+  }
+  movers_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (movable[i]) movers_.push_back({i, max_speed[i]});
   }
 }
 
@@ -57,20 +61,19 @@ int World::action_size(int agent, bool continuous) const {
 }
 
 void World::set_discrete_action(int agent, int32_t action) {
-  double ux_unit = 0.0, uy_unit = 0.0;
+  // The unit move of actions 0..4: no-op, left, right, down, up.
+  static constexpr double kUnitX[kMoveActions] = {0.0, -1.0, +1.0, 0.0, 0.0};
+  static constexpr double kUnitY[kMoveActions] = {0.0, 0.0, 0.0, -1.0, +1.0};
+  const bool speaks = !silent[agent];
+  int move = 0;
   if (movable[agent]) {
-    switch (action % kMoveActions) {
-      case 1: ux_unit = -1.0; break;
-      case 2: ux_unit = +1.0; break;
-      case 3: uy_unit = -1.0; break;
-      case 4: uy_unit = +1.0; break;
-      default: break;
-    }
-    action /= kMoveActions;
+    // A silent agent's action is the move itself (validated < 5): no division on the common path.
+    move = speaks ? action % kMoveActions : action;
+    if (speaks) action /= kMoveActions;
   }
-  ux[agent] = ux_unit * sensitivity[agent];
-  uy[agent] = uy_unit * sensitivity[agent];
-  if (!silent[agent]) {
+  ux[agent] = kUnitX[move] * sensitivity[agent];
+  uy[agent] = kUnitY[move] * sensitivity[agent];
+  if (speaks) {
     double* ac = &action_c[static_cast<size_t>(agent) * dim_c];
     for (int k = 0; k < dim_c; ++k) ac[k] = 0.0;
     ac[action] = 1.0;
@@ -105,50 +108,69 @@ double logaddexp0(double y) {
 }
 
 void World::step() {
+  // Local restrict pointers: the force scratch never aliases the state, so the compiler need not
+  // reload positions after every force update.
   const int n = num_entities();
-  for (int i = 0; i < n; ++i) {
-    fx_[i] = i < num_agents ? ux[i] : 0.0;
-    fy_[i] = i < num_agents ? uy[i] : 0.0;
+  double* __restrict fx = fx_.data();
+  double* __restrict fy = fy_.data();
+  double* __restrict x = px.data();
+  double* __restrict y = py.data();
+  double* __restrict vxs = vx.data();
+  double* __restrict vys = vy.data();
+  for (int i = 0; i < num_agents; ++i) {
+    fx[i] = ux[i];
+    fy[i] = uy[i];
+  }
+  for (int i = num_agents; i < n; ++i) {
+    fx[i] = 0.0;
+    fy[i] = 0.0;
   }
   for (const Pair& p : pairs_) {
-    const double dx = px[p.a] - px[p.b];
-    const double dy = py[p.a] - py[p.b];
+    const double dx = x[p.a] - x[p.b];
+    const double dy = y[p.a] - y[p.b];
     const double dist2 = dx * dx + dy * dy;
     if (dist2 > p.far2) continue;
     const double dist = std::sqrt(dist2);
     const double penetration = logaddexp0(-(dist - p.dist_min) / kContactMargin) * kContactMargin;
-    const double fx = kContactForce * dx / dist * penetration;
-    const double fy = kContactForce * dy / dist * penetration;
+    const double f_x = kContactForce * dx / dist * penetration;
+    const double f_y = kContactForce * dy / dist * penetration;
     // core.py adds f + p_force; IEEE addition is commutative, so += is exact.
-    if (movable[p.a]) {
-      fx_[p.a] += fx;
-      fy_[p.a] += fy;
+    if (p.move_a) {
+      fx[p.a] += f_x;
+      fy[p.a] += f_y;
     }
-    if (movable[p.b]) {
-      fx_[p.b] += -fx;
-      fy_[p.b] += -fy;
+    if (p.move_b) {
+      fx[p.b] += -f_x;
+      fy[p.b] += -f_y;
     }
   }
-  for (int i = 0; i < n; ++i) {
-    if (!movable[i]) continue;
-    px[i] += vx[i] * kDt;
-    py[i] += vy[i] * kDt;
-    vx[i] = vx[i] * (1 - kDamping);
-    vy[i] = vy[i] * (1 - kDamping);
-    vx[i] += fx_[i] * kDt;  // (force / mass) * dt with mass 1.0
-    vy[i] += fy_[i] * kDt;
-    if (max_speed[i] >= 0) {
-      const double speed = std::sqrt(vx[i] * vx[i] + vy[i] * vy[i]);
-      if (speed > max_speed[i]) {
-        vx[i] = vx[i] / speed * max_speed[i];
-        vy[i] = vy[i] / speed * max_speed[i];
+  for (const Mover& m : movers_) {
+    const int i = m.index;
+    x[i] += vxs[i] * kDt;
+    y[i] += vys[i] * kDt;
+    double v_x = vxs[i] * (1 - kDamping);
+    double v_y = vys[i] * (1 - kDamping);
+    v_x += fx[i] * kDt;  // (force / mass) * dt with mass 1.0
+    v_y += fy[i] * kDt;
+    if (m.max_speed >= 0) {
+      const double speed = std::sqrt(v_x * v_x + v_y * v_y);
+      if (speed > m.max_speed) {
+        v_x = v_x / speed * m.max_speed;
+        v_y = v_y / speed * m.max_speed;
       }
     }
+    vxs[i] = v_x;
+    vys[i] = v_y;
   }
+  if (dim_c == 0) return;
   for (int i = 0; i < num_agents; ++i) {
     double* ci = &c[static_cast<size_t>(i) * dim_c];
     const double* ai = &action_c[static_cast<size_t>(i) * dim_c];
-    for (int k = 0; k < dim_c; ++k) ci[k] = silent[i] ? 0.0 : ai[k];
+    if (silent[i]) {
+      for (int k = 0; k < dim_c; ++k) ci[k] = 0.0;
+    } else {
+      for (int k = 0; k < dim_c; ++k) ci[k] = ai[k];
+    }
   }
 }
 

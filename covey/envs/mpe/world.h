@@ -73,8 +73,14 @@ struct World {
     int a, b;
     double dist_min;  // size_a + size_b
     double far2;      // (dist_min + kFarGap)^2: beyond this squared distance the pair is skipped
+    bool move_a, move_b;
+  };
+  struct Mover {
+    int index;
+    double max_speed;  // < 0 when unlimited
   };
   std::vector<Pair> pairs_;
+  std::vector<Mover> movers_;    // movable entities, in entity order
   std::vector<double> fx_, fy_;  // [entities] scratch
 };
 

@@ -14,37 +14,6 @@
 namespace covey::testing {
 namespace {
 
-std::string covey_name(const std::string& reference_env) {
-  // "simple_spread_v3" -> "mpe/simple_spread"
-  return "mpe/" + reference_env.substr(0, reference_env.rfind("_v"));
-}
-
-std::string underscored(std::string name) {
-  std::replace(name.begin(), name.end(), ' ', '_');
-  return name;
-}
-
-nlohmann::json start_state(const nlohmann::json& episode) {
-  nlohmann::json state;
-  state["entities"] = nlohmann::json::array();
-  for (auto e : episode.at("initial_state")) {
-    e["name"] = underscored(e.at("name").get<std::string>());
-    state["entities"].push_back(e);
-  }
-  for (const char* hidden : {"goal", "goals", "key"}) {
-    if (episode.contains(hidden)) state[hidden] = episode[hidden];
-  }
-  return state;
-}
-
-std::map<std::string, std::string> params_of(const nlohmann::json& episode) {
-  std::map<std::string, std::string> params;
-  for (const auto& [key, value] : episode.at("env_kwargs").items()) {
-    params[key] = value.is_boolean() ? (value.get<bool>() ? "true" : "false") : value.dump();
-  }
-  return params;
-}
-
 void expect_obs(const SingleEnv& env, const nlohmann::json& expected, const std::string& where) {
   for (const auto& [agent, values] : expected.items()) {
     const auto obs = env.obs(agent);
@@ -55,17 +24,8 @@ void expect_obs(const SingleEnv& env, const nlohmann::json& expected, const std:
   }
 }
 
-std::vector<std::filesystem::path> recorded_files() {
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(data_path("mpe"))) {
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 TEST(MpeConformance, RecordedReferenceEpisodesMatchStepByStep) {
-  const auto files = recorded_files();
+  const auto files = recorded_files("mpe");
   ASSERT_FALSE(files.empty());
   int episodes = 0;
   for (const auto& file : files) {
@@ -74,8 +34,8 @@ TEST(MpeConformance, RecordedReferenceEpisodesMatchStepByStep) {
       const std::string where = file.filename().string() + " " + episode.at("env").get<std::string>() + " seed " +
                                 episode.at("seed").dump() +
                                 (episode.at("continuous_actions").get<bool>() ? " continuous" : " discrete");
-      SingleEnv env(covey_name(episode.at("env")), params_of(episode));
-      env.env->load_state(start_state(episode));
+      SingleEnv env(mpe_env_name(episode.at("env")), reference_params(episode));
+      env.env->load_state(reference_start_state(episode));
       env.env->observe(env.outputs.slot);
       expect_obs(env, episode.at("initial_obs"), where + " t=0");
       for (const auto& step : episode.at("steps")) {

@@ -1,0 +1,131 @@
+// `covey envs [--env NAME] [--param k=v ...] [--json]`: what every registered env offers.
+//
+// For each env: its groups (agents, observation shape, action space), global state shape, episode
+// limit, episode metrics and parameters (type, default, range, doc). Shapes follow from the
+// parameters, so `--param` shows the spec an env has with those values (it needs `--env`).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/covey/cli_common.h"
+#include "apps/covey/commands.h"
+#include "covey/core/error.h"
+
+namespace covey::cli {
+
+namespace {
+
+struct EnvsOptions {
+  EnvOptions env;
+  bool json = false;
+};
+
+std::vector<ParamDef> all_params(const EnvEntry& entry) {
+  std::vector<ParamDef> params = entry.params;
+  params.insert(params.end(), framework_params().begin(), framework_params().end());
+  return params;
+}
+
+nlohmann::ordered_json param_value_json(const ParamDef& def, double value) {
+  switch (def.type) {
+    case ParamDef::Type::kBool: return value != 0;
+    case ParamDef::Type::kInt: return static_cast<int64_t>(value);
+    case ParamDef::Type::kDouble: return value;
+  }
+  return value;
+}
+
+nlohmann::ordered_json space_json(const Space& space) {
+  if (space.is_discrete()) return {{"type", "Discrete"}, {"n", space.n()}};
+  return {{"type", "Box"}, {"low", space.low()}, {"high", space.high()}, {"shape", space.shape()}};
+}
+
+nlohmann::ordered_json env_json(const EnvEntry& entry, const EnvSpec& spec) {
+  nlohmann::ordered_json out = {{"name", entry.name}, {"summary", entry.summary}};
+  out["groups"] = nlohmann::ordered_json::array();
+  for (const auto& g : spec.groups) {
+    out["groups"].push_back({{"name", g.name},
+                             {"agents", g.agents},
+                             {"obs_shape", g.obs_shape},
+                             {"action_space", space_json(g.action_space)},
+                             {"has_action_mask", g.has_action_mask}});
+  }
+  out["state_shape"] = spec.state_shape;
+  out["episode_limit"] = spec.episode_limit;
+  out["metrics"] = nlohmann::ordered_json::array();
+  for (const auto& m : spec.metrics) out["metrics"].push_back({{"name", m.name}, {"doc", m.doc}});
+  out["parameters"] = nlohmann::ordered_json::array();
+  for (const auto& p : all_params(entry)) {
+    nlohmann::ordered_json param = {
+        {"name", p.name}, {"type", p.type_name()}, {"default", param_value_json(p, p.default_value)}, {"doc", p.doc}};
+    if (p.type != ParamDef::Type::kBool) {
+      param["min"] = param_value_json(p, p.min);
+      param["max"] = param_value_json(p, p.max);
+    }
+    out["parameters"].push_back(std::move(param));
+  }
+  return out;
+}
+
+void print_env(const EnvEntry& entry, const EnvSpec& spec) {
+  std::printf("%s: %s\n", entry.name.c_str(), entry.summary.c_str());
+  std::printf("  groups:\n");
+  for (const auto& g : spec.groups) {
+    std::string agents;
+    for (const auto& a : g.agents) agents += (agents.empty() ? "" : " ") + a;
+    std::printf("    %-14s x%-3lld obs %-8s action %s%s\n      agents: %s\n", g.name.c_str(),
+                static_cast<long long>(g.num_agents()), shape_to_string(g.obs_shape).c_str(),
+                g.action_space.to_string().c_str(), g.has_action_mask ? " (with legal-action mask)" : "",
+                agents.c_str());
+  }
+  std::printf("  state %s, episode limit %lld steps\n", shape_to_string(spec.state_shape).c_str(),
+              static_cast<long long>(spec.episode_limit));
+  std::printf("  metrics:\n");
+  if (spec.metrics.empty()) std::printf("    (none)\n");
+  for (const auto& m : spec.metrics) std::printf("    %-20s %s\n", m.name.c_str(), m.doc.c_str());
+  std::printf("  parameters:\n");
+  for (const auto& p : all_params(entry)) {
+    const std::string range =
+        p.type == ParamDef::Type::kBool ? "" : "[" + p.format(p.min) + ", " + p.format(p.max) + "]";
+    std::printf("    %-20s %-5s default %-7s %-14s %s\n", p.name.c_str(), p.type_name().c_str(),
+                p.format(p.default_value).c_str(), range.c_str(), p.doc.c_str());
+  }
+}
+
+void run(const EnvsOptions& options) {
+  if (!options.env.params.empty() && options.env.env.empty()) {
+    throw InputError("--param needs --env: parameters belong to one env");
+  }
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  bool first = true;
+  for (const EnvEntry& entry : env_registry()) {
+    if (!options.env.env.empty() && entry.name != options.env.env) continue;
+    EnvOptions env_options = options.env;
+    env_options.env = entry.name;
+    const EnvFactory factory = make_factory(env_options);
+    if (options.json) {
+      all.push_back(env_json(entry, factory.spec()));
+    } else {
+      if (!first) std::printf("\n");
+      print_env(entry, factory.spec());
+    }
+    first = false;
+  }
+  if (first) find_env(options.env.env);  // throws, listing the valid names
+  if (options.json) std::cout << nlohmann::ordered_json{{"envs", all}}.dump(2) << "\n";
+}
+
+}  // namespace
+
+void add_envs_command(CLI::App& app) {
+  auto options = std::make_shared<EnvsOptions>();
+  CLI::App* command = app.add_subcommand(
+      "envs", "list every registered env: groups, spaces, state, episode limit, metrics and parameters");
+  add_env_options(command, options->env, /*required=*/false);
+  command->add_flag("--json", options->json, "print JSON instead of text");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace covey::cli

@@ -1,0 +1,108 @@
+#include "covey/env/env_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "covey/core/error.h"
+#include "covey/core/random.h"
+#include "covey/env/vector_env.h"
+
+namespace covey {
+
+namespace {
+
+// Enough distinct batches that a step never sees the same actions as the one before, few enough
+// to stay in cache.
+constexpr int kActionBatches = 8;
+
+struct PreparedActions {
+  std::vector<std::vector<int32_t>> discrete;  // [batch][B * agents]
+  std::vector<std::vector<float>> box;         // [batch][B * agents * dim]
+};
+
+std::vector<PreparedActions> prepare_actions(const EnvSpec& spec, int64_t num_envs, uint64_t seed) {
+  FastRandom random(derive_seed(seed, 0xBE4C));
+  std::vector<PreparedActions> groups(spec.groups.size());
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    const Space& space = group.action_space;
+    const int64_t count = num_envs * group.num_agents() * group.action_size();
+    for (int i = 0; i < kActionBatches; ++i) {
+      if (space.is_discrete()) {
+        std::vector<int32_t> batch(count);
+        for (auto& a : batch) a = static_cast<int32_t>(random.integer_below(space.n()));
+        groups[g].discrete.push_back(std::move(batch));
+      } else {
+        std::vector<float> batch(count);
+        const int64_t dim = group.action_size();
+        for (int64_t j = 0; j < count; ++j) {
+          const int64_t d = j % dim;
+          batch[j] = static_cast<float>(random.uniform(space.low()[d], space.high()[d]));
+        }
+        groups[g].box.push_back(std::move(batch));
+      }
+    }
+  }
+  return groups;
+}
+
+// Writes prepared batch i into the env's action buffers.
+void load_actions(VectorEnv& venv, const std::vector<PreparedActions>& prepared, int i) {
+  const EnvSpec& spec = venv.spec();
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    if (group.action_space.is_discrete()) {
+      const auto& batch = prepared[g].discrete[i];
+      int32_t* actions = venv.discrete_actions(static_cast<int>(g));
+      std::memcpy(actions, batch.data(), batch.size() * sizeof(int32_t));
+      if (group.has_action_mask) {
+        // Replace an illegal action by the next legal one (cyclically) in the current mask.
+        const int64_t n = group.action_space.n();
+        const uint8_t* mask = venv.group(static_cast<int>(g)).action_mask.data();
+        for (size_t j = 0; j < batch.size(); ++j) {
+          const uint8_t* m = mask + j * n;
+          for (int64_t step = 0; step < n && !m[actions[j]]; ++step) actions[j] = static_cast<int32_t>((actions[j] + 1) % n);
+        }
+      }
+    } else {
+      const auto& batch = prepared[g].box[i];
+      std::memcpy(venv.box_actions(static_cast<int>(g)), batch.data(), batch.size() * sizeof(float));
+    }
+  }
+}
+
+}  // namespace
+
+EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
+                                uint64_t seed, int64_t warmup) {
+  if (num_envs < 1) throw InputError("num-envs must be at least 1, got " + std::to_string(num_envs));
+  if (threads < 1) throw InputError("threads must be at least 1, got " + std::to_string(threads));
+  if (steps < 1) throw InputError("steps must be at least 1, got " + std::to_string(steps));
+  if (warmup < 0) throw InputError("warmup must be at least 0, got " + std::to_string(warmup));
+  VectorEnv venv(factory, num_envs, seed, threads);
+  const auto prepared = prepare_actions(venv.spec(), num_envs, seed);
+  for (int64_t s = 0; s < warmup; ++s) {
+    load_actions(venv, prepared, static_cast<int>(s % kActionBatches));
+    venv.step();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (int64_t s = 0; s < steps; ++s) {
+    load_actions(venv, prepared, static_cast<int>(s % kActionBatches));
+    venv.step();
+  }
+  const auto stop = std::chrono::steady_clock::now();
+
+  EnvBenchResult result;
+  result.num_envs = num_envs;
+  result.threads = threads;
+  result.steps = steps;
+  result.env_steps = steps * num_envs;
+  result.agent_steps = result.env_steps * venv.spec().num_agents();
+  result.seconds = std::max(std::chrono::duration<double>(stop - start).count(), 1e-9);
+  return result;
+}
+
+}  // namespace covey

@@ -1,0 +1,148 @@
+#include "covey/env/vector_env.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "covey/core/error.h"
+#include "covey/core/random.h"
+#include "covey/env/actions.h"
+
+namespace covey {
+
+namespace {
+
+template <class T>
+void copy_row(const std::vector<T>& from, std::vector<T>& to, int64_t row, int64_t width) {
+  if (width > 0) std::memcpy(to.data() + row * width, from.data() + row * width, width * sizeof(T));
+}
+
+}  // namespace
+
+VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads)
+    : spec_(factory.spec()),
+      strict_actions_(factory.strict_actions()),
+      num_envs_(num_envs),
+      seed_(seed),
+      pool_(std::max(1, num_threads)) {
+  if (num_envs < 1) throw InputError("num_envs must be at least 1, got " + std::to_string(num_envs));
+  if (num_threads < 1) throw InputError("num_threads must be at least 1, got " + std::to_string(num_threads));
+  const auto B = static_cast<size_t>(num_envs);
+  groups_.resize(spec_.groups.size());
+  for (size_t g = 0; g < spec_.groups.size(); ++g) {
+    const AgentGroup& group = spec_.groups[g];
+    const auto agents = static_cast<size_t>(group.num_agents());
+    Group& b = groups_[g];
+    b.obs.assign(B * agents * group.obs_size(), 0.0f);
+    b.final_obs.assign(b.obs.size(), 0.0f);
+    b.reward.assign(B * agents, 0.0);
+    b.terminated.assign(B * agents, 0);
+    b.truncated.assign(B * agents, 0);
+    b.active.assign(B * agents, 0);
+    b.final_active.assign(B * agents, 0);
+    if (group.has_action_mask) b.action_mask.assign(B * agents * group.action_space.n(), 0);
+    if (group.action_space.is_discrete()) {
+      b.discrete_actions.assign(B * agents, 0);
+    } else {
+      b.box_actions.assign(B * agents * group.action_size(), 0.0f);
+    }
+  }
+  state_.assign(B * spec_.state_size(), 0.0f);
+  final_state_.assign(state_.size(), 0.0f);
+  metrics_.assign(B * spec_.num_metrics(), 0.0);
+  final_metrics_.assign(metrics_.size(), 0.0);
+  positions_.assign(B * spec_.num_agents() * spec_.position_dim, 0.0f);
+  episode_ended_.assign(B, 0);
+  episode_.assign(B, 0);
+
+  envs_.reserve(B);
+  slots_.resize(B);
+  action_slots_.resize(B);
+  for (int64_t k = 0; k < num_envs; ++k) {
+    envs_.push_back(factory.make());
+    OutputSlot& slot = slots_[k];
+    ActionSlot& actions = action_slots_[k];
+    slot.groups.resize(spec_.groups.size());
+    actions.resize(spec_.groups.size());
+    for (size_t g = 0; g < spec_.groups.size(); ++g) {
+      const AgentGroup& group = spec_.groups[g];
+      const int64_t agents = group.num_agents();
+      Group& b = groups_[g];
+      slot.groups[g] = {b.obs.data() + k * agents * group.obs_size(),
+                        b.reward.data() + k * agents,
+                        b.terminated.data() + k * agents,
+                        b.truncated.data() + k * agents,
+                        b.active.data() + k * agents,
+                        group.has_action_mask ? b.action_mask.data() + k * agents * group.action_space.n() : nullptr};
+      if (group.action_space.is_discrete()) {
+        actions[g].discrete = b.discrete_actions.data() + k * agents;
+      } else {
+        actions[g].box = b.box_actions.data() + k * agents * group.action_size();
+      }
+    }
+    slot.state = state_.data() + k * spec_.state_size();
+    slot.metrics = metrics_.data() + k * spec_.num_metrics();
+    slot.positions = spec_.position_dim > 0 ? positions_.data() + k * spec_.num_agents() * spec_.position_dim : nullptr;
+    slot.episode_end = episode_ended_.data() + k;
+  }
+  reset(seed);
+}
+
+void VectorEnv::reset(uint64_t seed) {
+  seed_ = seed;
+  for (Group& b : groups_) {
+    std::fill(b.reward.begin(), b.reward.end(), 0.0);
+    std::fill(b.terminated.begin(), b.terminated.end(), 0);
+    std::fill(b.truncated.begin(), b.truncated.end(), 0);
+    std::fill(b.final_obs.begin(), b.final_obs.end(), 0.0f);
+    std::fill(b.final_active.begin(), b.final_active.end(), 0);
+  }
+  std::fill(final_state_.begin(), final_state_.end(), 0.0f);
+  std::fill(final_metrics_.begin(), final_metrics_.end(), 0.0);
+  std::fill(episode_ended_.begin(), episode_ended_.end(), 0);
+  std::fill(episode_.begin(), episode_.end(), 0);
+  pool_.run(num_envs_, [this](int64_t begin, int64_t end) {
+    for (int64_t k = begin; k < end; ++k) envs_[k]->reset(derive_seed(seed_, k, 0), slots_[k]);
+  });
+}
+
+void VectorEnv::validate() {
+  for (size_t g = 0; g < spec_.groups.size(); ++g) {
+    const AgentGroup& group = spec_.groups[g];
+    Group& b = groups_[g];
+    if (group.action_space.is_discrete()) {
+      check_discrete_actions(group, b.discrete_actions.data(), group.has_action_mask ? b.action_mask.data() : nullptr,
+                             num_envs_);
+    } else {
+      check_box_actions(group, b.box_actions.data(), num_envs_, strict_actions_);
+    }
+  }
+}
+
+void VectorEnv::save_final(int64_t k) {
+  for (size_t g = 0; g < spec_.groups.size(); ++g) {
+    const AgentGroup& group = spec_.groups[g];
+    Group& b = groups_[g];
+    copy_row(b.obs, b.final_obs, k, group.num_agents() * group.obs_size());
+    copy_row(b.active, b.final_active, k, group.num_agents());
+  }
+  copy_row(state_, final_state_, k, spec_.state_size());
+  copy_row(metrics_, final_metrics_, k, spec_.num_metrics());
+}
+
+void VectorEnv::step_env(int64_t k) {
+  envs_[k]->step(action_slots_[k], slots_[k]);
+  if (episode_ended_[k]) {
+    save_final(k);
+    envs_[k]->reset(derive_seed(seed_, k, ++episode_[k]), slots_[k]);
+  }
+}
+
+void VectorEnv::step() {
+  validate();
+  pool_.run(num_envs_, [this](int64_t begin, int64_t end) {
+    for (int64_t k = begin; k < end; ++k) step_env(k);
+  });
+}
+
+}  // namespace covey

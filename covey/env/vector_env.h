@@ -1,0 +1,112 @@
+// VectorEnv: B copies of one env stepped together on a thread pool, into batch buffers a learner
+// can wrap as tensors without copying.
+//
+// Buffers (row-major, contiguous, env index first; allocated once in the constructor):
+//   per group g (group(g)), with A = agents in g:
+//     obs [B, A, obs_size] float32        reward [B, A] float64
+//     terminated, truncated, active [B, A] uint8 (0/1)
+//     action_mask [B, A, n] uint8 when the group has_action_mask (else empty)
+//     final_obs [B, A, obs_size], final_active [B, A]: see auto-reset below
+//     actions the caller writes before step(): discrete_actions(g) [B, A] int32 for a Discrete
+//     group, box_actions(g) [B, A, action_size] float32 for a Box group
+//   state, final_state [B, state_size] float32; metrics, final_metrics [B, num_metrics] float64;
+//   positions [B, num_agents, position_dim] float32 (global agent order; empty when the spec has
+//   none); episode_ended [B] uint8.
+//
+// step(): every action of the batch is validated first (covey/env/actions.h): an out-of-range or
+// illegal discrete action, or a non-finite Box value, throws InputError naming the env, the agent
+// and the value, and no env is stepped, so every buffer and env state stays as it was. Box values
+// outside their bounds are clipped in place, or rejected when the factory has strict_actions.
+// Then each env steps on the pool. step() allocates nothing.
+//
+// Same-step auto-reset: when env k's episode ends at a step, reward, terminated and truncated of
+// k keep that step's values, its final observations, final global state, final active mask and
+// final episode metrics are copied into final_obs, final_state, final_active and final_metrics,
+// episode_ended[k] = 1, and k is reset at once, so obs, state, active, action_mask, positions
+// and metrics hold the next episode's start. Where episode_ended[k] == 0 the final_* rows of k
+// are stale and must not be read.
+//
+// Bootstrapping an agent's value target after a step (agents inactive before it have none):
+//   terminated[k, i]        -> the task ended for it: no bootstrap (target = reward).
+//   else episode_ended[k]   -> truncated (time limit): bootstrap from final_obs / final_state,
+//                              since obs already holds the next episode's start.
+//   else                    -> bootstrap from obs / state.
+// Seeding: env k's episode e (e = 0 at reset(), then 1, 2, ... at each auto-reset) starts from
+// derive_seed(seed, k, e) (covey/core/random.h). Nothing depends on the thread count: each env
+// is stepped by exactly one thread and writes only its own rows, so every buffer is bit-identical
+// for any num_threads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "covey/core/thread_pool.h"
+#include "covey/env/env.h"
+#include "covey/env/registry.h"
+
+namespace covey {
+
+class VectorEnv {
+ public:
+  struct Group {
+    std::vector<float> obs, final_obs;
+    std::vector<double> reward;
+    std::vector<uint8_t> terminated, truncated, active, final_active, action_mask;
+    std::vector<int32_t> discrete_actions;
+    std::vector<float> box_actions;
+  };
+
+  // Makes num_envs >= 1 envs from the factory and resets them (episode 0 of each); num_threads
+  // >= 1 counts the calling thread.
+  VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads = 1);
+
+  const EnvSpec& spec() const { return spec_; }
+  int64_t num_envs() const { return num_envs_; }
+  int num_threads() const { return pool_.num_threads(); }
+  uint64_t seed() const { return seed_; }
+
+  // Restarts every env at episode 0 under a new root seed (or the current one); rewards, flags,
+  // final_* and episode_ended are zeroed, so the buffers equal a newly constructed VectorEnv's.
+  void reset(uint64_t seed);
+  void reset() { reset(seed_); }
+  // Validates the action buffers, then steps every env (see the header comment).
+  void step();
+
+  const Group& group(int g) const { return groups_[g]; }
+  int32_t* discrete_actions(int g) { return groups_[g].discrete_actions.data(); }
+  float* box_actions(int g) { return groups_[g].box_actions.data(); }
+  const std::vector<float>& state() const { return state_; }
+  const std::vector<float>& final_state() const { return final_state_; }
+  const std::vector<double>& metrics() const { return metrics_; }
+  const std::vector<double>& final_metrics() const { return final_metrics_; }
+  const std::vector<float>& positions() const { return positions_; }
+  const std::vector<uint8_t>& episode_ended() const { return episode_ended_; }
+  // Episodes env k has started since the last reset() (1 after reset()).
+  int64_t episodes_started(int64_t k) const { return episode_[k] + 1; }
+
+  // Env k itself, for inspection (save_state); stepping it directly desynchronises the buffers.
+  Env& env(int64_t k) { return *envs_[k]; }
+  const Env& env(int64_t k) const { return *envs_[k]; }
+
+ private:
+  void validate();
+  void step_env(int64_t k);
+  void save_final(int64_t k);
+
+  EnvSpec spec_;
+  bool strict_actions_;
+  int64_t num_envs_;
+  uint64_t seed_;
+  ThreadPool pool_;
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::vector<Group> groups_;
+  std::vector<float> state_, final_state_, positions_;
+  std::vector<double> metrics_, final_metrics_;
+  std::vector<uint8_t> episode_ended_;
+  std::vector<int64_t> episode_;
+  std::vector<OutputSlot> slots_;
+  std::vector<ActionSlot> action_slots_;
+};
+
+}  // namespace covey

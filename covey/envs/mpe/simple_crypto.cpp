@@ -1,0 +1,130 @@
+#include "covey/envs/mpe/simple_crypto.h"
+
+#include <algorithm>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "covey/envs/mpe/common.h"
+#include "covey/envs/mpe/landmark_choice.h"
+
+namespace covey::mpe {
+
+namespace {
+// Agent indices in the reference's order.
+constexpr int kEve = 0;
+constexpr int kBob = 1;
+constexpr int kAlice = 2;
+constexpr int kLandmarks = 2;
+
+// Landmark k's colour is the one-hot vector e_k of length dim_c.
+void put_one_hot(float*& out, int hot, int size) {
+  for (int k = 0; k < size; ++k) put(out, k == hot ? 1.0 : 0.0);
+}
+
+const double* word(const World& world, int agent) { return &world.c[static_cast<size_t>(agent) * world.dim_c]; }
+
+// (c == zeros).all(): the agent said nothing, so the reference skips its term.
+bool silent_word(const World& world, int agent) {
+  const double* c = word(world, agent);
+  return std::all_of(c, c + world.dim_c, [](double v) { return v == 0.0; });
+}
+}  // namespace
+
+void SimpleCrypto::build(World& world) const {
+  world.dim_c = 4;
+  for (const char* name : {"eve_0", "bob_0", "alice_0"}) {
+    world.add_agent(name, 0.05, /*collides=*/false, /*is_silent=*/false, /*is_movable=*/false);
+  }
+  for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.05, false);
+}
+
+int SimpleCrypto::obs_size(const World& world, int agent) const {
+  return agent == kEve ? world.dim_c : 2 * world.dim_c;
+}
+
+void SimpleCrypto::reset(World& world, RandomSource& random) {
+  // np_random.choice(landmarks) for the goal, then for the key, then the positions.
+  goal_ = static_cast<int>(random.integer_below(kLandmarks));
+  key_ = static_cast<int>(random.integer_below(kLandmarks));
+  for (int i = 0; i < world.num_entities(); ++i) {
+    world.px[i] = random.uniform(-1, +1);
+    world.py[i] = random.uniform(-1, +1);
+    world.vx[i] = 0.0;
+    world.vy[i] = 0.0;
+  }
+  std::fill(world.c.begin(), world.c.end(), 0.0);
+}
+
+void SimpleCrypto::observe(const World& world, int agent, float* out) const {
+  if (agent == kAlice) {
+    put_one_hot(out, goal_, world.dim_c);
+    put_one_hot(out, key_, world.dim_c);
+    return;
+  }
+  if (agent == kBob) put_one_hot(out, key_, world.dim_c);
+  const double* alice = word(world, kAlice);
+  for (int k = 0; k < world.dim_c; ++k) put(out, alice[k]);
+}
+
+double SimpleCrypto::squared_error(const World& world, int agent) const {
+  const double* c = word(world, agent);
+  double sum = 0;
+  for (int k = 0; k < world.dim_c; ++k) {
+    const double d = c[k] - (k == goal_ ? 1.0 : 0.0);
+    sum += d * d;
+  }
+  return sum;
+}
+
+double SimpleCrypto::reward(const World& world, int agent) const {
+  if (agent == kEve) {
+    double reward = 0;
+    if (!silent_word(world, kEve)) reward -= squared_error(world, kEve);
+    return reward;
+  }
+  // agent_reward: good_rew over the good listeners (bob), adv_rew over adversaries (eve), then
+  // adv_rew + good_rew in that order.
+  double good = 0, adversary = 0;
+  if (!silent_word(world, kBob)) good -= squared_error(world, kBob);
+  if (!silent_word(world, kEve)) adversary += squared_error(world, kEve);
+  return adversary + good;
+}
+
+bool SimpleCrypto::decoded(const World& world, int agent) const {
+  const double* c = word(world, agent);
+  for (int k = 0; k < world.dim_c; ++k) {
+    if (k != goal_ && !(c[goal_] > c[k])) return false;
+  }
+  return true;
+}
+
+std::vector<MetricDef> SimpleCrypto::metrics() const {
+  return {
+      {"bob_decoded", "1 when bob's word has its strictly largest entry at the message's index at the last step"},
+      {"eve_decoded", "1 when eve's word has its strictly largest entry at the message's index at the last step"},
+      {"bob_error", "squared distance between bob's word and the message at the last step"},
+      {"eve_error", "squared distance between eve's word and the message at the last step"},
+  };
+}
+
+void SimpleCrypto::update_metrics(const World& world, double* metrics) const {
+  metrics[0] = decoded(world, kBob);
+  metrics[1] = decoded(world, kEve);
+  metrics[2] = squared_error(world, kBob);
+  metrics[3] = squared_error(world, kEve);
+}
+
+void SimpleCrypto::save_hidden(nlohmann::json& out) const {
+  out["goal"] = "landmark_" + std::to_string(goal_);
+  out["key"] = "landmark_" + std::to_string(key_);
+}
+
+void SimpleCrypto::load_hidden(const nlohmann::json& state, const World& world) {
+  const int goal = load_landmark_choice(state, "goal", "goal", world) - world.num_agents;
+  const int key = load_landmark_choice(state, "key", "key", world) - world.num_agents;
+  goal_ = goal;
+  key_ = key;
+}
+
+}  // namespace covey::mpe
