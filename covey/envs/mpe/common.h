@@ -33,4 +33,20 @@ inline void put_rel(float*& out, const World& w, int other, int self) {
   put(out, w.py[other] - w.py[self]);
 }
 
+// put_rel for every entity in [begin, end): one tight loop over contiguous positions.
+inline void put_rel_range(float*& out, const World& w, int begin, int end, int self) {
+  const double* px = w.px.data();
+  const double* py = w.py.data();
+  const double x = px[self], y = py[self];
+  for (int o = begin; o < end; ++o, out += 2) {
+    out[0] = static_cast<float>(px[o] - x);
+    out[1] = static_cast<float>(py[o] - y);
+  }
+}
+// put for `count` contiguous doubles (a run of communication states, say).
+inline void put_range(float*& out, const double* values, int count) {
+  for (int k = 0; k < count; ++k) out[k] = static_cast<float>(values[k]);
+  out += count;
+}
+
 }  // namespace covey::mpe

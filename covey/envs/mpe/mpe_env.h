@@ -24,10 +24,16 @@
 //   double reward(const World&, int agent) const;
 //   std::vector<MetricDef> metrics() const;
 //   void update_metrics(const World&, double* metrics) const;   after each step
+//   optional: double rewards(const World&, double* own, double* metrics) const;
+//                       one pass doing what global_reward (its return value), reward of every
+//                       agent (into own[agents]) and update_metrics do, bit for bit, sharing
+//                       distances; the step uses it instead of them when it exists.
 //   void save_hidden(nlohmann::json&) const;           goal choices, and
 //   void load_hidden(const nlohmann::json&, const World&);      InputError on bad input
 #pragma once
 
+#include <concepts>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,12 +73,12 @@ class MpeEnv final : public Env {
     std::vector<int> obs_sizes;
     for (int i = 0; i < world_.num_agents; ++i) obs_sizes.push_back(scenario_.obs_size(world_, i));
     spec_ = build_spec(name, world_, continuous_, max_cycles_, obs_sizes, scenario_.metrics());
-    for (size_t g = 0; g < spec_.groups.size(); ++g) {
-      for (int64_t j = 0; j < spec_.groups[g].num_agents(); ++j) {
-        agent_group_.push_back(static_cast<int>(g));
-        agent_index_.push_back(static_cast<int>(j));
-      }
+    for (const AgentGroup& g : spec_.groups) {
+      group_agents_.push_back(static_cast<int>(g.num_agents()));
+      group_obs_size_.push_back(g.obs_size());
+      group_action_size_.push_back(g.action_size());
     }
+    own_reward_.assign(world_.num_agents, 0.0);
   }
 
   const EnvSpec& spec() const override { return spec_; }
@@ -91,45 +97,61 @@ class MpeEnv final : public Env {
   }
 
   void step(const ActionSlot& actions, const OutputSlot& out) override {
-    for (int i = 0; i < world_.num_agents; ++i) {
-      const GroupActions& ga = actions[agent_group_[i]];
+    // Agents are ordered group by group, so walking the groups walks the agents.
+    int i = 0;
+    for (size_t g = 0; g < group_agents_.size(); ++g) {
       if (continuous_) {
-        world_.set_box_action(i, ga.box + agent_index_[i] * spec_.groups[agent_group_[i]].action_size());
+        const float* a = actions[g].box;
+        for (int j = 0; j < group_agents_[g]; ++j, ++i) world_.set_box_action(i, a + j * group_action_size_[g]);
       } else {
-        world_.set_discrete_action(i, ga.discrete[agent_index_[i]]);
+        const int32_t* a = actions[g].discrete;
+        for (int j = 0; j < group_agents_[g]; ++j, ++i) world_.set_discrete_action(i, a[j]);
       }
     }
     world_.step();
     ++steps_;
     observe(out);
     const double ratio = scenario_.local_ratio();
-    const double global = ratio >= 0 ? scenario_.global_reward(world_) : 0.0;
-    const uint8_t truncated = steps_ >= max_cycles_;
-    for (int i = 0; i < world_.num_agents; ++i) {
-      const GroupOutputs& g = out.groups[agent_group_[i]];
-      const int j = agent_index_[i];
-      const double own = scenario_.reward(world_, i);
-      g.reward[j] = ratio >= 0 ? global * (1 - ratio) + own * ratio : own;
-      g.terminated[j] = 0;
-      g.truncated[j] = truncated;
+    double global = 0.0;
+    double* own = own_reward_.data();
+    if constexpr (kSharedRewardPass) {
+      global = scenario_.rewards(world_, own, out.metrics);
+    } else {
+      if (ratio >= 0) global = scenario_.global_reward(world_);
+      for (int a = 0; a < world_.num_agents; ++a) own[a] = scenario_.reward(world_, a);
+      scenario_.update_metrics(world_, out.metrics);
     }
-    scenario_.update_metrics(world_, out.metrics);
+    const uint8_t truncated = steps_ >= max_cycles_;
+    i = 0;
+    for (size_t g = 0; g < group_agents_.size(); ++g) {
+      const GroupOutputs& go = out.groups[g];
+      for (int j = 0; j < group_agents_[g]; ++j, ++i) {
+        go.reward[j] = ratio >= 0 ? global * (1 - ratio) + own[i] * ratio : own[i];
+        go.terminated[j] = 0;
+        go.truncated[j] = truncated;
+      }
+    }
     *out.episode_end = truncated;
   }
 
   void observe(const OutputSlot& out) const override {
     float* state = out.state;
-    for (int i = 0; i < world_.num_agents; ++i) {
-      const GroupOutputs& g = out.groups[agent_group_[i]];
-      const int64_t size = spec_.groups[agent_group_[i]].obs_size();
-      float* obs = g.obs + agent_index_[i] * size;
-      scenario_.observe(world_, i, obs);
-      for (int64_t k = 0; k < size; ++k) state[k] = obs[k];
-      state += size;
-      g.active[agent_index_[i]] = 1;
-      if (out.positions) {
-        out.positions[2 * i] = static_cast<float>(world_.px[i]);
-        out.positions[2 * i + 1] = static_cast<float>(world_.py[i]);
+    int i = 0;
+    for (size_t g = 0; g < group_agents_.size(); ++g) {
+      const GroupOutputs& go = out.groups[g];
+      const int64_t size = group_obs_size_[g];
+      for (int j = 0; j < group_agents_[g]; ++j, ++i) {
+        scenario_.observe(world_, i, go.obs + j * size);
+        go.active[j] = 1;
+      }
+      // The state is every agent's observation in agent order: the groups' blocks concatenated.
+      std::memcpy(state, go.obs, group_agents_[g] * size * sizeof(float));
+      state += group_agents_[g] * size;
+    }
+    if (out.positions) {
+      for (int a = 0; a < world_.num_agents; ++a) {
+        out.positions[2 * a] = static_cast<float>(world_.px[a]);
+        out.positions[2 * a + 1] = static_cast<float>(world_.py[a]);
       }
     }
   }
@@ -175,7 +197,15 @@ class MpeEnv final : public Env {
   int64_t max_cycles_;
   bool reference_seeding_;
   int64_t steps_ = 0;
-  std::vector<int> agent_group_, agent_index_;
+  // Scenarios that define rewards() compute every agent's own reward, the global reward and the
+  // metrics in one pass sharing distances; the others are asked term by term.
+  static constexpr bool kSharedRewardPass = requires(const Scenario& s, const World& w, double* p) {
+    { s.rewards(w, p, p) } -> std::convertible_to<double>;
+  };
+
+  std::vector<int> group_agents_;
+  std::vector<int64_t> group_obs_size_, group_action_size_;
+  std::vector<double> own_reward_;  // [agents] scratch
 };
 
 }  // namespace covey::mpe

@@ -1,6 +1,8 @@
 #include "covey/envs/mpe/simple_spread.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "covey/envs/mpe/common.h"
@@ -38,16 +40,16 @@ void SimpleSpread::reset(World& world, RandomSource& random) {
 }
 
 void SimpleSpread::observe(const World& world, int agent, float* out) const {
+  const int agents = world.num_agents;
   put_vel(out, world, agent);
   put_pos(out, world, agent);
-  for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
-  for (int o = 0; o < world.num_agents; ++o) {
-    if (o != agent) put_rel(out, world, o, agent);
-  }
-  for (int o = 0; o < world.num_agents; ++o) {
-    if (o == agent) continue;
-    for (int k = 0; k < world.dim_c; ++k) put(out, world.c[static_cast<size_t>(o) * world.dim_c + k]);
-  }
+  put_rel_range(out, world, agents, world.num_entities(), agent);
+  put_rel_range(out, world, 0, agent, agent);
+  put_rel_range(out, world, agent + 1, agents, agent);
+  // Every other agent's c: the agents' c arrays are contiguous, so two runs around our own.
+  const int dim_c = world.dim_c;
+  put_range(out, world.c.data(), agent * dim_c);
+  put_range(out, world.c.data() + (agent + 1) * dim_c, (agents - agent - 1) * dim_c);
 }
 
 double SimpleSpread::global_reward(const World& world) const {
@@ -66,6 +68,43 @@ double SimpleSpread::reward(const World& world, int agent) const {
     if (a != agent && is_collision(world, a, agent)) reward -= 1.0;
   }
   return reward;
+}
+
+double SimpleSpread::rewards(const World& world, double* own, double* metrics) const {
+  const int agents = world.num_agents;
+  // Each colliding pair costs both agents 1 (is_collision is symmetric: distance squares the
+  // differences) and counts once in the metric.
+  for (int a = 0; a < agents; ++a) own[a] = 0;
+  for (int a = 0; a < agents; ++a) {
+    for (int b = a + 1; b < agents; ++b) {
+      if (is_collision(world, a, b)) {
+        own[a] -= 1.0;
+        own[b] -= 1.0;
+        metrics[0] += 1;
+      }
+    }
+  }
+  // One nearest distance per landmark serves the global reward and both landmark metrics. sqrt
+  // is monotonic and correctly rounded, so the square root of the least squared distance is
+  // exactly the least of the distances: one sqrt per landmark instead of one per agent.
+  const double* px = world.px.data();
+  const double* py = world.py.data();
+  double global = 0, covered = 0, dist_sum = 0;
+  for (int l = agents; l < world.num_entities(); ++l) {
+    double nearest2 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < agents; ++a) {
+      const double dx = px[a] - px[l];
+      const double dy = py[a] - py[l];
+      nearest2 = std::min(nearest2, dx * dx + dy * dy);
+    }
+    const double nearest = std::sqrt(nearest2);
+    global -= nearest;
+    covered += nearest < 0.1;
+    dist_sum += nearest;
+  }
+  metrics[1] = covered;
+  metrics[2] = dist_sum;
+  return global;
 }
 
 std::vector<MetricDef> SimpleSpread::metrics() const {

@@ -32,6 +32,8 @@ class SimpleSpread {
   double reward(const World& world, int agent) const;
   std::vector<MetricDef> metrics() const;
   void update_metrics(const World& world, double* metrics) const;
+  // global_reward, reward of every agent and update_metrics in one pass (see mpe_env.h).
+  double rewards(const World& world, double* own, double* metrics) const;
   void save_hidden(nlohmann::json&) const {}
   void load_hidden(const nlohmann::json&, const World&) {}
 

@@ -54,10 +54,9 @@ void SimpleTag::reset(World& world, RandomSource& random) {
 void SimpleTag::observe(const World& world, int agent, float* out) const {
   put_vel(out, world, agent);
   put_pos(out, world, agent);
-  for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
-  for (int o = 0; o < world.num_agents; ++o) {
-    if (o != agent) put_rel(out, world, o, agent);
-  }
+  put_rel_range(out, world, world.num_agents, world.num_entities(), agent);
+  put_rel_range(out, world, 0, agent, agent);
+  put_rel_range(out, world, agent + 1, world.num_agents, agent);
   for (int o = num_adversaries_; o < world.num_agents; ++o) {
     if (o != agent) put_vel(out, world, o);
   }
@@ -86,6 +85,29 @@ double SimpleTag::reward(const World& world, int agent) const {
   reward -= boundary_penalty(std::abs(world.px[agent]));
   reward -= boundary_penalty(std::abs(world.py[agent]));
   return reward;
+}
+
+double SimpleTag::rewards(const World& world, double* own, double* metrics) const {
+  // One collision test per (good agent, adversary) pair serves the good agent's penalty, every
+  // adversary's bonus and the tag metric (is_collision is symmetric).
+  int count = 0;
+  for (int g = num_adversaries_; g < world.num_agents; ++g) {
+    double reward = 0;
+    for (int a = 0; a < num_adversaries_; ++a) {
+      if (is_collision(world, a, g)) {
+        reward -= 10;
+        ++count;
+      }
+    }
+    const double ax = std::abs(world.px[g]), ay = std::abs(world.py[g]);
+    reward -= boundary_penalty(ax);
+    reward -= boundary_penalty(ay);
+    own[g] = reward;
+    metrics[1] += ax > 1.0 || ay > 1.0;
+  }
+  for (int a = 0; a < num_adversaries_; ++a) own[a] = 0.0 + 10 * count;
+  metrics[0] += count;
+  return 0.0;
 }
 
 std::vector<MetricDef> SimpleTag::metrics() const {

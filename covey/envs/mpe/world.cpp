@@ -1,5 +1,6 @@
 #include "covey/envs/mpe/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -51,6 +52,17 @@ void World::finalize() {
   movers_.clear();
   for (int i = 0; i < n; ++i) {
     if (movable[i]) movers_.push_back({i, max_speed[i]});
+  }
+  silent_c_.clear();
+  speakers_.clear();
+  for (int i = 0; i < num_agents; ++i) {
+    if (!silent[i]) {
+      speakers_.push_back(i);
+    } else if (!silent_c_.empty() && silent_c_.back().begin + silent_c_.back().count == i * dim_c) {
+      silent_c_.back().count += dim_c;
+    } else {
+      silent_c_.push_back({i * dim_c, dim_c});
+    }
   }
 }
 
@@ -110,20 +122,16 @@ double logaddexp0(double y) {
 void World::step() {
   // Local restrict pointers: the force scratch never aliases the state, so the compiler need not
   // reload positions after every force update.
-  const int n = num_entities();
   double* __restrict fx = fx_.data();
   double* __restrict fy = fy_.data();
   double* __restrict x = px.data();
   double* __restrict y = py.data();
   double* __restrict vxs = vx.data();
   double* __restrict vys = vy.data();
-  for (int i = 0; i < num_agents; ++i) {
-    fx[i] = ux[i];
-    fy[i] = uy[i];
-  }
-  for (int i = num_agents; i < n; ++i) {
-    fx[i] = 0.0;
-    fy[i] = 0.0;
+  // Only movable entities' forces are ever read; contacts add to them only.
+  for (const Mover& m : movers_) {
+    fx[m.index] = m.index < num_agents ? ux[m.index] : 0.0;
+    fy[m.index] = m.index < num_agents ? uy[m.index] : 0.0;
   }
   for (const Pair& p : pairs_) {
     const double dx = x[p.a] - x[p.b];
@@ -162,15 +170,10 @@ void World::step() {
     vxs[i] = v_x;
     vys[i] = v_y;
   }
-  if (dim_c == 0) return;
-  for (int i = 0; i < num_agents; ++i) {
-    double* ci = &c[static_cast<size_t>(i) * dim_c];
-    const double* ai = &action_c[static_cast<size_t>(i) * dim_c];
-    if (silent[i]) {
-      for (int k = 0; k < dim_c; ++k) ci[k] = 0.0;
-    } else {
-      for (int k = 0; k < dim_c; ++k) ci[k] = ai[k];
-    }
+  // A silent agent's c becomes zeros, a speaker's the action's c.
+  for (const Run& r : silent_c_) std::fill_n(c.data() + r.begin, r.count, 0.0);
+  for (int i : speakers_) {
+    std::copy_n(action_c.data() + static_cast<size_t>(i) * dim_c, dim_c, c.data() + static_cast<size_t>(i) * dim_c);
   }
 }
 

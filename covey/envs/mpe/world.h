@@ -81,6 +81,11 @@ struct World {
   };
   std::vector<Pair> pairs_;
   std::vector<Mover> movers_;    // movable entities, in entity order
+  struct Run {
+    int begin, count;
+  };
+  std::vector<Run> silent_c_;    // runs of c belonging to consecutive silent agents
+  std::vector<int> speakers_;    // agents that are not silent
   std::vector<double> fx_, fy_;  // [entities] scratch
 };
 
