@@ -14,9 +14,10 @@
 //    truncated (time limit: bootstrap from the observation), the episode metrics so far, and
 //    *episode_end (the episode is over: reset before stepping again).
 //  - An inactive agent slot (active == 0) has zero reward, its flags false, and its action ignored.
-//  - save_state() captures the full world as JSON; load_state() validates and restores it (throws
-//    InputError naming the bad field and leaves the env unchanged); observe() writes the outputs
-//    reset would write, for the current state.
+//  - save_state() captures the full world as JSON, the episode metrics so far and the step count
+//    included (so a state loaded mid-episode carries on the same episode); load_state() validates
+//    and restores it (throws InputError naming the bad field and leaves the env unchanged);
+//    observe() writes the outputs reset would write (metrics too), for the current state.
 //  - Stepping allocates nothing, builds no strings and makes no per-agent virtual calls.
 #pragma once
 

@@ -76,33 +76,47 @@ void load_actions(VectorEnv& venv, const std::vector<PreparedActions>& prepared,
 
 }  // namespace
 
-EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
-                                uint64_t seed, int64_t warmup) {
+struct VectorEnvBench::State {
+  State(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed)
+      : venv(factory, num_envs, seed, threads), prepared(prepare_actions(venv.spec(), num_envs, seed)) {}
+  VectorEnv venv;
+  std::vector<PreparedActions> prepared;
+  int64_t next_batch = 0;
+};
+
+VectorEnvBench::VectorEnvBench(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed) {
   if (num_envs < 1) throw InputError("num-envs must be at least 1, got " + std::to_string(num_envs));
   if (threads < 1) throw InputError("threads must be at least 1, got " + std::to_string(threads));
+  state_ = std::make_unique<State>(factory, num_envs, threads, seed);
+}
+
+VectorEnvBench::~VectorEnvBench() = default;
+
+EnvBenchResult VectorEnvBench::time(int64_t steps) {
   if (steps < 1) throw InputError("steps must be at least 1, got " + std::to_string(steps));
-  if (warmup < 0) throw InputError("warmup must be at least 0, got " + std::to_string(warmup));
-  VectorEnv venv(factory, num_envs, seed, threads);
-  const auto prepared = prepare_actions(venv.spec(), num_envs, seed);
-  for (int64_t s = 0; s < warmup; ++s) {
-    load_actions(venv, prepared, static_cast<int>(s % kActionBatches));
-    venv.step();
-  }
+  VectorEnv& venv = state_->venv;
   const auto start = std::chrono::steady_clock::now();
   for (int64_t s = 0; s < steps; ++s) {
-    load_actions(venv, prepared, static_cast<int>(s % kActionBatches));
+    load_actions(venv, state_->prepared, static_cast<int>(state_->next_batch++ % kActionBatches));
     venv.step();
   }
   const auto stop = std::chrono::steady_clock::now();
-
   EnvBenchResult result;
-  result.num_envs = num_envs;
-  result.threads = threads;
+  result.num_envs = venv.num_envs();
+  result.threads = venv.num_threads();
   result.steps = steps;
-  result.env_steps = steps * num_envs;
+  result.env_steps = steps * venv.num_envs();
   result.agent_steps = result.env_steps * venv.spec().num_agents();
   result.seconds = std::max(std::chrono::duration<double>(stop - start).count(), 1e-9);
   return result;
+}
+
+EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
+                                uint64_t seed, int64_t warmup) {
+  if (warmup < 0) throw InputError("warmup must be at least 0, got " + std::to_string(warmup));
+  VectorEnvBench bench(factory, num_envs, threads, seed);
+  if (warmup > 0) bench.time(warmup);
+  return bench.time(steps);
 }
 
 }  // namespace covey

@@ -1,14 +1,17 @@
 // Throughput of a VectorEnv: the figure `covey bench env` and the demo print.
 //
-// bench_vector_env() builds a VectorEnv of num_envs copies on `threads` threads, draws a few
-// distinct batches of random valid actions before the clock starts, steps `warmup` times
-// untimed, then times `steps` calls of VectorEnv::step (validation and same-step auto-reset
-// included), cycling through the prepared batches. Copying a batch into the action buffers is
+// A VectorEnvBench builds a VectorEnv of num_envs copies on `threads` threads and draws a few
+// distinct batches of random valid actions before any clock starts; time(steps) then times
+// `steps` calls of VectorEnv::step (validation and same-step auto-reset included), cycling
+// through the prepared batches. Keeping the bench alive lets a caller interleave timed segments
+// of two configurations (1 and 2 threads) so that drift in a shared machine's speed hits both
+// alike; bench_vector_env() is the one-shot form (warm-up, then one timed segment). Copying a batch into the action buffers is
 // inside the timing, as a runner writes actions each step. For groups with action masks the
 // prepared action is replaced by a legal one from the current mask at each step, also timed.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "covey/env/registry.h"
 
@@ -23,6 +26,19 @@ struct EnvBenchResult {
   double seconds = 0;
   double env_steps_per_s() const { return env_steps / seconds; }
   double agent_steps_per_s() const { return agent_steps / seconds; }
+};
+
+class VectorEnvBench {
+ public:
+  // InputError when num_envs or threads is below 1.
+  VectorEnvBench(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed);
+  ~VectorEnvBench();
+  // Steps `steps` times (>= 1) and reports the time; untimed warm-up is the same call, ignored.
+  EnvBenchResult time(int64_t steps);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 // InputError when num_envs, threads or steps is below 1 or warmup is negative.

@@ -103,6 +103,29 @@ void load_entities(const nlohmann::json& state, World& world) {
   }
 }
 
+void save_metrics(const EnvSpec& spec, const std::vector<double>& metrics, nlohmann::json& out) {
+  nlohmann::json values = nlohmann::json::object();
+  for (size_t m = 0; m < spec.metrics.size(); ++m) values[spec.metrics[m].name] = metrics[m];
+  out["metrics"] = std::move(values);
+}
+
+std::vector<double> load_metrics(const EnvSpec& spec, const nlohmann::json& state) {
+  std::vector<double> metrics(spec.metrics.size(), 0.0);
+  const nlohmann::json* given = json_optional_field(state, "metrics", "");
+  if (!given) return metrics;
+  if (!given->is_object()) throw InputError("metrics must be an object of {name: number}, got " + given->dump());
+  for (const auto& [name, value] : given->items()) {
+    const int m = spec.metric_index(name);
+    if (m < 0) {
+      std::string valid;
+      for (const auto& def : spec.metrics) valid += " " + def.name;
+      throw InputError("metrics." + name + " is not a metric of " + spec.name + "; valid:" + valid);
+    }
+    metrics[m] = json_number(value, "metrics." + name);
+  }
+  return metrics;
+}
+
 int landmark_index(const World& world, const std::string& name, const std::string& field) {
   for (int i = world.num_agents; i < world.num_entities(); ++i) {
     if (world.names[i] == name) return i;

@@ -32,6 +32,7 @@
 //   void load_hidden(const nlohmann::json&, const World&);      InputError on bad input
 #pragma once
 
+#include <algorithm>
 #include <concepts>
 #include <cstring>
 #include <memory>
@@ -57,6 +58,10 @@ EnvSpec build_spec(const std::string& name, const World& world, bool continuous,
 // Entities as JSON ({"entities":[{name,p_pos,p_vel,c}...]}) and back; load validates into a copy.
 void save_entities(const World& world, nlohmann::json& out);
 void load_entities(const nlohmann::json& state, World& world);
+// The episode metrics so far as {"metrics": {name: value}} and back. Loading validates names and
+// values; a state without "metrics" (a recorded start) has them all zero.
+void save_metrics(const EnvSpec& spec, const std::vector<double>& metrics, nlohmann::json& out);
+std::vector<double> load_metrics(const EnvSpec& spec, const nlohmann::json& state);
 // Index of the landmark named `name` in world.names, or InputError naming `field`.
 int landmark_index(const World& world, const std::string& name, const std::string& field);
 
@@ -79,6 +84,7 @@ class MpeEnv final : public Env {
       group_action_size_.push_back(g.action_size());
     }
     own_reward_.assign(world_.num_agents, 0.0);
+    metrics_.assign(spec_.num_metrics(), 0.0);
   }
 
   const EnvSpec& spec() const override { return spec_; }
@@ -92,7 +98,7 @@ class MpeEnv final : public Env {
       scenario_.reset(world_, random);
     }
     steps_ = 0;
-    for (int64_t m = 0; m < spec_.num_metrics(); ++m) out.metrics[m] = 0.0;
+    std::fill(metrics_.begin(), metrics_.end(), 0.0);
     observe(out);
   }
 
@@ -115,12 +121,13 @@ class MpeEnv final : public Env {
     double global = 0.0;
     double* own = own_reward_.data();
     if constexpr (kSharedRewardPass) {
-      global = scenario_.rewards(world_, own, out.metrics);
+      global = scenario_.rewards(world_, own, metrics_.data());
     } else {
       if (ratio >= 0) global = scenario_.global_reward(world_);
       for (int a = 0; a < world_.num_agents; ++a) own[a] = scenario_.reward(world_, a);
-      scenario_.update_metrics(world_, out.metrics);
+      scenario_.update_metrics(world_, metrics_.data());
     }
+    std::copy(metrics_.begin(), metrics_.end(), out.metrics);
     const uint8_t truncated = steps_ >= max_cycles_;
     i = 0;
     for (size_t g = 0; g < group_agents_.size(); ++g) {
@@ -148,6 +155,7 @@ class MpeEnv final : public Env {
       std::memcpy(state, go.obs, group_agents_[g] * size * sizeof(float));
       state += group_agents_[g] * size;
     }
+    std::copy(metrics_.begin(), metrics_.end(), out.metrics);
     if (out.positions) {
       for (int a = 0; a < world_.num_agents; ++a) {
         out.positions[2 * a] = static_cast<float>(world_.px[a]);
@@ -161,6 +169,7 @@ class MpeEnv final : public Env {
     state["t"] = steps_;
     save_entities(world_, state);
     scenario_.save_hidden(state);
+    save_metrics(spec_, metrics_, state);
     return state;
   }
 
@@ -170,6 +179,7 @@ class MpeEnv final : public Env {
     Scenario scenario = scenario_;
     load_entities(state, world);
     scenario.load_hidden(state, world);
+    std::vector<double> metrics = load_metrics(spec_, state);
     int64_t steps = 0;
     if (auto* t = json_optional(state, "t")) {
       if (!t->is_number_integer() || t->get<int64_t>() < 0 || t->get<int64_t>() >= max_cycles_) {
@@ -179,6 +189,7 @@ class MpeEnv final : public Env {
     }
     world_ = std::move(world);
     scenario_ = std::move(scenario);
+    metrics_ = std::move(metrics);
     steps_ = steps;
   }
 
@@ -206,6 +217,7 @@ class MpeEnv final : public Env {
   std::vector<int> group_agents_;
   std::vector<int64_t> group_obs_size_, group_action_size_;
   std::vector<double> own_reward_;  // [agents] scratch
+  std::vector<double> metrics_;     // the episode's metrics so far: part of the state
 };
 
 }  // namespace covey::mpe

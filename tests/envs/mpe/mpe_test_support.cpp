@@ -122,19 +122,17 @@ void expect_round_trip(const std::string& env_name, const Params& params) {
     run(env, {actions.begin(), actions.begin() + 5});
     // Through text, as a replay file would carry it.
     const nlohmann::json saved = nlohmann::json::parse(env.env->save_state().dump());
-    // Episode metrics accumulate in the caller's output buffers, not in the env's state.
-    const std::vector<double> metrics = env.outputs.metrics;
     const std::vector<nlohmann::json> rest(actions.begin() + 5, actions.end());
     const auto expected = run(env, rest);
 
+    // The episode metrics so far travel in the state: stale output buffers must not matter.
     env.env->load_state(saved);
     EXPECT_EQ(env.env->save_state(), saved);
-    std::copy(metrics.begin(), metrics.end(), env.outputs.metrics.begin());
+    std::fill(env.outputs.metrics.begin(), env.outputs.metrics.end(), -123.0);
     EXPECT_EQ(run(env, rest), expected);
 
     SingleEnv fresh(env_name, with_continuous(params, continuous));
     fresh.env->load_state(saved);
-    std::copy(metrics.begin(), metrics.end(), fresh.outputs.metrics.begin());
     EXPECT_EQ(run(fresh, rest), expected);
     EXPECT_EQ(fresh.truncated(fresh.env->spec().agent_names()[0]), true) << "the saved step count carries over";
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "covey/core/error.h"
 #include "tests/envs/mpe/mpe_test_support.h"
 
 namespace covey::testing::mpe {
@@ -93,3 +94,33 @@ TEST(SimpleSpread, BadStatesRejected) { expect_bad_states_rejected(kEnv, false);
 
 }  // namespace
 }  // namespace covey::testing::mpe
+
+namespace covey::testing {
+namespace {
+
+TEST(SimpleSpread, EpisodeMetricsTravelInTheState) {
+  SingleEnv env("mpe/simple_spread", {});
+  env.reset(5);
+  nlohmann::json state = env.env->save_state();
+  EXPECT_EQ(state["metrics"], (nlohmann::json{{"collisions", 0.0}, {"landmarks_covered", 0.0}, {"min_dist_sum", 0.0}}));
+  state["metrics"]["collisions"] = 4;
+  env.env->load_state(state);
+  env.env->observe(env.outputs.slot);
+  EXPECT_EQ(env.outputs.metrics[0], 4.0);
+
+  nlohmann::json bad_name = state;
+  bad_name["metrics"] = {{"colisions", 1}};
+  try {
+    env.env->load_state(bad_name);
+    ADD_FAILURE() << "an unknown metric was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.colisions is not a metric"), std::string::npos) << e.what();
+  }
+  nlohmann::json bad_value = state;
+  bad_value["metrics"] = {{"collisions", "many"}};
+  EXPECT_THROW(env.env->load_state(bad_value), InputError);
+  EXPECT_EQ(env.env->save_state()["metrics"]["collisions"], 4.0) << "a rejected state leaves the env unchanged";
+}
+
+}  // namespace
+}  // namespace covey::testing

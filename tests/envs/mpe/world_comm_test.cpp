@@ -132,7 +132,10 @@ TEST(SimpleWorldComm, Rewards) {
   EXPECT_EQ(env.reward("adversary_1"), adversary(std::sqrt(1.25)));
   EXPECT_EQ(env.reward("adversary_2"), adversary(0.0625));
   EXPECT_EQ(env.outputs.metrics, (std::vector<double>{2, 1}));
-  load(env, reward_state());  // the contacts pushed them apart; touch again
+  // The contacts pushed them apart: touch again, carrying the episode's metrics in the state.
+  nlohmann::json again = reward_state();
+  again["metrics"] = env.env->save_state()["metrics"];
+  load(env, again);
   step_all(env);
   EXPECT_EQ(env.outputs.metrics, (std::vector<double>{4, 2})) << "metrics add up over steps";
 }
