@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "covey/core/random.h"
 #include "covey/envs/mpe/world.h"
 
 namespace covey::mpe {
@@ -16,6 +17,17 @@ inline double distance(const World& w, int a, int b) {
 
 // Scenario.is_collision: distance below the sum of sizes.
 inline bool is_collision(const World& w, int a, int b) { return distance(w, a, b) < w.size[a] + w.size[b]; }
+
+// Entities [begin, end) at rest at p_pos ~ U(-range, +range)^2, drawn x then y per entity as
+// np_random.uniform(-range, +range, dim_p) draws them.
+inline void place_uniformly(World& w, int begin, int end, double range, RandomSource& random) {
+  for (int i = begin; i < end; ++i) {
+    w.px[i] = random.uniform(-range, +range);
+    w.py[i] = random.uniform(-range, +range);
+    w.vx[i] = 0.0;
+    w.vy[i] = 0.0;
+  }
+}
 
 // Appends to a float32 observation: the double value cast as numpy's astype(np.float32).
 inline void put(float*& out, double value) { *out++ = static_cast<float>(value); }

@@ -38,12 +38,7 @@ int SimpleAdversary::obs_size(const World& world, int agent) const {
 
 void SimpleAdversary::reset(World& world, RandomSource& random) {
   goal_ = world.num_agents + static_cast<int>(random.integer_below(world.num_landmarks));
-  for (int i = 0; i < world.num_entities(); ++i) {
-    world.px[i] = random.uniform(-1, +1);
-    world.py[i] = random.uniform(-1, +1);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, 0, world.num_entities(), 1, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
 }
 

@@ -47,12 +47,7 @@ void SimpleCrypto::reset(World& world, RandomSource& random) {
   // np_random.choice(landmarks) for the goal, then for the key, then the positions.
   goal_ = static_cast<int>(random.integer_below(kLandmarks));
   key_ = static_cast<int>(random.integer_below(kLandmarks));
-  for (int i = 0; i < world.num_entities(); ++i) {
-    world.px[i] = random.uniform(-1, +1);
-    world.py[i] = random.uniform(-1, +1);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, 0, world.num_entities(), 1, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
 }
 

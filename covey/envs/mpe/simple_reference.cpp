@@ -39,12 +39,7 @@ int SimpleReference::obs_size(const World& world, int) const {
 void SimpleReference::reset(World& world, RandomSource& random) {
   // np_random.choice(landmarks) for agent_0, then agent_1, before any position.
   for (int i = 0; i < kAgents; ++i) goal_b_[i] = world.num_agents + static_cast<int>(random.integer_below(kLandmarks));
-  for (int i = 0; i < world.num_entities(); ++i) {
-    world.px[i] = random.uniform(-1, +1);
-    world.py[i] = random.uniform(-1, +1);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, 0, world.num_entities(), 1, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
 }
 

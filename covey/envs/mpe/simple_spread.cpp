@@ -30,12 +30,7 @@ int SimpleSpread::obs_size(const World& world, int) const {
 }
 
 void SimpleSpread::reset(World& world, RandomSource& random) {
-  for (int i = 0; i < world.num_entities(); ++i) {
-    world.px[i] = random.uniform(-1, +1);
-    world.py[i] = random.uniform(-1, +1);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, 0, world.num_entities(), 1, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
 }
 

@@ -36,19 +36,9 @@ int SimpleTag::obs_size(const World& world, int agent) const {
 }
 
 void SimpleTag::reset(World& world, RandomSource& random) {
-  for (int i = 0; i < world.num_agents; ++i) {
-    world.px[i] = random.uniform(-1, +1);
-    world.py[i] = random.uniform(-1, +1);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, 0, world.num_agents, 1, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
-  for (int i = world.num_agents; i < world.num_entities(); ++i) {
-    world.px[i] = random.uniform(-0.9, +0.9);
-    world.py[i] = random.uniform(-0.9, +0.9);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
+  place_uniformly(world, world.num_agents, world.num_entities(), 0.9, random);
 }
 
 void SimpleTag::observe(const World& world, int agent, float* out) const {

@@ -16,14 +16,6 @@ constexpr int kMaxForests = 32;  // forest flags live in a 32-bit mask
 constexpr int kMaxTeam = 64;
 constexpr int kMaxAgents = 2 * kMaxTeam;  // observe() keeps a visibility flag per agent on the stack
 
-void draw_positions(World& world, RandomSource& random, int begin, int end, double range) {
-  for (int i = begin; i < end; ++i) {
-    world.px[i] = random.uniform(-range, +range);
-    world.py[i] = random.uniform(-range, +range);
-    world.vx[i] = 0.0;
-    world.vy[i] = 0.0;
-  }
-}
 }  // namespace
 
 std::vector<ParamDef> SimpleWorldComm::params() {
@@ -64,13 +56,13 @@ int SimpleWorldComm::obs_size(const World& world, int agent) const {
 }
 
 void SimpleWorldComm::reset(World& world, RandomSource& random) {
-  draw_positions(world, random, 0, world.num_agents, 1.0);
+  place_uniformly(world, 0, world.num_agents, 1.0, random);
   std::fill(world.c.begin(), world.c.end(), 0.0);
   // world.landmarks holds obstacles, food and forests; reset_world draws them all, then draws the
   // food and the forests again.
-  draw_positions(world, random, world.num_agents, world.num_entities(), 0.9);
-  draw_positions(world, random, first_food_, first_forest_, 0.9);
-  draw_positions(world, random, first_forest_, world.num_entities(), 0.9);
+  place_uniformly(world, world.num_agents, world.num_entities(), 0.9, random);
+  place_uniformly(world, first_food_, first_forest_, 0.9, random);
+  place_uniformly(world, first_forest_, world.num_entities(), 0.9, random);
 }
 
 uint32_t SimpleWorldComm::forest_mask(const World& world, int entity) const {
