@@ -55,11 +55,15 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
   episode_ended_.assign(B, 0);
   episode_.assign(B, 0);
 
-  envs_.reserve(B);
+  // Each env is made by the thread that steps it, so its memory comes from that thread's malloc
+  // arena and is first touched there: envs stepped by different threads never share a cache line.
+  envs_.resize(B);
+  pool_.run(num_envs, [&](int64_t begin, int64_t end) {
+    for (int64_t k = begin; k < end; ++k) envs_[k] = factory.make();
+  });
   slots_.resize(B);
   action_slots_.resize(B);
   for (int64_t k = 0; k < num_envs; ++k) {
-    envs_.push_back(factory.make());
     OutputSlot& slot = slots_[k];
     ActionSlot& actions = action_slots_[k];
     slot.groups.resize(spec_.groups.size());
