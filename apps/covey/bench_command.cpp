@@ -72,17 +72,23 @@ void run(const BenchEnvOptions& options) {
   if (single && warmup > 0) single->time(warmup);
   if (warmup > 0) bench.time(warmup);
   Series single_series, series;
-  std::vector<double> speedups;
+  std::vector<double> speedups, capacities;
   for (int r = 0; r < options.repeats; ++r) {
     if (single) single_series.runs.push_back(single->time(options.steps));
     series.runs.push_back(bench.time(options.steps));
-    if (single) speedups.push_back(series.runs.back().env_steps_per_s() / single_series.runs.back().env_steps_per_s());
+    if (single) {
+      speedups.push_back(series.runs.back().env_steps_per_s() / single_series.runs.back().env_steps_per_s());
+      capacities.push_back(parallel_capacity(options.threads));
+    }
   }
   if (single) print(single_series);
   print(series);
   if (single) {
     std::printf("speedup %d threads / 1 thread: %.2fx (median of %zu interleaved pairs)\n", options.threads,
                 Series::median(speedups), speedups.size());
+    std::printf("machine baseline, same run: %d threads of a pure compute loop give %.2fx one (median; %.2f..%.2f)\n",
+                options.threads, Series::median(capacities), *std::min_element(capacities.begin(), capacities.end()),
+                *std::max_element(capacities.begin(), capacities.end()));
   }
 }
 

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "covey/core/error.h"
 #include "covey/core/random.h"
+#include "covey/core/thread_pool.h"
 #include "covey/env/vector_env.h"
 
 namespace covey {
@@ -109,6 +112,38 @@ EnvBenchResult VectorEnvBench::time(int64_t steps) {
   result.agent_steps = result.env_steps * venv.spec().num_agents();
   result.seconds = std::max(std::chrono::duration<double>(stop - start).count(), 1e-9);
   return result;
+}
+
+namespace {
+
+// About 10 ms of scalar libm work on one core; the result is returned so it is not optimised away.
+double compute_loop() {
+  double sum = 0;
+  for (int i = 1; i <= 400'000; ++i) sum += std::log1p(std::exp(-1.0 / i));
+  return sum;
+}
+
+double seconds_of(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+double parallel_capacity(int threads) {
+  if (threads < 1) throw InputError("threads must be at least 1, got " + std::to_string(threads));
+  ThreadPool pool(threads);
+  std::vector<double> sums(threads, 0.0);
+  const double one = seconds_of([&] { sums[0] = compute_loop(); });
+  const double all = seconds_of([&] {
+    pool.run(threads, [&](int64_t begin, int64_t end) {
+      for (int64_t t = begin; t < end; ++t) sums[t] = compute_loop();
+    });
+  });
+  volatile double keep = 0;
+  for (double v : sums) keep = keep + v;
+  return threads * one / std::max(all, 1e-9);
 }
 
 EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,

@@ -41,6 +41,13 @@ class VectorEnvBench {
   std::unique_ptr<State> state_;
 };
 
+// What the machine gives `threads` threads right now: the same fixed compute loop (no memory
+// traffic, no synchronisation) is timed on one thread, then on each of `threads` threads at
+// once; the result is threads * t_one / t_all (2.0 on two free cores, 1.0 when the two threads
+// share one). A shared or virtual machine's capacity drifts, so a thread-scaling figure means
+// something only beside this baseline taken in the same run.
+double parallel_capacity(int threads);
+
 // InputError when num_envs, threads or steps is below 1 or warmup is negative.
 EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
                                 uint64_t seed, int64_t warmup);
