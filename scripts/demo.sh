@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make demo`: what covey does today, in under a minute. Runs a random-policy rollout of
-# mpe/simple_spread and the env benchmark (1 thread, then 2 threads with the speedup), prints the
+# mpe/simple_spread and the env benchmark (1 and 2 threads, interleaved, with the speedup), prints the
 # results and keeps them under runs/demo-<UTC time>/. The run folder is filled under a temporary
 # name and renamed at the end, so a runs/demo-* folder is always complete.
 #
@@ -33,8 +33,7 @@ run() {  # run FILE ARGS...: print a header, run covey, show and keep its output
 echo "covey demo: random policy and simulation speed on mpe/simple_spread"
 run rollout.txt rollout --env mpe/simple_spread --episodes 100 --seed 0
 "$covey" rollout --env mpe/simple_spread --episodes 100 --seed 0 --json >"$partial/rollout.json"
-run bench-1-thread.txt bench env --env mpe/simple_spread --threads 1
-run bench-2-threads.txt bench env --env mpe/simple_spread --threads 2
+run bench.txt bench env --env mpe/simple_spread --threads 2
 
 mv "$partial" "$final"
 trap - EXIT
