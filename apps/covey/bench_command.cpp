@@ -18,6 +18,9 @@ namespace covey::cli {
 
 namespace {
 
+// More threads than this is a typo, not a machine.
+constexpr int kMaxThreads = 1024;
+
 struct BenchEnvOptions {
   EnvOptions env;
   int64_t num_envs = 256;
@@ -55,7 +58,10 @@ void print(const Series& series) {
 
 void run(const BenchEnvOptions& options) {
   if (options.num_envs < 1) throw InputError("--num-envs must be at least 1, got " + std::to_string(options.num_envs));
-  if (options.threads < 1) throw InputError("--threads must be at least 1, got " + std::to_string(options.threads));
+  if (options.threads < 1 || options.threads > kMaxThreads) {
+    throw InputError("--threads must be in [1, " + std::to_string(kMaxThreads) + "], got " +
+                     std::to_string(options.threads));
+  }
   if (options.steps < 1) throw InputError("--steps must be at least 1, got " + std::to_string(options.steps));
   if (options.warmup < -1) throw InputError("--warmup must be at least 0, got " + std::to_string(options.warmup));
   if (options.repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(options.repeats));
@@ -112,7 +118,8 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--warmup", options->warmup, "untimed batch steps first (default: steps / 10, at least 10)");
   command->add_option("--repeats", options->repeats, "timed segments per configuration; the median is reported")
       ->capture_default_str();
-  command->add_option("--seed", options->seed, "root seed of the envs and the random actions")->capture_default_str();
+  command->add_option("--seed", options->seed, "root seed of the envs and the random actions")
+      ->check(non_negative_seed())->capture_default_str();
   command->callback([options] { run(*options); });
 }
 

@@ -21,4 +21,14 @@ EnvFactory make_factory(const EnvOptions& options) {
   return EnvFactory(options.env, given);
 }
 
+CLI::Validator non_negative_seed() {
+  return CLI::Validator(
+      [](std::string& text) {
+        const auto first = text.find_first_not_of(" \t");
+        if (first != std::string::npos && text[first] == '-') return "must be a non-negative integer, got " + text;
+        return std::string();
+      },
+      "SEED >= 0");
+}
+
 }  // namespace covey::cli

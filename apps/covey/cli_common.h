@@ -26,4 +26,7 @@ void add_env_options(CLI::App* command, EnvOptions& options, bool required = tru
 
 EnvFactory make_factory(const EnvOptions& options);
 
+// For --seed options: seeds are integers in [0, 2^64); CLI11 alone would wrap "-1" around.
+CLI::Validator non_negative_seed();
+
 }  // namespace covey::cli

@@ -183,6 +183,7 @@ void add_rollout_command(CLI::App& app) {
   add_env_options(command, options->env);
   command->add_option("--episodes", options->episodes, "number of episodes")->capture_default_str();
   command->add_option("--seed", options->seed, "root seed: episode e resets with derive_seed(seed, 0, e)")
+      ->check(non_negative_seed())
       ->capture_default_str();
   command->add_flag("--json", options->json, "print JSON instead of text");
   command->callback([options] { run(*options); });

@@ -52,14 +52,23 @@ ThreadPool::ThreadPool(int threads) : num_threads_(threads) {
   if (threads < 1) throw std::invalid_argument("ThreadPool needs at least one thread");
   errors_.resize(threads);
   workers_.reserve(threads - 1);
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { worker(t); });
+  try {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { worker(t); });
+  } catch (...) {
+    // The system refused a thread: stop the ones already started before reporting it.
+    stop_workers();
+    throw;
+  }
 }
 
-ThreadPool::~ThreadPool() {
+ThreadPool::~ThreadPool() { stop_workers(); }
+
+void ThreadPool::stop_workers() {
   stopping_ = true;
   generation_.fetch_add(1);
   generation_.notify_all();
   for (auto& w : workers_) w.join();
+  workers_.clear();
 }
 
 void ThreadPool::run_chunk(int t) {

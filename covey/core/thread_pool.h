@@ -55,6 +55,7 @@ class ThreadPool {
   void dispatch(int64_t n, ChunkFn call, void* context);
   void worker(int t);
   void run_chunk(int t);
+  void stop_workers();
 
   // Spins until `value` differs from `old`, then parks until it does; returns the new value.
   static uint32_t await_change(std::atomic<uint32_t>& value, uint32_t old, std::atomic<int>& parked);

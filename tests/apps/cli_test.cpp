@@ -311,7 +311,11 @@ TEST_F(CliTest, BadParameterValuesAndFlagsExitTwo) {
   for (const std::string args : {"rollout --env mpe/simple_spread --param N=0", "rollout --env mpe/simple_spread --param N",
                                  "rollout --env mpe/simple_spread --param N=2 --param N=3",
                                  "rollout --env mpe/simple_spread --episodes 0", "rollout --env mpe/simple_spread --bogus",
-                                 "rollout --episodes 3", "frobnicate", "", "replay --env mpe/simple_spread"}) {
+                                 "rollout --episodes 3", "frobnicate", "", "replay --env mpe/simple_spread",
+                                 "rollout --env mpe/simple_spread --seed -1", "bench env --env mpe/simple_spread --seed -3",
+                                 "bench env --env mpe/simple_spread --threads 100000",
+                                 "bench env --env mpe/simple_spread --threads 0",
+                                 "bench env --env mpe/simple_spread --repeats 0"}) {
     const Result r = covey(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
