@@ -78,13 +78,15 @@ void run(const BenchEnvOptions& options) {
   if (single && warmup > 0) single->time(warmup);
   if (warmup > 0) bench.time(warmup);
   Series single_series, series;
-  std::vector<double> speedups, capacities;
+  std::vector<double> speedups, capacities, ceilings;
   for (int r = 0; r < options.repeats; ++r) {
     if (single) single_series.runs.push_back(single->time(options.steps));
     series.runs.push_back(bench.time(options.steps));
     if (single) {
       speedups.push_back(series.runs.back().env_steps_per_s() / single_series.runs.back().env_steps_per_s());
       capacities.push_back(parallel_capacity(options.threads));
+      ceilings.push_back(
+          independent_copies_capacity(factory, options.num_envs, options.threads, options.steps, options.seed));
     }
   }
   if (single) print(single_series);
@@ -95,6 +97,11 @@ void run(const BenchEnvOptions& options) {
     std::printf("machine baseline, same run: %d threads of a pure compute loop give %.2fx one (median; %.2f..%.2f)\n",
                 options.threads, Series::median(capacities), *std::min_element(capacities.begin(), capacities.end()),
                 *std::max_element(capacities.begin(), capacities.end()));
+    std::printf("ceiling, same run: %d independent copies of %lld envs, one per thread, give %.2fx one (median; "
+                "%.2f..%.2f)\n",
+                options.threads, static_cast<long long>(std::max<int64_t>(1, options.num_envs / options.threads)),
+                Series::median(ceilings), *std::min_element(ceilings.begin(), ceilings.end()),
+                *std::max_element(ceilings.begin(), ceilings.end()));
   }
 }
 

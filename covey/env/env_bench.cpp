@@ -1,6 +1,9 @@
 #include "covey/env/env_bench.h"
 
 #include <algorithm>
+#include <barrier>
+#include <exception>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -144,6 +147,38 @@ double parallel_capacity(int threads) {
   volatile double keep = 0;
   for (double v : sums) keep = keep + v;
   return threads * one / std::max(all, 1e-9);
+}
+
+double independent_copies_capacity(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
+                                   uint64_t seed) {
+  if (threads < 1) throw InputError("threads must be at least 1, got " + std::to_string(threads));
+  if (steps < 1) throw InputError("steps must be at least 1, got " + std::to_string(steps));
+  const int64_t per_thread = std::max<int64_t>(1, num_envs / threads);
+  double alone = 0;
+  std::vector<double> together(threads, 0.0);
+  std::vector<std::exception_ptr> errors(threads);
+  std::barrier sync(threads);
+  auto body = [&](int t) {
+    std::unique_ptr<VectorEnvBench> bench;
+    try {
+      bench = std::make_unique<VectorEnvBench>(factory, per_thread, 1, derive_seed(seed, static_cast<uint64_t>(t)));
+      bench->time(std::max<int64_t>(1, steps / 10));  // warm-up
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+    sync.arrive_and_wait();
+    if (t == 0 && bench) alone = bench->time(steps).seconds;
+    sync.arrive_and_wait();
+    if (bench) together[t] = bench->time(steps).seconds;
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(body, t);
+  body(0);
+  for (auto& w : workers) w.join();
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return threads * alone / std::max(*std::max_element(together.begin(), together.end()), 1e-9);
 }
 
 EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,

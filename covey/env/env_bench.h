@@ -48,6 +48,15 @@ class VectorEnvBench {
 // something only beside this baseline taken in the same run.
 double parallel_capacity(int threads);
 
+// The ceiling for stepping this env on `threads` threads right now: `threads` independent
+// single-thread VectorEnvs of num_envs / threads copies each (nothing shared, no synchronisation),
+// each built and stepped on its own thread, timed `steps` steps alone and then all at once;
+// the result is threads * t_alone / t_together. Where this is below `threads` while
+// parallel_capacity() is not, the cores compete for something a compute loop does not use
+// (a shared core's execution units, cache, memory bandwidth), not for anything VectorEnv does.
+double independent_copies_capacity(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
+                                   uint64_t seed);
+
 // InputError when num_envs, threads or steps is below 1 or warmup is negative.
 EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
                                 uint64_t seed, int64_t warmup);
