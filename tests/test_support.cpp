@@ -45,23 +45,13 @@ nlohmann::json reference_start_state(const nlohmann::json& episode) {
   return state;
 }
 
-SingleEnv::SingleEnv(const std::string& name, const std::map<std::string, std::string>& params)
-    : factory(name, params), env(factory.make()), outputs(env->spec()) {
-  const EnvSpec& spec = env->spec();
-  discrete.resize(spec.groups.size());
-  box.resize(spec.groups.size());
-  actions.resize(spec.groups.size());
-  for (size_t g = 0; g < spec.groups.size(); ++g) {
-    const AgentGroup& group = spec.groups[g];
-    if (group.action_space.is_discrete()) {
-      discrete[g].assign(group.num_agents(), 0);
-      actions[g].discrete = discrete[g].data();
-    } else {
-      box[g].assign(group.num_agents() * group.action_size(), 0.0f);
-      actions[g].box = box[g].data();
-    }
-  }
+std::string episode_label(const std::filesystem::path& file, const nlohmann::json& episode) {
+  return file.filename().string() + " " + episode.at("env").get<std::string>() + " seed " + episode.at("seed").dump() +
+         (episode.at("continuous_actions").get<bool>() ? " continuous" : " discrete");
 }
+
+SingleEnv::SingleEnv(const std::string& name, const std::map<std::string, std::string>& params)
+    : factory(name, params), env(factory.make()), outputs(env->spec()), actions(env->spec()) {}
 
 void SingleEnv::step(const nlohmann::json& json_actions) {
   const EnvSpec& spec = env->spec();
@@ -70,18 +60,16 @@ void SingleEnv::step(const nlohmann::json& json_actions) {
     for (int64_t i = 0; i < group.num_agents(); ++i) {
       const auto& a = json_actions.at(group.agents[i]);
       if (group.action_space.is_discrete()) {
-        discrete[g][i] = a.get<int32_t>();
+        actions.discrete[g][i] = a.get<int32_t>();
       } else {
-        for (int64_t k = 0; k < group.action_size(); ++k) box[g][i * group.action_size() + k] = a.at(k).get<float>();
+        for (int64_t k = 0; k < group.action_size(); ++k) {
+          actions.box[g][i * group.action_size() + k] = a.at(k).get<float>();
+        }
       }
     }
-    if (group.action_space.is_discrete()) {
-      check_discrete_actions(group, discrete[g].data(), outputs.slot.groups[g].action_mask, 1);
-    } else {
-      check_box_actions(group, box[g].data(), 1, factory.strict_actions());
-    }
   }
-  env->step(actions, outputs.slot);
+  check_env_actions(spec, actions, outputs.slot, factory.strict_actions());
+  env->step(actions.slot, outputs.slot);
 }
 
 std::vector<float> SingleEnv::obs(const std::string& agent) const {

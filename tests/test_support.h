@@ -21,6 +21,8 @@ inline std::string data_path(const std::string& relative) { return std::string(C
 std::vector<std::filesystem::path> recorded_files(const std::string& dir);
 // A recorded episode's reference env as covey names it: "simple_spread_v3" -> "mpe/simple_spread".
 std::string mpe_env_name(const std::string& reference_env);
+// "file.json simple_spread_v3 seed 0 discrete": names a recorded episode in failure messages.
+std::string episode_label(const std::filesystem::path& file, const nlohmann::json& episode);
 // A recorded episode's env_kwargs as covey parameters ({"N": "3", "continuous_actions": "false"}).
 std::map<std::string, std::string> reference_params(const nlohmann::json& episode);
 // The reference's entity name as covey writes it: spaces become underscores ("agent 0" -> "agent_0").
@@ -43,9 +45,7 @@ struct SingleEnv {
   EnvFactory factory;
   std::unique_ptr<Env> env;
   EnvOutputs outputs;
-  std::vector<std::vector<int32_t>> discrete;
-  std::vector<std::vector<float>> box;
-  ActionSlot actions;
+  EnvActions actions;
 };
 
 }  // namespace covey::testing

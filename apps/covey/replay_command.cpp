@@ -33,20 +33,8 @@ struct ReplayOptions {
   std::string actions_file;
 };
 
-// Every step's actions, parsed into the layout an ActionSlot points at: [step][group][agents * size].
-struct ParsedActions {
-  std::vector<std::vector<std::vector<int32_t>>> discrete;
-  std::vector<std::vector<std::vector<float>>> box;
-  size_t num_steps() const { return discrete.size(); }
-  ActionSlot slot(size_t step) {
-    ActionSlot out(discrete[step].size());
-    for (size_t g = 0; g < out.size(); ++g) {
-      if (!discrete[step][g].empty()) out[g].discrete = discrete[step][g].data();
-      if (!box[step][g].empty()) out[g].box = box[step][g].data();
-    }
-    return out;
-  }
-};
+// Every step's actions, in the buffers an env takes them from.
+using ParsedActions = std::vector<EnvActions>;
 
 std::string agent_list(const EnvSpec& spec) {
   std::string out;
@@ -108,17 +96,11 @@ ParsedActions parse_actions(const nlohmann::json& file, const EnvSpec& spec, int
         throw InputError(path + " names unknown agent '" + agent + "'; agents: " + agent_list(spec));
       }
     }
-    out.discrete.emplace_back(groups);
-    out.box.emplace_back(groups);
+    EnvActions& actions = out.emplace_back(spec);
     for (size_t g = 0; g < groups; ++g) {
       const AgentGroup& group = spec.groups[g];
-      auto& discrete = out.discrete.back()[g];
-      auto& box = out.box.back()[g];
-      if (group.action_space.is_discrete()) {
-        discrete.assign(group.num_agents(), 0);
-      } else {
-        box.assign(group.num_agents() * group.action_size(), 0.0f);
-      }
+      auto& discrete = actions.discrete[g];
+      auto& box = actions.box[g];
       for (int64_t i = 0; i < group.num_agents(); ++i) {
         const std::string& agent = group.agents[i];
         auto it = step.find(agent);
@@ -129,22 +111,6 @@ ParsedActions parse_actions(const nlohmann::json& file, const EnvSpec& spec, int
     }
   }
   return out;
-}
-
-// Range, legality and bounds checks for one step, against the env's current outputs (masks).
-void check_step(const EnvSpec& spec, ActionSlot& actions, std::vector<std::vector<float>>& box,
-                const OutputSlot& out, bool strict, size_t step) {
-  try {
-    for (size_t g = 0; g < spec.groups.size(); ++g) {
-      if (spec.groups[g].action_space.is_discrete()) {
-        check_discrete_actions(spec.groups[g], actions[g].discrete, out.groups[g].action_mask, 1);
-      } else {
-        check_box_actions(spec.groups[g], box[g].data(), 1, strict);  // clips in place
-      }
-    }
-  } catch (const InputError& e) {
-    throw InputError("steps[" + std::to_string(step) + "]: " + e.what());
-  }
 }
 
 void append_number(std::string& line, double value) {
@@ -232,26 +198,25 @@ void run(const ReplayOptions& options) {
   // Pass 1: check every step against the state it meets, without printing.
   EnvOutputs outputs(spec);
   env->observe(outputs.slot);
-  for (size_t s = 0; s < actions.num_steps(); ++s) {
+  for (size_t s = 0; s < actions.size(); ++s) {
     if (outputs.episode_end) {
       throw InputError(options.actions_file + ": steps[" + std::to_string(s) + "] comes after the episode ended at t=" +
                        std::to_string(t0 + static_cast<int64_t>(s)));
     }
-    ActionSlot slot = actions.slot(s);
     try {
-      check_step(spec, slot, actions.box[s], outputs.slot, factory.strict_actions(), s);
+      check_env_actions(spec, actions[s], outputs.slot, factory.strict_actions());  // clips in place
     } catch (const InputError& e) {
-      throw InputError(options.actions_file + ": " + e.what());
+      throw InputError(options.actions_file + ": steps[" + std::to_string(s) + "]: " + e.what());
     }
-    env->step(slot, outputs.slot);
+    env->step(actions[s].slot, outputs.slot);
   }
 
   // Pass 2: replay from the start, printing. The actions are already clipped.
   env = load_start(factory, state, options.state_file);
   EnvOutputs replay(spec);
   env->observe(replay.slot);
-  for (size_t s = 0; s < actions.num_steps(); ++s) {
-    env->step(actions.slot(s), replay.slot);
+  for (size_t s = 0; s < actions.size(); ++s) {
+    env->step(actions[s].slot, replay.slot);
     const std::string line = step_line(t0 + static_cast<int64_t>(s) + 1, spec, replay);
     std::fwrite(line.data(), 1, line.size(), stdout);
   }

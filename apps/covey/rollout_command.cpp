@@ -46,21 +46,7 @@ MeanStd mean_std(const std::vector<double>& xs) {
 
 class RandomPolicy {
  public:
-  RandomPolicy(const EnvSpec& spec, uint64_t seed) : spec_(spec), random_(seed) {
-    discrete_.resize(spec.groups.size());
-    box_.resize(spec.groups.size());
-    actions_.resize(spec.groups.size());
-    for (size_t g = 0; g < spec.groups.size(); ++g) {
-      const AgentGroup& group = spec.groups[g];
-      if (group.action_space.is_discrete()) {
-        discrete_[g].assign(group.num_agents(), 0);
-        actions_[g].discrete = discrete_[g].data();
-      } else {
-        box_[g].assign(group.num_agents() * group.action_size(), 0.0f);
-        actions_[g].box = box_[g].data();
-      }
-    }
-  }
+  RandomPolicy(const EnvSpec& spec, uint64_t seed) : spec_(spec), random_(seed), actions_(spec) {}
 
   const ActionSlot& act(const OutputSlot& out) {
     for (size_t g = 0; g < spec_.groups.size(); ++g) {
@@ -68,19 +54,19 @@ class RandomPolicy {
       if (group.action_space.is_discrete()) {
         const int64_t n = group.action_space.n();
         const uint8_t* mask = out.groups[g].action_mask;
-        for (int64_t i = 0; i < group.num_agents(); ++i) discrete_[g][i] = draw_discrete(n, mask ? mask + i * n : nullptr);
+        for (int64_t i = 0; i < group.num_agents(); ++i) actions_.discrete[g][i] = draw_discrete(n, mask ? mask + i * n : nullptr);
       } else {
         const auto& low = group.action_space.low();
         const auto& high = group.action_space.high();
         const int64_t dim = group.action_size();
         for (int64_t i = 0; i < group.num_agents(); ++i) {
           for (int64_t d = 0; d < dim; ++d) {
-            box_[g][i * dim + d] = static_cast<float>(random_.uniform(low[d], high[d]));
+            actions_.box[g][i * dim + d] = static_cast<float>(random_.uniform(low[d], high[d]));
           }
         }
       }
     }
-    return actions_;
+    return actions_.slot;
   }
 
  private:
@@ -98,9 +84,7 @@ class RandomPolicy {
 
   const EnvSpec& spec_;
   FastRandom random_;
-  std::vector<std::vector<int32_t>> discrete_;
-  std::vector<std::vector<float>> box_;
-  ActionSlot actions_;
+  EnvActions actions_;
 };
 
 void run(const RolloutOptions& options) {

@@ -67,4 +67,15 @@ void check_box_actions(const AgentGroup& group, float* actions, int64_t num_envs
   }
 }
 
+void check_env_actions(const EnvSpec& spec, EnvActions& actions, const OutputSlot& current, bool strict) {
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    if (group.action_space.is_discrete()) {
+      check_discrete_actions(group, actions.discrete[g].data(), current.groups[g].action_mask, 1);
+    } else {
+      check_box_actions(group, actions.box[g].data(), 1, strict);
+    }
+  }
+}
+
 }  // namespace covey

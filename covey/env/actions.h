@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "covey/env/env.h"
 #include "covey/env/spec.h"
 
 namespace covey {
@@ -17,5 +18,7 @@ namespace covey {
 void check_discrete_actions(const AgentGroup& group, const int32_t* actions, const uint8_t* masks,
                             int64_t num_envs);
 void check_box_actions(const AgentGroup& group, float* actions, int64_t num_envs, bool strict);
+// Both checks over every group of one env's actions; the masks come from that env's current outputs.
+void check_env_actions(const EnvSpec& spec, EnvActions& actions, const OutputSlot& current, bool strict);
 
 }  // namespace covey

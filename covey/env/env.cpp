@@ -27,4 +27,18 @@ EnvOutputs::EnvOutputs(const EnvSpec& spec) {
   slot.episode_end = &episode_end;
 }
 
+EnvActions::EnvActions(const EnvSpec& spec)
+    : discrete(spec.groups.size()), box(spec.groups.size()), slot(spec.groups.size()) {
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    if (group.action_space.is_discrete()) {
+      discrete[g].assign(group.num_agents(), 0);
+      slot[g].discrete = discrete[g].data();
+    } else {
+      box[g].assign(group.num_agents() * group.action_size(), 0.0f);
+      slot[g].box = box[g].data();
+    }
+  }
+}
+
 }  // namespace covey

@@ -86,4 +86,19 @@ struct EnvOutputs {
   OutputSlot slot;
 };
 
+// Action buffers for ONE env, laid out as a spec asks: [agents] int32 for a Discrete group,
+// [agents, action_size] float32 for a Box group (the other vector of the pair stays empty), with an
+// ActionSlot pointing into them. Move-only: a move keeps the buffers, so the slot stays valid.
+struct EnvActions {
+  explicit EnvActions(const EnvSpec& spec);
+  EnvActions(EnvActions&&) = default;
+  EnvActions& operator=(EnvActions&&) = default;
+  EnvActions(const EnvActions&) = delete;
+  EnvActions& operator=(const EnvActions&) = delete;
+
+  std::vector<std::vector<int32_t>> discrete;  // [groups][agents]
+  std::vector<std::vector<float>> box;         // [groups][agents * action_size]
+  ActionSlot slot;
+};
+
 }  // namespace covey

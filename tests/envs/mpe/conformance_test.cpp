@@ -31,9 +31,7 @@ TEST(MpeConformance, RecordedReferenceEpisodesMatchStepByStep) {
   for (const auto& file : files) {
     const nlohmann::json data = read_json_file(file.string());
     for (const auto& episode : data.at("episodes")) {
-      const std::string where = file.filename().string() + " " + episode.at("env").get<std::string>() + " seed " +
-                                episode.at("seed").dump() +
-                                (episode.at("continuous_actions").get<bool>() ? " continuous" : " discrete");
+      const std::string where = episode_label(file, episode);
       SingleEnv env(mpe_env_name(episode.at("env")), reference_params(episode));
       env.env->load_state(reference_start_state(episode));
       env.env->observe(env.outputs.slot);

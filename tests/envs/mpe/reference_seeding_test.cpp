@@ -65,9 +65,7 @@ TEST(MpeReferenceSeeding, ResetGivesTheRecordedReferenceStart) {
   for (const auto& file : files) {
     const nlohmann::json data = read_json_file(file.string());
     for (const auto& episode : data.at("episodes")) {
-      const std::string where = file.filename().string() + " " + episode.at("env").get<std::string>() + " seed " +
-                                episode.at("seed").dump() +
-                                (episode.at("continuous_actions").get<bool>() ? " continuous" : " discrete");
+      const std::string where = episode_label(file, episode);
       auto params = reference_params(episode);
       params["reference_seeding"] = "true";
       try {
