@@ -181,12 +181,4 @@ double independent_copies_capacity(const EnvFactory& factory, int64_t num_envs, 
   return threads * alone / std::max(*std::max_element(together.begin(), together.end()), 1e-9);
 }
 
-EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
-                                uint64_t seed, int64_t warmup) {
-  if (warmup < 0) throw InputError("warmup must be at least 0, got " + std::to_string(warmup));
-  VectorEnvBench bench(factory, num_envs, threads, seed);
-  if (warmup > 0) bench.time(warmup);
-  return bench.time(steps);
-}
-
 }  // namespace covey

@@ -5,7 +5,7 @@
 // `steps` calls of VectorEnv::step (validation and same-step auto-reset included), cycling
 // through the prepared batches. Keeping the bench alive lets a caller interleave timed segments
 // of two configurations (1 and 2 threads) so that drift in a shared machine's speed hits both
-// alike; bench_vector_env() is the one-shot form (warm-up, then one timed segment). Copying a batch into the action buffers is
+// alike. Copying a batch into the action buffers is
 // inside the timing, as a runner writes actions each step. For groups with action masks the
 // prepared action is replaced by a legal one from the current mask at each step, also timed.
 #pragma once
@@ -56,9 +56,5 @@ double parallel_capacity(int threads);
 // (a shared core's execution units, cache, memory bandwidth), not for anything VectorEnv does.
 double independent_copies_capacity(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
                                    uint64_t seed);
-
-// InputError when num_envs, threads or steps is below 1 or warmup is negative.
-EnvBenchResult bench_vector_env(const EnvFactory& factory, int64_t num_envs, int threads, int64_t steps,
-                                uint64_t seed, int64_t warmup);
 
 }  // namespace covey

@@ -116,7 +116,6 @@ class MpeEnv final : public Env {
     }
     world_.step();
     ++steps_;
-    observe(out);
     const double ratio = scenario_.local_ratio();
     double global = 0.0;
     double* own = own_reward_.data();
@@ -127,7 +126,7 @@ class MpeEnv final : public Env {
       for (int a = 0; a < world_.num_agents; ++a) own[a] = scenario_.reward(world_, a);
       scenario_.update_metrics(world_, metrics_.data());
     }
-    std::copy(metrics_.begin(), metrics_.end(), out.metrics);
+    observe(out);  // observations, state, positions and the metrics just updated
     const uint8_t truncated = steps_ >= max_cycles_;
     i = 0;
     for (size_t g = 0; g < group_agents_.size(); ++g) {
