@@ -16,7 +16,7 @@ option(COVEY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(COVEY_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 option(COVEY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COVEY_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(COVEY_WITH_TORCH "Build the learning code (needs LibTorch)" OFF)
+option(COVEY_WITH_TORCH "Build the learning code (needs LibTorch)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(COVEY_WERROR)
@@ -50,15 +50,42 @@ add_library(covey_sim STATIC ${COVEY_SIM_SOURCES})
 target_include_directories(covey_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
+# The learning library: models, algorithms, trainer, evaluation. The only code that includes
+# LibTorch; a precompiled header keeps its heavy headers from being parsed once per file.
+if(COVEY_WITH_TORCH)
+  file(GLOB_RECURSE COVEY_LEARN_SOURCES CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/covey/nn/*.cpp
+    ${PROJECT_SOURCE_DIR}/covey/algos/*.cpp
+    ${PROJECT_SOURCE_DIR}/covey/train/*.cpp
+    ${PROJECT_SOURCE_DIR}/covey/eval/*.cpp)
+  add_library(covey_learn STATIC ${COVEY_LEARN_SOURCES})
+  target_link_libraries(covey_learn PUBLIC covey_sim ${TORCH_LIBRARIES} tomlplusplus::tomlplusplus)
+  target_precompile_headers(covey_learn PRIVATE <torch/torch.h>)
+  # LibTorch's headers trip these warnings; they are not ours to fix.
+  target_compile_options(covey_learn PUBLIC -Wno-unused-parameter -Wno-maybe-uninitialized)
+endif()
+
 file(GLOB_RECURSE COVEY_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/covey/*.cpp)
+if(NOT COVEY_WITH_TORCH)
+  list(FILTER COVEY_APP_SOURCES EXCLUDE REGEX "apps/covey/learn/")
+endif()
 add_executable(covey ${COVEY_APP_SOURCES})
 target_link_libraries(covey PRIVATE covey_sim CLI11::CLI11)
 target_include_directories(covey PRIVATE ${PROJECT_SOURCE_DIR})
+if(COVEY_WITH_TORCH)
+  target_link_libraries(covey PRIVATE covey_learn)
+  target_compile_definitions(covey PRIVATE COVEY_WITH_TORCH=1)
+endif()
 
 if(COVEY_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE COVEY_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
+  # Tests of the learning code are a program of their own, so the simulator tests build and run
+  # without LibTorch.
+  set(COVEY_LEARN_TEST_SOURCES ${COVEY_TEST_SOURCES})
+  list(FILTER COVEY_LEARN_TEST_SOURCES INCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
+  list(FILTER COVEY_TEST_SOURCES EXCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
   add_executable(covey_tests ${COVEY_TEST_SOURCES})
   target_link_libraries(covey_tests PRIVATE covey_sim GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first.
@@ -68,6 +95,17 @@ if(COVEY_BUILD_TESTS)
     COVEY_BINARY="$<TARGET_FILE:covey>")
   include(GoogleTest)
   gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60)
+  if(COVEY_WITH_TORCH AND COVEY_LEARN_TEST_SOURCES)
+    add_executable(covey_learn_tests ${COVEY_LEARN_TEST_SOURCES}
+      ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
+    target_link_libraries(covey_learn_tests PRIVATE covey_learn GTest::gtest GTest::gtest_main)
+    target_precompile_headers(covey_learn_tests PRIVATE <torch/torch.h>)
+    add_dependencies(covey_learn_tests covey)
+    target_compile_definitions(covey_learn_tests PRIVATE
+      COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+      COVEY_BINARY="$<TARGET_FILE:covey>")
+    gtest_discover_tests(covey_learn_tests DISCOVERY_TIMEOUT 120)
+  endif()
 endif()
 
 if(COVEY_BUILD_BENCH)

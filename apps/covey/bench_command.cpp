@@ -128,6 +128,9 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--seed", options->seed, "root seed of the envs and the random actions")
       ->check(non_negative_seed())->capture_default_str();
   command->callback([options] { run(*options); });
+#ifdef COVEY_WITH_TORCH
+  add_bench_train_command(*bench);
+#endif
 }
 
 }  // namespace covey::cli

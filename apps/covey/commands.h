@@ -14,4 +14,12 @@ void add_rollout_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 
+#ifdef COVEY_WITH_TORCH
+// The learning commands (apps/covey/learn/), built with LibTorch.
+void add_train_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
+void add_algos_command(CLI::App& app);
+void add_bench_train_command(CLI::App& bench);
+#endif
+
 }  // namespace covey::cli

@@ -33,6 +33,7 @@ nlohmann::ordered_json param_value_json(const ParamDef& def, double value) {
     case ParamDef::Type::kBool: return value != 0;
     case ParamDef::Type::kInt: return static_cast<int64_t>(value);
     case ParamDef::Type::kDouble: return value;
+    case ParamDef::Type::kChoice: return def.format(value);
   }
   return value;
 }

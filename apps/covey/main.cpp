@@ -15,6 +15,11 @@ int main(int argc, char** argv) {
   covey::cli::add_rollout_command(app);
   covey::cli::add_replay_command(app);
   covey::cli::add_bench_command(app);
+#ifdef COVEY_WITH_TORCH
+  covey::cli::add_train_command(app);
+  covey::cli::add_eval_command(app);
+  covey::cli::add_algos_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

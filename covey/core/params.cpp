@@ -1,24 +1,33 @@
 #include "covey/core/params.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
 
 #include "covey/core/error.h"
 
 namespace covey {
 
 ParamDef ParamDef::boolean(std::string name, bool def, std::string doc) {
-  return {std::move(name), Type::kBool, def ? 1.0 : 0.0, 0, 1, std::move(doc)};
+  return {std::move(name), Type::kBool, def ? 1.0 : 0.0, 0, 1, std::move(doc), {}};
 }
 ParamDef ParamDef::integer(std::string name, int64_t def, int64_t min, int64_t max, std::string doc) {
   return {std::move(name), Type::kInt, static_cast<double>(def), static_cast<double>(min),
-          static_cast<double>(max), std::move(doc)};
+          static_cast<double>(max), std::move(doc), {}};
 }
 ParamDef ParamDef::real(std::string name, double def, double min, double max, std::string doc) {
-  return {std::move(name), Type::kDouble, def, min, max, std::move(doc)};
+  return {std::move(name), Type::kDouble, def, min, max, std::move(doc), {}};
+}
+
+ParamDef ParamDef::choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  const auto it = std::find(choices.begin(), choices.end(), def);
+  if (it == choices.end()) throw std::logic_error("choice parameter '" + name + "': default is not a choice");
+  const double index = static_cast<double>(it - choices.begin());
+  ParamDef d{std::move(name), Type::kChoice, index, 0, static_cast<double>(choices.size() - 1), std::move(doc), {}};
+  d.choices = std::move(choices);
+  return d;
 }
 
 std::string ParamDef::type_name() const {
@@ -26,6 +35,11 @@ std::string ParamDef::type_name() const {
     case Type::kBool: return "bool";
     case Type::kInt: return "int";
     case Type::kDouble: return "float";
+    case Type::kChoice: {
+      std::string out;
+      for (const auto& c : choices) out += (out.empty() ? "" : "|") + c;
+      return out;
+    }
   }
   return "?";
 }
@@ -33,9 +47,11 @@ std::string ParamDef::type_name() const {
 std::string ParamDef::format(double value) const {
   if (type == Type::kBool) return value != 0 ? "true" : "false";
   if (type == Type::kInt) return std::to_string(static_cast<int64_t>(value));
-  std::ostringstream s;
-  s << value;
-  return s.str();
+  if (type == Type::kChoice) return choices.at(static_cast<size_t>(value));
+  // Shortest text that reads back as the same double ("0.1", not "0.10000000000000001").
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 double ParamValues::get(const std::string& name, ParamDef::Type type) const {
@@ -52,6 +68,20 @@ int64_t ParamValues::get_int(const std::string& name) const {
   return static_cast<int64_t>(get(name, ParamDef::Type::kInt));
 }
 double ParamValues::get_double(const std::string& name) const { return get(name, ParamDef::Type::kDouble); }
+const std::string& ParamValues::get_choice(const std::string& name) const {
+  const double index = get(name, ParamDef::Type::kChoice);
+  for (const auto& d : defs_) {
+    if (d.name == name) return d.choices.at(static_cast<size_t>(index));
+  }
+  throw std::logic_error("parameter '" + name + "' is not declared");
+}
+
+std::string ParamValues::text(const std::string& name) const {
+  for (const auto& d : defs_) {
+    if (d.name == name) return d.format(values_.at(name));
+  }
+  throw std::logic_error("parameter '" + name + "' is not declared");
+}
 
 std::string ParamValues::describe() const {
   std::string out;
@@ -77,12 +107,28 @@ double parse_value(const std::string& owner, const ParamDef& def, const std::str
     if (text == "false" || text == "0") return 0;
     throw InputError(where + " is not a bool (use true or false)");
   }
+  if (def.type == ParamDef::Type::kChoice) {
+    const auto it = std::find(def.choices.begin(), def.choices.end(), text);
+    if (it != def.choices.end()) return static_cast<double>(it - def.choices.begin());
+    std::string msg = where + " is not one of " + def.type_name();
+    const std::string near = nearest_name(text, def.choices);
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+    throw InputError(msg);
+  }
   const char* begin = text.c_str();
   char* end = nullptr;
   errno = 0;
   double value = 0;
   if (def.type == ParamDef::Type::kInt) {
     long long v = std::strtoll(begin, &end, 10);
+    if (!text.empty() && *end != '\0' && errno == 0) {
+      // Integral values written as floats ("1e6", "2.0", as TOML configs write large counts).
+      const double d = std::strtod(begin, &end);
+      if (*end != '\0' || !std::isfinite(d) || d != std::floor(d) || std::fabs(d) > 9.0e15) {
+        throw InputError(where + " is not an integer");
+      }
+      v = static_cast<long long>(d);
+    }
     if (text.empty() || *end != '\0' || errno == ERANGE) throw InputError(where + " is not an integer");
     value = static_cast<double>(v);
   } else {

@@ -15,20 +15,23 @@
 namespace covey {
 
 struct ParamDef {
-  enum class Type { kBool, kInt, kDouble };
+  enum class Type { kBool, kInt, kDouble, kChoice };
   std::string name;
   Type type = Type::kInt;
   double default_value = 0;  // bools: 0 or 1
   double min = 0;            // inclusive range; ignored for bools
   double max = 0;
   std::string doc;
+  std::vector<std::string> choices;  // kChoice: the allowed words; the value is an index into them
 
   static ParamDef boolean(std::string name, bool def, std::string doc);
   static ParamDef integer(std::string name, int64_t def, int64_t min, int64_t max, std::string doc);
   static ParamDef real(std::string name, double def, double min, double max, std::string doc);
+  // One word out of a fixed list ("relu" or "tanh"); `def` must be one of `choices`.
+  static ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
 
   std::string type_name() const;
-  std::string format(double value) const;  // "true", "3", "0.5"
+  std::string format(double value) const;  // "true", "3", "0.5", "relu"
 };
 
 class ParamValues {
@@ -36,6 +39,10 @@ class ParamValues {
   bool get_bool(const std::string& name) const;
   int64_t get_int(const std::string& name) const;
   double get_double(const std::string& name) const;
+  const std::string& get_choice(const std::string& name) const;
+  const std::vector<ParamDef>& defs() const { return defs_; }
+  // The value formatted as it would be given ("3", "true", "relu").
+  std::string text(const std::string& name) const;
   // Every declared parameter with its resolved value, formatted ("N=3").
   std::string describe() const;
 

@@ -9,6 +9,7 @@
 // so env k's randomness depends only on (seed, k), never on thread count or scheduling.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace covey {
@@ -60,6 +61,11 @@ class FastRandom final : public RandomSource {
     return result;
   }
   double next_double() override { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+  // The generator's whole state, to save and restore it exactly (checkpoints).
+  std::array<uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::array<uint64_t, 4>& s) {
+    for (int i = 0; i < 4; ++i) s_[i] = s[i];
+  }
   // Lemire's multiply-shift with rejection: unbiased.
   int64_t integer_below(int64_t n) override {
     const uint64_t bound = static_cast<uint64_t>(n);

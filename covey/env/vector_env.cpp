@@ -4,7 +4,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "covey/core/error.h"
+#include "covey/core/json_fields.h"
 #include "covey/core/random.h"
 #include "covey/env/actions.h"
 
@@ -19,9 +22,11 @@ void copy_row(const std::vector<T>& from, std::vector<T>& to, int64_t row, int64
 
 }  // namespace
 
-VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads)
+VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads,
+                     SeedScheme scheme)
     : spec_(factory.spec()),
       strict_actions_(factory.strict_actions()),
+      scheme_(scheme),
       num_envs_(num_envs),
       seed_(seed),
       pool_(std::max(1, num_threads)) {
@@ -92,8 +97,12 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
   reset(seed);
 }
 
-void VectorEnv::reset(uint64_t seed) {
-  seed_ = seed;
+uint64_t VectorEnv::episode_seed(int64_t k, int64_t episode) const {
+  if (scheme_ == SeedScheme::kPerEpisode) return derive_seed(seed_, static_cast<uint64_t>(episode * num_envs_ + k));
+  return derive_seed(seed_, k, episode);
+}
+
+void VectorEnv::clear_step_outputs() {
   for (Group& b : groups_) {
     std::fill(b.reward.begin(), b.reward.end(), 0.0);
     std::fill(b.terminated.begin(), b.terminated.end(), 0);
@@ -104,10 +113,63 @@ void VectorEnv::reset(uint64_t seed) {
   std::fill(final_state_.begin(), final_state_.end(), 0.0f);
   std::fill(final_metrics_.begin(), final_metrics_.end(), 0.0);
   std::fill(episode_ended_.begin(), episode_ended_.end(), 0);
+}
+
+void VectorEnv::reset(uint64_t seed) {
+  seed_ = seed;
+  clear_step_outputs();
   std::fill(episode_.begin(), episode_.end(), 0);
   pool_.run(num_envs_, [this](int64_t begin, int64_t end) {
-    for (int64_t k = begin; k < end; ++k) envs_[k]->reset(derive_seed(seed_, k, 0), slots_[k]);
+    for (int64_t k = begin; k < end; ++k) envs_[k]->reset(episode_seed(k, 0), slots_[k]);
   });
+}
+
+nlohmann::json VectorEnv::save_state() const {
+  nlohmann::json envs = nlohmann::json::array();
+  for (const auto& env : envs_) envs.push_back(env->save_state());
+  return {{"env", spec_.name}, {"seed", seed_}, {"episode", episode_}, {"envs", std::move(envs)}};
+}
+
+void VectorEnv::load_state(const nlohmann::json& state) {
+  if (!state.is_object()) throw InputError("vector env state: must be a JSON object");
+  const auto& envs = json_field(state, "envs", "vector env state");
+  const auto& episodes = json_field(state, "episode", "vector env state");
+  const std::string name = json_string(json_field(state, "env", "vector env state"), "vector env state.env");
+  if (name != spec_.name) throw InputError("vector env state: env is '" + name + "', expected '" + spec_.name + "'");
+  if (!envs.is_array() || static_cast<int64_t>(envs.size()) != num_envs_ || !episodes.is_array() ||
+      static_cast<int64_t>(episodes.size()) != num_envs_) {
+    throw InputError("vector env state: 'envs' and 'episode' must be arrays of " + std::to_string(num_envs_) +
+                     " entries (one per env)");
+  }
+  std::vector<int64_t> episode(num_envs_);
+  for (int64_t k = 0; k < num_envs_; ++k) {
+    if (!episodes[k].is_number_integer() || episodes[k].get<int64_t>() < 0) {
+      throw InputError("vector env state: episode[" + std::to_string(k) + "] must be a non-negative integer");
+    }
+    episode[k] = episodes[k].get<int64_t>();
+  }
+  const auto& seed = json_field(state, "seed", "vector env state");
+  if (!seed.is_number_unsigned()) throw InputError("vector env state: 'seed' must be a non-negative integer");
+  // Validate every env's state on a scratch copy first, so a bad entry changes nothing.
+  {
+    auto scratch = envs_[0]->save_state();
+    for (int64_t k = 0; k < num_envs_; ++k) {
+      try {
+        envs_[0]->load_state(envs[k]);
+      } catch (const InputError& e) {
+        envs_[0]->load_state(scratch);
+        throw InputError("vector env state: envs[" + std::to_string(k) + "]: " + e.what());
+      }
+    }
+    envs_[0]->load_state(scratch);
+  }
+  seed_ = seed.get<uint64_t>();
+  episode_ = episode;
+  clear_step_outputs();
+  for (int64_t k = 0; k < num_envs_; ++k) {
+    envs_[k]->load_state(envs[k]);
+    envs_[k]->observe(slots_[k]);
+  }
 }
 
 void VectorEnv::validate() {
@@ -138,7 +200,7 @@ void VectorEnv::step_env(int64_t k) {
   envs_[k]->step(action_slots_[k], slots_[k]);
   if (episode_ended_[k]) {
     save_final(k);
-    envs_[k]->reset(derive_seed(seed_, k, ++episode_[k]), slots_[k]);
+    envs_[k]->reset(episode_seed(k, ++episode_[k]), slots_[k]);
   }
 }
 

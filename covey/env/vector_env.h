@@ -32,7 +32,9 @@
 //                              since obs already holds the next episode's start.
 //   else                    -> bootstrap from obs / state.
 // Seeding: env k's episode e (e = 0 at reset(), then 1, 2, ... at each auto-reset) starts from
-// derive_seed(seed, k, e) (covey/core/random.h). Nothing depends on the thread count: each env
+// derive_seed(seed, k, e) (covey/core/random.h) under SeedScheme::kPerEnv (training). Under
+// SeedScheme::kPerEpisode (evaluation) it is numbered j = e * B + k and starts from
+// derive_seed(seed, j), so episode j has the same start whatever B is. Nothing depends on the thread count: each env
 // is stepped by exactly one thread and writes only its own rows, so every buffer is bit-identical
 // for any num_threads.
 #pragma once
@@ -40,6 +42,8 @@
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "covey/core/thread_pool.h"
 #include "covey/env/env.h"
@@ -57,9 +61,12 @@ class VectorEnv {
     std::vector<float> box_actions;
   };
 
+  enum class SeedScheme { kPerEnv, kPerEpisode };
+
   // Makes num_envs >= 1 envs from the factory and resets them (episode 0 of each); num_threads
   // >= 1 counts the calling thread.
-  VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads = 1);
+  VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads = 1,
+            SeedScheme scheme = SeedScheme::kPerEnv);
 
   const EnvSpec& spec() const { return spec_; }
   int64_t num_envs() const { return num_envs_; }
@@ -84,6 +91,16 @@ class VectorEnv {
   const std::vector<uint8_t>& episode_ended() const { return episode_ended_; }
   // Episodes env k has started since the last reset() (1 after reset()).
   int64_t episodes_started(int64_t k) const { return episode_[k] + 1; }
+  // Under kPerEpisode: the number j of the episode env k is running now.
+  int64_t episode_number(int64_t k) const { return episode_[k] * num_envs_ + k; }
+
+  // Everything needed to continue exactly: the root seed, each env's episode counter and its
+  // saved state. load_state() validates it against this VectorEnv (same env, same count; each
+  // env's own load_state validates its state), restores every env and re-observes it, so the
+  // buffers hold what they held at save time (rewards, flags and final_* zeroed). On an
+  // InputError nothing has changed.
+  nlohmann::json save_state() const;
+  void load_state(const nlohmann::json& state);
 
   // Env k itself, for inspection (save_state); stepping it directly desynchronises the buffers.
   Env& env(int64_t k) { return *envs_[k]; }
@@ -93,9 +110,12 @@ class VectorEnv {
   void validate();
   void step_env(int64_t k);
   void save_final(int64_t k);
+  uint64_t episode_seed(int64_t k, int64_t episode) const;
+  void clear_step_outputs();
 
   EnvSpec spec_;
   bool strict_actions_;
+  SeedScheme scheme_;
   int64_t num_envs_;
   uint64_t seed_;
   ThreadPool pool_;

@@ -3,6 +3,7 @@
 
 #include "covey/env/registry.h"
 #include "covey/envs/mpe/register.h"
+#include "covey/envs/toy/toy_envs.h"
 
 namespace covey {
 
@@ -10,6 +11,7 @@ const std::vector<EnvEntry>& env_registry() {
   static const std::vector<EnvEntry> all = [] {
     std::vector<EnvEntry> entries;
     mpe::register_envs(entries);
+    toy::register_envs(entries);
     std::sort(entries.begin(), entries.end(), [](const EnvEntry& a, const EnvEntry& b) { return a.name < b.name; });
     return entries;
   }();

@@ -1,0 +1,122 @@
+// `covey bench train --config FILE [--set k=v ...] [--targets -18.9,-12.0] [--max-env-steps N]`:
+// the whole training loop's speed and its time to reach greedy-evaluation targets.
+//
+// Trains in a temporary run directory with evaluation every train.eval_every env-steps (default
+// here 100k, 200 episodes) and stops once the last target is reached or the budget is spent.
+// Reports env-steps/s of training (collection and updates; evaluation excluded) and, per target,
+// the training wall-clock seconds and env-steps at the first evaluation reaching it.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "apps/covey/commands.h"
+#include "covey/core/error.h"
+#include "covey/core/files.h"
+#include "covey/train/trainer.h"
+
+namespace covey::cli {
+
+namespace {
+
+struct BenchTrainOptions {
+  std::string config;
+  std::vector<std::string> set;
+  std::vector<double> targets = {-18.9, -12.0};
+  bool keep = false;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+void run(const BenchTrainOptions& o) {
+  if (o.targets.empty()) throw InputError("--targets needs at least one return");
+  std::vector<std::string> set = {"train.eval_every=100000", "train.eval_episodes=200", "train.final_eval_episodes=0"};
+  double last_target = o.targets[0];
+  for (double t : o.targets) last_target = std::max(last_target, t);
+  char stop[64];
+  std::snprintf(stop, sizeof stop, "train.stop_at_return=%.17g", last_target);
+  set.push_back(stop);
+  set.insert(set.end(), o.set.begin(), o.set.end());  // the user's overrides win
+  const train::RunConfig config = train::load_run_config(o.config, set);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("covey-bench-train-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  train::TrainOptions options;
+  options.run_dir = dir.string();
+  const train::TrainSummary summary = train::train(config, options);
+
+  std::ifstream in((dir / "metrics.csv").string());
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  std::vector<size_t> eval_columns;
+  size_t steps_col = 0, wall_col = 0;
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == "env_steps") steps_col = i;
+    if (header[i] == "wall_s") wall_col = i;
+    if (header[i].rfind("eval_return/", 0) == 0 &&
+        config.group_policy.at(header[i].substr(std::string("eval_return/").size())) == "learn") {
+      eval_columns.push_back(i);
+    }
+  }
+  std::vector<double> reached_s(o.targets.size(), NAN), reached_steps(o.targets.size(), NAN);
+  while (std::getline(in, line)) {
+    const auto row = split(line);
+    if (row.size() != header.size() || row[eval_columns[0]].empty()) continue;
+    double team = 0;
+    for (size_t c : eval_columns) team += std::stod(row[c]);
+    team /= static_cast<double>(eval_columns.size());
+    for (size_t t = 0; t < o.targets.size(); ++t) {
+      if (std::isnan(reached_s[t]) && team >= o.targets[t]) {
+        reached_s[t] = std::stod(row[wall_col]);
+        reached_steps[t] = std::stod(row[steps_col]);
+      }
+    }
+  }
+  std::printf("bench train: %s (%s on %s, %lld envs, %lld env threads)\n", o.config.c_str(), config.algo.c_str(),
+              config.env_name.c_str(), static_cast<long long>(config.env.get_int("num_envs")),
+              static_cast<long long>(config.env.get_int("threads")));
+  std::printf("  training: %lld env-steps in %.1f s = %.0f env-steps/s (evaluation %.1f s, not counted)\n",
+              static_cast<long long>(summary.env_steps), summary.train_seconds,
+              summary.train_seconds > 0 ? summary.env_steps / summary.train_seconds : 0.0, summary.eval_seconds);
+  for (size_t t = 0; t < o.targets.size(); ++t) {
+    if (std::isnan(reached_s[t])) {
+      std::printf("  target %.2f: not reached in %lld env-steps\n", o.targets[t], static_cast<long long>(summary.env_steps));
+    } else {
+      std::printf("  target %.2f: reached after %.1f s of training (%.0f env-steps)\n", o.targets[t], reached_s[t],
+                  reached_steps[t]);
+    }
+  }
+  if (o.keep) {
+    std::printf("  run kept in %s\n", dir.c_str());
+  } else {
+    std::filesystem::remove_all(dir);
+  }
+}
+
+}  // namespace
+
+void add_bench_train_command(CLI::App& bench) {
+  auto options = std::make_shared<BenchTrainOptions>();
+  CLI::App* command = bench.add_subcommand(
+      "train", "time the training loop (env-steps/s) and the training seconds until greedy evaluation reaches targets");
+  command->add_option("--config", options->config, "the run's TOML configuration")->required();
+  command->add_option("--set", options->set, "override a config key: section.key=value (repeatable)");
+  command->add_option("--targets", options->targets, "greedy-evaluation returns to time (team mean over learning groups)")
+      ->delimiter(',')->capture_default_str();
+  command->add_flag("--keep", options->keep, "keep the temporary run directory");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace covey::cli

@@ -1,0 +1,132 @@
+// `covey eval RUN_DIR|CHECKPOINT [...] [--episodes N] [--stochastic] [--seed S] [--num-envs E]
+// [--threads T] [--out FILE]`: greedy (or stochastic) evaluation of trained policies
+// (covey/eval/evaluate.h), written to eval.json.
+//
+// One target: the report for it, saved as <target>/eval.json unless --out says otherwise.
+// Several targets (runs of one config with different seeds): a report per run plus
+// "across_seeds", the mean over runs of each run's mean with a 95% Student-t interval over runs;
+// saved as ./eval.json unless --out says otherwise. The targets must share env, env parameters and
+// algorithm.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "apps/covey/cli_common.h"
+#include "apps/covey/commands.h"
+#include "apps/covey/learn/learn_common.h"
+#include "covey/core/error.h"
+#include "covey/core/files.h"
+#include "covey/eval/evaluate.h"
+#include "covey/eval/statistics.h"
+#include "covey/train/policy.h"
+
+namespace covey::cli {
+
+namespace {
+
+struct EvalCommandOptions {
+  std::vector<std::string> targets;
+  int64_t episodes = 1000;
+  bool stochastic = false;
+  uint64_t seed = 0;
+  int64_t num_envs = 200;
+  int threads = 1;
+  std::string out;
+};
+
+nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key, const char* std_key,
+                                    const char* ci_key) {
+  return {{mean_key, s.mean}, {std_key, s.std}, {ci_key, {s.ci95_low, s.ci95_high}}};
+}
+
+void run(const EvalCommandOptions& o) {
+  if (o.episodes < 1) throw InputError("--episodes must be at least 1, got " + std::to_string(o.episodes));
+  if (o.num_envs < 1) throw InputError("--num-envs must be at least 1, got " + std::to_string(o.num_envs));
+  if (o.threads < 1 || o.threads > 1024) throw InputError("--threads must be in [1, 1024], got " + std::to_string(o.threads));
+  eval::EvalOptions options;
+  options.episodes = o.episodes;
+  options.stochastic = o.stochastic;
+  options.seed = o.seed;
+  options.num_envs = o.num_envs;
+  options.threads = o.threads;
+
+  std::vector<nlohmann::ordered_json> reports;
+  std::string env_key;
+  for (const auto& target : o.targets) {
+    const auto policy = train::Policy::load(target);
+    const EnvFactory factory(policy.env_name(), policy.env_params());
+    std::string key = policy.env_name();
+    for (const auto& [k, v] : policy.env_params()) key += " " + k + "=" + v;
+    if (env_key.empty()) env_key = key;
+    if (key != env_key) {
+      throw InputError("eval: " + target + " was trained on '" + key + "', the first target on '" + env_key +
+                       "': targets must share one configuration");
+    }
+    auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), options), options);
+    report["checkpoint"] = policy.checkpoint();
+    report["env_steps"] = policy.env_steps();
+    reports.push_back(std::move(report));
+  }
+
+  nlohmann::ordered_json out;
+  std::string path = o.out;
+  if (reports.size() == 1) {
+    out = reports[0];
+    if (path.empty()) path = (std::filesystem::path(o.targets[0]) / "eval.json").string();
+    print_eval_summary(out);
+  } else {
+    out["env"] = reports[0]["env"];
+    out["episodes"] = o.episodes;
+    out["seed"] = o.seed;
+    out["stochastic"] = o.stochastic;
+    nlohmann::ordered_json across;
+    across["runs"] = reports.size();
+    across["groups"] = nlohmann::ordered_json::object();
+    for (const auto& [group, _] : reports[0]["groups"].items()) {
+      std::vector<double> means;
+      for (const auto& r : reports) means.push_back(r["groups"][group]["return_mean"].get<double>());
+      across["groups"][group] = summary_json(eval::summarize(means), "return_mean", "return_std", "return_ci95");
+    }
+    across["metrics"] = nlohmann::ordered_json::object();
+    for (const auto& [metric, _] : reports[0]["metrics"].items()) {
+      std::vector<double> means;
+      for (const auto& r : reports) means.push_back(r["metrics"][metric]["mean"].get<double>());
+      across["metrics"][metric] = summary_json(eval::summarize(means), "mean", "std", "ci95");
+    }
+    out["across_seeds"] = across;
+    out["runs"] = reports;
+    out["return_definition"] = eval::kReturnDefinition;
+    if (path.empty()) path = "eval.json";
+    for (const auto& r : reports) {
+      std::printf("%s\n", r["checkpoint"].get<std::string>().c_str());
+      print_eval_summary(r);
+    }
+    std::printf("across %zu runs (mean of run means, 95%% CI over runs):\n", reports.size());
+    for (const auto& [group, s] : across["groups"].items()) {
+      std::printf("  %-16s return %10.4f  95%% CI [%.4f, %.4f]\n", group.c_str(), s["return_mean"].get<double>(),
+                  s["return_ci95"][0].get<double>(), s["return_ci95"][1].get<double>());
+    }
+  }
+  write_file_atomically(path, out.dump(2) + "\n");
+  std::printf("saved %s\n", path.c_str());
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto options = std::make_shared<EvalCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json");
+  command->add_option("targets", options->targets, "run directories or checkpoint directories")->required();
+  command->add_option("--episodes", options->episodes, "episodes per target")->capture_default_str();
+  command->add_flag("--stochastic", options->stochastic, "sample actions instead of taking the greedy one");
+  command->add_option("--seed", options->seed, "evaluation seed: episode j starts from (seed, j)")
+      ->check(non_negative_seed())->capture_default_str();
+  command->add_option("--num-envs", options->num_envs, "envs stepped together")->capture_default_str();
+  command->add_option("--threads", options->threads, "env threads")->capture_default_str();
+  command->add_option("--out", options->out, "where to write the report (default: TARGET/eval.json, or ./eval.json "
+                                             "for several targets)");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace covey::cli

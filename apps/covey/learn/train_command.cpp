@@ -1,0 +1,68 @@
+// `covey train CONFIG.toml [--set section.key=value ...] [--run-dir DIR]` and
+// `covey train --resume RUN_DIR [--set train.key=value ...]`: trains (covey/train/trainer.h),
+// then prints the run directory and the final evaluation.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "apps/covey/commands.h"
+#include "apps/covey/learn/learn_common.h"
+#include "covey/core/error.h"
+#include "covey/train/trainer.h"
+
+namespace covey::cli {
+
+namespace {
+
+struct TrainCommandOptions {
+  std::string config;
+  std::vector<std::string> set;
+  std::string run_dir;
+  std::string resume;
+  bool quiet = false;
+};
+
+void run(const TrainCommandOptions& o) {
+  if (o.config.empty() == o.resume.empty()) {
+    throw InputError("give either CONFIG (a new run) or --resume RUN_DIR (continue one), not both or neither");
+  }
+  if (!o.resume.empty() && !o.run_dir.empty()) throw InputError("--run-dir cannot be combined with --resume");
+  train::RunConfig config = o.resume.empty() ? train::load_run_config(o.config, o.set)
+                                             : train::load_resume_config(o.resume, o.set);
+  train::TrainOptions options;
+  options.run_dir = o.resume.empty() ? o.run_dir : o.resume;
+  options.resume = !o.resume.empty();
+  if (!o.quiet) {
+    options.progress = &std::cerr;
+    options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
+  }
+  const train::TrainSummary summary = train::train(config, options);
+  std::printf("run: %s\n", summary.run_dir.c_str());
+  std::printf("env steps: %lld (stopped: %s), training %.1f s, evaluation %.1f s\n",
+              static_cast<long long>(summary.env_steps), summary.stop_reason.c_str(), summary.train_seconds,
+              summary.eval_seconds);
+  if (!summary.final_eval.is_null()) {
+    print_eval_summary(summary.final_eval);
+    std::printf("evaluation saved in %s/eval.json\n", summary.run_dir.c_str());
+  }
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto options = std::make_shared<TrainCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "train",
+      "train agents from a TOML config; writes runs/<name>-<time>/ (config.toml, metrics.csv, checkpoints/, "
+      "eval.json)");
+  command->add_option("config", options->config, "the run's TOML configuration (see configs/)");
+  command->add_option("--set", options->set, "override a config key: section.key=value (repeatable)");
+  command->add_option("--run-dir", options->run_dir, "write the run here instead of runs/<name>-<time>/");
+  command->add_option("--resume", options->resume, "continue the run in this directory from its newest checkpoint");
+  command->add_flag("--quiet", options->quiet, "no progress output");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace covey::cli

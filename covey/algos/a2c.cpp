@@ -1,0 +1,165 @@
+// Advantage actor-critic for agent groups, as EPyMARL defines it (uoe-agents/epymarl,
+// src/learners/actor_critic_learner.py; configs src/config/algs/ia2c.yaml and maa2c.yaml):
+// IA2C's critic reads each agent's observation, MAA2C's ("central V") reads the global state.
+//
+// One update, top to bottom (one gradient step each for critic and actor per batch):
+//  1. Rewards standardised by their running mean and std (standardise_rewards: True).
+//  2. n-step targets from a target critic: G_t = sum_{k<n} gamma^k r_{t+k} + gamma^n V'(s_{t+n}),
+//     the window stopping early at an episode's end (no bootstrap after a termination, the
+//     final observation's value after a truncation) or at the end of the rollout.
+//  3. Critic: mean squared error (G_t - V(s_t))^2 over active agent-steps; one Adam step.
+//  4. Actor: advantages A_t = G_t - V(s_t) from the critic before its step (as the reference
+//     does), loss -mean(A_t log pi(a_t|o_t) + entropy_coef * H(pi(.|o_t))); one Adam step.
+//  5. Target critic: Polyak average with tau = target_update (IA2C: 0.01) when it is <= 1, else
+//     a hard copy every target_update updates (MAA2C: 200).
+// Both gradient steps clip the gradient norm at max_grad_norm (EPyMARL grad_norm_clip 10).
+#include <cmath>
+
+#include "covey/algos/a2c.h"
+#include "covey/train/advantages.h"
+
+namespace covey::algos {
+
+std::vector<ParamDef> a2c_params(double entropy_coef, double target_update) {
+  return {
+      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "actor and critic learning rate (EPyMARL lr 5e-4)"),
+      ParamDef::real("critic_lr", 5e-4, 1e-7, 1.0, "critic learning rate (EPyMARL uses lr for both)"),
+      ParamDef::real("adam_eps", 1e-8, 1e-12, 1.0, "Adam epsilon (EPyMARL: PyTorch's default 1e-8)"),
+      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (EPyMARL default.yaml gamma 0.99)"),
+      ParamDef::integer("n_steps", 5, 1, 10000, "n of the n-step targets (EPyMARL q_nstep 5)"),
+      ParamDef::integer("rollout_steps", 25, 1, 100000,
+                        "steps collected per env before each update (EPyMARL trains on whole episodes, "
+                        "batch_size 10 from 10 parallel envs: 25 steps is one MPE episode)"),
+      ParamDef::real("entropy_coef", entropy_coef, 0.0, 10.0,
+                     "entropy bonus weight (EPyMARL: ia2c 0.001, maa2c 0.01)"),
+      ParamDef::real("target_update", target_update, 0.0, 1e9,
+                     "target critic: Polyak tau when <= 1, else hard copy every N updates (EPyMARL "
+                     "target_update_interval_or_tau: ia2c 0.01, maa2c 200)"),
+      ParamDef::real("max_grad_norm", 10.0, 0.0, 1e9, "gradient norm clip, 0 = off (EPyMARL grad_norm_clip 10)"),
+      ParamDef::choice("reward_norm", "standardise", {"none", "standardise", "scale"},
+                       "reward normalisation (EPyMARL standardise_rewards: True)"),
+  };
+}
+
+namespace {
+
+class A2c final : public OnPolicyLearner {
+ public:
+  explicit A2c(const LearnerSetup& setup, bool centralised) : OnPolicyLearner(setup, centralised) {
+    const auto& p = setup.params;
+    for (size_t i = 0; i < models_.size(); ++i) {
+      auto& m = models_[i];
+      actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+          m->actor_parameters(), torch::optim::AdamOptions(p.get_double("lr")).eps(p.get_double("adam_eps"))));
+      critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+          m->critic_parameters(),
+          torch::optim::AdamOptions(p.get_double("critic_lr")).eps(p.get_double("adam_eps"))));
+      targets_.push_back(extra_.register_module("target_critic/" + group_name(i), nn::Mlp(m->critic()->options())));
+      targets_.back()->to(setup.device);
+      copy_into_target(i, 1.0);
+    }
+    updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
+  }
+
+  int64_t rollout_steps() const override { return setup_.params.get_int("rollout_steps"); }
+
+  std::vector<std::string> stat_names() const override {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < models_.size(); ++i) {
+      for (const char* s : {"policy_loss", "value_loss", "entropy", "actor_grad_norm", "critic_grad_norm"}) {
+        names.push_back(std::string(s) + "/" + group_name(i));
+      }
+    }
+    return names;
+  }
+
+  std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) override {
+    std::map<std::string, double> stats;
+    updates_ += 1;
+    for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
+    return stats;
+  }
+
+ private:
+  // Target-critic values for a [T', B, A, cin] input, as [T', B, A].
+  torch::Tensor target_values(size_t i, const torch::Tensor& critic_in) {
+    const auto shape = critic_in.sizes();
+    auto flat = critic_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
+    auto out = models_[i]->from_copies(targets_[i]->forward(models_[i]->to_copies(flat)), flat.size(0), flat.size(1));
+    return out.reshape({shape[0], shape[1], shape[2]});
+  }
+
+  void copy_into_target(size_t i, double tau) {
+    torch::NoGradGuard no_grad;
+    auto source = models_[i]->critic()->parameters();
+    auto target = targets_[i]->parameters();
+    for (size_t k = 0; k < source.size(); ++k) target[k].mul_(1.0 - tau).add_(source[k] * tau);
+  }
+
+  void update_group(size_t i, train::GroupRollout& r, std::map<std::string, double>& stats) {
+    const auto& p = setup_.params;
+    auto& model = models_[i];
+    const int64_t steps = r.steps();
+
+    torch::Tensor targets;
+    {
+      torch::NoGradGuard no_grad;
+      auto rewards = normalized_rewards(i, r);
+      auto next_values = train::bootstrap_values(target_values(i, r.critic_in), target_values(i, r.final_critic_in),
+                                                 r.continues, r.truncated);
+      targets = train::n_step_returns(rewards, next_values, r.continues, p.get_double("gamma"), p.get_int("n_steps"));
+    }
+
+    // Critic step.
+    auto values = critic_values(model, r.critic_in.slice(0, 0, steps));
+    auto td = targets - values;
+    auto value_loss = masked_mean(td * td, r.active);
+    critic_optimizers_[i]->zero_grad();
+    value_loss.backward();
+    const double critic_norm = clip_gradients(model->critic_parameters(), p.get_double("max_grad_norm"));
+    critic_optimizers_[i]->step();
+
+    // Actor step, with the advantages of the critic before its step.
+    auto advantages = td.detach();
+    const auto shape = r.actor_in.sizes();
+    auto flat_in = r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
+    auto flat_mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1})
+                                             : torch::Tensor();
+    auto dist = model->policy(flat_in, flat_mask);
+    auto flat_actions = r.actions.reshape(r.actions.dim() == 3 ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
+                                                               : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
+    auto log_probs = dist.log_prob(flat_actions).reshape({shape[0], shape[1], shape[2]});
+    auto entropy = dist.entropy().reshape({shape[0], shape[1], shape[2]});
+    auto policy_loss = -masked_mean(advantages * log_probs, r.active);
+    auto mean_entropy = masked_mean(entropy, r.active);
+    actor_optimizers_[i]->zero_grad();
+    (policy_loss - p.get_double("entropy_coef") * mean_entropy).backward();
+    const double actor_norm = clip_gradients(model->actor_parameters(), p.get_double("max_grad_norm"));
+    actor_optimizers_[i]->step();
+
+    const double target_update = p.get_double("target_update");
+    if (target_update <= 1.0) {
+      copy_into_target(i, target_update);
+    } else if (updates_.item<int64_t>() % static_cast<int64_t>(target_update) == 0) {
+      copy_into_target(i, 1.0);
+    }
+
+    const std::string g = "/" + group_name(i);
+    stats["policy_loss" + g] = policy_loss.item<double>();
+    stats["value_loss" + g] = value_loss.item<double>();
+    stats["entropy" + g] = mean_entropy.item<double>();
+    stats["actor_grad_norm" + g] = actor_norm;
+    stats["critic_grad_norm" + g] = critic_norm;
+  }
+
+  std::vector<nn::Mlp> targets_;
+  torch::Tensor updates_;
+};
+
+}  // namespace
+
+std::unique_ptr<OnPolicyLearner> make_a2c(const LearnerSetup& setup, bool centralised_critic) {
+  return std::make_unique<A2c>(setup, centralised_critic);
+}
+
+}  // namespace covey::algos

@@ -1,0 +1,106 @@
+#include "covey/algos/on_policy.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "covey/core/error.h"
+
+namespace covey::algos {
+
+OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, bool centralised_critic) : setup_(setup) {
+  for (int g : setup.learning_groups) {
+    const AgentGroup& group = setup.spec.groups[g];
+    nn::ActorCriticOptions o = setup.model;
+    o.num_agents = group.num_agents();
+    o.obs_size = group.obs_size();
+    o.state_size = setup.spec.state_size();
+    o.action_space = group.action_space;
+    o.centralised_critic = centralised_critic;
+    models_.push_back(nn::GroupActorCritic(o));
+    models_.back()->to(setup.device);
+  }
+  const std::string reward_norm = setup.params.get_choice("reward_norm");
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const int64_t agents = setup.spec.groups[setup.learning_groups[i]].num_agents();
+    if (reward_norm == "standardise") {
+      reward_stats_.push_back(extra_.register_module("reward_stats/" + group_name(i),
+                                                     nn::RunningMeanStd(std::vector<int64_t>{})));
+    } else if (reward_norm == "scale") {
+      return_scalers_.push_back(extra_.register_module(
+          "return_scaler/" + group_name(i),
+          nn::ReturnScaler(std::vector<int64_t>{setup.num_envs, agents}, setup.params.get_double("gamma"))));
+    }
+  }
+  extra_.to(setup.device);
+}
+
+torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const train::GroupRollout& rollout) {
+  torch::NoGradGuard no_grad;
+  if (!reward_stats_.empty()) {
+    auto& stats = reward_stats_[i];
+    stats->update(rollout.rewards.masked_select(rollout.active.gt(0)));
+    return ((rollout.rewards.to(torch::kFloat64) - stats->mean()) / torch::sqrt(stats->var() + 1e-8))
+        .to(torch::kFloat32);
+  }
+  if (!return_scalers_.empty()) {
+    auto out = torch::empty_like(rollout.rewards);
+    for (int64_t t = 0; t < rollout.steps(); ++t) {
+      out[t].copy_(return_scalers_[i]->scale(rollout.rewards[t], 1.0 - rollout.continues[t]));
+    }
+    return out;
+  }
+  return rollout.rewards;
+}
+
+torch::Tensor OnPolicyLearner::critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in) {
+  const auto shape = critic_in.sizes();
+  auto flat = critic_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
+  return model->value(flat).reshape({shape[0], shape[1], shape[2]});
+}
+
+void OnPolicyLearner::save(torch::serialize::OutputArchive& archive) {
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const std::string name = group_name(i);
+    torch::serialize::OutputArchive model, actor_opt, critic_opt;
+    models_[i]->save(model);
+    actor_optimizers_[i]->save(actor_opt);
+    critic_optimizers_[i]->save(critic_opt);
+    archive.write("model/" + name, model);
+    archive.write("actor_optimizer/" + name, actor_opt);
+    archive.write("critic_optimizer/" + name, critic_opt);
+  }
+  torch::serialize::OutputArchive extra;
+  extra_.save(extra);
+  archive.write("learner_state", extra);
+}
+
+void OnPolicyLearner::load(torch::serialize::InputArchive& archive) {
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const std::string name = group_name(i);
+    torch::serialize::InputArchive model, actor_opt, critic_opt;
+    archive.read("model/" + name, model);
+    archive.read("actor_optimizer/" + name, actor_opt);
+    archive.read("critic_optimizer/" + name, critic_opt);
+    models_[i]->load(model);
+    actor_optimizers_[i]->load(actor_opt);
+    critic_optimizers_[i]->load(critic_opt);
+  }
+  torch::serialize::InputArchive extra;
+  archive.read("learner_state", extra);
+  extra_.load(extra);
+}
+
+double OnPolicyLearner::clip_gradients(const std::vector<torch::Tensor>& params, double max_norm) {
+  if (max_norm > 0) return torch::nn::utils::clip_grad_norm_(params, max_norm);
+  double sum = 0;
+  for (const auto& p : params) {
+    if (p.grad().defined()) sum += p.grad().pow(2).sum().item<double>();
+  }
+  return std::sqrt(sum);
+}
+
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask) {
+  return (x * mask).sum() / mask.sum().clamp_min(1.0);
+}
+
+}  // namespace covey::algos

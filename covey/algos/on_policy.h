@@ -1,0 +1,92 @@
+// The on-policy actor-critic family (IPPO, MAPPO, IA2C, MAA2C) as the trainer sees it.
+//
+// OnPolicyLearner owns, for every learning group, a GroupActorCritic and its actor and critic
+// optimisers (Adam). The trainer collects `rollout_steps()` steps into GroupRollouts with the
+// models as they are, then calls update() once; update() returns the statistics named by
+// stat_names() (losses, entropy, gradient norms), averaged over its gradient steps.
+//
+// Each algorithm is one file (ppo.cpp, a2c.cpp) holding its hyperparameters (ParamDefs with the
+// reference defaults and their sources) and its update, readable top to bottom.
+//
+// save()/load() write and read every tensor the learner owns (networks, normalisers, optimiser
+// moments, step counters) into a torch archive, so a resumed run continues the same run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "covey/core/params.h"
+#include "covey/env/spec.h"
+#include "covey/nn/actor_critic.h"
+#include "covey/train/rollout.h"
+
+namespace covey::algos {
+
+struct LearnerSetup {
+  EnvSpec spec;
+  std::vector<int> learning_groups;           // spec group indices, ascending
+  nn::ActorCriticOptions model;               // sizes and spaces are filled per group
+  ParamValues params;                         // the algorithm's own, resolved
+  torch::Device device = torch::kCPU;
+  int64_t num_envs = 1;
+};
+
+class OnPolicyLearner {
+ public:
+  explicit OnPolicyLearner(const LearnerSetup& setup, bool centralised_critic);
+  virtual ~OnPolicyLearner() = default;
+
+  virtual int64_t rollout_steps() const = 0;
+  virtual std::vector<std::string> stat_names() const = 0;  // per learning group: "<stat>/<group>"
+  virtual std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) = 0;
+
+  const std::vector<int>& learning_groups() const { return setup_.learning_groups; }
+  nn::GroupActorCritic& model(size_t i) { return models_[i]; }  // i-th learning group
+  size_t num_models() const { return models_.size(); }
+
+  void save(torch::serialize::OutputArchive& archive);
+  void load(torch::serialize::InputArchive& archive);
+
+ protected:
+  // Every tensor update() keeps between calls besides the models and optimisers (target
+  // critics, reward normalisers) lives in this module, so save()/load() cover it.
+  torch::nn::Module& extra_state() { return extra_; }
+  const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
+  // The rollout's rewards as the losses use them, by the `reward_norm` parameter: "none",
+  // "standardise" (EPyMARL's standardise_rewards: (r - mean) / std over every reward seen) or
+  // "scale" (r / std of the running discounted return per env and agent).
+  torch::Tensor normalized_rewards(size_t i, const train::GroupRollout& rollout);
+  // Critic outputs for a [T', B, A, cin] input, as [T', B, A].
+  torch::Tensor critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in);
+  // Clips the gradient norm of `params` to max_norm (0: no clipping) and returns the norm before.
+  static double clip_gradients(const std::vector<torch::Tensor>& params, double max_norm);
+
+  LearnerSetup setup_;
+  std::vector<nn::GroupActorCritic> models_;
+  std::vector<std::unique_ptr<torch::optim::Adam>> actor_optimizers_, critic_optimizers_;
+  torch::nn::Module extra_;
+  std::vector<nn::RunningMeanStd> reward_stats_;
+  std::vector<nn::ReturnScaler> return_scalers_;
+};
+
+struct AlgorithmEntry {
+  std::string name;
+  std::string summary;
+  bool centralised_critic;
+  std::vector<ParamDef> params;
+  std::function<std::unique_ptr<OnPolicyLearner>(const LearnerSetup&)> make;
+};
+
+// ippo, mappo, ia2c, maa2c, sorted by name.
+const std::vector<AlgorithmEntry>& algorithm_registry();
+// Mean of x over the entries where mask is 1 (mask is 0/1 float, broadcastable to x).
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask);
+const AlgorithmEntry& find_algorithm(const std::string& name);  // InputError listing the valid ones
+
+}  // namespace covey::algos

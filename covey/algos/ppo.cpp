@@ -1,0 +1,215 @@
+// PPO for agent groups: IPPO (each agent's critic reads its own observation) and MAPPO (the critic
+// reads the global state), Yu et al. 2022, "The Surprising Effectiveness of PPO in Cooperative
+// Multi-Agent Games". Defaults follow the reference code, marlbenchmark/on-policy
+// (onpolicy/config.py and algorithms/r_mappo/r_mappo.py); where covey departs, the ParamDef says so.
+//
+// One update, top to bottom:
+//  1. Values of every collected step and of the step after the last (critic_in[T]), and of the
+//     final observation of each truncated episode, under the critic as it is (no gradient).
+//  2. GAE(lambda) advantages; value targets (returns) = advantages + values. Termination stops
+//     the bootstrap, truncation bootstraps from the final observation (covey/train/advantages.h).
+//  3. Advantages standardised over the active agent-steps of the batch.
+//  4. `epochs` passes over the batch in `minibatches` random minibatches of rows. Per minibatch:
+//     clipped surrogate  L_pi = -mean(min(rho * A, clip(rho, 1 - eps, 1 + eps) * A)),
+//     entropy bonus      L_pi -= entropy_coef * mean(H),
+//     value loss         max(huber(R - V), huber(R - V_clipped)), V_clipped = V_old +
+//                        clip(V - V_old, -eps, eps), on ValueNorm-normalised returns,
+//     each mean taken over active agent-steps; actor and critic are separate networks with
+//     separate Adam optimisers, each gradient clipped to max_grad_norm.
+#include <cmath>
+
+#include "covey/algos/on_policy.h"
+#include "covey/algos/ppo.h"
+#include "covey/train/advantages.h"
+
+namespace covey::algos {
+
+std::vector<ParamDef> ppo_params(int64_t default_rollout_steps) {
+  return {
+      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "actor learning rate (on-policy config.py: lr 5e-4)"),
+      ParamDef::real("critic_lr", 5e-4, 1e-7, 1.0, "critic learning rate (config.py: critic_lr 5e-4)"),
+      ParamDef::real("adam_eps", 1e-5, 1e-12, 1.0, "Adam epsilon (config.py: opti_eps 1e-5)"),
+      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (config.py: gamma 0.99)"),
+      ParamDef::real("gae_lambda", 0.95, 0.0, 1.0, "GAE lambda (config.py: gae_lambda 0.95)"),
+      ParamDef::integer("rollout_steps", default_rollout_steps, 1, 100000,
+                        "steps collected per env before each update (config.py: episode_length 200; "
+                        "the MPE scripts use 25)"),
+      ParamDef::integer("epochs", 15, 1, 1000, "passes over each batch (config.py: ppo_epoch 15)"),
+      ParamDef::integer("minibatches", 1, 1, 100000, "minibatches per pass (config.py: num_mini_batch 1)"),
+      ParamDef::real("clip", 0.2, 0.0, 10.0, "surrogate and value clip range (config.py: clip_param 0.2)"),
+      ParamDef::real("entropy_coef", 0.01, 0.0, 10.0, "entropy bonus weight (config.py: entropy_coef 0.01)"),
+      ParamDef::real("value_coef", 1.0, 0.0, 100.0, "value loss weight (config.py: value_loss_coef 1)"),
+      ParamDef::real("max_grad_norm", 10.0, 0.0, 1e9, "gradient norm clip, 0 = off (config.py: max_grad_norm 10)"),
+      ParamDef::boolean("clip_value", true, "clipped value loss (config.py: use_clipped_value_loss True)"),
+      ParamDef::real("huber_delta", 10.0, 0.0, 1e9,
+                     "Huber loss delta for the value loss, 0 = squared error (config.py: huber_delta 10; "
+                     "covey's Huber is symmetric, the reference's ignores errors below -delta)"),
+      ParamDef::boolean("value_norm", true, "ValueNorm on the critic's targets (config.py: use_valuenorm True)"),
+      ParamDef::boolean("normalize_advantages", true, "standardise advantages per batch (r_mappo.py does)"),
+      ParamDef::choice("reward_norm", "none", {"none", "standardise", "scale"},
+                       "reward normalisation (the reference has none)"),
+  };
+}
+
+namespace {
+
+torch::Tensor huber_or_square(const torch::Tensor& error, double delta) {
+  if (delta <= 0) return 0.5 * error * error;
+  const auto abs = error.abs();
+  return torch::where(abs <= delta, 0.5 * error * error, delta * (abs - 0.5 * delta));
+}
+
+}  // namespace
+
+PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs, const torch::Tensor& advantages,
+                 const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
+                 const torch::Tensor& active, double clip, double huber_delta, bool clip_value) {
+  auto ratio = torch::exp(log_probs - old_log_probs);
+  auto surrogate = torch::min(ratio * advantages, torch::clamp(ratio, 1.0 - clip, 1.0 + clip) * advantages);
+  auto value_rows = huber_or_square(targets - values, huber_delta);
+  if (clip_value) {
+    auto clipped = old_values + (values - old_values).clamp(-clip, clip);
+    value_rows = torch::max(value_rows, huber_or_square(targets - clipped, huber_delta));
+  }
+  return {-masked_mean(surrogate, active), masked_mean(value_rows, active)};
+}
+
+namespace {
+
+class Ppo final : public OnPolicyLearner {
+ public:
+  explicit Ppo(const LearnerSetup& setup, bool centralised) : OnPolicyLearner(setup, centralised) {
+    const auto& p = setup.params;
+    for (auto& m : models_) {
+      actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+          m->actor_parameters(), torch::optim::AdamOptions(p.get_double("lr")).eps(p.get_double("adam_eps"))));
+      critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+          m->critic_parameters(),
+          torch::optim::AdamOptions(p.get_double("critic_lr")).eps(p.get_double("adam_eps"))));
+    }
+  }
+
+  int64_t rollout_steps() const override { return setup_.params.get_int("rollout_steps"); }
+
+  std::vector<std::string> stat_names() const override {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < models_.size(); ++i) {
+      for (const char* s : {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
+                            "actor_grad_norm", "critic_grad_norm"}) {
+        names.push_back(std::string(s) + "/" + group_name(i));
+      }
+    }
+    return names;
+  }
+
+  std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) override {
+    std::map<std::string, double> stats;
+    for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
+    return stats;
+  }
+
+ private:
+  void update_group(size_t i, train::GroupRollout& r, std::map<std::string, double>& stats) {
+    const auto& p = setup_.params;
+    auto& model = models_[i];
+    const int64_t steps = r.steps();
+    const double clip = p.get_double("clip");
+
+    // 1-3: values, advantages, returns.
+    torch::Tensor old_values_out, advantages, returns;
+    {
+      torch::NoGradGuard no_grad;
+      auto values_out = critic_values(model, r.critic_in);  // [T + 1, B, A]
+      auto values = model->values(values_out);
+      auto final_values = model->values(critic_values(model, r.final_critic_in));
+      auto rewards = normalized_rewards(i, r);
+      auto next_values = train::bootstrap_values(values, final_values, r.continues, r.truncated);
+      auto current = values.slice(0, 0, steps);
+      advantages = train::gae_advantages(rewards, current, next_values, r.continues, p.get_double("gamma"),
+                                         p.get_double("gae_lambda"));
+      returns = advantages + current;
+      old_values_out = values_out.slice(0, 0, steps);
+      if (p.get_bool("normalize_advantages")) {
+        auto active = r.active.gt(0);
+        auto selected = advantages.masked_select(active);
+        if (selected.numel() > 1) {
+          advantages = (advantages - selected.mean()) / (selected.std() + 1e-5);
+        }
+      }
+    }
+
+    // 4: epochs of minibatches over rows.
+    auto actor_in = model->as_rows(r.actor_in);
+    auto critic_in = model->as_rows(r.critic_in.slice(0, 0, steps));
+    auto actions = model->as_rows(r.actions);
+    auto mask = r.action_mask.defined() ? model->as_rows(r.action_mask) : torch::Tensor();
+    auto old_log_probs = model->as_rows(r.log_probs);
+    auto adv = model->as_rows(advantages);
+    auto ret = model->as_rows(returns);
+    auto old_v = model->as_rows(old_values_out);
+    auto active = model->as_rows(r.active);
+    const int64_t rows = actor_in.size(0);
+    const int64_t minibatches = std::min<int64_t>(p.get_int("minibatches"), rows);
+
+    double sums[7] = {0, 0, 0, 0, 0, 0, 0};
+    int64_t count = 0;
+    for (int64_t epoch = 0; epoch < p.get_int("epochs"); ++epoch) {
+      auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
+      for (int64_t m = 0; m < minibatches; ++m) {
+        auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
+        auto mb_active = active.index_select(0, idx);
+        auto dist = model->policy(actor_in.index_select(0, idx),
+                                  mask.defined() ? mask.index_select(0, idx) : torch::Tensor());
+        auto log_probs = dist.log_prob(actions.index_select(0, idx));
+        auto mb_old = old_log_probs.index_select(0, idx);
+        auto entropy = masked_mean(dist.entropy(), mb_active);
+
+        auto values = model->value(critic_in.index_select(0, idx));
+        auto mb_old_v = old_v.index_select(0, idx);
+        auto mb_ret = ret.index_select(0, idx);
+        torch::Tensor target = mb_ret;
+        if (model->options().value_norm) {
+          model->value_norm()->update(mb_ret);
+          target = model->value_norm()->normalize(mb_ret);
+        }
+        const PpoLoss loss = ppo_loss(log_probs, mb_old, adv.index_select(0, idx), values, mb_old_v, target, mb_active,
+                                      clip, p.get_double("huber_delta"), p.get_bool("clip_value"));
+        const auto& policy_loss = loss.policy;
+        const auto& value_loss = loss.value;
+
+        actor_optimizers_[i]->zero_grad();
+        (policy_loss - p.get_double("entropy_coef") * entropy).backward();
+        const double actor_norm = clip_gradients(model->actor_parameters(), p.get_double("max_grad_norm"));
+        actor_optimizers_[i]->step();
+
+        critic_optimizers_[i]->zero_grad();
+        (p.get_double("value_coef") * value_loss).backward();
+        const double critic_norm = clip_gradients(model->critic_parameters(), p.get_double("max_grad_norm"));
+        critic_optimizers_[i]->step();
+
+        torch::NoGradGuard no_grad;
+        auto log_ratio = log_probs - mb_old;
+        auto ratio = torch::exp(log_ratio);
+        sums[0] += policy_loss.item<double>();
+        sums[1] += value_loss.item<double>();
+        sums[2] += entropy.item<double>();
+        sums[3] += masked_mean((ratio - 1.0) - log_ratio, mb_active).item<double>();  // KL estimate k3
+        sums[4] += masked_mean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mb_active).item<double>();
+        sums[5] += actor_norm;
+        sums[6] += critic_norm;
+        ++count;
+      }
+    }
+    const char* names[7] = {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
+                            "actor_grad_norm", "critic_grad_norm"};
+    for (int s = 0; s < 7; ++s) stats[std::string(names[s]) + "/" + group_name(i)] = sums[s] / count;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<OnPolicyLearner> make_ppo(const LearnerSetup& setup, bool centralised_critic) {
+  return std::make_unique<Ppo>(setup, centralised_critic);
+}
+
+}  // namespace covey::algos

@@ -1,0 +1,169 @@
+#include "covey/envs/toy/toy_envs.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+
+namespace covey::toy {
+
+namespace {
+
+AgentGroup agent_group(int64_t agents, int64_t obs_size, Space actions) {
+  AgentGroup g;
+  g.name = "agent";
+  for (int64_t i = 0; i < agents; ++i) g.agents.push_back("agent_" + std::to_string(i));
+  g.obs_shape = {obs_size};
+  g.action_space = std::move(actions);
+  return g;
+}
+
+class Bandit final : public Env {
+ public:
+  explicit Bandit(const ParamValues& p)
+      : agents_(p.get_int("agents")),
+        arms_(p.get_int("arms")),
+        best_(p.get_int("best_arm")),
+        continuous_(p.get_bool("continuous_actions")) {
+    if (best_ >= arms_) {
+      throw InputError("env toy/bandit: parameter best_arm=" + std::to_string(best_) + " must be below arms=" +
+                       std::to_string(arms_));
+    }
+    spec_.name = "toy/bandit";
+    spec_.groups.push_back(agent_group(agents_, 1, continuous_ ? Space::box(-1.0f, 1.0f, {1}) : Space::discrete(arms_)));
+    spec_.state_shape = {1};
+    spec_.episode_limit = 1;
+    spec_.metrics = {{"best_action", "fraction of agents that took the best action"}};
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(uint64_t, const OutputSlot& out) override {
+    metric_ = 0;
+    observe(out);
+  }
+  void step(const ActionSlot& actions, const OutputSlot& out) override {
+    const GroupOutputs& g = out.groups[0];
+    int64_t best = 0;
+    for (int64_t i = 0; i < agents_; ++i) {
+      if (continuous_) {
+        const double a = actions[0].box[i];
+        g.reward[i] = -(a - 0.5) * (a - 0.5);
+        best += std::fabs(a - 0.5) < 0.1;
+      } else {
+        g.reward[i] = actions[0].discrete[i] == best_ ? 1.0 : 0.0;
+        best += actions[0].discrete[i] == best_;
+      }
+      g.terminated[i] = 1;
+      g.truncated[i] = 0;
+    }
+    metric_ = static_cast<double>(best) / static_cast<double>(agents_);
+    observe(out);
+    *out.episode_end = 1;
+  }
+  void observe(const OutputSlot& out) const override {
+    const GroupOutputs& g = out.groups[0];
+    for (int64_t i = 0; i < agents_; ++i) {
+      g.obs[i] = 1.0f;
+      g.active[i] = 1;
+    }
+    out.state[0] = 1.0f;
+    out.metrics[0] = metric_;
+  }
+  nlohmann::json save_state() const override { return {{"metrics", {{"best_action", metric_}}}}; }
+  void load_state(const nlohmann::json& state) override {
+    const auto& m = json_field(state, "metrics", "state");
+    const double v = json_number(json_field(m, "best_action", "state.metrics"), "state.metrics.best_action");
+    if (v < 0 || v > 1) throw InputError("state.metrics.best_action must be in [0, 1]");
+    metric_ = v;
+  }
+
+ private:
+  EnvSpec spec_;
+  int64_t agents_, arms_, best_;
+  bool continuous_;
+  double metric_ = 0;
+};
+
+class TwoStep final : public Env {
+ public:
+  TwoStep() {
+    spec_.name = "toy/two_step";
+    spec_.groups.push_back(agent_group(2, 3, Space::discrete(2)));
+    spec_.state_shape = {3};
+    spec_.episode_limit = 2;
+    spec_.metrics = {{"optimal", "1 when the episode paid the optimal 8"}};
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(uint64_t, const OutputSlot& out) override {
+    state_ = 0;
+    t_ = 0;
+    optimal_ = 0;
+    observe(out);
+  }
+  void step(const ActionSlot& actions, const OutputSlot& out) override {
+    static constexpr double kPayoff2B[2][2] = {{0, 1}, {1, 8}};
+    const int32_t a0 = actions[0].discrete[0], a1 = actions[0].discrete[1];
+    double reward = 0;
+    if (t_ == 0) {
+      state_ = a0 == 0 ? 1 : 2;
+    } else {
+      reward = state_ == 1 ? 7.0 : kPayoff2B[a0][a1];
+      optimal_ = reward == 8.0 ? 1.0 : 0.0;
+    }
+    ++t_;
+    const GroupOutputs& g = out.groups[0];
+    for (int i = 0; i < 2; ++i) {
+      g.reward[i] = reward;
+      g.terminated[i] = t_ == 2;
+      g.truncated[i] = 0;
+    }
+    observe(out);
+    *out.episode_end = t_ == 2;
+  }
+  void observe(const OutputSlot& out) const override {
+    const GroupOutputs& g = out.groups[0];
+    for (int i = 0; i < 2; ++i) {
+      for (int s = 0; s < 3; ++s) g.obs[i * 3 + s] = s == state_ ? 1.0f : 0.0f;
+      g.active[i] = 1;
+    }
+    for (int s = 0; s < 3; ++s) out.state[s] = s == state_ ? 1.0f : 0.0f;
+    out.metrics[0] = optimal_;
+  }
+  nlohmann::json save_state() const override {
+    return {{"state", state_}, {"t", t_}, {"metrics", {{"optimal", optimal_}}}};
+  }
+  void load_state(const nlohmann::json& s) override {
+    const int64_t state = json_integer(json_field(s, "state", "state"), "state.state");
+    const int64_t t = json_integer(json_field(s, "t", "state"), "state.t");
+    const double optimal = json_number(json_field(json_field(s, "metrics", "state"), "optimal", "state.metrics"),
+                                       "state.metrics.optimal");
+    if (state < 0 || state > 2) throw InputError("state.state must be 0, 1 or 2, got " + std::to_string(state));
+    if (t < 0 || t > 1 || (t == 0) != (state == 0)) {
+      throw InputError("state.t must be 0 in state 0 and 1 in states 1 and 2, got t=" + std::to_string(t));
+    }
+    state_ = static_cast<int>(state);
+    t_ = static_cast<int>(t);
+    optimal_ = optimal;
+  }
+
+ private:
+  EnvSpec spec_;
+  int state_ = 0, t_ = 0;
+  double optimal_ = 0;
+};
+
+}  // namespace
+
+void register_envs(std::vector<EnvEntry>& into) {
+  into.push_back({"toy/bandit", "a one-step bandit with a known best arm (for testing learners)",
+                  {ParamDef::integer("agents", 1, 1, 64, "independent agents"),
+                   ParamDef::integer("arms", 2, 2, 64, "number of arms (Discrete)"),
+                   ParamDef::integer("best_arm", 1, 0, 63, "the arm that pays 1"),
+                   ParamDef::boolean("continuous_actions", false, "Box(-1, 1) action, reward -(a - 0.5)^2")},
+                  [](const ParamValues& p) { return std::make_unique<Bandit>(p); }});
+  into.push_back({"toy/two_step", "the cooperative two-step matrix game of QMIX (optimal return 8)", {},
+                  [](const ParamValues&) { return std::make_unique<TwoStep>(); }});
+}
+
+}  // namespace covey::toy

@@ -1,0 +1,161 @@
+#include "covey/eval/evaluate.h"
+
+#include <cmath>
+
+#include "covey/core/random.h"
+#include "covey/env/vector_env.h"
+#include "covey/eval/statistics.h"
+
+namespace covey::eval {
+
+const char* const kReturnDefinition =
+    "per agent: the sum of its rewards over the episode (undiscounted); per group: the mean of its agents' "
+    "returns; reported: the mean over episodes";
+
+namespace {
+
+constexpr uint64_t kSamplingStream = 0x73616D706C65ULL;  // "sample"
+
+uint64_t sampling_seed(uint64_t seed, int64_t episode) {
+  return derive_seed(derive_seed(seed, kSamplingStream), static_cast<uint64_t>(episode));
+}
+
+// Box-Muller from two uniforms of the episode's generator.
+double standard_normal(FastRandom& rng) {
+  const double u1 = 1.0 - rng.next_double();  // (0, 1]
+  const double u2 = rng.next_double();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stochastic, std::vector<FastRandom>& rngs,
+                 torch::Device device) {
+  torch::InferenceMode inference;
+  auto obs = train::obs_tensor(env, g, device);
+  auto state = train::state_tensor(env, device);
+  auto dist = model->policy(model->actor_input(obs), train::action_mask_tensor(env, g, device));
+  if (!stochastic) {
+    train::write_actions(env, g, dist.mode());
+    return;
+  }
+  const auto& group = env.spec().groups[g];
+  const int64_t b = env.num_envs(), a = group.num_agents();
+  if (dist.discrete()) {
+    auto probs = dist.probs().to(torch::kCPU).to(torch::kFloat64).contiguous();
+    const int64_t n = probs.size(-1);
+    const double* p = probs.data_ptr<double>();
+    int32_t* out = env.discrete_actions(g);
+    for (int64_t k = 0; k < b; ++k) {
+      for (int64_t i = 0; i < a; ++i) {
+        const double* row = p + (k * a + i) * n;
+        const double u = rngs[k].next_double();
+        double total = 0;
+        for (int64_t c = 0; c < n; ++c) total += row[c];
+        double acc = 0;
+        int64_t pick = n - 1;
+        for (int64_t c = 0; c < n; ++c) {
+          acc += row[c];
+          if (u * total < acc && row[c] > 0) {
+            pick = c;
+            break;
+          }
+        }
+        while (pick > 0 && row[pick] == 0) --pick;  // never an illegal action from rounding
+        out[k * a + i] = static_cast<int32_t>(pick);
+      }
+    }
+    return;
+  }
+  auto mean = dist.mean().to(torch::kCPU).contiguous();
+  auto std = dist.std().to(torch::kCPU).contiguous();
+  const int64_t d = group.action_size();
+  const float* m = mean.data_ptr<float>();
+  const float* s = std.data_ptr<float>();
+  float* out = env.box_actions(g);
+  for (int64_t k = 0; k < b; ++k) {
+    for (int64_t j = 0; j < a * d; ++j) {
+      const int64_t e = k * a * d + j;
+      out[e] = static_cast<float>(m[e] + s[e] * standard_normal(rngs[k]));
+    }
+  }
+}
+
+}  // namespace
+
+EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options) {
+  const int64_t envs = std::max<int64_t>(1, std::min(options.num_envs, options.episodes));
+  VectorEnv env(factory, envs, options.seed, options.threads, VectorEnv::SeedScheme::kPerEpisode);
+  const EnvSpec& spec = env.spec();
+  EvalResult result;
+  result.episodes = options.episodes;
+  result.group_returns.assign(spec.groups.size(), std::vector<double>(options.episodes, 0.0));
+  result.metrics.assign(spec.metrics.size(), std::vector<double>(options.episodes, 0.0));
+  std::vector<FastRandom> rngs;
+  for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
+  const int64_t agents = spec.num_agents();
+  std::vector<double> partial(envs * agents, 0.0);
+  int64_t finished = 0;
+  while (finished < options.episodes) {
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      const auto& actor = actors[g];
+      if (actor.model) {
+        auto model = actor.model;
+        act_learned(env, static_cast<int>(g), model, options.stochastic, rngs, options.device);
+      } else {
+        train::act_fixed(env, static_cast<int>(g), actor.fixed, rngs.data(), rngs.size());
+      }
+    }
+    env.step();
+    for (int64_t k = 0; k < envs; ++k) {
+      double* returns = partial.data() + k * agents;
+      int64_t offset = 0;
+      for (size_t g = 0; g < spec.groups.size(); ++g) {
+        const int64_t a = spec.groups[g].num_agents();
+        const double* reward = env.group(static_cast<int>(g)).reward.data() + k * a;
+        for (int64_t i = 0; i < a; ++i) returns[offset + i] += reward[i];
+        offset += a;
+      }
+      if (!env.episode_ended()[k]) continue;
+      const int64_t j = env.episode_number(k) - envs;  // the episode that just ended
+      if (j < options.episodes) {
+        offset = 0;
+        for (size_t g = 0; g < spec.groups.size(); ++g) {
+          const int64_t a = spec.groups[g].num_agents();
+          double sum = 0;
+          for (int64_t i = 0; i < a; ++i) sum += returns[offset + i];
+          result.group_returns[g][j] = sum / static_cast<double>(a);
+          offset += a;
+        }
+        for (size_t m = 0; m < spec.metrics.size(); ++m) {
+          result.metrics[m][j] = env.final_metrics()[k * spec.num_metrics() + m];
+        }
+        ++finished;
+      }
+      std::fill(returns, returns + agents, 0.0);
+      rngs[k] = FastRandom(sampling_seed(options.seed, env.episode_number(k)));
+    }
+  }
+  return result;
+}
+
+nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result, const EvalOptions& options) {
+  nlohmann::ordered_json out;
+  out["env"] = spec.name;
+  out["episodes"] = result.episodes;
+  out["seed"] = options.seed;
+  out["stochastic"] = options.stochastic;
+  out["groups"] = nlohmann::ordered_json::object();
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const Summary s = summarize(result.group_returns[g]);
+    out["groups"][spec.groups[g].name] = {
+        {"return_mean", s.mean}, {"return_std", s.std}, {"return_ci95", {s.ci95_low, s.ci95_high}}};
+  }
+  out["metrics"] = nlohmann::ordered_json::object();
+  for (size_t m = 0; m < spec.metrics.size(); ++m) {
+    const Summary s = summarize(result.metrics[m]);
+    out["metrics"][spec.metrics[m].name] = {{"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci95_low, s.ci95_high}}};
+  }
+  out["return_definition"] = kReturnDefinition;
+  return out;
+}
+
+}  // namespace covey::eval

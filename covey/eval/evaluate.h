@@ -1,0 +1,56 @@
+// Evaluation: N episodes of a set of group policies, run in parallel, independent of how many.
+//
+// Episode j (0 <= j < N) starts from derive_seed(seed, j) (VectorEnv's per-episode seeding) and,
+// with stochastic actions, samples from its own generator seeded from (seed, j): so every episode
+// is the same whatever num_envs is, and two runs evaluated with one seed face the same episodes.
+// Training seeds envs from (seed, env, episode) through another derivation, so the evaluation
+// episodes are disjoint from the training ones.
+//
+// Greedy actions are the distribution's mode (argmax, or the Gaussian mean).
+// Return definition (everywhere in covey): an agent's return is the sum of its rewards over the
+// episode; a group's return is the mean over its agents.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "covey/env/registry.h"
+#include "covey/nn/actor_critic.h"
+#include "covey/train/acting.h"
+
+namespace covey::eval {
+
+// How one spec group acts: its model, or a fixed policy when model is empty.
+struct GroupActor {
+  nn::GroupActorCritic model{nullptr};
+  train::FixedPolicy fixed = train::FixedPolicy::kRandom;
+};
+
+struct EvalOptions {
+  int64_t episodes = 1000;
+  uint64_t seed = 0;
+  bool stochastic = false;
+  int64_t num_envs = 200;
+  int threads = 1;
+  torch::Device device = torch::kCPU;
+};
+
+struct EvalResult {
+  int64_t episodes = 0;
+  std::vector<std::vector<double>> group_returns;  // [group][episode]
+  std::vector<std::vector<double>> metrics;        // [metric][episode]
+};
+
+EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options);
+
+extern const char* const kReturnDefinition;
+
+// {"env", "episodes", "seed", "stochastic", "groups": {g: {return_mean, return_std, return_ci95}},
+//  "metrics": {m: {mean, std, ci95}}, "return_definition"}
+nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result, const EvalOptions& options);
+
+}  // namespace covey::eval

@@ -1,0 +1,192 @@
+#include "covey/nn/actor_critic.h"
+
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+
+namespace covey::nn {
+
+nlohmann::json options_to_json(const ActorCriticOptions& o) {
+  nlohmann::json space;
+  if (o.action_space.is_discrete()) {
+    space = {{"type", "Discrete"}, {"n", o.action_space.n()}};
+  } else {
+    space = {{"type", "Box"}, {"low", o.action_space.low()}, {"high", o.action_space.high()},
+             {"shape", o.action_space.shape()}};
+  }
+  return {{"num_agents", o.num_agents},
+          {"obs_size", o.obs_size},
+          {"state_size", o.state_size},
+          {"action_space", space},
+          {"hidden", o.hidden},
+          {"layers", o.layers},
+          {"activation", o.activation == Activation::kRelu ? "relu" : "tanh"},
+          {"input_layer_norm", o.input_layer_norm},
+          {"share_parameters", o.share_parameters},
+          {"agent_id", o.agent_id},
+          {"centralised_critic", o.centralised_critic},
+          {"critic_agent_id", o.critic_agent_id},
+          {"init_log_std", o.init_log_std},
+          {"input_norm", o.input_norm},
+          {"value_norm", o.value_norm}};
+}
+
+ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string& where) {
+  auto get_int = [&](const char* key, int64_t min) {
+    const int64_t v = json_integer(json_field(j, key, where), where + "." + key);
+    if (v < min) throw InputError(where + "." + key + " = " + std::to_string(v) + " is below " + std::to_string(min));
+    return v;
+  };
+  auto get_bool = [&](const char* key) {
+    const auto& v = json_field(j, key, where);
+    if (!v.is_boolean()) throw InputError(where + "." + key + " must be true or false");
+    return v.get<bool>();
+  };
+  ActorCriticOptions o;
+  o.num_agents = get_int("num_agents", 1);
+  o.obs_size = get_int("obs_size", 1);
+  o.state_size = get_int("state_size", 0);
+  o.hidden = get_int("hidden", 1);
+  o.layers = get_int("layers", 0);
+  o.activation = parse_activation(json_string(json_field(j, "activation", where), where + ".activation"));
+  o.input_layer_norm = get_bool("input_layer_norm");
+  o.share_parameters = get_bool("share_parameters");
+  o.agent_id = get_bool("agent_id");
+  o.centralised_critic = get_bool("centralised_critic");
+  o.critic_agent_id = get_bool("critic_agent_id");
+  o.init_log_std = json_number(json_field(j, "init_log_std", where), where + ".init_log_std");
+  o.input_norm = get_bool("input_norm");
+  o.value_norm = get_bool("value_norm");
+  const auto& space = json_field(j, "action_space", where);
+  const std::string sw = where + ".action_space";
+  const std::string type = json_string(json_field(space, "type", sw), sw + ".type");
+  if (type == "Discrete") {
+    const int64_t n = json_integer(json_field(space, "n", sw), sw + ".n");
+    if (n < 1) throw InputError(sw + ".n must be at least 1");
+    o.action_space = Space::discrete(n);
+  } else if (type == "Box") {
+    auto low = json_numbers(json_field(space, "low", sw), sw + ".low");
+    auto high = json_numbers(json_field(space, "high", sw), sw + ".high");
+    std::vector<int64_t> shape;
+    for (const auto& d : json_array(json_field(space, "shape", sw), sw + ".shape")) {
+      shape.push_back(json_integer(d, sw + ".shape[]"));
+    }
+    o.action_space = Space::box(std::vector<float>(low.begin(), low.end()), std::vector<float>(high.begin(), high.end()),
+                                shape);
+  } else {
+    throw InputError(sw + ".type '" + type + "' is not Discrete or Box");
+  }
+  return o;
+}
+
+namespace {
+int64_t copies_of(const ActorCriticOptions& o) { return o.share_parameters ? 1 : o.num_agents; }
+}  // namespace
+
+GroupActorCriticImpl::GroupActorCriticImpl(const ActorCriticOptions& options) : options_(options) {
+  const int64_t id = options.num_agents;
+  const int64_t actor_in = options.obs_size + (options.agent_id ? id : 0);
+  const int64_t critic_in = options.centralised_critic
+                                ? options.state_size + (options.critic_agent_id ? id : 0)
+                                : actor_in;
+  const bool discrete = options.action_space.is_discrete();
+  MlpOptions a;
+  a.in = actor_in;
+  a.hidden = options.hidden;
+  a.layers = options.layers;
+  a.out = discrete ? options.action_space.n() : options.action_space.size();
+  a.activation = options.activation;
+  a.input_layer_norm = options.input_layer_norm;
+  a.out_gain = 0.01;  // MAPPO: small last-layer gain, so the initial policy is near uniform
+  a.copies = copies_of(options);
+  actor_ = register_module("actor", Mlp(a));
+  MlpOptions c = a;
+  c.in = critic_in;
+  c.out = 1;
+  c.out_gain = 1.0;
+  critic_ = register_module("critic", Mlp(c));
+  if (!discrete) {
+    log_std_ = register_parameter(
+        "log_std", torch::full({a.copies, options.action_space.size()}, options.init_log_std));
+  }
+  if (options.input_norm) {
+    obs_stats_ = register_module("obs_stats", RunningMeanStd(std::vector<int64_t>{options.obs_size}));
+    if (options.state_size > 0) {
+      state_stats_ = register_module("state_stats", RunningMeanStd(std::vector<int64_t>{options.state_size}));
+    }
+  }
+  if (options.value_norm) value_norm_ = register_module("value_norm", ValueNorm());
+}
+
+torch::Tensor GroupActorCriticImpl::with_agent_id(const torch::Tensor& x) const {
+  const int64_t m = x.size(0), n = options_.num_agents;
+  auto eye = torch::eye(n, x.options()).unsqueeze(0).expand({m, n, n});
+  return torch::cat({x, eye}, -1);
+}
+
+torch::Tensor GroupActorCriticImpl::actor_input(const torch::Tensor& obs) const {
+  auto x = options_.input_norm ? obs_stats_->normalize(obs) : obs;
+  return options_.agent_id ? with_agent_id(x) : x;
+}
+
+torch::Tensor GroupActorCriticImpl::critic_input(const torch::Tensor& obs, const torch::Tensor& state) const {
+  if (!options_.centralised_critic) {
+    auto x = options_.input_norm ? obs_stats_->normalize(obs) : obs;
+    return options_.agent_id ? with_agent_id(x) : x;
+  }
+  auto s = options_.input_norm ? state_stats_->normalize(state) : state;
+  auto per_agent = s.unsqueeze(1).expand({s.size(0), options_.num_agents, s.size(1)});
+  return options_.critic_agent_id ? with_agent_id(per_agent) : per_agent.contiguous();
+}
+
+void GroupActorCriticImpl::update_input_stats(const torch::Tensor& obs, const torch::Tensor& state) {
+  if (!options_.input_norm) return;
+  obs_stats_->update(obs);
+  if (state_stats_) state_stats_->update(state);
+}
+
+torch::Tensor GroupActorCriticImpl::to_copies(const torch::Tensor& x) const {
+  if (options_.share_parameters) return x.reshape({1, -1, x.size(-1)});
+  return x.permute({1, 0, 2});
+}
+
+torch::Tensor GroupActorCriticImpl::from_copies(const torch::Tensor& y, int64_t rows, int64_t agents) const {
+  if (options_.share_parameters) return y.reshape({rows, agents, y.size(-1)});
+  return y.permute({1, 0, 2});
+}
+
+torch::Tensor GroupActorCriticImpl::as_rows(const torch::Tensor& x) const {
+  std::vector<int64_t> shape = x.sizes().vec();
+  std::vector<int64_t> rows;
+  if (options_.share_parameters) {
+    rows = {shape[0] * shape[1] * shape[2], 1};
+  } else {
+    rows = {shape[0] * shape[1], shape[2]};
+  }
+  rows.insert(rows.end(), shape.begin() + 3, shape.end());
+  return x.reshape(rows);
+}
+
+ActionDistribution GroupActorCriticImpl::policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask) {
+  auto out = from_copies(actor_->forward(to_copies(actor_in)), actor_in.size(0), actor_in.size(1));
+  if (options_.action_space.is_discrete()) return ActionDistribution::categorical(out, action_mask);
+  // log_std_ [C, d] -> broadcast over rows: [1, A or 1, d].
+  return ActionDistribution::gaussian(out, log_std_.unsqueeze(0));
+}
+
+torch::Tensor GroupActorCriticImpl::value(const torch::Tensor& critic_in) {
+  return from_copies(critic_->forward(to_copies(critic_in)), critic_in.size(0), critic_in.size(1)).squeeze(-1);
+}
+
+torch::Tensor GroupActorCriticImpl::values(const torch::Tensor& value_out) const {
+  return options_.value_norm ? value_norm_->denormalize(value_out) : value_out;
+}
+
+std::vector<torch::Tensor> GroupActorCriticImpl::actor_parameters() {
+  auto p = actor_->parameters();
+  if (log_std_.defined()) p.push_back(log_std_);
+  return p;
+}
+
+std::vector<torch::Tensor> GroupActorCriticImpl::critic_parameters() { return critic_->parameters(); }
+
+}  // namespace covey::nn

@@ -1,0 +1,92 @@
+// GroupActorCritic: the actor and the critic of one agent group, as on-policy algorithms use them.
+//
+// Inputs are per agent, [M, A, d] for M rows of the group's A agents (M = envs when acting,
+// time x envs in an update):
+//   actor_input(obs [M, A, obs])                   -> [M, A, obs (+ A when agent_id)]
+//   critic_input(obs [M, A, obs], state [M, S])    -> local: the actor input; centralised: the
+//                                                     state (+ agent one-hot), [M, A, S (+ A)]
+// With input_norm, observations and states pass through running mean/std normalisers first
+// (update_input_stats() feeds them; the trainer calls it once per collected step).
+// policy() returns the action distribution over [M, A]; value() returns the critic's output in
+// its own (ValueNorm-normalised when value_norm is on) space, [M, A]; values() maps that back to
+// returns.
+//
+// share_parameters: one network for every agent of the group (MAPPO/IPPO default); otherwise A
+// independent copies evaluated in one batched matmul (covey/nn/mlp.h).
+#pragma once
+
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "covey/core/spaces.h"
+#include "covey/nn/distributions.h"
+#include "covey/nn/mlp.h"
+#include "covey/nn/normalizers.h"
+
+namespace covey::nn {
+
+struct ActorCriticOptions {
+  int64_t num_agents = 1;
+  int64_t obs_size = 1;
+  int64_t state_size = 0;
+  Space action_space = Space::discrete(2);
+  int64_t hidden = 64;
+  int64_t layers = 2;
+  Activation activation = Activation::kRelu;
+  bool input_layer_norm = true;
+  bool share_parameters = true;
+  bool agent_id = false;          // append the agent's one-hot to the actor's input
+  bool centralised_critic = false;  // critic reads the global state instead of the observation
+  bool critic_agent_id = true;    // centralised critic: append the agent's one-hot to the state
+  double init_log_std = -0.6931471805599453;  // Box actions: log(0.5)
+  bool input_norm = false;
+  bool value_norm = true;
+};
+
+// The options as JSON (a checkpoint's policy.json) and back; from_json throws InputError naming
+// the bad field.
+nlohmann::json options_to_json(const ActorCriticOptions& options);
+ActorCriticOptions options_from_json(const nlohmann::json& json, const std::string& where);
+
+class GroupActorCriticImpl : public torch::nn::Module {
+ public:
+  explicit GroupActorCriticImpl(const ActorCriticOptions& options);
+  const ActorCriticOptions& options() const { return options_; }
+
+  torch::Tensor actor_input(const torch::Tensor& obs) const;
+  torch::Tensor critic_input(const torch::Tensor& obs, const torch::Tensor& state) const;
+  void update_input_stats(const torch::Tensor& obs, const torch::Tensor& state);
+
+  ActionDistribution policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask = {});
+  torch::Tensor value(const torch::Tensor& critic_in);
+  torch::Tensor values(const torch::Tensor& value_out) const;  // ValueNorm-denormalised
+  // The normaliser critics regress against; undefined-module when value_norm is off.
+  ValueNorm& value_norm() { return value_norm_; }
+
+  Mlp& actor() { return actor_; }
+  Mlp& critic() { return critic_; }
+  std::vector<torch::Tensor> actor_parameters();   // actor body and log-std
+  std::vector<torch::Tensor> critic_parameters();
+
+  // [M, A', d] <-> the copies layout of the networks, [C, N, d]. With shared parameters A' may be
+  // anything (an update feeds single agent rows, [M, 1, d]); otherwise A' = A.
+  torch::Tensor to_copies(const torch::Tensor& x) const;
+  torch::Tensor from_copies(const torch::Tensor& y, int64_t rows, int64_t agents) const;
+  // A [T, B, A, ...] rollout tensor as the rows an update samples: [T*B*A, 1, ...] with shared
+  // parameters (every agent's step is a row), else [T*B, A, ...] (a row holds every agent).
+  torch::Tensor as_rows(const torch::Tensor& x) const;
+
+ private:
+  torch::Tensor with_agent_id(const torch::Tensor& x) const;
+
+  ActorCriticOptions options_;
+  Mlp actor_{nullptr}, critic_{nullptr};
+  torch::Tensor log_std_;  // [C, d] for Box actions
+  RunningMeanStd obs_stats_{nullptr}, state_stats_{nullptr};
+  ValueNorm value_norm_{nullptr};
+};
+TORCH_MODULE(GroupActorCritic);
+
+}  // namespace covey::nn

@@ -1,0 +1,118 @@
+#include "covey/train/acting.h"
+
+#include <algorithm>
+
+#include "covey/core/error.h"
+
+namespace covey::train {
+
+namespace {
+
+template <class T>
+torch::Tensor wrap(const std::vector<T>& data, std::vector<int64_t> shape, torch::ScalarType type) {
+  return torch::from_blob(const_cast<T*>(data.data()), shape, torch::TensorOptions().dtype(type));
+}
+
+}  // namespace
+
+torch::Tensor obs_tensor(const VectorEnv& env, int group, torch::Device device) {
+  const auto& g = env.spec().groups[group];
+  return wrap(env.group(group).obs, {env.num_envs(), g.num_agents(), g.obs_size()}, torch::kFloat32).to(device);
+}
+
+torch::Tensor final_obs_tensor(const VectorEnv& env, int group, torch::Device device) {
+  const auto& g = env.spec().groups[group];
+  return wrap(env.group(group).final_obs, {env.num_envs(), g.num_agents(), g.obs_size()}, torch::kFloat32)
+      .to(device);
+}
+
+torch::Tensor state_tensor(const VectorEnv& env, torch::Device device) {
+  return wrap(env.state(), {env.num_envs(), env.spec().state_size()}, torch::kFloat32).to(device);
+}
+
+torch::Tensor final_state_tensor(const VectorEnv& env, torch::Device device) {
+  return wrap(env.final_state(), {env.num_envs(), env.spec().state_size()}, torch::kFloat32).to(device);
+}
+
+torch::Tensor action_mask_tensor(const VectorEnv& env, int group, torch::Device device) {
+  const auto& g = env.spec().groups[group];
+  if (!g.has_action_mask) return {};
+  return wrap(env.group(group).action_mask, {env.num_envs(), g.num_agents(), g.action_space.n()}, torch::kUInt8)
+      .to(device);
+}
+
+torch::Tensor active_tensor(const VectorEnv& env, int group) {
+  return wrap(env.group(group).active, {env.num_envs(), env.spec().groups[group].num_agents()}, torch::kUInt8);
+}
+
+torch::Tensor reward_tensor(const VectorEnv& env, int group) {
+  return wrap(env.group(group).reward, {env.num_envs(), env.spec().groups[group].num_agents()}, torch::kFloat64);
+}
+
+torch::Tensor terminated_tensor(const VectorEnv& env, int group) {
+  return wrap(env.group(group).terminated, {env.num_envs(), env.spec().groups[group].num_agents()},
+              torch::kUInt8);
+}
+
+torch::Tensor episode_ended_tensor(const VectorEnv& env) {
+  return wrap(env.episode_ended(), {env.num_envs()}, torch::kUInt8);
+}
+
+void write_actions(VectorEnv& env, int group, const torch::Tensor& actions) {
+  const auto& g = env.spec().groups[group];
+  const int64_t b = env.num_envs(), a = g.num_agents();
+  if (g.action_space.is_discrete()) {
+    torch::from_blob(env.discrete_actions(group), {b, a}, torch::kInt32).copy_(actions);
+  } else {
+    torch::from_blob(env.box_actions(group), {b, a, g.action_size()}, torch::kFloat32).copy_(actions);
+  }
+}
+
+FixedPolicy parse_fixed_policy(const std::string& name) {
+  if (name == "random") return FixedPolicy::kRandom;
+  if (name == "noop") return FixedPolicy::kNoop;
+  throw InputError("fixed policy '" + name + "' is not one of random|noop");
+}
+
+void act_fixed(VectorEnv& env, int group, FixedPolicy policy, FastRandom* rngs, size_t num_rngs) {
+  const auto& g = env.spec().groups[group];
+  const int64_t agents = g.num_agents();
+  const int64_t rows = env.num_envs() * agents;
+  if (g.action_space.is_discrete()) {
+    int32_t* out = env.discrete_actions(group);
+    const int64_t n = g.action_space.n();
+    const uint8_t* mask = g.has_action_mask ? env.group(group).action_mask.data() : nullptr;
+    for (int64_t r = 0; r < rows; ++r) {
+      const uint8_t* legal = mask ? mask + r * n : nullptr;
+      int64_t count = n;
+      if (legal) count = std::count_if(legal, legal + n, [](uint8_t m) { return m != 0; });
+      if (count == 0) {  // an inactive slot: any action is ignored
+        out[r] = 0;
+        continue;
+      }
+      FastRandom& rng = rngs[static_cast<size_t>(r / agents) % num_rngs];
+      int64_t pick = policy == FixedPolicy::kRandom ? rng.integer_below(count) : 0;
+      int64_t action = 0;
+      for (; action < n; ++action) {
+        if (legal && !legal[action]) continue;
+        if (pick-- == 0) break;
+      }
+      out[r] = static_cast<int32_t>(action);
+    }
+    return;
+  }
+  float* out = env.box_actions(group);
+  const int64_t d = g.action_size();
+  const auto& low = g.action_space.low();
+  const auto& high = g.action_space.high();
+  for (int64_t r = 0; r < rows; ++r) {
+    FastRandom& rng = rngs[static_cast<size_t>(r / agents) % num_rngs];
+    for (int64_t i = 0; i < d; ++i) {
+      out[r * d + i] = policy == FixedPolicy::kRandom
+                           ? static_cast<float>(rng.uniform(low[i], high[i]))
+                           : std::clamp(0.0f, low[i], high[i]);
+    }
+  }
+}
+
+}  // namespace covey::train

@@ -1,0 +1,41 @@
+// Acting on a VectorEnv: its batch buffers as tensors, actions written back, fixed policies.
+//
+// The env's buffers live on the CPU; obs_tensor() and friends wrap them without a copy
+// (torch::from_blob) and move them to `device` (a no-op on the CPU). The wrapped tensors alias the
+// VectorEnv's memory, so they are valid until its next step().
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "covey/core/random.h"
+#include "covey/env/vector_env.h"
+
+namespace covey::train {
+
+torch::Tensor obs_tensor(const VectorEnv& env, int group, torch::Device device);        // [B, A, obs]
+torch::Tensor final_obs_tensor(const VectorEnv& env, int group, torch::Device device);  // [B, A, obs]
+torch::Tensor state_tensor(const VectorEnv& env, torch::Device device);                 // [B, S]
+torch::Tensor final_state_tensor(const VectorEnv& env, torch::Device device);           // [B, S]
+// [B, A, n] uint8, or an undefined tensor when the group has no action mask.
+torch::Tensor action_mask_tensor(const VectorEnv& env, int group, torch::Device device);
+torch::Tensor active_tensor(const VectorEnv& env, int group);                           // [B, A] uint8 (CPU)
+torch::Tensor reward_tensor(const VectorEnv& env, int group);                           // [B, A] float64 (CPU)
+torch::Tensor terminated_tensor(const VectorEnv& env, int group);                       // [B, A] uint8 (CPU)
+torch::Tensor episode_ended_tensor(const VectorEnv& env);                               // [B] uint8 (CPU)
+
+// Writes a group's actions (int64 [B, A] for Discrete, float [B, A, d] for Box, any device) into
+// the env's action buffer.
+void write_actions(VectorEnv& env, int group, const torch::Tensor& actions);
+
+// A policy that does not learn: "random" (uniform over the legal actions, or uniform in the Box)
+// or "noop" (the first legal action, or the Box point nearest 0). Env k draws from
+// rngs[k % num_rngs] (one generator for training; one per env, reseeded per episode, when
+// evaluating, so an episode's draws do not depend on how many envs run).
+enum class FixedPolicy { kRandom, kNoop };
+FixedPolicy parse_fixed_policy(const std::string& name);
+void act_fixed(VectorEnv& env, int group, FixedPolicy policy, FastRandom* rngs, size_t num_rngs);
+
+}  // namespace covey::train

@@ -1,0 +1,38 @@
+// Checkpoints on disk.
+//
+// A run directory keeps its checkpoints in checkpoints/<env steps, 12 digits>/, each holding
+//   learner.pt   torch archive: every learner tensor (models, optimisers, normalisers, target
+//                critics) and torch's CPU generator state ("torch_rng")
+//   state.json   the trainer's counters and the runner's state (envs, partial returns, RNGs)
+//   policy.json  what a Policy needs to act without the trainer: the env, each group's policy
+//                and model options
+// A checkpoint is written into checkpoints/.<steps>.partial/ and renamed into place when whole,
+// so a checkpoint directory with a numeric name is always complete.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+namespace covey::train {
+
+std::string checkpoint_name(int64_t env_steps);
+// Complete checkpoints of a run, oldest first (full paths); none -> empty.
+std::vector<std::string> list_checkpoints(const std::string& run_dir);
+// Deletes all but the newest `keep`.
+void prune_checkpoints(const std::string& run_dir, int64_t keep);
+// A run directory (its newest checkpoint) or a checkpoint directory -> the checkpoint directory;
+// InputError when there is none.
+std::string resolve_checkpoint(const std::string& path);
+
+// Reads with errors naming the file (InputError): a truncated or corrupt file is bad input.
+void read_archive(const std::string& file, torch::serialize::InputArchive& archive);
+nlohmann::json read_json(const std::string& file);
+
+// Renames a finished partial directory into place as checkpoints/<name>, replacing an old one.
+void commit_checkpoint(const std::string& partial_dir, const std::string& final_dir);
+
+}  // namespace covey::train

@@ -1,0 +1,296 @@
+#include "covey/train/config.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "covey/algos/on_policy.h"
+#include "covey/core/error.h"
+#include "covey/env/registry.h"
+
+namespace covey::train {
+
+const std::vector<ParamDef>& env_section_params() {
+  static const std::vector<ParamDef> defs = {
+      ParamDef::integer("num_envs", 128, 1, 1 << 20, "env copies stepped together while training"),
+      ParamDef::integer("threads", 1, 1, 1024, "env stepping threads (the calling thread counts)"),
+  };
+  return defs;
+}
+
+const std::vector<ParamDef>& model_params() {
+  static const std::vector<ParamDef> defs = {
+      ParamDef::integer("hidden", 64, 1, 65536, "units per hidden layer (MAPPO hidden_size 64)"),
+      ParamDef::integer("layers", 2, 0, 64, "hidden layers (MAPPO: fc1 plus layer_N 1 = 2)"),
+      ParamDef::choice("activation", "relu", {"relu", "tanh"}, "hidden activation (MAPPO use_ReLU True)"),
+      ParamDef::boolean("layer_norm", true, "LayerNorm on the network inputs (MAPPO use_feature_normalization)"),
+      ParamDef::boolean("share_parameters", true, "one network per group instead of one per agent"),
+      ParamDef::boolean("agent_id", false, "append the agent's one-hot id to the actor's input"),
+      ParamDef::boolean("critic_agent_id", true,
+                        "centralised critics: append the agent's one-hot id to the global state"),
+      ParamDef::real("init_log_std", std::log(0.5), -20.0, 5.0, "Box actions: initial log standard deviation"),
+      ParamDef::boolean("input_norm", false, "running mean/std normalisation of observations and state"),
+  };
+  return defs;
+}
+
+const std::vector<ParamDef>& train_params() {
+  static const std::vector<ParamDef> defs = {
+      ParamDef::integer("total_env_steps", 10'000'000, 1, int64_t{1} << 50, "training budget in env-steps"),
+      ParamDef::integer("log_every", 50'000, 1, int64_t{1} << 50, "env-steps between metrics.csv rows"),
+      ParamDef::integer("eval_every", 100'000, 0, int64_t{1} << 50,
+                        "env-steps between greedy evaluations (0: none during training)"),
+      ParamDef::integer("eval_episodes", 200, 1, 1 << 24, "episodes per evaluation during training"),
+      ParamDef::integer("final_eval_episodes", 1000, 0, 1 << 24, "episodes of the evaluation at the end (eval.json)"),
+      ParamDef::integer("eval_seed", 0, 0, int64_t{1} << 52,
+                        "evaluation episode j starts from seed (eval_seed, j): the same episodes for every run"),
+      ParamDef::integer("eval_num_envs", 200, 1, 1 << 20, "envs stepped together while evaluating"),
+      ParamDef::integer("checkpoint_every", 1'000'000, 1, int64_t{1} << 50, "env-steps between checkpoints"),
+      ParamDef::integer("keep_checkpoints", 3, 1, 1 << 20, "checkpoints kept (oldest deleted first)"),
+      ParamDef::real("stop_at_return", std::numeric_limits<double>::quiet_NaN(), -1e300, 1e300,
+                     "stop once a greedy evaluation's mean return (over the learning groups) reaches this; "
+                     "unset: train the whole budget"),
+      ParamDef::integer("torch_threads", 0, 0, 1024, "threads for LibTorch's updates (0: one per core)"),
+  };
+  return defs;
+}
+
+namespace {
+
+std::string scalar_text(const toml::node& node, const std::string& where) {
+  if (auto v = node.as_string()) return v->get();
+  if (auto v = node.as_boolean()) return v->get() ? "true" : "false";
+  if (auto v = node.as_integer()) return std::to_string(v->get());
+  if (auto v = node.as_floating_point()) {
+    char buffer[64];
+    auto r = std::to_chars(buffer, buffer + sizeof buffer, v->get());
+    return std::string(buffer, r.ptr);
+  }
+  throw InputError(where + " must be a single value (a string, number or boolean)");
+}
+
+std::map<std::string, std::string> section_values(const toml::table* table, const std::string& where) {
+  std::map<std::string, std::string> out;
+  if (!table) return out;
+  for (const auto& [key, node] : *table) {
+    const std::string k(key.str());
+    out[k] = scalar_text(node, where + " key '" + k + "'");
+  }
+  return out;
+}
+
+const toml::table* optional_table(const toml::table& root, const std::string& key, const std::string& source) {
+  const toml::node* node = root.get(key);
+  if (!node) return nullptr;
+  if (!node->is_table()) throw InputError(source + ": '" + key + "' must be a table ([" + key + "])");
+  return node->as_table();
+}
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set '" + assignment + "' must have the form section.key=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (size_t start = 0;;) {
+    const auto dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& p : parts) {
+    if (p.empty()) throw InputError("--set '" + assignment + "': empty key in '" + path + "'");
+  }
+  toml::table* table = &root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* next = table->get(parts[i]);
+    if (!next) {
+      table->insert(parts[i], toml::table{});
+      next = table->get(parts[i]);
+    }
+    if (!next->is_table()) throw InputError("--set '" + assignment + "': '" + parts[i] + "' is not a section");
+    table = next->as_table();
+  }
+  // A TOML value when the text is one ("3", "1e-4", "true", "\"x\""), else the text as a string.
+  try {
+    toml::table parsed = toml::parse("v = " + text);
+    if (const toml::node* v = parsed.get("v"); v && !v->is_table() && !v->is_array()) {
+      v->visit([&](auto&& value) { table->insert_or_assign(parts.back(), value); });
+      return;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  table->insert_or_assign(parts.back(), text);
+}
+
+std::string string_key(const toml::table& root, const std::string& key, const std::string& def,
+                       const std::string& source, bool required) {
+  const toml::node* node = root.get(key);
+  if (!node) {
+    if (required) throw InputError(source + ": missing key '" + key + "'");
+    return def;
+  }
+  if (!node->is_string()) throw InputError(source + ": '" + key + "' must be a string");
+  return node->as_string()->get();
+}
+
+void check_top_level(const toml::table& root, const std::string& source) {
+  const std::vector<std::string> keys = {"name", "seed", "algo", "device", "env", "algo_params", "model", "train", "groups"};
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
+    std::string msg = source + ": unknown key '" + k + "'";
+    const std::string near = nearest_name(k, keys);
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+    std::string list;
+    for (const auto& v : keys) list += (list.empty() ? "" : ", ") + v;
+    throw InputError(msg + "; valid top-level keys: " + list);
+  }
+}
+
+std::string toml_value_text(const ParamDef& def, const ParamValues& values) {
+  const std::string text = values.text(def.name);
+  if (def.type == ParamDef::Type::kChoice) return "\"" + text + "\"";
+  if (def.type == ParamDef::Type::kDouble && text.find_first_of(".eEn") == std::string::npos) return text + ".0";
+  return text;
+}
+
+void write_section(std::ostringstream& out, const std::string& header, const ParamValues& values) {
+  out << "\n[" << header << "]\n";
+  for (const auto& def : values.defs()) {
+    const std::string text = values.text(def.name);
+    if (text == "nan") {
+      out << "# " << def.name << " unset: " << def.doc << "\n";
+      continue;
+    }
+    out << def.name << " = " << toml_value_text(def, values) << "\n";
+  }
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& text, const std::string& source,
+                           const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw InputError(msg.str());
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+  check_top_level(root, source);
+
+  RunConfig c;
+  c.name = string_key(root, "name", "run", source, false);
+  if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos) {
+    throw InputError(source + ": name '" + c.name + "' must be non-empty, without '/', '\\' or spaces");
+  }
+  if (const toml::node* seed = root.get("seed")) {
+    if (!seed->is_integer() || seed->as_integer()->get() < 0) {
+      throw InputError(source + ": seed must be a non-negative integer");
+    }
+    c.seed = static_cast<uint64_t>(seed->as_integer()->get());
+  }
+  c.algo = string_key(root, "algo", "", source, true);
+  const auto& algo = algos::find_algorithm(c.algo);
+  c.device = string_key(root, "device", "cpu", source, false);
+
+  const toml::table* env = optional_table(root, "env", source);
+  if (!env) throw InputError(source + ": missing section [env] (with at least name = \"...\")");
+  c.env_name = string_key(*env, "name", "", source + " [env]", true);
+  std::map<std::string, std::string> env_keys = section_values(nullptr, "");
+  for (const auto& [key, node] : *env) {
+    const std::string k(key.str());
+    if (k == "name") continue;
+    if (k == "params") {
+      if (!node.is_table()) throw InputError(source + " [env]: 'params' must be a table ([env.params])");
+      c.env_params = section_values(node.as_table(), source + " [env.params]");
+      continue;
+    }
+    env_keys[k] = scalar_text(node, source + " [env] key '" + k + "'");
+  }
+  std::vector<ParamDef> env_defs = env_section_params();
+  c.env = resolve_params(source + " [env]", env_defs, env_keys);
+  const EnvFactory factory(c.env_name, c.env_params);  // validates the env and its parameters
+
+  c.algo_params = resolve_params(source + " [algo_params] (" + c.algo + ")", algo.params,
+                                 section_values(optional_table(root, "algo_params", source), source + " [algo_params]"));
+  c.model = resolve_params(source + " [model]", model_params(),
+                           section_values(optional_table(root, "model", source), source + " [model]"));
+  c.train = resolve_params(source + " [train]", train_params(),
+                           section_values(optional_table(root, "train", source), source + " [train]"));
+
+  for (const auto& g : factory.spec().groups) c.group_policy[g.name] = "learn";
+  if (const toml::table* groups = optional_table(root, "groups", source)) {
+    std::vector<std::string> names;
+    for (const auto& g : factory.spec().groups) names.push_back(g.name);
+    for (const auto& [key, node] : *groups) {
+      const std::string g(key.str());
+      const std::string where = source + " [groups." + g + "]";
+      if (!c.group_policy.count(g)) {
+        std::string msg = where + ": env " + c.env_name + " has no group '" + g + "'";
+        const std::string near = nearest_name(g, names);
+        if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        throw InputError(msg + "; its groups: " + list);
+      }
+      if (!node.is_table()) throw InputError(where + " must be a table");
+      static const std::vector<ParamDef> group_defs = {
+          ParamDef::choice("policy", "learn", {"learn", "random", "noop"}, "how the group acts")};
+      c.group_policy[g] = resolve_params(where, group_defs, section_values(node.as_table(), where)).get_choice("policy");
+    }
+  }
+  bool any_learns = false;
+  for (const auto& [g, policy] : c.group_policy) any_learns |= policy == "learn";
+  if (!any_learns) throw InputError(source + ": no group has policy = \"learn\"");
+  return c;
+}
+
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read config file " + path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_run_config(buffer.str(), path, overrides);
+}
+
+std::string RunConfig::to_toml() const {
+  std::ostringstream out;
+  out << "# The resolved configuration of this run: every key, defaults included.\n";
+  out << "name = " << quoted(name) << "\n";
+  out << "seed = " << seed << "\n";
+  out << "algo = " << quoted(algo) << "\n";
+  out << "device = " << quoted(device) << "\n";
+  out << "\n[env]\nname = " << quoted(env_name) << "\n";
+  for (const auto& def : env.defs()) out << def.name << " = " << env.text(def.name) << "\n";
+  out << "\n[env.params]\n";
+  const EnvFactory factory(env_name, env_params);
+  for (const auto& def : factory.params().defs()) {
+    out << def.name << " = " << toml_value_text(def, factory.params()) << "\n";
+  }
+  write_section(out, "algo_params", algo_params);
+  write_section(out, "model", model);
+  write_section(out, "train", train);
+  for (const auto& [g, policy] : group_policy) out << "\n[groups." << g << "]\npolicy = " << quoted(policy) << "\n";
+  return out.str();
+}
+
+}  // namespace covey::train

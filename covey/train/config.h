@@ -1,0 +1,58 @@
+// RunConfig: a training run's whole configuration, read from a TOML file plus `--set` overrides
+// and validated before any work starts.
+//
+// File layout (every key optional except env.name and algo; docs/config.md lists them all):
+//   name = "mappo_simple_spread"   run name (the run directory is runs/<name>-<UTC time>)
+//   seed = 0                       fixes the run: envs, initial weights, sampling
+//   algo = "mappo"                 ippo | mappo | ia2c | maa2c
+//   device = "cpu"                 torch device for models and rollouts ("cpu", "cuda", "cuda:1")
+//   [env]        name, num_envs, threads, and [env.params] (the env's own parameters)
+//   [algo_params] the algorithm's hyperparameters (`covey algos` lists them with defaults)
+//   [model]      network sizes and options
+//   [train]      budget, logging, evaluation, checkpoints, stopping
+//   [groups.<group>] policy = "learn" | "random" | "noop" (default: every group learns)
+//
+// Every section is checked against its declared keys: an unknown key is an InputError naming the
+// file, the section and the nearest valid key; a bad value names the key, the value and the range.
+// Overrides are "section.key=value" (or "key=value" at the top); the value is read as TOML when it
+// parses as such, else as a plain string (so --set env.name=mpe/simple_tag needs no quotes).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "covey/core/params.h"
+
+namespace covey::train {
+
+struct RunConfig {
+  std::string name;
+  uint64_t seed = 0;
+  std::string algo;
+  std::string device;
+  std::string env_name;
+  std::map<std::string, std::string> env_params;  // as given; the env's factory validates them
+  ParamValues env;        // num_envs, threads
+  ParamValues algo_params;
+  ParamValues model;
+  ParamValues train;
+  std::map<std::string, std::string> group_policy;  // group -> learn | random | noop, every group
+
+  // The resolved configuration as TOML text: every key with its value, defaults included, so a
+  // run directory says exactly what ran.
+  std::string to_toml() const;
+};
+
+const std::vector<ParamDef>& env_section_params();
+const std::vector<ParamDef>& model_params();
+const std::vector<ParamDef>& train_params();
+
+// Parses TOML text (`source` names it in errors) and applies the overrides.
+RunConfig parse_run_config(const std::string& text, const std::string& source,
+                           const std::vector<std::string>& overrides = {});
+// Reads and parses a file; InputError naming it when it cannot be read.
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace covey::train

@@ -1,0 +1,127 @@
+#include "covey/train/policy.h"
+
+#include <filesystem>
+
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+#include "covey/train/checkpoint.h"
+
+namespace covey::train {
+
+Policy Policy::load(const std::string& path, torch::Device device) {
+  Policy p;
+  p.checkpoint_ = resolve_checkpoint(path);
+  p.device_ = device;
+  const std::string manifest_file = (std::filesystem::path(p.checkpoint_) / "policy.json").string();
+  const nlohmann::json manifest = read_json(manifest_file);
+  const std::string where = manifest_file;
+  if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");
+  p.env_name_ = json_string(json_field(manifest, "env", where), where + ".env");
+  p.env_steps_ = json_integer(json_field(manifest, "env_steps", where), where + ".env_steps");
+  const auto& params = json_field(manifest, "env_params", where);
+  if (!params.is_object()) throw InputError(where + ".env_params must be an object");
+  for (const auto& [k, v] : params.items()) p.env_params_[k] = json_string(v, where + ".env_params." + k);
+  torch::serialize::InputArchive archive;
+  read_archive((std::filesystem::path(p.checkpoint_) / "learner.pt").string(), archive);
+  for (const auto& g : json_array(json_field(manifest, "groups", where), where + ".groups")) {
+    Group group;
+    group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
+    const std::string gw = where + ".groups." + group.name;
+    group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
+    if (group.policy == "learn") {
+      group.model = nn::GroupActorCritic(nn::options_from_json(json_field(g, "model", gw), gw + ".model"));
+      torch::serialize::InputArchive model_archive;
+      try {
+        archive.read("model/" + group.name, model_archive);
+        group.model->load(model_archive);
+      } catch (const c10::Error& e) {
+        throw InputError(p.checkpoint_ + "/learner.pt: no usable network for group '" + group.name +
+                         "': " + e.what_without_backtrace());
+      }
+      group.model->to(device);
+      group.model->eval();
+    } else if (group.policy != "random" && group.policy != "noop") {
+      throw InputError(gw + ".policy '" + group.policy + "' is not one of learn|random|noop");
+    }
+    p.groups_.push_back(std::move(group));
+  }
+  return p;
+}
+
+const Policy::Group& Policy::learned_group(size_t g) const {
+  if (g >= groups_.size()) throw InputError("policy has no group " + std::to_string(g));
+  if (!groups_[g].model) {
+    throw InputError("group '" + groups_[g].name + "' did not learn (policy " + groups_[g].policy + "): it has no network");
+  }
+  return groups_[g];
+}
+
+torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask) const {
+  const Group& g = learned_group(group);
+  const auto& o = g.model->options();
+  if (obs.dim() != 3 || obs.size(1) != o.num_agents || obs.size(2) != o.obs_size) {
+    throw InputError("group '" + g.name + "': observations must be [M, " + std::to_string(o.num_agents) + ", " +
+                     std::to_string(o.obs_size) + "]");
+  }
+  if (!torch::isfinite(obs).all().item<bool>()) throw InputError("group '" + g.name + "': observations are not finite");
+  torch::InferenceMode inference;
+  auto model = g.model;
+  auto dist = model->policy(model->actor_input(obs.to(device_, torch::kFloat32)),
+                            action_mask.defined() ? action_mask.to(device_) : torch::Tensor());
+  auto actions = dist.mode();
+  if (!dist.discrete()) {
+    const auto& space = o.action_space;
+    auto low = torch::tensor(space.low(), actions.options());
+    auto high = torch::tensor(space.high(), actions.options());
+    actions = torch::max(torch::min(actions, high), low);
+  }
+  return actions;
+}
+
+std::vector<int64_t> Policy::act_discrete(size_t group, std::span<const float> obs,
+                                          std::span<const uint8_t> action_mask) const {
+  const Group& g = learned_group(group);
+  const auto& o = g.model->options();
+  if (!o.action_space.is_discrete()) throw InputError("group '" + g.name + "' has Box actions: use act_box");
+  if (static_cast<int64_t>(obs.size()) != o.num_agents * o.obs_size) {
+    throw InputError("group '" + g.name + "': expected " + std::to_string(o.num_agents * o.obs_size) +
+                     " observation values, got " + std::to_string(obs.size()));
+  }
+  auto x = torch::from_blob(const_cast<float*>(obs.data()), {1, o.num_agents, o.obs_size}, torch::kFloat32);
+  torch::Tensor mask;
+  if (!action_mask.empty()) {
+    if (static_cast<int64_t>(action_mask.size()) != o.num_agents * o.action_space.n()) {
+      throw InputError("group '" + g.name + "': the action mask must hold agents x actions values");
+    }
+    mask = torch::from_blob(const_cast<uint8_t*>(action_mask.data()), {1, o.num_agents, o.action_space.n()},
+                            torch::kUInt8);
+  }
+  auto a = act(group, x, mask).to(torch::kCPU).to(torch::kInt64).contiguous();
+  return std::vector<int64_t>(a.data_ptr<int64_t>(), a.data_ptr<int64_t>() + a.numel());
+}
+
+std::vector<float> Policy::act_box(size_t group, std::span<const float> obs) const {
+  const Group& g = learned_group(group);
+  const auto& o = g.model->options();
+  if (o.action_space.is_discrete()) throw InputError("group '" + g.name + "' has Discrete actions: use act_discrete");
+  if (static_cast<int64_t>(obs.size()) != o.num_agents * o.obs_size) {
+    throw InputError("group '" + g.name + "': expected " + std::to_string(o.num_agents * o.obs_size) +
+                     " observation values, got " + std::to_string(obs.size()));
+  }
+  auto x = torch::from_blob(const_cast<float*>(obs.data()), {1, o.num_agents, o.obs_size}, torch::kFloat32);
+  auto a = act(group, x).to(torch::kCPU).contiguous();
+  return std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel());
+}
+
+std::vector<eval::GroupActor> Policy::actors() const {
+  std::vector<eval::GroupActor> out;
+  for (const auto& g : groups_) {
+    eval::GroupActor a;
+    a.model = g.model;
+    if (!g.model) a.fixed = parse_fixed_policy(g.policy);
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace covey::train

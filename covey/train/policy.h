@@ -1,0 +1,64 @@
+// Policy: a trained team's policies, loaded from a checkpoint, acting on raw observations with no
+// trainer, optimiser or env attached (what a deployment needs).
+//
+// Policy::load(path) takes a checkpoint directory or a run directory (its newest checkpoint) and
+// reads policy.json (the env's name and parameters, each group's policy and model options) and the
+// networks from learner.pt; bad or missing files are InputErrors naming the file.
+//
+// act(group, obs) maps one env's observations of a group, [agents * obs_size] floats, to its
+// greedy actions (argmax, or the Gaussian mean clipped to the Box): ints for a Discrete group,
+// [agents * action_size] floats for a Box group. Groups that did not learn (policy random or noop)
+// have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "covey/eval/evaluate.h"
+#include "covey/nn/actor_critic.h"
+
+namespace covey::train {
+
+class Policy {
+ public:
+  static Policy load(const std::string& path, torch::Device device = torch::kCPU);
+
+  const std::string& checkpoint() const { return checkpoint_; }
+  const std::string& env_name() const { return env_name_; }
+  const std::map<std::string, std::string>& env_params() const { return env_params_; }
+  int64_t env_steps() const { return env_steps_; }
+  size_t num_groups() const { return groups_.size(); }
+  const std::string& group_name(size_t g) const { return groups_[g].name; }
+  bool learned(size_t g) const { return static_cast<bool>(groups_[g].model); }
+
+  std::vector<int64_t> act_discrete(size_t group, std::span<const float> obs,
+                                    std::span<const uint8_t> action_mask = {}) const;
+  std::vector<float> act_box(size_t group, std::span<const float> obs) const;
+  // obs [M, agents, obs_size] -> int64 [M, agents] or float [M, agents, d] (clipped to the Box).
+  torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {}) const;
+
+  // How each group acts in an evaluation (covey eval).
+  std::vector<eval::GroupActor> actors() const;
+
+ private:
+  struct Group {
+    std::string name;
+    std::string policy;  // learn | random | noop
+    nn::GroupActorCritic model{nullptr};
+  };
+  const Group& learned_group(size_t g) const;
+
+  std::string checkpoint_;
+  std::string env_name_;
+  std::map<std::string, std::string> env_params_;
+  int64_t env_steps_ = 0;
+  torch::Device device_ = torch::kCPU;
+  std::vector<Group> groups_;
+};
+
+}  // namespace covey::train

@@ -1,0 +1,37 @@
+// GroupRollout: T collected steps of one learning group over B envs, as an update consumes them.
+//
+// Every tensor is preallocated once (outside InferenceMode, so an update may backpropagate through
+// what is computed from them) and filled with copy_ step by step. Layout [T, B, A, ...]:
+//   actor_in          what the actor saw (normalised observation, agent id)
+//   critic_in         [T + 1, ...]: what the critic sees at each step, index T after the last step
+//   final_critic_in   the critic's input for the final observation of an episode truncated at t
+//   action_mask       [T, B, A, n] uint8 for a masked Discrete group, else undefined
+//   actions           int64 [T, B, A] (Discrete) or float32 [T, B, A, d] (Box, unclipped sample)
+//   log_probs         log-probability of the action under the acting policy
+//   rewards           the env's rewards (float32, not normalised)
+//   active            1 where the agent acted at t (0 for an inactive slot: masked out of losses)
+//   continues         1 where step t + 1 continues step t's episode for this agent
+//   truncated         1 where step t ended the episode by its time limit (bootstrap from
+//                     final_critic_in[t]); a terminated agent has continues = truncated = 0
+#pragma once
+
+#include <cstdint>
+
+#include <torch/torch.h>
+
+#include "covey/env/spec.h"
+#include "covey/nn/actor_critic.h"
+
+namespace covey::train {
+
+struct GroupRollout {
+  GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& model, int64_t steps,
+               int64_t num_envs, torch::Device device);
+
+  int64_t steps() const { return rewards.size(0); }
+
+  torch::Tensor actor_in, critic_in, final_critic_in, action_mask, actions, log_probs, rewards,
+      active, continues, truncated;
+};
+
+}  // namespace covey::train

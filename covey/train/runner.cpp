@@ -1,0 +1,158 @@
+#include "covey/train/runner.h"
+
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+
+namespace covey::train {
+
+OnPolicyRunner::OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
+                               std::vector<GroupControl> control, torch::Device device)
+    : env_(factory, num_envs, seed, threads),
+      control_(std::move(control)),
+      device_(device),
+      fixed_rng_(derive_seed(seed, 0x6669786564ULL)) {  // "fixed"
+  partial_returns_.assign(static_cast<size_t>(num_envs * env_.spec().num_agents()), 0.0);
+  stats_.return_sum.assign(env_.spec().groups.size(), 0.0);
+  stats_.metric_sum.assign(static_cast<size_t>(env_.spec().num_metrics()), 0.0);
+}
+
+void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts) {
+  const auto& spec = env_.spec();
+  const int64_t steps = rollouts.empty() ? 0 : rollouts[0].steps();
+  for (int64_t t = 0; t < steps; ++t) {
+    size_t learner = 0;
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      if (!control_[g].learns) {
+        act_fixed(env_, static_cast<int>(g), control_[g].fixed, &fixed_rng_, 1);
+        continue;
+      }
+      auto& model = models[learner];
+      auto& r = rollouts[learner];
+      ++learner;
+      auto obs = obs_tensor(env_, static_cast<int>(g), device_);
+      auto state = state_tensor(env_, device_);
+      auto mask = action_mask_tensor(env_, static_cast<int>(g), device_);
+      model->update_input_stats(obs, state);
+      torch::InferenceMode inference;
+      auto actor_in = model->actor_input(obs);
+      r.actor_in[t].copy_(actor_in);
+      r.critic_in[t].copy_(model->critic_input(obs, state));
+      if (mask.defined()) r.action_mask[t].copy_(mask);
+      auto dist = model->policy(actor_in, mask);
+      auto actions = dist.sample();
+      r.actions[t].copy_(actions);
+      r.log_probs[t].copy_(dist.log_prob(actions));
+      r.active[t].copy_(active_tensor(env_, static_cast<int>(g)));
+      write_actions(env_, static_cast<int>(g), actions);
+    }
+
+    env_.step();
+    env_steps_ += env_.num_envs();
+
+    auto ended = episode_ended_tensor(env_).to(torch::kFloat32).to(device_).unsqueeze(1);
+    const bool any_ended = ended.any().item<bool>();
+    learner = 0;
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      if (!control_[g].learns) continue;
+      auto& model = models[learner];
+      auto& r = rollouts[learner];
+      ++learner;
+      torch::InferenceMode inference;
+      r.rewards[t].copy_(reward_tensor(env_, static_cast<int>(g)));
+      auto terminated = terminated_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      auto active_next = active_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      r.continues[t].copy_((1.0 - ended) * (1.0 - terminated) * active_next);
+      r.truncated[t].copy_(ended * (1.0 - terminated) * r.active[t]);
+      if (any_ended) {
+        r.final_critic_in[t].copy_(model->critic_input(final_obs_tensor(env_, static_cast<int>(g), device_),
+                                                       final_state_tensor(env_, device_)));
+      }
+    }
+    record_step();
+  }
+  // The critic's input after the last step, for bootstrapping.
+  size_t learner = 0;
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    if (!control_[g].learns) continue;
+    torch::InferenceMode inference;
+    rollouts[learner].critic_in[steps].copy_(
+        models[learner]->critic_input(obs_tensor(env_, static_cast<int>(g), device_), state_tensor(env_, device_)));
+    ++learner;
+  }
+}
+
+void OnPolicyRunner::record_step() {
+  const auto& spec = env_.spec();
+  const int64_t agents = spec.num_agents();
+  const int64_t metrics = spec.num_metrics();
+  for (int64_t k = 0; k < env_.num_envs(); ++k) {
+    double* returns = partial_returns_.data() + k * agents;
+    int64_t offset = 0;
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      const int64_t a = spec.groups[g].num_agents();
+      const double* reward = env_.group(static_cast<int>(g)).reward.data() + k * a;
+      for (int64_t i = 0; i < a; ++i) returns[offset + i] += reward[i];
+      offset += a;
+    }
+    if (!env_.episode_ended()[k]) continue;
+    offset = 0;
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      const int64_t a = spec.groups[g].num_agents();
+      double sum = 0;
+      for (int64_t i = 0; i < a; ++i) sum += returns[offset + i];
+      stats_.return_sum[g] += sum / static_cast<double>(a);
+      offset += a;
+    }
+    for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env_.final_metrics()[k * metrics + m];
+    ++stats_.episodes;
+    std::fill(returns, returns + agents, 0.0);
+  }
+}
+
+EpisodeStats OnPolicyRunner::take_episode_stats() {
+  EpisodeStats out = stats_;
+  stats_.episodes = 0;
+  std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
+  std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
+  return out;
+}
+
+nlohmann::json OnPolicyRunner::save_state() const {
+  // Episode statistics not yet taken are part of the state: a resumed run's next log row must
+  // count the same episodes.
+  return {{"env", env_.save_state()},
+          {"env_steps", env_steps_},
+          {"partial_returns", partial_returns_},
+          {"fixed_rng", fixed_rng_.state()},
+          {"pending_episodes", stats_.episodes},
+          {"pending_return_sum", stats_.return_sum},
+          {"pending_metric_sum", stats_.metric_sum}};
+}
+
+void OnPolicyRunner::load_state(const nlohmann::json& state) {
+  const std::string where = "runner state";
+  const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
+                                    static_cast<long>(partial_returns_.size()));
+  const auto rng = json_array(json_field(state, "fixed_rng", where), where + ".fixed_rng");
+  if (rng.size() != 4) throw InputError(where + ".fixed_rng must hold 4 integers");
+  std::array<uint64_t, 4> rng_state{};
+  for (size_t i = 0; i < 4; ++i) {
+    if (!rng[i].is_number_unsigned()) throw InputError(where + ".fixed_rng must hold 4 non-negative integers");
+    rng_state[i] = rng[i].get<uint64_t>();
+  }
+  const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
+  const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
+  const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
+                                       static_cast<long>(stats_.return_sum.size()));
+  const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
+                                       static_cast<long>(stats_.metric_sum.size()));
+  env_.load_state(json_field(state, "env", where));
+  partial_returns_ = partial;
+  fixed_rng_.set_state(rng_state);
+  env_steps_ = steps;
+  stats_.episodes = episodes;
+  stats_.return_sum = return_sum;
+  stats_.metric_sum = metric_sum;
+}
+
+}  // namespace covey::train

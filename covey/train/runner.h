@@ -1,0 +1,69 @@
+// OnPolicyRunner: collects rollouts from a VectorEnv with the learners' models and the fixed
+// policies of the groups that do not learn, and keeps the episode statistics.
+//
+// collect() steps the envs rollout.steps() times. Per step, each learning group acts with ONE
+// forward of its actor over every env and agent (under InferenceMode, results copied into the
+// preallocated rollout), each fixed group acts with its FixedPolicy, then the envs step.
+//
+// Episode statistics follow covey's return definition: an agent's return is the sum of its
+// rewards over the episode; a group's return is the mean over its agents. Completed episodes
+// accumulate until take_episode_stats().
+//
+// save_state()/load_state() cover everything that decides what the next collect() does besides
+// the models: the envs, the partial episode returns, the fixed policies' random generator and
+// the step counter.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "covey/core/random.h"
+#include "covey/env/vector_env.h"
+#include "covey/nn/actor_critic.h"
+#include "covey/train/acting.h"
+#include "covey/train/rollout.h"
+
+namespace covey::train {
+
+struct GroupControl {
+  bool learns = true;
+  FixedPolicy fixed = FixedPolicy::kRandom;  // when it does not learn
+};
+
+struct EpisodeStats {
+  int64_t episodes = 0;
+  std::vector<double> return_sum;  // per spec group
+  std::vector<double> metric_sum;  // per spec metric
+};
+
+class OnPolicyRunner {
+ public:
+  OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
+                 std::vector<GroupControl> control, torch::Device device);
+
+  VectorEnv& env() { return env_; }
+  int64_t env_steps() const { return env_steps_; }  // env-steps stepped so far (B per step)
+
+  // models: one per learning group in spec order; rollouts likewise.
+  void collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts);
+  EpisodeStats take_episode_stats();
+
+  nlohmann::json save_state() const;
+  void load_state(const nlohmann::json& state);
+
+ private:
+  void record_step();
+
+  VectorEnv env_;
+  std::vector<GroupControl> control_;
+  torch::Device device_;
+  FastRandom fixed_rng_;
+  int64_t env_steps_ = 0;
+  std::vector<double> partial_returns_;  // [B, total agents] in global agent order
+  EpisodeStats stats_;
+};
+
+}  // namespace covey::train

@@ -1,0 +1,544 @@
+#include "covey/train/trainer.h"
+
+#include <dlfcn.h>
+#include <malloc.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include "covey/algos/on_policy.h"
+#include "covey/core/error.h"
+#include "covey/core/files.h"
+#include "covey/core/json_fields.h"
+#include "covey/eval/evaluate.h"
+#include "covey/train/checkpoint.h"
+#include "covey/train/runner.h"
+
+namespace fs = std::filesystem;
+
+namespace covey::train {
+
+void configure_threads(int64_t torch_threads) {
+  // LibTorch frees a tensor's memory as soon as the tensor dies, and an update makes thousands of
+  // megabyte-sized temporaries. With glibc's default thresholds each one is a fresh mmap (or heap
+  // growth) whose pages fault in and are zeroed again: a third of the training time went to page
+  // faults. Fixed thresholds keep freed memory in the heap for reuse.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  const int64_t n = torch_threads > 0 ? torch_threads : std::max(1u, std::thread::hardware_concurrency());
+  torch::set_num_threads(static_cast<int>(n));
+}
+
+RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    if (o.rfind("train.", 0) != 0) {
+      throw InputError("--set " + o + ": a resumed run may change [train] keys only (train.<key>=value)");
+    }
+  }
+  const std::string path = (fs::path(run_dir) / "config.toml").string();
+  if (!fs::is_regular_file(path)) throw InputError("--resume " + run_dir + ": no config.toml (not a run directory)");
+  return load_run_config(path, overrides);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string utc_stamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%dT%H%M%SZ", &tm);
+  return buffer;
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
+std::string human_count(double v) {
+  char buffer[32];
+  if (v >= 1e6) {
+    std::snprintf(buffer, sizeof buffer, "%.2fM", v / 1e6);
+  } else if (v >= 1e3) {
+    std::snprintf(buffer, sizeof buffer, "%.1fk", v / 1e3);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.0f", v);
+  }
+  return buffer;
+}
+
+std::string human_duration(double seconds) {
+  char buffer[32];
+  const long s = static_cast<long>(seconds + 0.5);
+  if (s >= 3600) {
+    std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  } else if (s >= 60) {
+    std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%lds", s);
+  }
+  return buffer;
+}
+
+// Everything of the loop that a checkpoint must carry besides the learner and the runner.
+struct Counters {
+  int64_t updates = 0;
+  int64_t episodes = 0;
+  int64_t next_log = 0, next_eval = 0, next_checkpoint = 0;
+  double train_seconds = 0, eval_seconds = 0;
+  int64_t interval_start_steps = 0;
+  double interval_start_seconds = 0;
+  std::map<std::string, double> stat_sums;
+  int64_t stat_count = 0;
+  bool evaluated = false;
+  double first_eval_return = std::nan("");
+
+  nlohmann::json to_json() const {
+    return {{"updates", updates},
+            {"episodes", episodes},
+            {"next_log", next_log},
+            {"next_eval", next_eval},
+            {"next_checkpoint", next_checkpoint},
+            {"train_seconds", train_seconds},
+            {"eval_seconds", eval_seconds},
+            {"interval_start_steps", interval_start_steps},
+            {"interval_start_seconds", interval_start_seconds},
+            {"stat_sums", stat_sums},
+            {"stat_count", stat_count},
+            {"evaluated", evaluated},
+            {"first_eval_return", std::isnan(first_eval_return) ? nlohmann::json() : nlohmann::json(first_eval_return)}};
+  }
+  void from_json(const nlohmann::json& j, const std::string& where) {
+    auto integer = [&](const char* k) { return json_integer(json_field(j, k, where), where + "." + k); };
+    auto real = [&](const char* k) { return json_number(json_field(j, k, where), where + "." + k); };
+    updates = integer("updates");
+    episodes = integer("episodes");
+    next_log = integer("next_log");
+    next_eval = integer("next_eval");
+    next_checkpoint = integer("next_checkpoint");
+    train_seconds = real("train_seconds");
+    eval_seconds = real("eval_seconds");
+    interval_start_steps = integer("interval_start_steps");
+    interval_start_seconds = real("interval_start_seconds");
+    stat_count = integer("stat_count");
+    const auto& sums = json_field(j, "stat_sums", where);
+    if (!sums.is_object()) throw InputError(where + ".stat_sums must be an object");
+    stat_sums.clear();
+    for (const auto& [k, v] : sums.items()) stat_sums[k] = json_number(v, where + ".stat_sums." + k);
+    const auto& e = json_field(j, "evaluated", where);
+    if (!e.is_boolean()) throw InputError(where + ".evaluated must be true or false");
+    evaluated = e.get<bool>();
+    const auto& f = json_field(j, "first_eval_return", where);
+    first_eval_return = f.is_null() ? std::nan("") : json_number(f, where + ".first_eval_return");
+  }
+};
+
+class Training {
+ public:
+  Training(RunConfig config, const TrainOptions& options)
+      : config_(std::move(config)),
+        options_(options),
+        factory_(config_.env_name, config_.env_params),
+        spec_(factory_.spec()),
+        device_(parse_device(config_.device)) {
+    configure_threads(config_.train.get_int("torch_threads"));
+    torch::manual_seed(config_.seed);
+    std::vector<GroupControl> control;
+    algos::LearnerSetup setup;
+    setup.spec = spec_;
+    for (size_t g = 0; g < spec_.groups.size(); ++g) {
+      const std::string& policy = config_.group_policy.at(spec_.groups[g].name);
+      GroupControl c;
+      c.learns = policy == "learn";
+      if (!c.learns) c.fixed = parse_fixed_policy(policy);
+      control.push_back(c);
+      if (c.learns) setup.learning_groups.push_back(static_cast<int>(g));
+    }
+    const auto& m = config_.model;
+    setup.model.hidden = m.get_int("hidden");
+    setup.model.layers = m.get_int("layers");
+    setup.model.activation = nn::parse_activation(m.get_choice("activation"));
+    setup.model.input_layer_norm = m.get_bool("layer_norm");
+    setup.model.share_parameters = m.get_bool("share_parameters");
+    setup.model.agent_id = m.get_bool("agent_id");
+    setup.model.critic_agent_id = m.get_bool("critic_agent_id");
+    setup.model.init_log_std = m.get_double("init_log_std");
+    setup.model.input_norm = m.get_bool("input_norm");
+    setup.params = config_.algo_params;
+    setup.device = device_;
+    setup.num_envs = config_.env.get_int("num_envs");
+    learner_ = algos::find_algorithm(config_.algo).make(setup);
+    for (size_t i = 0; i < learner_->num_models(); ++i) {
+      rollouts_.emplace_back(spec_.groups[setup.learning_groups[i]], learner_->model(i), learner_->rollout_steps(),
+                             setup.num_envs, device_);
+    }
+    runner_ = std::make_unique<OnPolicyRunner>(factory_, setup.num_envs, static_cast<int>(config_.env.get_int("threads")),
+                                               config_.seed, control, device_);
+    columns();
+  }
+
+  TrainSummary run() {
+    prepare_run_dir();
+    const auto& t = config_.train;
+    const int64_t total = t.get_int("total_env_steps");
+    const double stop_at = t.get_double("stop_at_return");
+    std::string stop_reason = "budget";
+    if (!options_.resume) {
+      counters_.next_log = t.get_int("log_every");
+      counters_.next_eval = t.get_int("eval_every") > 0 ? t.get_int("eval_every") : -1;
+      counters_.next_checkpoint = t.get_int("checkpoint_every");
+    }
+    while (runner_->env_steps() < total) {
+      const auto start = Clock::now();
+      runner_->collect(models(), rollouts_);
+      auto stats = learner_->update(rollouts_);
+      ++counters_.updates;
+      counters_.train_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+      check_finite(stats);
+      for (const auto& [k, v] : stats) counters_.stat_sums[k] += v;
+      ++counters_.stat_count;
+      const int64_t steps = runner_->env_steps();
+
+      std::vector<double> eval_returns;
+      nlohmann::ordered_json eval_json;
+      bool evaluated_now = false;
+      if (counters_.next_eval > 0 && steps >= counters_.next_eval) {
+        eval_json = evaluate(t.get_int("eval_episodes"));
+        evaluated_now = true;
+        while (counters_.next_eval <= steps) counters_.next_eval += t.get_int("eval_every");
+        const double team = team_return(eval_json);
+        if (!counters_.evaluated) counters_.first_eval_return = team;
+        counters_.evaluated = true;
+        if (!std::isnan(stop_at) && team >= stop_at) stop_reason = "stop_at_return";
+      }
+      const bool last = steps >= total || stop_reason != "budget";
+      if (steps >= counters_.next_log || evaluated_now || last) {
+        write_row(evaluated_now ? &eval_json : nullptr);
+        while (counters_.next_log <= steps) counters_.next_log += t.get_int("log_every");
+      }
+      show_progress(total, last);
+      if (steps >= counters_.next_checkpoint || last) {
+        write_checkpoint();
+        while (counters_.next_checkpoint <= steps) counters_.next_checkpoint += t.get_int("checkpoint_every");
+      }
+      if (stop_reason != "budget") break;
+    }
+    if (options_.progress && options_.progress_is_terminal) *options_.progress << "\n";
+
+    TrainSummary summary;
+    summary.run_dir = run_dir_;
+    summary.env_steps = runner_->env_steps();
+    summary.stop_reason = stop_reason;
+    summary.first_eval_return = counters_.first_eval_return;
+    if (t.get_int("final_eval_episodes") > 0) {
+      summary.final_eval = evaluate(t.get_int("final_eval_episodes"));
+      summary.final_eval["checkpoint"] = latest_checkpoint_;
+      summary.final_eval["env_steps"] = runner_->env_steps();
+      write_file_atomically((fs::path(run_dir_) / "eval.json").string(), summary.final_eval.dump(2) + "\n");
+    }
+    summary.train_seconds = counters_.train_seconds;
+    summary.eval_seconds = counters_.eval_seconds;
+    return summary;
+  }
+
+ private:
+  static torch::Device parse_device(const std::string& text) {
+    try {
+      torch::Device device(text);
+      if (device.is_cuda() && !torch::cuda::is_available()) {
+        throw InputError("device '" + text + "': CUDA is not available on this machine (use device = \"cpu\")");
+      }
+      return device;
+    } catch (const c10::Error&) {
+      throw InputError("device '" + text + "' is not a torch device (\"cpu\", \"cuda\", \"cuda:1\")");
+    }
+  }
+
+  std::vector<nn::GroupActorCritic>& models() {
+    if (model_list_.empty()) {
+      for (size_t i = 0; i < learner_->num_models(); ++i) model_list_.push_back(learner_->model(i));
+    }
+    return model_list_;
+  }
+
+  void columns() {
+    header_ = {"env_steps", "updates", "episodes", "wall_s", "eval_wall_s", "steps_per_s"};
+    for (const auto& g : spec_.groups) header_.push_back("return/" + g.name);
+    for (const auto& m : spec_.metrics) header_.push_back(m.name);
+    stat_names_ = learner_->stat_names();
+    for (const auto& s : stat_names_) header_.push_back(s);
+    for (const auto& g : spec_.groups) header_.push_back("eval_return/" + g.name);
+    for (const auto& m : spec_.metrics) header_.push_back("eval_" + m.name);
+  }
+
+  std::string header_line() const {
+    std::string line;
+    for (const auto& h : header_) line += (line.empty() ? "" : ",") + h;
+    return line;
+  }
+
+  void prepare_run_dir() {
+    run_dir_ = options_.run_dir;
+    if (options_.resume) {
+      const std::string checkpoint = resolve_checkpoint(run_dir_);
+      restore(checkpoint);
+      cut_metrics((fs::path(run_dir_) / "metrics.csv").string());
+      return;
+    }
+    if (run_dir_.empty()) {
+      const std::string base = (fs::path(options_.runs_root) / (config_.name + "-" + utc_stamp())).string();
+      run_dir_ = base;
+      for (int n = 2; fs::exists(run_dir_); ++n) run_dir_ = base + "-" + std::to_string(n);
+    } else if (fs::exists(fs::path(run_dir_) / "metrics.csv") || !list_checkpoints(run_dir_).empty()) {
+      throw InputError("--run-dir " + run_dir_ + " already holds a run (use --resume " + run_dir_ +
+                       " to continue it, or choose another directory)");
+    }
+    fs::create_directories(fs::path(run_dir_) / "checkpoints");
+    write_file_atomically((fs::path(run_dir_) / "config.toml").string(), config_.to_toml());
+    write_file_atomically((fs::path(run_dir_) / "metrics.csv").string(), header_line() + "\n");
+  }
+
+  // Keeps the header and the rows up to the restored step, dropping rows written after the
+  // checkpoint (they will be written again, identically).
+  void cut_metrics(const std::string& path) {
+    const std::string text = read_file(path);
+    std::vector<std::string> lines;
+    size_t start = 0;
+    // Only newline-terminated lines count: a last line without one was cut short by a crash.
+    for (size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+      lines.push_back(text.substr(start, end - start));
+    }
+    if (lines.empty() || lines[0] != header_line()) {
+      throw InputError("--resume: " + path + " does not have the columns this configuration writes");
+    }
+    std::string kept = lines[0] + "\n";
+    const int64_t steps = runner_->env_steps();
+    for (size_t i = 1; i < lines.size(); ++i) {
+      if (lines[i].empty()) continue;
+      if (std::strtoll(lines[i].c_str(), nullptr, 10) > steps) break;
+      kept += lines[i] + "\n";
+    }
+    write_file_atomically(path, kept);
+  }
+
+  void write_row(const nlohmann::ordered_json* eval_json) {
+    const int64_t steps = runner_->env_steps();
+    const EpisodeStats episodes = runner_->take_episode_stats();
+    counters_.episodes += episodes.episodes;
+    const double interval_seconds = counters_.train_seconds - counters_.interval_start_seconds;
+    const double rate = interval_seconds > 0 ? static_cast<double>(steps - counters_.interval_start_steps) / interval_seconds : 0;
+    std::vector<std::string> row = {std::to_string(steps), std::to_string(counters_.updates),
+                                    std::to_string(counters_.episodes), number(counters_.train_seconds),
+                                    number(counters_.eval_seconds), number(rate)};
+    for (size_t g = 0; g < spec_.groups.size(); ++g) {
+      row.push_back(episodes.episodes ? number(episodes.return_sum[g] / episodes.episodes) : "");
+    }
+    for (size_t m = 0; m < spec_.metrics.size(); ++m) {
+      row.push_back(episodes.episodes ? number(episodes.metric_sum[m] / episodes.episodes) : "");
+    }
+    for (const auto& s : stat_names_) {
+      row.push_back(counters_.stat_count ? number(counters_.stat_sums[s] / counters_.stat_count) : "");
+    }
+    for (const auto& g : spec_.groups) {
+      row.push_back(eval_json ? number((*eval_json)["groups"][g.name]["return_mean"].get<double>()) : "");
+    }
+    for (const auto& m : spec_.metrics) {
+      row.push_back(eval_json ? number((*eval_json)["metrics"][m.name]["mean"].get<double>()) : "");
+    }
+    std::string line;
+    for (const auto& v : row) line += (line.empty() ? "" : ",") + v;
+    std::ofstream out((fs::path(run_dir_) / "metrics.csv").string(), std::ios::app);
+    out << line << "\n";
+    out.flush();
+    if (!out) throw std::runtime_error("cannot append to " + run_dir_ + "/metrics.csv");
+    if (episodes.episodes) {
+      double team = 0;
+      for (int g : learner_->learning_groups()) team += episodes.return_sum[g] / episodes.episodes;
+      recent_return_ = team / static_cast<double>(learner_->learning_groups().size());
+    }
+    if (eval_json) last_eval_return_ = team_return(*eval_json);
+    if (options_.progress && !options_.progress_is_terminal) {
+      *options_.progress << "steps " << steps << "  " << human_count(rate) << " steps/s  return "
+                         << number(recent_return_);
+      if (eval_json) *options_.progress << "  eval " << number(last_eval_return_);
+      *options_.progress << "\n";
+      options_.progress->flush();
+    }
+    counters_.interval_start_steps = steps;
+    counters_.interval_start_seconds = counters_.train_seconds;
+    counters_.stat_sums.clear();
+    counters_.stat_count = 0;
+  }
+
+  void show_progress(int64_t total, bool force) {
+    if (!options_.progress || !options_.progress_is_terminal) return;
+    const auto now = Clock::now();
+    if (!force && now - last_progress_ < std::chrono::milliseconds(250)) return;
+    last_progress_ = now;
+    const double steps = static_cast<double>(runner_->env_steps());
+    const double seconds = counters_.train_seconds - resume_seconds_;
+    const double rate = seconds > 0 ? (steps - resumed_steps_) / seconds : 0;
+    const double eta = rate > 0 ? (static_cast<double>(total) - steps) / rate : 0;
+    *options_.progress << "\r\033[K" << human_count(steps) << "/" << human_count(static_cast<double>(total))
+                       << " steps  " << human_count(rate) << " steps/s  return " << number(recent_return_);
+    if (counters_.evaluated) *options_.progress << "  eval " << number(last_eval_return_);
+    *options_.progress << "  ETA " << human_duration(eta) << std::flush;
+  }
+
+  // The mean over learning groups of an evaluation's group returns.
+  double team_return(const nlohmann::ordered_json& eval_json) const {
+    double sum = 0;
+    for (int g : learner_->learning_groups()) sum += eval_json["groups"][spec_.groups[g].name]["return_mean"].get<double>();
+    return sum / static_cast<double>(learner_->learning_groups().size());
+  }
+
+  nlohmann::ordered_json evaluate(int64_t episodes) {
+    const auto start = Clock::now();
+    std::vector<eval::GroupActor> actors(spec_.groups.size());
+    size_t learner = 0;
+    for (size_t g = 0; g < spec_.groups.size(); ++g) {
+      const std::string& policy = config_.group_policy.at(spec_.groups[g].name);
+      if (policy == "learn") {
+        actors[g].model = learner_->model(learner++);
+      } else {
+        actors[g].fixed = parse_fixed_policy(policy);
+      }
+    }
+    eval::EvalOptions o;
+    o.episodes = episodes;
+    o.seed = static_cast<uint64_t>(config_.train.get_int("eval_seed"));
+    o.num_envs = config_.train.get_int("eval_num_envs");
+    o.threads = static_cast<int>(config_.env.get_int("threads"));
+    o.device = device_;
+    auto report = eval::eval_report(spec_, eval::evaluate(factory_, actors, o), o);
+    counters_.eval_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    return report;
+  }
+
+  void check_finite(const std::map<std::string, double>& stats) {
+    std::string bad;
+    for (const auto& [k, v] : stats) {
+      if (!std::isfinite(v)) {
+        bad = k + " = " + number(v);
+        break;
+      }
+    }
+    if (bad.empty()) {
+      for (size_t i = 0; i < learner_->num_models() && bad.empty(); ++i) {
+        for (const auto& p : learner_->model(i)->named_parameters()) {
+          if (!torch::isfinite(p.value()).all().item<bool>()) {
+            bad = "parameter " + p.key() + " of group " + spec_.groups[learner_->learning_groups()[i]].name;
+            break;
+          }
+        }
+      }
+    }
+    if (bad.empty()) return;
+    throw TrainingDiverged("training diverged at env step " + std::to_string(runner_->env_steps()) + ": " + bad +
+                           " is not finite; last good checkpoint: " +
+                           (latest_checkpoint_.empty() ? std::string("none") : latest_checkpoint_));
+  }
+
+  nlohmann::json manifest() {
+    nlohmann::json groups = nlohmann::json::array();
+    size_t learner = 0;
+    for (const auto& g : spec_.groups) {
+      nlohmann::json entry = {{"name", g.name}, {"policy", config_.group_policy.at(g.name)}};
+      if (config_.group_policy.at(g.name) == "learn") entry["model"] = nn::options_to_json(learner_->model(learner++)->options());
+      groups.push_back(entry);
+    }
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [k, v] : config_.env_params) params[k] = v;
+    return {{"format", 1}, {"env", config_.env_name}, {"env_params", params}, {"algo", config_.algo},
+            {"env_steps", runner_->env_steps()}, {"groups", groups}};
+  }
+
+  void write_checkpoint() {
+    const fs::path dir = fs::path(run_dir_) / "checkpoints";
+    const std::string name = checkpoint_name(runner_->env_steps());
+    const fs::path partial = dir / ("." + name + ".partial");
+    fs::remove_all(partial);
+    fs::create_directories(partial);
+    torch::serialize::OutputArchive archive;
+    learner_->save(archive);
+    {
+      auto generator = at::detail::getDefaultCPUGenerator();
+      std::lock_guard<std::mutex> lock(generator.mutex());
+      archive.write("torch_rng", generator.get_state());
+    }
+    archive.save_to((partial / "learner.pt").string());
+    nlohmann::json state = {{"format", 1}, {"env_steps", runner_->env_steps()}, {"counters", counters_.to_json()},
+                            {"runner", runner_->save_state()}};
+    write_file_atomically((partial / "state.json").string(), state.dump() + "\n");
+    write_file_atomically((partial / "policy.json").string(), manifest().dump(2) + "\n");
+    commit_checkpoint(partial.string(), (dir / name).string());
+    latest_checkpoint_ = (dir / name).string();
+    prune_checkpoints(run_dir_, config_.train.get_int("keep_checkpoints"));
+  }
+
+  void restore(const std::string& checkpoint) {
+    torch::serialize::InputArchive archive;
+    read_archive((fs::path(checkpoint) / "learner.pt").string(), archive);
+    const std::string state_file = (fs::path(checkpoint) / "state.json").string();
+    const nlohmann::json state = read_json(state_file);
+    try {
+      learner_->load(archive);
+      torch::Tensor rng;
+      archive.read("torch_rng", rng);
+      auto generator = at::detail::getDefaultCPUGenerator();
+      std::lock_guard<std::mutex> lock(generator.mutex());
+      generator.set_state(rng);
+    } catch (const c10::Error& e) {
+      throw InputError("checkpoint " + checkpoint + "/learner.pt does not match this configuration: " +
+                       e.what_without_backtrace());
+    }
+    if (!state.is_object()) throw InputError(state_file + ": must be a JSON object");
+    counters_.from_json(json_field(state, "counters", state_file), state_file + ".counters");
+    runner_->load_state(json_field(state, "runner", state_file));
+    latest_checkpoint_ = checkpoint;
+    resumed_steps_ = static_cast<double>(runner_->env_steps());
+    resume_seconds_ = counters_.train_seconds;
+  }
+
+  RunConfig config_;
+  TrainOptions options_;
+  EnvFactory factory_;
+  EnvSpec spec_;
+  torch::Device device_;
+  std::unique_ptr<algos::OnPolicyLearner> learner_;
+  std::vector<GroupRollout> rollouts_;
+  std::vector<nn::GroupActorCritic> model_list_;
+  std::unique_ptr<OnPolicyRunner> runner_;
+  std::vector<std::string> header_, stat_names_;
+  std::string run_dir_, latest_checkpoint_;
+  Counters counters_;
+  double recent_return_ = std::nan(""), last_eval_return_ = std::nan("");
+  double resumed_steps_ = 0, resume_seconds_ = 0;
+  Clock::time_point last_progress_{};
+};
+
+}  // namespace
+
+TrainSummary train(RunConfig config, const TrainOptions& options) {
+  Training training(std::move(config), options);
+  return training.run();
+}
+
+}  // namespace covey::train

@@ -1,0 +1,37 @@
+#include "tests/learn/learn_test_support.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace covey::testing {
+
+std::string temp_dir(const std::string& label) {
+  static std::atomic<int> counter{0};
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("covey-test-" + label + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+train::TrainSummary train_toml(const std::string& toml, const std::vector<std::string>& overrides,
+                               const std::string& run_dir) {
+  train::TrainOptions options;
+  options.run_dir = run_dir.empty() ? temp_dir("run") : run_dir;
+  auto summary = train::train(train::parse_run_config(toml, "test.toml", overrides), options);
+  if (run_dir.empty()) std::filesystem::remove_all(options.run_dir);  // the summary holds what tests read
+  return summary;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace covey::testing

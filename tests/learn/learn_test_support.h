@@ -1,0 +1,24 @@
+// Helpers for the learning tests: train a config given as TOML text into a temporary directory.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "covey/train/trainer.h"
+
+namespace covey::testing {
+
+// A fresh, empty directory under the system's temporary directory (removed at exit of the test
+// program only if the test removes it; each call gets a new name).
+std::string temp_dir(const std::string& label);
+
+// Parses the TOML text and trains it (quiet) into run_dir, or into a temporary directory that is
+// removed afterwards when run_dir is empty.
+train::TrainSummary train_toml(const std::string& toml, const std::vector<std::string>& overrides = {},
+                               const std::string& run_dir = "");
+
+std::string read_text(const std::string& path);
+
+}  // namespace covey::testing

@@ -1,0 +1,45 @@
+// Every on-policy algorithm solves problems whose optimum is known, in seconds: a two-armed
+// bandit (Discrete and Box actions) and the cooperative two-step matrix game (optimum 8, a safe
+// 7 that independent greedy learners get stuck on).
+#include <gtest/gtest.h>
+
+#include "tests/learn/learn_test_support.h"
+
+namespace covey::testing {
+namespace {
+
+class SolvesToy : public ::testing::TestWithParam<std::string> {};
+
+std::string config(const std::string& algo, const std::string& env, const std::string& extra) {
+  return "algo = \"" + algo + "\"\nseed = 3\n[env]\nname = \"" + env + "\"\nnum_envs = 32\n" + extra +
+         "\n[model]\nhidden = 32\n[train]\nlog_every = 1000\neval_every = 0\ncheckpoint_every = 1000000\n"
+         "final_eval_episodes = 100\ntorch_threads = 1\n";
+}
+
+double eval_return(const train::TrainSummary& s) { return s.final_eval["groups"]["agent"]["return_mean"].get<double>(); }
+
+TEST_P(SolvesToy, DiscreteBandit) {
+  const auto s = train_toml(config(GetParam(), "toy/bandit", "[env.params]\nagents = 2"),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=8000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003"});
+  EXPECT_DOUBLE_EQ(eval_return(s), 1.0) << s.final_eval.dump();
+}
+
+TEST_P(SolvesToy, BoxBandit) {
+  const auto s = train_toml(config(GetParam(), "toy/bandit", "[env.params]\ncontinuous_actions = true"),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=20000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003"});
+  EXPECT_GT(eval_return(s), -0.01) << s.final_eval.dump();  // |a - 0.5| < 0.1
+}
+
+TEST_P(SolvesToy, TwoStepMatrixGame) {
+  const auto s = train_toml(config(GetParam(), "toy/two_step", ""),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=30000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003"});
+  EXPECT_DOUBLE_EQ(eval_return(s), 8.0) << s.final_eval.dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, SolvesToy, ::testing::Values("ippo", "mappo", "ia2c", "maa2c"));
+
+}  // namespace
+}  // namespace covey::testing
