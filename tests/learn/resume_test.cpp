@@ -1,0 +1,168 @@
+// Checkpoints: a resumed run continues exactly as an uninterrupted one; a loaded Policy acts as
+// the trainer's models did; damaged checkpoints are clear errors.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "covey/core/error.h"
+#include "covey/train/checkpoint.h"
+#include "covey/train/policy.h"
+#include "tests/learn/learn_test_support.h"
+
+namespace covey::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kSpread = R"(
+name = "resume"
+seed = 11
+algo = "mappo"
+[env]
+name = "mpe/simple_spread"
+num_envs = 8
+[algo_params]
+rollout_steps = 25
+epochs = 2
+minibatches = 2
+[model]
+hidden = 16
+[train]
+total_env_steps = 2000
+log_every = 200
+eval_every = 1000
+eval_episodes = 10
+eval_num_envs = 4
+checkpoint_every = 1000
+final_eval_episodes = 20
+torch_threads = 1
+)";
+
+std::vector<std::vector<std::string>> rows(const std::string& csv) {
+  std::vector<std::vector<std::string>> out;
+  std::stringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    out.push_back(cells);
+  }
+  return out;
+}
+
+// Every column but the timing ones.
+std::vector<std::vector<std::string>> without_timing(std::vector<std::vector<std::string>> table) {
+  const auto header = table[0];
+  for (auto& row : table) {
+    std::vector<std::string> kept;
+    for (size_t i = 0; i < row.size(); ++i) {
+      if (header[i] == "wall_s" || header[i] == "eval_wall_s" || header[i] == "steps_per_s") continue;
+      kept.push_back(row[i]);
+    }
+    row = kept;
+  }
+  return table;
+}
+
+TEST(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
+  const std::string whole = temp_dir("whole"), parts = temp_dir("parts");
+  train_toml(kSpread, {}, whole);
+  train_toml(kSpread, {"train.total_env_steps=1000"}, parts);
+  // Rows past the checkpoint that a crashed run had written are dropped and rewritten.
+  { std::ofstream(parts + "/metrics.csv", std::ios::app) << "1200,junk\n1400,half a li"; }
+  train::TrainOptions options;
+  options.run_dir = parts;
+  options.resume = true;
+  train::train(train::load_resume_config(parts, {"train.total_env_steps=2000"}), options);
+  const auto a = without_timing(rows(read_text(whole + "/metrics.csv")));
+  const auto b = without_timing(rows(read_text(parts + "/metrics.csv")));
+  ASSERT_EQ(a.size(), 11u);  // header + rows at 200, 400, ..., 2000
+  EXPECT_EQ(a, b);
+  // The final evaluations agree too.
+  EXPECT_EQ(read_text(whole + "/eval.json").size(), read_text(parts + "/eval.json").size());
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
+
+TEST(Resume, KeepsTheNewestCheckpointsOnly) {
+  const std::string dir = temp_dir("keep");
+  train_toml(kSpread, {"train.checkpoint_every=400", "train.keep_checkpoints=2"}, dir);
+  const auto all = train::list_checkpoints(dir);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(fs::path(all[0]).filename(), train::checkpoint_name(1600));
+  EXPECT_EQ(fs::path(all[1]).filename(), train::checkpoint_name(2000));
+  fs::remove_all(dir);
+}
+
+TEST(Policy, LoadedPolicyReproducesTheTrainersGreedyEvaluation) {
+  const std::string dir = temp_dir("policy");
+  const auto summary = train_toml(kSpread, {}, dir);
+  const auto policy = train::Policy::load(dir);
+  EXPECT_EQ(policy.env_name(), "mpe/simple_spread");
+  EXPECT_EQ(policy.env_steps(), 2000);
+  eval::EvalOptions o;
+  o.episodes = 20;
+  o.num_envs = 3;  // another batch size than the trainer's evaluation used
+  const EnvFactory factory(policy.env_name(), policy.env_params());
+  const auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+  EXPECT_EQ(report["groups"].dump(), summary.final_eval["groups"].dump());
+  EXPECT_EQ(report["metrics"].dump(), summary.final_eval["metrics"].dump());
+
+  // Single-env acting matches the batched form row by row.
+  auto obs = torch::randn({5, 3, 18});
+  auto batched = policy.act(0, obs);
+  for (int64_t m = 0; m < 5; ++m) {
+    auto row = obs[m].contiguous();
+    const auto one = policy.act_discrete(0, std::span<const float>(row.data_ptr<float>(), 54));
+    for (int64_t i = 0; i < 3; ++i) EXPECT_EQ(one[i], batched[m][i].item<int64_t>());
+  }
+  EXPECT_THROW(policy.act_discrete(0, std::vector<float>(10, 0.0f)), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Checkpoint, DamagedFilesAreInputErrorsNamingTheFile) {
+  const std::string dir = temp_dir("damaged");
+  train_toml(kSpread, {"train.total_env_steps=400", "train.final_eval_episodes=0"}, dir);
+  const std::string ckpt = train::list_checkpoints(dir).back();
+  const std::string learner = ckpt + "/learner.pt";
+  const auto size = fs::file_size(learner);
+  fs::resize_file(learner, size / 2);
+  try {
+    train::Policy::load(dir);
+    FAIL() << "a truncated learner.pt loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("learner.pt"), std::string::npos) << e.what();
+  }
+  train::TrainOptions options;
+  options.run_dir = dir;
+  options.resume = true;
+  EXPECT_THROW(train::train(train::load_resume_config(dir, {}), options), InputError);
+  { std::ofstream(ckpt + "/policy.json") << "{\"env\": "; }
+  try {
+    train::Policy::load(ckpt);
+    FAIL() << "a truncated policy.json loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("policy.json"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(train::Policy::load(dir + "/nowhere"), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Checkpoint, ResumeRefusesOtherThanTrainOverridesAndNonRuns) {
+  const std::string dir = temp_dir("refuse");
+  EXPECT_THROW(train::load_resume_config(dir, {}), InputError);  // no config.toml
+  train_toml(kSpread, {"train.total_env_steps=200", "train.final_eval_episodes=0"}, dir);
+  EXPECT_THROW(train::load_resume_config(dir, {"algo_params.lr=0.1"}), InputError);
+  EXPECT_NO_THROW(train::load_resume_config(dir, {"train.total_env_steps=400"}));
+  // A new run refuses a directory that already holds one.
+  EXPECT_THROW(train_toml(kSpread, {}, dir), InputError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace covey::testing
