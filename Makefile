@@ -11,7 +11,7 @@ CMAKE_ARGS ?=
 PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev \
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev
 
-.PHONY: all deps configure build demo test sanitize bench clean
+.PHONY: all deps configure build demo test sanitize bench check-learning clean
 
 all: build
 
@@ -53,8 +53,13 @@ sanitize: deps
 	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	$(BUILD)/covey bench env --env mpe/simple_spread --threads 1
-	$(BUILD)/covey bench env --env mpe/simple_tag --threads 1
+	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2
+	$(BUILD)/covey bench env --env mpe/simple_tag --threads 2
+	$(BUILD)/covey bench train --config configs/mappo_simple_spread.toml
+
+# Learning thresholds (minutes, not part of `make test`); resumes where an earlier call stopped.
+check-learning: build
+	@./scripts/check_learning.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD)

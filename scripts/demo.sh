@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# `make demo`: what covey does today, in under a minute. Runs a random-policy rollout of
-# mpe/simple_spread and the env benchmark (1 and 2 threads, interleaved, with the speedup), prints the
-# results and keeps them under runs/demo-<UTC time>/. The run folder is filled under a temporary
-# name and renamed at the end, so a runs/demo-* folder is always complete.
+# `make demo`: covey's main job. Trains MAPPO on mpe/simple_spread (N=3) with its default config
+# until a greedy evaluation reaches the -12.0 per-agent return threshold (or the 10M env-step
+# budget is spent), evaluates the result over 1000 greedy episodes, and prints the summary and
+# where the run is (runs/mappo_simple_spread-<UTC time>/: config.toml, metrics.csv, checkpoints/,
+# eval.json).
 #
 # Usage: scripts/demo.sh BUILD_DIR   (the folder holding the built covey program)
 set -euo pipefail
@@ -14,28 +15,7 @@ if [[ ! -x "$covey" ]]; then
   exit 1
 fi
 
-stamp=$(date -u +%Y%m%dT%H%M%SZ)
-final="runs/demo-$stamp"
-partial="runs/.demo-$stamp.partial"
-mkdir -p runs
-rm -rf "$partial"
-mkdir "$partial"
-trap 'rm -rf "$partial"' EXIT
-
-run() {  # run FILE ARGS...: print a header, run covey, show and keep its output
-  local file=$1
-  shift
-  echo
-  echo "\$ covey $*"
-  "$covey" "$@" | tee "$partial/$file"
-}
-
-echo "covey demo: random policy and simulation speed on mpe/simple_spread"
-run rollout.txt rollout --env mpe/simple_spread --episodes 100 --seed 0
-"$covey" rollout --env mpe/simple_spread --episodes 100 --seed 0 --json >"$partial/rollout.json"
-run bench.txt bench env --env mpe/simple_spread --threads 2
-
-mv "$partial" "$final"
-trap - EXIT
+echo "covey demo: MAPPO on mpe/simple_spread until the greedy evaluation reaches -12.0 per agent"
+echo "(random policy: -26.6; a scripted oracle: -7.8)"
 echo
-echo "results saved in $final/"
+"$covey" train configs/mappo_simple_spread.toml

@@ -1,0 +1,28 @@
+// Every shipped config in configs/ is valid and named for what it trains.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "covey/train/config.h"
+
+namespace covey::train {
+namespace {
+
+TEST(ShippedConfigs, EveryConfigParsesAndMatchesItsName) {
+  const std::filesystem::path dir = std::filesystem::path(COVEY_TEST_DATA_DIR).parent_path().parent_path() / "configs";
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const RunConfig c = load_run_config(entry.path().string());
+    const std::string stem = entry.path().stem().string();
+    EXPECT_EQ(c.name, stem);
+    const std::string task = c.env_name.substr(c.env_name.find('/') + 1);
+    EXPECT_EQ(stem, c.algo + "_" + task);
+    ++count;
+  }
+  EXPECT_GE(count, 16);
+}
+
+}  // namespace
+}  // namespace covey::train
