@@ -1,0 +1,105 @@
+// The learning commands end to end: covey train, eval, algos and bench train, their files and
+// their exit codes.
+#include <gtest/gtest.h>
+
+#include "tests/cli_support.h"
+
+namespace covey::testing {
+namespace {
+
+const char* kConfig = R"(
+name = "cli"
+algo = "mappo"
+[env]
+name = "mpe/simple_spread"
+num_envs = 8
+[algo_params]
+epochs = 1
+[model]
+hidden = 16
+[train]
+total_env_steps = 400
+log_every = 200
+eval_every = 200
+eval_episodes = 5
+final_eval_episodes = 10
+torch_threads = 1
+)";
+
+using LearnCli = CliTest;
+
+TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
+  const std::string config = write("c.toml", std::string(kConfig));
+  const std::string run = (dir_ / "run").string();
+  auto r = covey("train " + config + " --run-dir " + run + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("run: " + run), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("agent"), std::string::npos);
+  for (const char* f : {"config.toml", "metrics.csv", "eval.json"}) EXPECT_TRUE(fs::exists(fs::path(run) / f)) << f;
+  EXPECT_FALSE(fs::is_empty(fs::path(run) / "checkpoints"));
+
+  r = covey("eval " + run + " --episodes 7 --out " + (dir_ / "e.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(dir_ / "e.json"));
+  EXPECT_EQ(report["episodes"], 7);
+  EXPECT_EQ(report["env"], "mpe/simple_spread");
+  EXPECT_TRUE(report["groups"]["agent"].contains("return_ci95"));
+
+  r = covey("eval " + run + " " + run + " --episodes 3 --stochastic --out " + (dir_ / "seeds.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto seeds = nlohmann::json::parse(slurp(dir_ / "seeds.json"));
+  EXPECT_EQ(seeds["across_seeds"]["runs"], 2);
+  EXPECT_EQ(seeds["runs"].size(), 2u);
+  EXPECT_EQ(seeds["stochastic"], true);
+
+  r = covey("train --resume " + run + " --set algo_params.lr=0.1 --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("[train] keys only"), std::string::npos) << r.err;
+  r = covey("train --resume " + run + " --set train.total_env_steps=600 --quiet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("env steps: 600"), std::string::npos) << r.out;
+}
+
+TEST_F(LearnCli, BadInputExitsWithTwoAndNamesIt) {
+  auto r = covey("train");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("CONFIG"), std::string::npos) << r.err;
+  r = covey("train " + (dir_ / "missing.toml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cannot read config file"), std::string::npos) << r.err;
+  const std::string bad = write("bad.toml", std::string(kConfig) + "bogus_key = 1\n");
+  r = covey("train " + bad + " --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bogus_key"), std::string::npos) << r.err;
+  r = covey("train " + write("c.toml", std::string(kConfig)) + " --set algo_params.clip=5e6 --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("clip=5e+06 is out of range [0, 10]"), std::string::npos) << r.err;
+  r = covey("eval " + (dir_ / "nowhere").string());
+  EXPECT_EQ(r.code, 2);
+  r = covey("eval " + dir_.string() + " --episodes 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--episodes"), std::string::npos) << r.err;
+  r = covey("algos --algo mapo");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("did you mean 'mappo'"), std::string::npos) << r.err;
+}
+
+TEST_F(LearnCli, AlgosListsEveryHyperparameterWithItsSource) {
+  const auto r = covey("algos");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"ippo:", "mappo:", "ia2c:", "maa2c:", "gae_lambda", "n_steps", "config.py", "EPyMARL"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+TEST_F(LearnCli, BenchTrainReportsSpeedAndTargets) {
+  const std::string config = write("c.toml", std::string(kConfig));
+  const auto r = covey("bench train --config " + config + " --targets -1000,0 --set train.total_env_steps=400 --set train.eval_every=200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("env-steps/s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("target -1000.00: reached"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("target 0.00: not reached"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace covey::testing
