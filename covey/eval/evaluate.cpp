@@ -91,8 +91,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
   result.metrics.assign(spec.metrics.size(), std::vector<double>(options.episodes, 0.0));
   std::vector<FastRandom> rngs;
   for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
-  const int64_t agents = spec.num_agents();
-  std::vector<double> partial(envs * agents, 0.0);
+  train::EpisodeReturns returns(env);
   int64_t finished = 0;
   while (finished < options.episodes) {
     for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -105,32 +104,18 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
       }
     }
     env.step();
+    returns.add_step(env);
     for (int64_t k = 0; k < envs; ++k) {
-      double* returns = partial.data() + k * agents;
-      int64_t offset = 0;
-      for (size_t g = 0; g < spec.groups.size(); ++g) {
-        const int64_t a = spec.groups[g].num_agents();
-        const double* reward = env.group(static_cast<int>(g)).reward.data() + k * a;
-        for (int64_t i = 0; i < a; ++i) returns[offset + i] += reward[i];
-        offset += a;
-      }
       if (!env.episode_ended()[k]) continue;
       const int64_t j = env.episode_number(k) - envs;  // the episode that just ended
+      const auto group_returns = returns.finish(k);
       if (j < options.episodes) {
-        offset = 0;
-        for (size_t g = 0; g < spec.groups.size(); ++g) {
-          const int64_t a = spec.groups[g].num_agents();
-          double sum = 0;
-          for (int64_t i = 0; i < a; ++i) sum += returns[offset + i];
-          result.group_returns[g][j] = sum / static_cast<double>(a);
-          offset += a;
-        }
+        for (size_t g = 0; g < group_returns.size(); ++g) result.group_returns[g][j] = group_returns[g];
         for (size_t m = 0; m < spec.metrics.size(); ++m) {
           result.metrics[m][j] = env.final_metrics()[k * spec.num_metrics() + m];
         }
         ++finished;
       }
-      std::fill(returns, returns + agents, 0.0);
       rngs[k] = FastRandom(sampling_seed(options.seed, env.episode_number(k)));
     }
   }

@@ -30,6 +30,24 @@ torch::Tensor episode_ended_tensor(const VectorEnv& env);                       
 // the env's action buffer.
 void write_actions(VectorEnv& env, int group, const torch::Tensor& actions);
 
+// Every env's episode returns so far, in covey's return definition: an agent's return is the sum
+// of its rewards over the episode, a group's return the mean over its agents.
+class EpisodeReturns {
+ public:
+  explicit EpisodeReturns(const VectorEnv& env);
+  void add_step(const VectorEnv& env);  // adds the rewards of the step just taken, every env
+  // Env k's group returns (one per spec group) of the episode so far; restarts k's episode.
+  std::vector<double> finish(int64_t k);
+  // Per-agent partial returns [B, total agents] (global agent order), to save and restore them.
+  const std::vector<double>& partial() const { return partial_; }
+  void set_partial(std::vector<double> partial) { partial_ = std::move(partial); }
+
+ private:
+  std::vector<int64_t> group_sizes_;
+  int64_t agents_;
+  std::vector<double> partial_;
+};
+
 // A policy that does not learn: "random" (uniform over the legal actions, or uniform in the Box)
 // or "noop" (the first legal action, or the Box point nearest 0). Env k draws from
 // rngs[k % num_rngs] (one generator for training; one per env, reseeded per episode, when

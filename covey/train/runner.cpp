@@ -10,8 +10,8 @@ OnPolicyRunner::OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int 
     : env_(factory, num_envs, seed, threads),
       control_(std::move(control)),
       device_(device),
-      fixed_rng_(derive_seed(seed, 0x6669786564ULL)) {  // "fixed"
-  partial_returns_.assign(static_cast<size_t>(num_envs * env_.spec().num_agents()), 0.0);
+      fixed_rng_(derive_seed(seed, 0x6669786564ULL)),  // "fixed"
+      returns_(env_) {
   stats_.return_sum.assign(env_.spec().groups.size(), 0.0);
   stats_.metric_sum.assign(static_cast<size_t>(env_.spec().num_metrics()), 0.0);
 }
@@ -82,30 +82,14 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
 }
 
 void OnPolicyRunner::record_step() {
-  const auto& spec = env_.spec();
-  const int64_t agents = spec.num_agents();
-  const int64_t metrics = spec.num_metrics();
+  returns_.add_step(env_);
+  const int64_t metrics = env_.spec().num_metrics();
   for (int64_t k = 0; k < env_.num_envs(); ++k) {
-    double* returns = partial_returns_.data() + k * agents;
-    int64_t offset = 0;
-    for (size_t g = 0; g < spec.groups.size(); ++g) {
-      const int64_t a = spec.groups[g].num_agents();
-      const double* reward = env_.group(static_cast<int>(g)).reward.data() + k * a;
-      for (int64_t i = 0; i < a; ++i) returns[offset + i] += reward[i];
-      offset += a;
-    }
     if (!env_.episode_ended()[k]) continue;
-    offset = 0;
-    for (size_t g = 0; g < spec.groups.size(); ++g) {
-      const int64_t a = spec.groups[g].num_agents();
-      double sum = 0;
-      for (int64_t i = 0; i < a; ++i) sum += returns[offset + i];
-      stats_.return_sum[g] += sum / static_cast<double>(a);
-      offset += a;
-    }
+    const auto group_returns = returns_.finish(k);
+    for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
     for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env_.final_metrics()[k * metrics + m];
     ++stats_.episodes;
-    std::fill(returns, returns + agents, 0.0);
   }
 }
 
@@ -122,7 +106,7 @@ nlohmann::json OnPolicyRunner::save_state() const {
   // count the same episodes.
   return {{"env", env_.save_state()},
           {"env_steps", env_steps_},
-          {"partial_returns", partial_returns_},
+          {"partial_returns", returns_.partial()},
           {"fixed_rng", fixed_rng_.state()},
           {"pending_episodes", stats_.episodes},
           {"pending_return_sum", stats_.return_sum},
@@ -132,7 +116,7 @@ nlohmann::json OnPolicyRunner::save_state() const {
 void OnPolicyRunner::load_state(const nlohmann::json& state) {
   const std::string where = "runner state";
   const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
-                                    static_cast<long>(partial_returns_.size()));
+                                    static_cast<long>(returns_.partial().size()));
   const auto rng = json_array(json_field(state, "fixed_rng", where), where + ".fixed_rng");
   if (rng.size() != 4) throw InputError(where + ".fixed_rng must hold 4 integers");
   std::array<uint64_t, 4> rng_state{};
@@ -147,7 +131,7 @@ void OnPolicyRunner::load_state(const nlohmann::json& state) {
   const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
                                        static_cast<long>(stats_.metric_sum.size()));
   env_.load_state(json_field(state, "env", where));
-  partial_returns_ = partial;
+  returns_.set_partial(partial);
   fixed_rng_.set_state(rng_state);
   env_steps_ = steps;
   stats_.episodes = episodes;

@@ -62,7 +62,7 @@ class OnPolicyRunner {
   torch::Device device_;
   FastRandom fixed_rng_;
   int64_t env_steps_ = 0;
-  std::vector<double> partial_returns_;  // [B, total agents] in global agent order
+  EpisodeReturns returns_;
   EpisodeStats stats_;
 };
 
