@@ -54,7 +54,8 @@ class A2c final : public OnPolicyLearner {
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->critic_parameters(),
           torch::optim::AdamOptions(p.get_double("critic_lr")).eps(p.get_double("adam_eps"))));
-      targets_.push_back(extra_.register_module("target_critic/" + group_name(i), nn::Mlp(m->critic()->options())));
+      // The target is a whole copy of the group's networks, of which only the critic is used.
+      targets_.push_back(extra_.register_module("target/" + group_name(i), nn::GroupActorCritic(m->options())));
       targets_.back()->to(setup.device);
       copy_into_target(i, 1.0);
     }
@@ -81,18 +82,10 @@ class A2c final : public OnPolicyLearner {
   }
 
  private:
-  // Target-critic values for a [T', B, A, cin] input, as [T', B, A].
-  torch::Tensor target_values(size_t i, const torch::Tensor& critic_in) {
-    const auto shape = critic_in.sizes();
-    auto flat = critic_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
-    auto out = models_[i]->from_copies(targets_[i]->forward(models_[i]->to_copies(flat)), flat.size(0), flat.size(1));
-    return out.reshape({shape[0], shape[1], shape[2]});
-  }
-
   void copy_into_target(size_t i, double tau) {
     torch::NoGradGuard no_grad;
-    auto source = models_[i]->critic()->parameters();
-    auto target = targets_[i]->parameters();
+    auto source = models_[i]->critic_parameters();
+    auto target = targets_[i]->critic_parameters();
     for (size_t k = 0; k < source.size(); ++k) target[k].mul_(1.0 - tau).add_(source[k] * tau);
   }
 
@@ -105,13 +98,23 @@ class A2c final : public OnPolicyLearner {
     {
       torch::NoGradGuard no_grad;
       auto rewards = normalized_rewards(i, r);
-      auto next_values = train::bootstrap_values(target_values(i, r.critic_in), target_values(i, r.final_critic_in),
+      // A recurrent target critic reads the online critic's stored hidden states.
+      auto next_values = train::bootstrap_values(critic_values(targets_[i], r.critic_in, r.critic_h),
+                                                 critic_values(targets_[i], r.final_critic_in, r.final_critic_h),
                                                  r.continues, r.truncated);
       targets = train::n_step_returns(rewards, next_values, r.continues, p.get_double("gamma"), p.get_int("n_steps"));
     }
 
+    // Recurrent models unroll the whole rollout from its first stored hidden states.
+    const bool recurrent = model->recurrent();
+    const auto shape = r.actor_in.sizes();
+    const std::vector<int64_t> tba = {shape[0], shape[1], shape[2]};
+    auto seq = [&](const torch::Tensor& x) { return model->as_sequences(x, steps); };
+
     // Critic step.
-    auto values = critic_values(model, r.critic_in.slice(0, 0, steps));
+    auto values = recurrent ? model->unroll_value(seq(r.critic_in.slice(0, 0, steps)), seq(r.critic_h.slice(0, 0, steps))[0],
+                                                  seq(r.continues)).reshape(tba)
+                            : critic_values(model, r.critic_in.slice(0, 0, steps));
     auto td = targets - values;
     auto value_loss = masked_mean(td * td, r.active);
     critic_optimizers_[i]->zero_grad();
@@ -121,15 +124,22 @@ class A2c final : public OnPolicyLearner {
 
     // Actor step, with the advantages of the critic before its step.
     auto advantages = td.detach();
-    const auto shape = r.actor_in.sizes();
-    auto flat_in = r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
-    auto flat_mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1})
-                                             : torch::Tensor();
-    auto dist = model->policy(flat_in, flat_mask);
-    auto flat_actions = r.actions.reshape(r.actions.dim() == 3 ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
-                                                               : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
-    auto log_probs = dist.log_prob(flat_actions).reshape({shape[0], shape[1], shape[2]});
-    auto entropy = dist.entropy().reshape({shape[0], shape[1], shape[2]});
+    torch::Tensor log_probs, entropy;
+    if (recurrent) {
+      auto dist = model->unroll_policy(seq(r.actor_in), r.action_mask.defined() ? seq(r.action_mask) : torch::Tensor(),
+                                       seq(r.actor_h)[0], seq(r.continues));
+      log_probs = dist.log_prob(seq(r.actions)).reshape(tba);
+      entropy = dist.entropy().reshape(tba);
+    } else {
+      auto flat_in = r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
+      auto flat_mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1})
+                                               : torch::Tensor();
+      auto dist = model->policy(flat_in, flat_mask);
+      auto flat_actions = r.actions.reshape(r.actions.dim() == 3 ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
+                                                                 : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
+      log_probs = dist.log_prob(flat_actions).reshape(tba);
+      entropy = dist.entropy().reshape(tba);
+    }
     auto policy_loss = -masked_mean(advantages * log_probs, r.active);
     auto mean_entropy = masked_mean(entropy, r.active);
     actor_optimizers_[i]->zero_grad();
@@ -152,7 +162,7 @@ class A2c final : public OnPolicyLearner {
     stats["critic_grad_norm" + g] = critic_norm;
   }
 
-  std::vector<nn::Mlp> targets_;
+  std::vector<nn::GroupActorCritic> targets_;
   torch::Tensor updates_;
 };
 

@@ -52,10 +52,14 @@ torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const train::GroupRo
   return rollout.rewards;
 }
 
-torch::Tensor OnPolicyLearner::critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in) {
+torch::Tensor OnPolicyLearner::critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in,
+                                             const torch::Tensor& h) {
   const auto shape = critic_in.sizes();
   auto flat = critic_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
-  return model->value(flat).reshape({shape[0], shape[1], shape[2]});
+  if (!model->recurrent()) return model->value(flat).reshape({shape[0], shape[1], shape[2]});
+  torch::Tensor unused;
+  auto flat_h = h.reshape({shape[0] * shape[1], shape[2], h.size(-1)});
+  return model->value(flat, flat_h, &unused).reshape({shape[0], shape[1], shape[2]});
 }
 
 void OnPolicyLearner::save(torch::serialize::OutputArchive& archive) {

@@ -62,8 +62,10 @@ class OnPolicyLearner {
   // "standardise" (EPyMARL's standardise_rewards: (r - mean) / std over every reward seen) or
   // "scale" (r / std of the running discounted return per env and agent).
   torch::Tensor normalized_rewards(size_t i, const train::GroupRollout& rollout);
-  // Critic outputs for a [T', B, A, cin] input, as [T', B, A].
-  torch::Tensor critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in);
+  // Critic outputs for a [T', B, A, cin] input, as [T', B, A]; a recurrent critic reads the
+  // stored hidden states h [T', B, A, hidden] (each step is then independent of the others).
+  static torch::Tensor critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in,
+                                     const torch::Tensor& h = {});
   // Clips the gradient norm of `params` to max_norm (0: no clipping) and returns the norm before.
   static double clip_gradients(const std::vector<torch::Tensor>& params, double max_norm);
 

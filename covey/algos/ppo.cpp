@@ -20,6 +20,7 @@
 
 #include "covey/algos/on_policy.h"
 #include "covey/algos/ppo.h"
+#include "covey/core/error.h"
 #include "covey/train/advantages.h"
 
 namespace covey::algos {
@@ -48,6 +49,10 @@ std::vector<ParamDef> ppo_params(int64_t default_rollout_steps) {
       ParamDef::boolean("normalize_advantages", true, "standardise advantages per batch (r_mappo.py does)"),
       ParamDef::choice("reward_norm", "none", {"none", "standardise", "scale"},
                        "reward normalisation (the reference has none)"),
+      ParamDef::integer("chunk_length", 10, 1, 100000,
+                        "recurrent models: minibatches are sequences of this many steps, each started "
+                        "from its stored hidden state (config.py: data_chunk_length 10); rollout_steps "
+                        "must be a multiple of it"),
   };
 }
 
@@ -80,6 +85,11 @@ class Ppo final : public OnPolicyLearner {
  public:
   explicit Ppo(const LearnerSetup& setup, bool centralised) : OnPolicyLearner(setup, centralised) {
     const auto& p = setup.params;
+    if (setup.model.recurrent && p.get_int("rollout_steps") % p.get_int("chunk_length") != 0) {
+      throw InputError("[algo_params] rollout_steps=" + std::to_string(p.get_int("rollout_steps")) +
+                       " must be a multiple of chunk_length=" + std::to_string(p.get_int("chunk_length")) +
+                       " for a recurrent model");
+    }
     for (auto& m : models_) {
       actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->actor_parameters(), torch::optim::AdamOptions(p.get_double("lr")).eps(p.get_double("adam_eps"))));
@@ -119,9 +129,9 @@ class Ppo final : public OnPolicyLearner {
     torch::Tensor old_values_out, advantages, returns;
     {
       torch::NoGradGuard no_grad;
-      auto values_out = critic_values(model, r.critic_in);  // [T + 1, B, A]
+      auto values_out = critic_values(model, r.critic_in, r.critic_h);  // [T + 1, B, A]
       auto values = model->values(values_out);
-      auto final_values = model->values(critic_values(model, r.final_critic_in));
+      auto final_values = model->values(critic_values(model, r.final_critic_in, r.final_critic_h));
       auto rewards = normalized_rewards(i, r);
       auto next_values = train::bootstrap_values(values, final_values, r.continues, r.truncated);
       auto current = values.slice(0, 0, steps);
@@ -138,17 +148,28 @@ class Ppo final : public OnPolicyLearner {
       }
     }
 
-    // 4: epochs of minibatches over rows.
-    auto actor_in = model->as_rows(r.actor_in);
-    auto critic_in = model->as_rows(r.critic_in.slice(0, 0, steps));
-    auto actions = model->as_rows(r.actions);
-    auto mask = r.action_mask.defined() ? model->as_rows(r.action_mask) : torch::Tensor();
-    auto old_log_probs = model->as_rows(r.log_probs);
-    auto adv = model->as_rows(advantages);
-    auto ret = model->as_rows(returns);
-    auto old_v = model->as_rows(old_values_out);
-    auto active = model->as_rows(r.active);
-    const int64_t rows = actor_in.size(0);
+    // 4: epochs of minibatches: rows of (time, env, agent) for MLPs; for recurrent models, whole
+    // sequences of chunk_length steps, each unrolled from its stored hidden state.
+    const bool recurrent = model->recurrent();
+    const int64_t chunk = recurrent ? p.get_int("chunk_length") : 1;
+    auto layout = [&](const torch::Tensor& x) { return recurrent ? model->as_sequences(x, chunk) : model->as_rows(x); };
+    const int64_t batch_dim = recurrent ? 1 : 0;  // the dimension minibatches index
+    auto actor_in = layout(r.actor_in);
+    auto critic_in = layout(r.critic_in.slice(0, 0, steps));
+    auto actions = layout(r.actions);
+    auto mask = r.action_mask.defined() ? layout(r.action_mask) : torch::Tensor();
+    auto old_log_probs = layout(r.log_probs);
+    auto adv = layout(advantages);
+    auto ret = layout(returns);
+    auto old_v = layout(old_values_out);
+    auto active = layout(r.active);
+    torch::Tensor continues, actor_h0, critic_h0;
+    if (recurrent) {
+      continues = layout(r.continues);
+      actor_h0 = layout(r.actor_h)[0];
+      critic_h0 = layout(r.critic_h.slice(0, 0, steps))[0];
+    }
+    const int64_t rows = actor_in.size(batch_dim);
     const int64_t minibatches = std::min<int64_t>(p.get_int("minibatches"), rows);
 
     double sums[7] = {0, 0, 0, 0, 0, 0, 0};
@@ -157,22 +178,25 @@ class Ppo final : public OnPolicyLearner {
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
-        auto mb_active = active.index_select(0, idx);
-        auto dist = model->policy(actor_in.index_select(0, idx),
-                                  mask.defined() ? mask.index_select(0, idx) : torch::Tensor());
-        auto log_probs = dist.log_prob(actions.index_select(0, idx));
-        auto mb_old = old_log_probs.index_select(0, idx);
+        auto pick = [&](const torch::Tensor& x) { return x.index_select(batch_dim, idx); };
+        auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
+        auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx), pick(continues))
+                              : model->policy(pick(actor_in), mb_mask);
+        auto values = recurrent ? model->unroll_value(pick(critic_in), critic_h0.index_select(0, idx), pick(continues))
+                                : model->value(pick(critic_in));
+        auto mb_active = pick(active);
+        auto log_probs = dist.log_prob(pick(actions));
+        auto mb_old = pick(old_log_probs);
         auto entropy = masked_mean(dist.entropy(), mb_active);
 
-        auto values = model->value(critic_in.index_select(0, idx));
-        auto mb_old_v = old_v.index_select(0, idx);
-        auto mb_ret = ret.index_select(0, idx);
+        auto mb_old_v = pick(old_v);
+        auto mb_ret = pick(ret);
         torch::Tensor target = mb_ret;
         if (model->options().value_norm) {
           model->value_norm()->update(mb_ret);
           target = model->value_norm()->normalize(mb_ret);
         }
-        const PpoLoss loss = ppo_loss(log_probs, mb_old, adv.index_select(0, idx), values, mb_old_v, target, mb_active,
+        const PpoLoss loss = ppo_loss(log_probs, mb_old, pick(adv), values, mb_old_v, target, mb_active,
                                       clip, p.get_double("huber_delta"), p.get_bool("clip_value"));
         const auto& policy_loss = loss.policy;
         const auto& value_loss = loss.value;

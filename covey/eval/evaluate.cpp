@@ -27,12 +27,16 @@ double standard_normal(FastRandom& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
+// hidden: a recurrent actor's state [B, A, H], advanced in place (undefined for an MLP).
 void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stochastic, std::vector<FastRandom>& rngs,
-                 torch::Device device) {
+                 torch::Device device, torch::Tensor& hidden) {
   torch::InferenceMode inference;
   auto obs = train::obs_tensor(env, g, device);
-  auto state = train::state_tensor(env, device);
-  auto dist = model->policy(model->actor_input(obs), train::action_mask_tensor(env, g, device));
+  auto mask = train::action_mask_tensor(env, g, device);
+  torch::Tensor next;
+  auto dist = model->recurrent() ? model->policy(model->actor_input(obs), mask, hidden, &next)
+                                 : model->policy(model->actor_input(obs), mask);
+  if (model->recurrent()) hidden = next;
   if (!stochastic) {
     train::write_actions(env, g, dist.mode());
     return;
@@ -92,19 +96,30 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
   std::vector<FastRandom> rngs;
   for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
   train::EpisodeReturns returns(env);
+  std::vector<torch::Tensor> hidden(spec.groups.size());
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    if (actors[g].model && actors[g].model->recurrent()) {
+      hidden[g] = torch::zeros({envs, spec.groups[g].num_agents(), actors[g].model->hidden_size()},
+                               torch::TensorOptions().device(options.device));
+    }
+  }
   int64_t finished = 0;
   while (finished < options.episodes) {
     for (size_t g = 0; g < spec.groups.size(); ++g) {
       const auto& actor = actors[g];
       if (actor.model) {
         auto model = actor.model;
-        act_learned(env, static_cast<int>(g), model, options.stochastic, rngs, options.device);
+        act_learned(env, static_cast<int>(g), model, options.stochastic, rngs, options.device, hidden[g]);
       } else {
         train::act_fixed(env, static_cast<int>(g), actor.fixed, rngs.data(), rngs.size());
       }
     }
     env.step();
     returns.add_step(env);
+    auto restarts = 1.0 - train::episode_ended_tensor(env).to(torch::kFloat32).to(options.device).view({-1, 1, 1});
+    for (auto& h : hidden) {
+      if (h.defined()) h = h * restarts;  // a new episode starts from a zero state
+    }
     for (int64_t k = 0; k < envs; ++k) {
       if (!env.episode_ended()[k]) continue;
       const int64_t j = env.episode_number(k) - envs;  // the episode that just ended

@@ -1,5 +1,8 @@
 #include "covey/nn/actor_critic.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 
@@ -27,7 +30,8 @@ nlohmann::json options_to_json(const ActorCriticOptions& o) {
           {"critic_agent_id", o.critic_agent_id},
           {"init_log_std", o.init_log_std},
           {"input_norm", o.input_norm},
-          {"value_norm", o.value_norm}};
+          {"value_norm", o.value_norm},
+          {"recurrent", o.recurrent}};
 }
 
 ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string& where) {
@@ -56,6 +60,7 @@ ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string&
   o.init_log_std = json_number(json_field(j, "init_log_std", where), where + ".init_log_std");
   o.input_norm = get_bool("input_norm");
   o.value_norm = get_bool("value_norm");
+  o.recurrent = json_optional_field(j, "recurrent", where) ? get_bool("recurrent") : false;
   const auto& space = json_field(j, "action_space", where);
   const std::string sw = where + ".action_space";
   const std::string type = json_string(json_field(space, "type", sw), sw + ".type");
@@ -98,11 +103,26 @@ GroupActorCriticImpl::GroupActorCriticImpl(const ActorCriticOptions& options) : 
   a.input_layer_norm = options.input_layer_norm;
   a.out_gain = 0.01;  // MAPPO: small last-layer gain, so the initial policy is near uniform
   a.copies = copies_of(options);
-  actor_ = register_module("actor", Mlp(a));
   MlpOptions c = a;
   c.in = critic_in;
   c.out = 1;
   c.out_gain = 1.0;
+  if (options.recurrent) {
+    // MLP body (its last layer is the GRU's input layer), GRU, then the head with the gain the
+    // plain network's last layer has.
+    const double hidden_gain = options.activation == Activation::kRelu ? std::sqrt(2.0) : 5.0 / 3.0;
+    const int64_t actor_out = a.out;
+    for (MlpOptions* o : {&a, &c}) {
+      o->layers = std::max<int64_t>(0, options.layers - 1);
+      o->out = options.hidden;
+      o->out_gain = hidden_gain;
+    }
+    actor_gru_ = register_module("actor_gru", StackedGru(a.copies, options.hidden, options.hidden));
+    critic_gru_ = register_module("critic_gru", StackedGru(a.copies, options.hidden, options.hidden));
+    actor_head_ = register_module("actor_head", StackedLinear(a.copies, options.hidden, actor_out, 0.01));
+    critic_head_ = register_module("critic_head", StackedLinear(a.copies, options.hidden, 1, 1.0));
+  }
+  actor_ = register_module("actor", Mlp(a));
   critic_ = register_module("critic", Mlp(c));
   if (!discrete) {
     log_std_ = register_parameter(
@@ -166,15 +186,88 @@ torch::Tensor GroupActorCriticImpl::as_rows(const torch::Tensor& x) const {
   return x.reshape(rows);
 }
 
-ActionDistribution GroupActorCriticImpl::policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask) {
-  auto out = from_copies(actor_->forward(to_copies(actor_in)), actor_in.size(0), actor_in.size(1));
-  if (options_.action_space.is_discrete()) return ActionDistribution::categorical(out, action_mask);
-  // log_std_ [C, d] -> broadcast over rows: [1, A or 1, d].
-  return ActionDistribution::gaussian(out, log_std_.unsqueeze(0));
+torch::Tensor GroupActorCriticImpl::run(Mlp& body, StackedGru& gru, StackedLinear& head, const torch::Tensor& x,
+                                        const torch::Tensor& h, torch::Tensor* h_out) {
+  const int64_t rows = x.size(0), agents = x.size(1);
+  auto y = body->forward(to_copies(x));
+  if (!options_.recurrent) return from_copies(y, rows, agents);
+  y = options_.activation == Activation::kRelu ? torch::relu(y) : torch::tanh(y);
+  auto h_next = gru->forward(y, to_copies(h));
+  if (h_out) *h_out = from_copies(h_next, rows, agents);
+  return from_copies(head->forward(h_next), rows, agents);
 }
 
-torch::Tensor GroupActorCriticImpl::value(const torch::Tensor& critic_in) {
-  return from_copies(critic_->forward(to_copies(critic_in)), critic_in.size(0), critic_in.size(1)).squeeze(-1);
+torch::Tensor GroupActorCriticImpl::actor_out(const torch::Tensor& actor_in, const torch::Tensor& h,
+                                              torch::Tensor* h_out) {
+  return run(actor_, actor_gru_, actor_head_, actor_in, h, h_out);
+}
+
+ActionDistribution GroupActorCriticImpl::distribution(const torch::Tensor& out, const torch::Tensor& action_mask) const {
+  if (options_.action_space.is_discrete()) return ActionDistribution::categorical(out, action_mask);
+  // log_std_ [C, d] -> broadcast over the agent dimension: [A or 1, d] (and any leading ones).
+  return ActionDistribution::gaussian(out, log_std_);
+}
+
+ActionDistribution GroupActorCriticImpl::policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
+                                                const torch::Tensor& h, torch::Tensor* h_out) {
+  return distribution(actor_out(actor_in, h, h_out), action_mask);
+}
+
+torch::Tensor GroupActorCriticImpl::value(const torch::Tensor& critic_in, const torch::Tensor& h, torch::Tensor* h_out) {
+  return run(critic_, critic_gru_, critic_head_, critic_in, h, h_out).squeeze(-1);
+}
+
+namespace {
+// Steps a recurrent network over a sequence [L, S, A', d], zeroing the state after step k where
+// continues[k] is 0; returns the per-step outputs stacked, [L, S, A', out].
+template <class Step>
+torch::Tensor unroll(const torch::Tensor& x, const torch::Tensor& h0, const torch::Tensor& continues, Step&& step) {
+  std::vector<torch::Tensor> outs;
+  torch::Tensor h = h0;
+  for (int64_t k = 0; k < x.size(0); ++k) {
+    if (k > 0) h = h * continues[k - 1].unsqueeze(-1);
+    torch::Tensor next;
+    outs.push_back(step(x[k], h, &next));
+    h = next;
+  }
+  return torch::stack(outs);
+}
+}  // namespace
+
+ActionDistribution GroupActorCriticImpl::unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
+                                                       const torch::Tensor& h0, const torch::Tensor& continues) {
+  auto out = unroll(actor_in, h0, continues, [&](const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
+    return actor_out(x, h, h_out);
+  });
+  return distribution(out, action_mask);
+}
+
+torch::Tensor GroupActorCriticImpl::unroll_value(const torch::Tensor& critic_in, const torch::Tensor& h0,
+                                                 const torch::Tensor& continues) {
+  return unroll(critic_in, h0, continues, [&](const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
+    return run(critic_, critic_gru_, critic_head_, x, h, h_out);
+  }).squeeze(-1);
+}
+
+torch::Tensor GroupActorCriticImpl::as_sequences(const torch::Tensor& x, int64_t length) const {
+  std::vector<int64_t> shape = x.sizes().vec();
+  const int64_t t = shape[0], b = shape[1], a = shape[2];
+  std::vector<int64_t> split = {t / length, length};
+  split.insert(split.end(), shape.begin() + 1, shape.end());
+  auto y = x.reshape(split);  // [T / L, L, B, A, ...]
+  std::vector<int64_t> order = {1, 0};
+  for (int64_t d = 2; d < y.dim(); ++d) order.push_back(d);
+  y = y.permute(order);  // [L, T / L, B, A, ...]
+  std::vector<int64_t> out = {length};
+  if (options_.share_parameters) {
+    out.push_back(t / length * b * a);
+    out.push_back(1);
+  } else {
+    out.push_back(t / length * b);
+    out.push_back(a);
+  }
+  out.insert(out.end(), shape.begin() + 3, shape.end());
+  return y.reshape(out);
 }
 
 torch::Tensor GroupActorCriticImpl::values(const torch::Tensor& value_out) const {
@@ -183,10 +276,21 @@ torch::Tensor GroupActorCriticImpl::values(const torch::Tensor& value_out) const
 
 std::vector<torch::Tensor> GroupActorCriticImpl::actor_parameters() {
   auto p = actor_->parameters();
+  if (options_.recurrent) {
+    for (auto& t : actor_gru_->parameters()) p.push_back(t);
+    for (auto& t : actor_head_->parameters()) p.push_back(t);
+  }
   if (log_std_.defined()) p.push_back(log_std_);
   return p;
 }
 
-std::vector<torch::Tensor> GroupActorCriticImpl::critic_parameters() { return critic_->parameters(); }
+std::vector<torch::Tensor> GroupActorCriticImpl::critic_parameters() {
+  auto p = critic_->parameters();
+  if (options_.recurrent) {
+    for (auto& t : critic_gru_->parameters()) p.push_back(t);
+    for (auto& t : critic_head_->parameters()) p.push_back(t);
+  }
+  return p;
+}
 
 }  // namespace covey::nn

@@ -13,6 +13,13 @@
 //
 // share_parameters: one network for every agent of the group (MAPPO/IPPO default); otherwise A
 // independent copies evaluated in one batched matmul (covey/nn/mlp.h).
+//
+// recurrent: actor and critic are MLP -> GRU -> linear head (MAPPO's recurrent policy); their
+// hidden states, [M, A, hidden] each, are carried by the caller: policy() and value() take the
+// state before the step and write the state after it to *h_out. A state starts at zero and is
+// zeroed where an episode starts. unroll_policy()/unroll_value() run a stored sequence
+// [L, S, A', d] from its first hidden state, zeroing the state after step k wherever
+// continues[k] is 0, exactly as acting did.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +29,7 @@
 
 #include "covey/core/spaces.h"
 #include "covey/nn/distributions.h"
+#include "covey/nn/gru.h"
 #include "covey/nn/mlp.h"
 #include "covey/nn/normalizers.h"
 
@@ -43,6 +51,7 @@ struct ActorCriticOptions {
   double init_log_std = -0.6931471805599453;  // Box actions: log(0.5)
   bool input_norm = false;
   bool value_norm = true;
+  bool recurrent = false;
 };
 
 // The options as JSON (a checkpoint's policy.json) and back; from_json throws InputError naming
@@ -59,8 +68,17 @@ class GroupActorCriticImpl : public torch::nn::Module {
   torch::Tensor critic_input(const torch::Tensor& obs, const torch::Tensor& state) const;
   void update_input_stats(const torch::Tensor& obs, const torch::Tensor& state);
 
-  ActionDistribution policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask = {});
-  torch::Tensor value(const torch::Tensor& critic_in);
+  ActionDistribution policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask = {},
+                            const torch::Tensor& h = {}, torch::Tensor* h_out = nullptr);
+  torch::Tensor value(const torch::Tensor& critic_in, const torch::Tensor& h = {}, torch::Tensor* h_out = nullptr);
+  ActionDistribution unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
+                                   const torch::Tensor& h0, const torch::Tensor& continues);
+  torch::Tensor unroll_value(const torch::Tensor& critic_in, const torch::Tensor& h0, const torch::Tensor& continues);
+  bool recurrent() const { return options_.recurrent; }
+  int64_t hidden_size() const { return options_.hidden; }
+  // A [T, B, A, ...] rollout tensor as sequences of L steps: [L, S, A', ...], S = (T / L) * B * A
+  // with shared parameters (A' = 1), else S = (T / L) * B (A' = A). T must be a multiple of L.
+  torch::Tensor as_sequences(const torch::Tensor& x, int64_t length) const;
   torch::Tensor values(const torch::Tensor& value_out) const;  // ValueNorm-denormalised
   // The normaliser critics regress against; undefined-module when value_norm is off.
   ValueNorm& value_norm() { return value_norm_; }
@@ -80,9 +98,16 @@ class GroupActorCriticImpl : public torch::nn::Module {
 
  private:
   torch::Tensor with_agent_id(const torch::Tensor& x) const;
+  // Body, then (recurrent) activation, GRU and head, on the copies layout; returns the output.
+  torch::Tensor run(Mlp& body, StackedGru& gru, StackedLinear& head, const torch::Tensor& x,
+                    const torch::Tensor& h, torch::Tensor* h_out);
+  torch::Tensor actor_out(const torch::Tensor& actor_in, const torch::Tensor& h, torch::Tensor* h_out);
+  ActionDistribution distribution(const torch::Tensor& out, const torch::Tensor& action_mask) const;
 
   ActorCriticOptions options_;
   Mlp actor_{nullptr}, critic_{nullptr};
+  StackedGru actor_gru_{nullptr}, critic_gru_{nullptr};
+  StackedLinear actor_head_{nullptr}, critic_head_{nullptr};
   torch::Tensor log_std_;  // [C, d] for Box actions
   RunningMeanStd obs_stats_{nullptr}, state_stats_{nullptr};
   ValueNorm value_norm_{nullptr};

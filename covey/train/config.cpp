@@ -34,6 +34,9 @@ const std::vector<ParamDef>& model_params() {
                         "centralised critics: append the agent's one-hot id to the global state"),
       ParamDef::real("init_log_std", std::log(0.5), -20.0, 5.0, "Box actions: initial log standard deviation"),
       ParamDef::boolean("input_norm", false, "running mean/std normalisation of observations and state"),
+      ParamDef::boolean("recurrent", false,
+                        "MLP -> GRU -> head actor and critic with hidden states carried across steps "
+                        "(MAPPO use_recurrent_policy)"),
   };
   return defs;
 }

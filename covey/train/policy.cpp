@@ -56,9 +56,20 @@ const Policy::Group& Policy::learned_group(size_t g) const {
   return groups_[g];
 }
 
-torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask) const {
+torch::Tensor Policy::initial_hidden(size_t group, int64_t rows) const {
+  const Group& g = learned_group(group);
+  return torch::zeros({rows, g.model->options().num_agents, g.model->hidden_size()},
+                      torch::TensorOptions().device(device_));
+}
+
+torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask,
+                          torch::Tensor* hidden) const {
   const Group& g = learned_group(group);
   const auto& o = g.model->options();
+  if (o.recurrent && (!hidden || !hidden->defined() || hidden->dim() != 3 || hidden->size(0) != obs.size(0))) {
+    throw InputError("group '" + g.name + "' has a recurrent policy: act() needs its hidden state [M, " +
+                     std::to_string(o.num_agents) + ", " + std::to_string(o.hidden) + "] (initial_hidden())");
+  }
   if (obs.dim() != 3 || obs.size(1) != o.num_agents || obs.size(2) != o.obs_size) {
     throw InputError("group '" + g.name + "': observations must be [M, " + std::to_string(o.num_agents) + ", " +
                      std::to_string(o.obs_size) + "]");
@@ -66,8 +77,11 @@ torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::T
   if (!torch::isfinite(obs).all().item<bool>()) throw InputError("group '" + g.name + "': observations are not finite");
   torch::InferenceMode inference;
   auto model = g.model;
-  auto dist = model->policy(model->actor_input(obs.to(device_, torch::kFloat32)),
-                            action_mask.defined() ? action_mask.to(device_) : torch::Tensor());
+  const auto mask = action_mask.defined() ? action_mask.to(device_) : torch::Tensor();
+  auto actor_in = model->actor_input(obs.to(device_, torch::kFloat32));
+  torch::Tensor next;
+  auto dist = o.recurrent ? model->policy(actor_in, mask, *hidden, &next) : model->policy(actor_in, mask);
+  if (o.recurrent) *hidden = next;
   auto actions = dist.mode();
   if (!dist.discrete()) {
     const auto& space = o.action_space;

@@ -9,6 +9,9 @@
 // greedy actions (argmax, or the Gaussian mean clipped to the Box): ints for a Discrete group,
 // [agents * action_size] floats for a Box group. Groups that did not learn (policy random or noop)
 // have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
+// A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
+// it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
+// recurrent policy.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +43,10 @@ class Policy {
                                     std::span<const uint8_t> action_mask = {}) const;
   std::vector<float> act_box(size_t group, std::span<const float> obs) const;
   // obs [M, agents, obs_size] -> int64 [M, agents] or float [M, agents, d] (clipped to the Box).
-  torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {}) const;
+  torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {},
+                    torch::Tensor* hidden = nullptr) const;
+  bool recurrent(size_t group) const { return learned(group) && groups_[group].model->recurrent(); }
+  torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
 
   // How each group acts in an evaluation (covey eval).
   std::vector<eval::GroupActor> actors() const;

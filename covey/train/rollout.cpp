@@ -27,6 +27,12 @@ GroupRollout::GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& 
   active = torch::zeros({steps, num_envs, a}, f32);
   continues = torch::zeros({steps, num_envs, a}, f32);
   truncated = torch::zeros({steps, num_envs, a}, f32);
+  if (model->recurrent()) {
+    const int64_t h = model->hidden_size();
+    actor_h = torch::zeros({steps, num_envs, a, h}, f32);
+    critic_h = torch::zeros({steps + 1, num_envs, a, h}, f32);
+    final_critic_h = torch::zeros({steps, num_envs, a, h}, f32);
+  }
 }
 
 }  // namespace covey::train

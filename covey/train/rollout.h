@@ -13,6 +13,9 @@
 //   continues         1 where step t + 1 continues step t's episode for this agent
 //   truncated         1 where step t ended the episode by its time limit (bootstrap from
 //                     final_critic_in[t]); a terminated agent has continues = truncated = 0
+// Recurrent models only, [.., B, A, hidden]:
+//   actor_h, critic_h the hidden states each network started step t with (critic_h: T + 1)
+//   final_critic_h    the critic's state after step t, before the reset, for final_critic_in[t]
 #pragma once
 
 #include <cstdint>
@@ -32,6 +35,7 @@ struct GroupRollout {
 
   torch::Tensor actor_in, critic_in, final_critic_in, action_mask, actions, log_probs, rewards,
       active, continues, truncated;
+  torch::Tensor actor_h, critic_h, final_critic_h;
 };
 
 }  // namespace covey::train

@@ -38,7 +38,19 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       r.actor_in[t].copy_(actor_in);
       r.critic_in[t].copy_(model->critic_input(obs, state));
       if (mask.defined()) r.action_mask[t].copy_(mask);
-      auto dist = model->policy(actor_in, mask);
+      if (model->recurrent()) ensure_hidden(learner - 1, model);
+      torch::Tensor actor_h_next;
+      auto dist = model->recurrent() ? model->policy(actor_in, mask, actor_h_[learner - 1], &actor_h_next)
+                                     : model->policy(actor_in, mask);
+      if (model->recurrent()) {
+        // The critic steps too, so its state is where acting left it.
+        r.actor_h[t].copy_(actor_h_[learner - 1]);
+        r.critic_h[t].copy_(critic_h_[learner - 1]);
+        torch::Tensor critic_h_next;
+        model->value(r.critic_in[t], critic_h_[learner - 1], &critic_h_next);
+        actor_h_[learner - 1] = actor_h_next;
+        critic_h_[learner - 1] = critic_h_next;
+      }
       auto actions = dist.sample();
       r.actions[t].copy_(actions);
       r.log_probs[t].copy_(dist.log_prob(actions));
@@ -67,6 +79,12 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
         r.final_critic_in[t].copy_(model->critic_input(final_obs_tensor(env_, static_cast<int>(g), device_),
                                                        final_state_tensor(env_, device_)));
       }
+      if (model->recurrent()) {
+        const size_t i = learner - 1;
+        r.final_critic_h[t].copy_(critic_h_[i]);
+        actor_h_[i] = actor_h_[i] * r.continues[t].unsqueeze(-1);
+        critic_h_[i] = critic_h_[i] * r.continues[t].unsqueeze(-1);
+      }
     }
     record_step();
   }
@@ -77,8 +95,20 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
     torch::InferenceMode inference;
     rollouts[learner].critic_in[steps].copy_(
         models[learner]->critic_input(obs_tensor(env_, static_cast<int>(g), device_), state_tensor(env_, device_)));
+    if (models[learner]->recurrent()) rollouts[learner].critic_h[steps].copy_(critic_h_[learner]);
     ++learner;
   }
+}
+
+void OnPolicyRunner::ensure_hidden(size_t learner, const nn::GroupActorCritic& model) {
+  if (actor_h_.size() <= learner) {
+    actor_h_.resize(learner + 1);
+    critic_h_.resize(learner + 1);
+  }
+  if (actor_h_[learner].defined()) return;
+  const auto shape = std::vector<int64_t>{env_.num_envs(), model->options().num_agents, model->hidden_size()};
+  actor_h_[learner] = torch::zeros(shape, torch::TensorOptions().device(device_));
+  critic_h_[learner] = torch::zeros(shape, torch::TensorOptions().device(device_));
 }
 
 void OnPolicyRunner::record_step() {
@@ -101,6 +131,44 @@ EpisodeStats OnPolicyRunner::take_episode_stats() {
   return out;
 }
 
+nlohmann::json OnPolicyRunner::hidden_json() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t i = 0; i < actor_h_.size(); ++i) {
+    if (!actor_h_[i].defined()) {
+      out.push_back(nullptr);
+      continue;
+    }
+    auto flat = [](const torch::Tensor& t) {
+      auto c = t.to(torch::kCPU).contiguous();
+      return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    };
+    out.push_back({{"shape", actor_h_[i].sizes().vec()}, {"actor", flat(actor_h_[i])}, {"critic", flat(critic_h_[i])}});
+  }
+  return out;
+}
+
+void OnPolicyRunner::load_hidden(const nlohmann::json& hidden, const std::string& where) {
+  const auto& list = json_array(hidden, where);
+  std::vector<torch::Tensor> actor(list.size()), critic(list.size());
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (list[i].is_null()) continue;
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    std::vector<int64_t> shape;
+    for (const auto& d : json_array(json_field(list[i], "shape", w), w + ".shape")) shape.push_back(json_integer(d, w + ".shape"));
+    if (shape.size() != 3 || shape[0] != env_.num_envs()) throw InputError(w + ".shape must be [num_envs, agents, hidden]");
+    const long n = static_cast<long>(shape[0] * shape[1] * shape[2]);
+    auto tensor = [&](const char* key) {
+      const auto values = json_numbers(json_field(list[i], key, w), w + "." + key, n);
+      std::vector<float> f(values.begin(), values.end());
+      return torch::tensor(f).reshape(shape).to(device_);
+    };
+    actor[i] = tensor("actor");
+    critic[i] = tensor("critic");
+  }
+  actor_h_ = actor;
+  critic_h_ = critic;
+}
+
 nlohmann::json OnPolicyRunner::save_state() const {
   // Episode statistics not yet taken are part of the state: a resumed run's next log row must
   // count the same episodes.
@@ -110,7 +178,8 @@ nlohmann::json OnPolicyRunner::save_state() const {
           {"fixed_rng", fixed_rng_.state()},
           {"pending_episodes", stats_.episodes},
           {"pending_return_sum", stats_.return_sum},
-          {"pending_metric_sum", stats_.metric_sum}};
+          {"pending_metric_sum", stats_.metric_sum},
+          {"hidden", hidden_json()}};
 }
 
 void OnPolicyRunner::load_state(const nlohmann::json& state) {
@@ -130,6 +199,7 @@ void OnPolicyRunner::load_state(const nlohmann::json& state) {
                                        static_cast<long>(stats_.return_sum.size()));
   const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
                                        static_cast<long>(stats_.metric_sum.size()));
+  if (const auto* hidden = json_optional_field(state, "hidden", where)) load_hidden(*hidden, where + ".hidden");
   env_.load_state(json_field(state, "env", where));
   returns_.set_partial(partial);
   fixed_rng_.set_state(rng_state);

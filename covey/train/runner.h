@@ -9,9 +9,12 @@
 // rewards over the episode; a group's return is the mean over its agents. Completed episodes
 // accumulate until take_episode_stats().
 //
+// Recurrent models carry their hidden states from step to step (and from one collect() to the
+// next), zeroed wherever an episode starts.
+//
 // save_state()/load_state() cover everything that decides what the next collect() does besides
-// the models: the envs, the partial episode returns, the fixed policies' random generator and
-// the step counter.
+// the models: the envs, the partial episode returns, the hidden states, the fixed policies'
+// random generator and the step counter.
 #pragma once
 
 #include <cstdint>
@@ -56,6 +59,9 @@ class OnPolicyRunner {
 
  private:
   void record_step();
+  void ensure_hidden(size_t learner, const nn::GroupActorCritic& model);
+  nlohmann::json hidden_json() const;
+  void load_hidden(const nlohmann::json& hidden, const std::string& where);
 
   VectorEnv env_;
   std::vector<GroupControl> control_;
@@ -63,6 +69,9 @@ class OnPolicyRunner {
   FastRandom fixed_rng_;
   int64_t env_steps_ = 0;
   EpisodeReturns returns_;
+  // Recurrent learning groups: the hidden states the next step starts from, [B, A, hidden]
+  // (undefined for MLP models), per learning group in spec order.
+  std::vector<torch::Tensor> actor_h_, critic_h_;
   EpisodeStats stats_;
 };
 

@@ -181,6 +181,7 @@ class Training {
     setup.model.critic_agent_id = m.get_bool("critic_agent_id");
     setup.model.init_log_std = m.get_double("init_log_std");
     setup.model.input_norm = m.get_bool("input_norm");
+    setup.model.recurrent = m.get_bool("recurrent");
     setup.params = config_.algo_params;
     setup.device = device_;
     setup.num_envs = config_.env.get_int("num_envs");

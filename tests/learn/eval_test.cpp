@@ -79,3 +79,34 @@ TEST(Evaluate, ReportFollowsTheDocumentedShape) {
 
 }  // namespace
 }  // namespace covey::eval
+
+namespace covey::eval {
+namespace {
+
+TEST(Evaluate, RecurrentEpisodesDoNotDependOnTheNumberOfEnvs) {
+  const EnvFactory factory("mpe/simple_spread", {});
+  torch::manual_seed(9);
+  nn::ActorCriticOptions o;
+  o.num_agents = 3;
+  o.obs_size = 18;
+  o.state_size = factory.spec().state_size();
+  o.action_space = Space::discrete(5);
+  o.hidden = 16;
+  o.recurrent = true;
+  GroupActor a;
+  a.model = nn::GroupActorCritic(o);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : a.model->actor_parameters()) p.normal_(0, 1);
+  }
+  EvalOptions options;
+  options.episodes = 5;
+  options.num_envs = 1;
+  const auto one = evaluate(factory, {a}, options);
+  options.num_envs = 3;
+  const auto three = evaluate(factory, {a}, options);
+  EXPECT_EQ(one.group_returns, three.group_returns);
+}
+
+}  // namespace
+}  // namespace covey::eval

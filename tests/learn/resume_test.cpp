@@ -69,10 +69,31 @@ std::vector<std::vector<std::string>> without_timing(std::vector<std::vector<std
   return table;
 }
 
-TEST(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
+struct ResumeCase {
+  std::string algo;
+  std::string algo_params;  // replaces kSpread's [algo_params] section
+  std::vector<std::string> overrides;
+};
+
+std::string with_algo(const ResumeCase& c) {
+  const std::string toml = kSpread;
+  const auto algo = toml.find("algo = ");
+  const auto env = toml.find("[env]");
+  const auto params = toml.find("[algo_params]");
+  const auto model = toml.find("[model]");
+  return toml.substr(0, algo) + "algo = \"" + c.algo + "\"\n" + toml.substr(env, params - env) + "[algo_params]\n" +
+         c.algo_params + toml.substr(model);
+}
+
+class Resume : public ::testing::TestWithParam<ResumeCase> {};
+
+TEST_P(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
   const std::string whole = temp_dir("whole"), parts = temp_dir("parts");
-  train_toml(kSpread, {}, whole);
-  train_toml(kSpread, {"train.total_env_steps=1000"}, parts);
+  const std::string toml = with_algo(GetParam());
+  auto first_half = GetParam().overrides;
+  first_half.push_back("train.total_env_steps=1000");
+  train_toml(toml, GetParam().overrides, whole);
+  train_toml(toml, first_half, parts);
   // Rows past the checkpoint that a crashed run had written are dropped and rewritten.
   { std::ofstream(parts + "/metrics.csv", std::ios::app) << "1200,junk\n1400,half a li"; }
   train::TrainOptions options;
@@ -89,7 +110,16 @@ TEST(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
   fs::remove_all(parts);
 }
 
-TEST(Resume, KeepsTheNewestCheckpointsOnly) {
+// MLP and recurrent models (whose hidden states the checkpoint carries), and an A2C learner
+// (whose target critic it carries).
+const char* kPpoParams = "rollout_steps = 25\nepochs = 2\nminibatches = 2\n";
+INSTANTIATE_TEST_SUITE_P(
+    Models, Resume,
+    ::testing::Values(ResumeCase{"mappo", kPpoParams, {}},
+                      ResumeCase{"mappo", kPpoParams, {"model.recurrent=true", "algo_params.chunk_length=5"}},
+                      ResumeCase{"maa2c", "rollout_steps = 25\n", {"model.recurrent=true"}}));
+
+TEST(Checkpoint, KeepsTheNewestCheckpointsOnly) {
   const std::string dir = temp_dir("keep");
   train_toml(kSpread, {"train.checkpoint_every=400", "train.keep_checkpoints=2"}, dir);
   const auto all = train::list_checkpoints(dir);
@@ -161,6 +191,28 @@ TEST(Checkpoint, ResumeRefusesOtherThanTrainOverridesAndNonRuns) {
   EXPECT_NO_THROW(train::load_resume_config(dir, {"train.total_env_steps=400"}));
   // A new run refuses a directory that already holds one.
   EXPECT_THROW(train_toml(kSpread, {}, dir), InputError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace covey::testing
+
+namespace covey::testing {
+namespace {
+
+TEST(Policy, RecurrentPolicyNeedsAndAdvancesItsHiddenState) {
+  const std::string dir = temp_dir("gru-policy");
+  train_toml(kSpread, {"model.recurrent=true", "algo_params.chunk_length=5", "train.total_env_steps=200",
+                       "train.final_eval_episodes=0"},
+             dir);
+  const auto policy = train::Policy::load(dir);
+  ASSERT_TRUE(policy.recurrent(0));
+  auto obs = torch::randn({2, 3, 18});
+  EXPECT_THROW(policy.act(0, obs), InputError);
+  EXPECT_THROW(policy.act_discrete(0, std::vector<float>(54, 0.0f)), InputError);
+  auto h = policy.initial_hidden(0, 2);
+  policy.act(0, obs, {}, &h);
+  EXPECT_GT(h.abs().sum().item<float>(), 0.0f);  // the state moved
   fs::remove_all(dir);
 }
 

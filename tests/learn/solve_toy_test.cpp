@@ -43,3 +43,34 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, SolvesToy, ::testing::Values("ippo", "mappo
 
 }  // namespace
 }  // namespace covey::testing
+
+namespace covey::testing {
+namespace {
+
+// A recurrent policy carries the cue of step 1 to step 2 and resets between episodes; an MLP
+// cannot do better than guessing (0.5).
+class RemembersCue : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RemembersCue, RecurrentPolicySolvesMemoryTaskMlpCannot) {
+  const std::string base = "algo = \"" + GetParam() +
+                           "\"\nseed = 5\n[env]\nname = \"toy/memory\"\nnum_envs = 32\n[model]\nhidden = 32\n"
+                           "[train]\ntotal_env_steps = 40000\nlog_every = 10000\neval_every = 0\n"
+                           "final_eval_episodes = 200\ntorch_threads = 1\n";
+  const std::vector<std::string> fast = {"algo_params.rollout_steps=4", "algo_params.lr=0.003",
+                                         "algo_params.critic_lr=0.003"};
+  auto recurrent = fast;
+  recurrent.push_back("model.recurrent=true");
+  if (GetParam() == "mappo") {
+    recurrent.push_back("algo_params.chunk_length=2");
+    recurrent.push_back("algo_params.epochs=5");
+  }
+  const auto with_gru = train_toml(base, recurrent);
+  EXPECT_GT(with_gru.final_eval["metrics"]["correct"]["mean"].get<double>(), 0.95) << with_gru.final_eval.dump();
+  const auto mlp = train_toml(base, fast);
+  EXPECT_LT(mlp.final_eval["metrics"]["correct"]["mean"].get<double>(), 0.7) << mlp.final_eval.dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, RemembersCue, ::testing::Values("mappo", "ia2c"));
+
+}  // namespace
+}  // namespace covey::testing

@@ -6,6 +6,7 @@
 
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/core/random.h"
 
 namespace covey::toy {
 
@@ -153,6 +154,67 @@ class TwoStep final : public Env {
   double optimal_ = 0;
 };
 
+class Memory final : public Env {
+ public:
+  Memory() {
+    spec_.name = "toy/memory";
+    spec_.groups.push_back(agent_group(1, 3, Space::discrete(2)));
+    spec_.state_shape = {4};
+    spec_.episode_limit = 2;
+    spec_.metrics = {{"correct", "1 when the second action named the cue"}};
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(uint64_t seed, const OutputSlot& out) override {
+    FastRandom random(seed);
+    cue_ = static_cast<int>(random.integer_below(2));
+    t_ = 0;
+    correct_ = 0;
+    observe(out);
+  }
+  void step(const ActionSlot& actions, const OutputSlot& out) override {
+    const GroupOutputs& g = out.groups[0];
+    g.reward[0] = 0;
+    if (t_ == 1) {
+      correct_ = actions[0].discrete[0] == cue_ ? 1.0 : 0.0;
+      g.reward[0] = correct_;
+    }
+    ++t_;
+    g.terminated[0] = t_ == 2;
+    g.truncated[0] = 0;
+    observe(out);
+    *out.episode_end = t_ == 2;
+  }
+  void observe(const OutputSlot& out) const override {
+    const GroupOutputs& g = out.groups[0];
+    g.obs[0] = t_ == 0 && cue_ == 0 ? 1.0f : 0.0f;
+    g.obs[1] = t_ == 0 && cue_ == 1 ? 1.0f : 0.0f;
+    g.obs[2] = t_ == 0 ? 0.0f : 1.0f;
+    g.active[0] = 1;
+    for (int i = 0; i < 3; ++i) out.state[i] = g.obs[i];
+    out.state[3] = static_cast<float>(cue_);
+    out.metrics[0] = correct_;
+  }
+  nlohmann::json save_state() const override {
+    return {{"cue", cue_}, {"t", t_}, {"metrics", {{"correct", correct_}}}};
+  }
+  void load_state(const nlohmann::json& s) override {
+    const int64_t cue = json_integer(json_field(s, "cue", "state"), "state.cue");
+    const int64_t t = json_integer(json_field(s, "t", "state"), "state.t");
+    const double correct = json_number(json_field(json_field(s, "metrics", "state"), "correct", "state.metrics"),
+                                       "state.metrics.correct");
+    if (cue < 0 || cue > 1) throw InputError("state.cue must be 0 or 1, got " + std::to_string(cue));
+    if (t < 0 || t > 1) throw InputError("state.t must be 0 or 1, got " + std::to_string(t));
+    cue_ = static_cast<int>(cue);
+    t_ = static_cast<int>(t);
+    correct_ = correct;
+  }
+
+ private:
+  EnvSpec spec_;
+  int cue_ = 0, t_ = 0;
+  double correct_ = 0;
+};
+
 }  // namespace
 
 void register_envs(std::vector<EnvEntry>& into) {
@@ -162,6 +224,8 @@ void register_envs(std::vector<EnvEntry>& into) {
                    ParamDef::integer("best_arm", 1, 0, 63, "the arm that pays 1"),
                    ParamDef::boolean("continuous_actions", false, "Box(-1, 1) action, reward -(a - 0.5)^2")},
                   [](const ParamValues& p) { return std::make_unique<Bandit>(p); }});
+  into.push_back({"toy/memory", "remember a cue across one step (only a recurrent policy solves it)", {},
+                  [](const ParamValues&) { return std::make_unique<Memory>(); }});
   into.push_back({"toy/two_step", "the cooperative two-step matrix game of QMIX (optimal return 8)", {},
                   [](const ParamValues&) { return std::make_unique<TwoStep>(); }});
 }

@@ -12,6 +12,12 @@
 // ("2B"). Step 2: in 2A every joint action pays 7; in 2B the payoff is [[0, 1], [1, 8]] indexed
 // by (agent_0, agent_1). Both agents receive the payoff; the episode ends terminated after step 2.
 // Optimal return 8, the "safe" one 7. Metric optimal: 1 when the episode paid 8.
+//
+// toy/memory — a cue to remember: one agent, two steps, Discrete(2) actions. Step 1's
+// observation shows a cue (a random bit: [1, 0, 0] or [0, 1, 0]); step 2's shows only [0, 0, 1].
+// The step-1 action pays nothing; the step-2 action pays 1 when it names the cue. Only a policy
+// that carries the cue across the step (a recurrent one) earns more than 0.5 on average. State:
+// the observation plus the cue. Metric correct: 1 when the second action named the cue.
 #pragma once
 
 #include <vector>
