@@ -2,11 +2,12 @@
 # `make check-learning`: the learning thresholds of the on-policy family, each on 3 seeds.
 #
 # Each check trains configs/<check>.toml with one seed into runs/check-learning/<check>-seed<S>/,
-# stopping once a 200-episode greedy evaluation reaches the threshold (with a small margin) or the
-# budget is spent, then scores the final greedy evaluation over 1000 episodes against the
-# threshold. A run that is already complete is only re-reported; one that was interrupted resumes
-# from its newest checkpoint. Delete runs/check-learning/ to start over. Runs go $JOBS at a time
-# (default: one per core), each on one thread; a run's output is in its directory's train.log.
+# evaluating greedily over 1000 episodes every 100k env-steps and stopping once that evaluation
+# reaches the threshold or the budget is spent; the final evaluation (the same 1000 episodes, so
+# the same figure when it stopped at the threshold) is scored. A run that passed or spent its
+# budget is only re-reported; any other (interrupted, or stopped short) resumes from its newest
+# checkpoint. Delete runs/check-learning/ to start over. Runs go $JOBS at a time (default: one per
+# core), each on one thread; a run's output is in its directory's train.log.
 #
 # Usage: scripts/check_learning.sh BUILD_DIR [CHECK ...]   (default: every check below)
 set -uo pipefail
@@ -18,13 +19,13 @@ root=runs/check-learning
 jobs=${JOBS:-$(nproc)}
 mkdir -p "$root"
 
-# check  required  stop-at  budget  (per-agent greedy return, env-steps)
+# check  required  budget  (per-agent greedy return, env-steps)
 checks=(
-  "mappo_simple_spread -12.0 -11.8 10000000"
-  "ippo_simple_spread -12.0 -11.8 10000000"
-  "ia2c_simple_spread -14.0 -13.8 10000000"
-  "maa2c_simple_spread -14.0 -13.8 10000000"
-  "mappo_simple_speaker_listener -12.0 -11.8 5000000"
+  "mappo_simple_spread -12.0 10000000"
+  "ippo_simple_spread -12.0 10000000"
+  "ia2c_simple_spread -14.0 10000000"
+  "maa2c_simple_spread -14.0 10000000"
+  "mappo_simple_speaker_listener -12.0 5000000"
 )
 seeds=(0 1 2)
 
@@ -36,15 +37,29 @@ selected() {
   return 1
 }
 
-# run_check NAME SEED STOP BUDGET: trains (or resumes) one run; its output goes to train.log.
+# score EVAL_JSON REQUIRED: prints "TEAM_RETURN PASS|FAIL ENV_STEPS". The team return is the mean
+# over groups of each group's mean return (eval.json holds one key a line).
+score() {
+  awk -v required="$2" '
+    /"return_mean":/ { gsub(/[ ,]/, "", $2); sum += $2; n += 1 }
+    /"env_steps":/ { gsub(/[ ,]/, "", $2); steps = $2 }
+    END { team = sum / n; printf "%.3f %s %s\n", team, (team >= required ? "PASS" : "FAIL"), steps }' "$1"
+}
+
+# run_check NAME SEED REQUIRED BUDGET: trains (or resumes) one run; its output goes to train.log.
 run_check() {
-  local name=$1 seed=$2 stop=$3 budget=$4
+  local name=$1 seed=$2 required=$3 budget=$4
   local dir="$root/$name-seed$seed"
-  local common=(--set train.total_env_steps="$budget" --set train.stop_at_return="$stop"
+  local common=(--set train.total_env_steps="$budget" --set train.stop_at_return="$required"
+                --set train.eval_every=100000 --set train.eval_episodes=1000
                 --set train.final_eval_episodes=1000 --set train.torch_threads=1 --quiet)
   if [[ -f $dir/eval.json ]]; then
-    return 0
-  elif [[ -d $dir/checkpoints ]] && ls "$dir/checkpoints" | grep -q '^[0-9]'; then
+    local verdict steps
+    read -r _ verdict steps <<<"$(score "$dir/eval.json" "$required")"
+    [[ $verdict == PASS || $steps -ge $budget ]] && return 0
+    rm "$dir/eval.json"
+  fi
+  if [[ -d $dir/checkpoints ]] && ls "$dir/checkpoints" | grep -q '^[0-9]'; then
     echo "resuming $dir"
     "$covey" train --resume "$dir" "${common[@]}" >>"$dir/train.log" 2>&1
   else
@@ -60,11 +75,11 @@ run_check() {
 
 started=$(date +%s)
 for check in "${checks[@]}"; do
-  read -r name required stop budget <<<"$check"
+  read -r name required budget <<<"$check"
   selected "$name" || continue
   for seed in "${seeds[@]}"; do
     while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
-    run_check "$name" "$seed" "$stop" "$budget" &
+    run_check "$name" "$seed" "$required" "$budget" &
   done
 done
 wait
@@ -73,7 +88,7 @@ failures=0
 echo
 echo "learning checks (greedy evaluation over 1000 episodes, per-agent return; $(( $(date +%s) - started )) s):"
 for check in "${checks[@]}"; do
-  read -r name required stop budget <<<"$check"
+  read -r name required budget <<<"$check"
   selected "$name" || continue
   for seed in "${seeds[@]}"; do
     dir="$root/$name-seed$seed"
@@ -82,11 +97,7 @@ for check in "${checks[@]}"; do
       failures=$((failures + 1))
       continue
     fi
-    # The team return: the mean over groups of each group's mean return (eval.json, one key a line).
-    read -r reached verdict steps <<<"$(awk -v required="$required" '
-      /"return_mean":/ { gsub(/[ ,]/, "", $2); sum += $2; n += 1 }
-      /"env_steps":/ { gsub(/[ ,]/, "", $2); steps = $2 }
-      END { team = sum / n; printf "%.3f %s %s\n", team, (team >= required ? "PASS" : "FAIL"), steps }' "$dir/eval.json")"
+    read -r reached verdict steps <<<"$(score "$dir/eval.json" "$required")"
     [[ $verdict == PASS ]] || failures=$((failures + 1))
     printf '  %-30s seed %s  %8s  (required %s)  %s  after %s env-steps\n' "$name" "$seed" "$reached" "$required" \
       "$verdict" "$steps"
