@@ -9,7 +9,7 @@
 # checkpoint. Delete runs/check-learning/ to start over. Runs go $JOBS at a time (default: one per
 # core), each on one thread; a run's output is in its directory's train.log.
 #
-# Usage: scripts/check_learning.sh BUILD_DIR [CHECK ...]   (default: every check below)
+# Usage: [JOBS=N] [SEEDS="0 1 2"] scripts/check_learning.sh BUILD_DIR [CHECK ...]   (default: every check below)
 set -uo pipefail
 
 build=${1:?usage: scripts/check_learning.sh BUILD_DIR [CHECK ...]}
@@ -27,7 +27,7 @@ checks=(
   "maa2c_simple_spread -14.0 10000000"
   "mappo_simple_speaker_listener -12.0 5000000"
 )
-seeds=(0 1 2)
+seeds=(${SEEDS:-0 1 2})
 
 wanted=("$@")
 selected() {
