@@ -54,9 +54,6 @@ class OnPolicyLearner {
   void load(torch::serialize::InputArchive& archive);
 
  protected:
-  // Every tensor update() keeps between calls besides the models and optimisers (target
-  // critics, reward normalisers) lives in this module, so save()/load() cover it.
-  torch::nn::Module& extra_state() { return extra_; }
   const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
   // The rollout's rewards as the losses use them, by the `reward_norm` parameter: "none",
   // "standardise" (EPyMARL's standardise_rewards: (r - mean) / std over every reward seen) or
@@ -72,6 +69,8 @@ class OnPolicyLearner {
   LearnerSetup setup_;
   std::vector<nn::GroupActorCritic> models_;
   std::vector<std::unique_ptr<torch::optim::Adam>> actor_optimizers_, critic_optimizers_;
+  // Every tensor update() keeps between calls besides the models and optimisers (target
+  // critics, reward normalisers, counters) lives in this module, so save()/load() cover it.
   torch::nn::Module extra_;
   std::vector<nn::RunningMeanStd> reward_stats_;
   std::vector<nn::ReturnScaler> return_scalers_;
