@@ -92,16 +92,21 @@ torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::T
   return actions;
 }
 
+torch::Tensor Policy::one_env_obs(const Group& g, std::span<const float> obs) {
+  const auto& o = g.model->options();
+  if (static_cast<int64_t>(obs.size()) != o.num_agents * o.obs_size) {
+    throw InputError("group '" + g.name + "': expected " + std::to_string(o.num_agents * o.obs_size) +
+                     " observation values, got " + std::to_string(obs.size()));
+  }
+  return torch::from_blob(const_cast<float*>(obs.data()), {1, o.num_agents, o.obs_size}, torch::kFloat32);
+}
+
 std::vector<int64_t> Policy::act_discrete(size_t group, std::span<const float> obs,
                                           std::span<const uint8_t> action_mask) const {
   const Group& g = learned_group(group);
   const auto& o = g.model->options();
   if (!o.action_space.is_discrete()) throw InputError("group '" + g.name + "' has Box actions: use act_box");
-  if (static_cast<int64_t>(obs.size()) != o.num_agents * o.obs_size) {
-    throw InputError("group '" + g.name + "': expected " + std::to_string(o.num_agents * o.obs_size) +
-                     " observation values, got " + std::to_string(obs.size()));
-  }
-  auto x = torch::from_blob(const_cast<float*>(obs.data()), {1, o.num_agents, o.obs_size}, torch::kFloat32);
+  auto x = one_env_obs(g, obs);
   torch::Tensor mask;
   if (!action_mask.empty()) {
     if (static_cast<int64_t>(action_mask.size()) != o.num_agents * o.action_space.n()) {
@@ -116,13 +121,10 @@ std::vector<int64_t> Policy::act_discrete(size_t group, std::span<const float> o
 
 std::vector<float> Policy::act_box(size_t group, std::span<const float> obs) const {
   const Group& g = learned_group(group);
-  const auto& o = g.model->options();
-  if (o.action_space.is_discrete()) throw InputError("group '" + g.name + "' has Discrete actions: use act_discrete");
-  if (static_cast<int64_t>(obs.size()) != o.num_agents * o.obs_size) {
-    throw InputError("group '" + g.name + "': expected " + std::to_string(o.num_agents * o.obs_size) +
-                     " observation values, got " + std::to_string(obs.size()));
+  if (g.model->options().action_space.is_discrete()) {
+    throw InputError("group '" + g.name + "' has Discrete actions: use act_discrete");
   }
-  auto x = torch::from_blob(const_cast<float*>(obs.data()), {1, o.num_agents, o.obs_size}, torch::kFloat32);
+  auto x = one_env_obs(g, obs);
   auto a = act(group, x).to(torch::kCPU).contiguous();
   return std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel());
 }

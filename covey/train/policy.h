@@ -58,6 +58,8 @@ class Policy {
     nn::GroupActorCritic model{nullptr};
   };
   const Group& learned_group(size_t g) const;
+  // One env's observations of a group as a [1, agents, obs_size] view; InputError on a wrong size.
+  static torch::Tensor one_env_obs(const Group& g, std::span<const float> obs);
 
   std::string checkpoint_;
   std::string env_name_;

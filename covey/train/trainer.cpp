@@ -108,7 +108,6 @@ struct Counters {
   std::map<std::string, double> stat_sums;
   int64_t stat_count = 0;
   bool evaluated = false;
-  double first_eval_return = std::nan("");
 
   nlohmann::json to_json() const {
     return {{"updates", updates},
@@ -122,8 +121,7 @@ struct Counters {
             {"interval_start_seconds", interval_start_seconds},
             {"stat_sums", stat_sums},
             {"stat_count", stat_count},
-            {"evaluated", evaluated},
-            {"first_eval_return", std::isnan(first_eval_return) ? nlohmann::json() : nlohmann::json(first_eval_return)}};
+            {"evaluated", evaluated}};
   }
   void from_json(const nlohmann::json& j, const std::string& where) {
     auto integer = [&](const char* k) { return json_integer(json_field(j, k, where), where + "." + k); };
@@ -145,8 +143,6 @@ struct Counters {
     const auto& e = json_field(j, "evaluated", where);
     if (!e.is_boolean()) throw InputError(where + ".evaluated must be true or false");
     evaluated = e.get<bool>();
-    const auto& f = json_field(j, "first_eval_return", where);
-    first_eval_return = f.is_null() ? std::nan("") : json_number(f, where + ".first_eval_return");
   }
 };
 
@@ -225,7 +221,6 @@ class Training {
         evaluated_now = true;
         while (counters_.next_eval <= steps) counters_.next_eval += t.get_int("eval_every");
         const double team = team_return(eval_json);
-        if (!counters_.evaluated) counters_.first_eval_return = team;
         counters_.evaluated = true;
         if (!std::isnan(stop_at) && team >= stop_at) stop_reason = "stop_at_return";
       }
@@ -247,7 +242,6 @@ class Training {
     summary.run_dir = run_dir_;
     summary.env_steps = runner_->env_steps();
     summary.stop_reason = stop_reason;
-    summary.first_eval_return = counters_.first_eval_return;
     if (t.get_int("final_eval_episodes") > 0) {
       summary.final_eval = evaluate(t.get_int("final_eval_episodes"));
       summary.final_eval["checkpoint"] = latest_checkpoint_;

@@ -47,7 +47,6 @@ struct TrainSummary {
   double train_seconds = 0;   // wall time spent outside evaluations
   double eval_seconds = 0;
   std::string stop_reason;    // "budget" | "stop_at_return"
-  double first_eval_return = 0;
   nlohmann::ordered_json final_eval;  // eval.json's content (null when final_eval_episodes = 0)
 };
 
