@@ -84,6 +84,33 @@ TEST_F(LearnCli, BadInputExitsWithTwoAndNamesIt) {
   EXPECT_NE(r.err.find("did you mean 'mappo'"), std::string::npos) << r.err;
 }
 
+// Rewards past float32's range make the losses infinite at the first update: the run stops with
+// exit code 1, names what went non-finite, and writes no checkpoint from the diverged state.
+TEST_F(LearnCli, ADivergingRunStopsWithExitCodeOne) {
+  const std::string config = write("bandit.toml", std::string(R"(
+name = "diverge"
+algo = "ippo"
+[env]
+name = "toy/bandit"
+num_envs = 4
+[env.params]
+reward_scale = 1e300
+[algo_params]
+rollout_steps = 4
+[train]
+total_env_steps = 64
+eval_every = 0
+checkpoint_every = 16
+torch_threads = 1
+)"));
+  const std::string run = (dir_ / "run").string();
+  const auto r = covey("train " + config + " --run-dir " + run + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("training diverged at env step 16: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not finite; last good checkpoint: none"), std::string::npos) << r.err;
+  EXPECT_TRUE(!fs::exists(fs::path(run) / "checkpoints") || fs::is_empty(fs::path(run) / "checkpoints"));
+}
+
 TEST_F(LearnCli, AlgosListsEveryHyperparameterWithItsSource) {
   const auto r = covey("algos");
   ASSERT_EQ(r.code, 0) << r.err;

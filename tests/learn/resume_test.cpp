@@ -119,6 +119,51 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"mappo", kPpoParams, {"model.recurrent=true", "algo_params.chunk_length=5"}},
                       ResumeCase{"maa2c", "rollout_steps = 25\n", {"model.recurrent=true"}}));
 
+// A run that goes non-finite later keeps the checkpoints it wrote while it was sound and names the
+// newest. To get there, a sound run's config is edited before resuming it, so that from the
+// checkpoint on its rewards overflow float32.
+TEST(Checkpoint, ADivergedRunNamesTheLastGoodCheckpointAndWritesNoOther) {
+  const std::string dir = temp_dir("diverge");
+  train_toml(R"(
+name = "diverge"
+seed = 5
+algo = "ippo"
+[env]
+name = "toy/bandit"
+num_envs = 4
+[env.params]
+reward_scale = 2.0
+[algo_params]
+rollout_steps = 4
+[train]
+total_env_steps = 32
+eval_every = 0
+checkpoint_every = 16
+final_eval_episodes = 0
+torch_threads = 1
+)", {}, dir);
+  std::string config = read_text(dir + "/config.toml");
+  const auto at = config.find("reward_scale = 2");
+  ASSERT_NE(at, std::string::npos) << config;
+  config.replace(at, config.find('\n', at) - at, "reward_scale = 1e300");
+  { std::ofstream(dir + "/config.toml") << config; }
+  const auto before = train::list_checkpoints(dir);
+  ASSERT_EQ(before.size(), 2u);
+  train::TrainOptions options;
+  options.run_dir = dir;
+  options.resume = true;
+  try {
+    train::train(train::load_resume_config(dir, {"train.total_env_steps=64"}), options);
+    ADD_FAILURE() << "the resumed run did not diverge";
+  } catch (const train::TrainingDiverged& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("training diverged at env step 48: "), std::string::npos) << message;
+    EXPECT_NE(message.find("last good checkpoint: " + before.back()), std::string::npos) << message;
+  }
+  EXPECT_EQ(train::list_checkpoints(dir), before);
+  fs::remove_all(dir);
+}
+
 TEST(Checkpoint, KeepsTheNewestCheckpointsOnly) {
   const std::string dir = temp_dir("keep");
   train_toml(kSpread, {"train.checkpoint_every=400", "train.keep_checkpoints=2"}, dir);

@@ -27,7 +27,8 @@ class Bandit final : public Env {
       : agents_(p.get_int("agents")),
         arms_(p.get_int("arms")),
         best_(p.get_int("best_arm")),
-        continuous_(p.get_bool("continuous_actions")) {
+        continuous_(p.get_bool("continuous_actions")),
+        scale_(p.get_double("reward_scale")) {
     if (best_ >= arms_) {
       throw InputError("env toy/bandit: parameter best_arm=" + std::to_string(best_) + " must be below arms=" +
                        std::to_string(arms_));
@@ -49,10 +50,10 @@ class Bandit final : public Env {
     for (int64_t i = 0; i < agents_; ++i) {
       if (continuous_) {
         const double a = actions[0].box[i];
-        g.reward[i] = -(a - 0.5) * (a - 0.5);
+        g.reward[i] = -scale_ * (a - 0.5) * (a - 0.5);
         best += std::fabs(a - 0.5) < 0.1;
       } else {
-        g.reward[i] = actions[0].discrete[i] == best_ ? 1.0 : 0.0;
+        g.reward[i] = actions[0].discrete[i] == best_ ? scale_ : 0.0;
         best += actions[0].discrete[i] == best_;
       }
       g.terminated[i] = 1;
@@ -83,6 +84,7 @@ class Bandit final : public Env {
   EnvSpec spec_;
   int64_t agents_, arms_, best_;
   bool continuous_;
+  double scale_;
   double metric_ = 0;
 };
 
@@ -222,7 +224,10 @@ void register_envs(std::vector<EnvEntry>& into) {
                   {ParamDef::integer("agents", 1, 1, 64, "independent agents"),
                    ParamDef::integer("arms", 2, 2, 64, "number of arms (Discrete)"),
                    ParamDef::integer("best_arm", 1, 0, 63, "the arm that pays 1"),
-                   ParamDef::boolean("continuous_actions", false, "Box(-1, 1) action, reward -(a - 0.5)^2")},
+                   ParamDef::boolean("continuous_actions", false, "Box(-1, 1) action, reward -(a - 0.5)^2"),
+                   // Past float32's range the learner sees infinite rewards: how the tests drive
+                   // a run into the trainer's divergence stop.
+                   ParamDef::real("reward_scale", 1.0, 0.0, 1e300, "multiplies every reward (the best arm pays it)")},
                   [](const ParamValues& p) { return std::make_unique<Bandit>(p); }});
   into.push_back({"toy/memory", "remember a cue across one step (only a recurrent policy solves it)", {},
                   [](const ParamValues&) { return std::make_unique<Memory>(); }});
