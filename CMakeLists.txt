@@ -51,7 +51,10 @@ target_include_directories(covey_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 # The learning library: models, algorithms, trainer, evaluation. The only code that includes
-# LibTorch; a precompiled header keeps its heavy headers from being parsed once per file.
+# LibTorch; a precompiled header keeps its heavy headers from being parsed once per file, and unity
+# batches of 8 files compile LibTorch's inline code once per batch instead of once per file (a
+# clean build of covey_sim + covey_learn took 264 CPU-seconds instead of 537). The learning tests
+# and the covey program, whose learning commands include LibTorch, are batched the same way.
 if(COVEY_WITH_TORCH)
   file(GLOB_RECURSE COVEY_LEARN_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/covey/nn/*.cpp
@@ -61,6 +64,7 @@ if(COVEY_WITH_TORCH)
   add_library(covey_learn STATIC ${COVEY_LEARN_SOURCES})
   target_link_libraries(covey_learn PUBLIC covey_sim ${TORCH_LIBRARIES} tomlplusplus::tomlplusplus)
   target_precompile_headers(covey_learn PRIVATE <torch/torch.h>)
+  set_target_properties(covey_learn PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   # LibTorch's headers trip these warnings; they are not ours to fix.
   target_compile_options(covey_learn PUBLIC -Wno-unused-parameter -Wno-maybe-uninitialized)
 endif()
@@ -75,6 +79,7 @@ target_include_directories(covey PRIVATE ${PROJECT_SOURCE_DIR})
 if(COVEY_WITH_TORCH)
   target_link_libraries(covey PRIVATE covey_learn)
   target_compile_definitions(covey PRIVATE COVEY_WITH_TORCH=1)
+  set_target_properties(covey PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 
 if(COVEY_BUILD_TESTS)
@@ -100,6 +105,7 @@ if(COVEY_BUILD_TESTS)
       ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
     target_link_libraries(covey_learn_tests PRIVATE covey_learn GTest::gtest GTest::gtest_main)
     target_precompile_headers(covey_learn_tests PRIVATE <torch/torch.h>)
+    set_target_properties(covey_learn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     add_dependencies(covey_learn_tests covey)
     target_compile_definitions(covey_learn_tests PRIVATE
       COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
