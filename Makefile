@@ -3,6 +3,7 @@
 
 BUILD      ?= build
 SAN_BUILD  ?= build-sanitize
+SAN_TORCH_BUILD ?= build-sanitize-torch
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
@@ -45,12 +46,16 @@ test: configure
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# ASan + UBSan over the simulation library and its tests (the learning code is left out: LibTorch
-# is not built with the sanitizers).
+# ASan + UBSan: the simulation library and its tests, then the covey program with the learning
+# code through short training runs (scripts/sanitized_training.sh). LibTorch itself is not built
+# with the sanitizers, so the learning tests stay out: their time goes to LibTorch's kernels.
 sanitize: deps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_WITH_TORCH=OFF $(CMAKE_ARGS)
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS)
+	cmake -S . -B $(SAN_TORCH_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_TESTS=OFF $(CMAKE_ARGS)
+	cmake --build $(SAN_TORCH_BUILD) -j $(JOBS) --target covey
+	./scripts/sanitized_training.sh $(SAN_TORCH_BUILD)
 
 bench: build
 	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2
@@ -62,4 +67,4 @@ check-learning: build
 	@./scripts/check_learning.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(SAN_BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD) $(SAN_TORCH_BUILD)

@@ -58,6 +58,19 @@ TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
   r = covey("train --resume " + run + " --set train.total_env_steps=600 --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("env steps: 600"), std::string::npos) << r.out;
+
+  // The resumed run's checkpoint lists every env parameter, a fresh run's only those its config
+  // gave: seeds of one config still evaluate together, a different N does not.
+  const std::string seed1 = (dir_ / "seed1").string();
+  ASSERT_EQ(covey("train " + config + " --set seed=1 --run-dir " + seed1 + " --quiet").code, 0);
+  r = covey("eval " + run + " " + seed1 + " --episodes 3 --out " + (dir_ / "two.json").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::string n2 = (dir_ / "n2").string();
+  ASSERT_EQ(covey("train " + config + " --set env.params.N=2 --run-dir " + n2 + " --quiet").code, 0);
+  r = covey("eval " + run + " " + n2 + " --episodes 3 --out " + (dir_ / "mixed.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("targets must share one configuration"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "mixed.json"));
 }
 
 TEST_F(LearnCli, BadInputExitsWithTwoAndNamesIt) {

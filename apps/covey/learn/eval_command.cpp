@@ -5,8 +5,9 @@
 // One target: the report for it, saved as <target>/eval.json unless --out says otherwise.
 // Several targets (runs of one config with different seeds): a report per run plus
 // "across_seeds", the mean over runs of each run's mean with a 95% Student-t interval over runs;
-// saved as ./eval.json unless --out says otherwise. The targets must share env, env parameters and
-// algorithm.
+// saved as ./eval.json unless --out says otherwise. The targets must share env and env parameters,
+// compared with defaults filled in (a resumed run's checkpoint lists every parameter, a fresh run's
+// only those its config gave).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -55,8 +56,7 @@ void run(const EvalCommandOptions& o) {
   for (const auto& target : o.targets) {
     const auto policy = train::Policy::load(target);
     const EnvFactory factory(policy.env_name(), policy.env_params());
-    std::string key = policy.env_name();
-    for (const auto& [k, v] : policy.env_params()) key += " " + k + "=" + v;
+    const std::string key = policy.env_name() + " " + factory.params().describe();
     if (env_key.empty()) env_key = key;
     if (key != env_key) {
       throw InputError("eval: " + target + " was trained on '" + key + "', the first target on '" + env_key +

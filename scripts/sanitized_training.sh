@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and
+# the learning code (LibTorch itself is not instrumented; covey's code around it is). Together the
+# runs reach every algorithm, Discrete and Box actions, several groups, recurrent and per-agent
+# models, observation and reward normalisation, checkpoints, resume, evaluation across seeds, a
+# deployed Policy (through eval of a checkpoint file) and the divergence stop. Any sanitizer
+# report fails the run: UBSan does not recover, and ASan and LeakSanitizer (which reports at exit)
+# end the process with exit code 23. No leak suppressions are needed: LibTorch 1.13's static
+# registries stay reachable from globals, so LeakSanitizer reports none of them (checked on
+# Debian 12's libtorch 1.13 with every run below).
+#
+# Usage: scripts/sanitized_training.sh BUILD_DIR   (a build configured with COVEY_SANITIZE=ON)
+set -euo pipefail
+
+build=${1:?usage: scripts/sanitized_training.sh BUILD_DIR}
+covey="$build/covey"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=23
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+short=(--set train.total_env_steps=3000 --set train.eval_every=1500 --set train.eval_episodes=4
+       --set train.final_eval_episodes=4 --set train.eval_num_envs=4 --set train.torch_threads=2
+       --set train.checkpoint_every=1500 --quiet)
+
+step() { echo "sanitized: $*"; }
+
+# name config extra-settings...: one short run into $work/name
+train() {
+  local name=$1 config=$2
+  shift 2
+  step "train $name"
+  "$covey" train "configs/$config.toml" "${short[@]}" "$@" --run-dir "$work/$name" >"$work/$name.log" 2>&1 ||
+    { cat "$work/$name.log" >&2; echo "sanitized: $name failed" >&2; exit 1; }
+}
+
+train mappo mappo_simple_spread --set model.input_norm=true --set algo_params.reward_norm=standardise
+train mappo-seed1 mappo_simple_spread --set seed=1 --set model.input_norm=true --set algo_params.reward_norm=standardise
+train ippo-tag ippo_simple_tag --set model.share_parameters=false
+train ia2c-box ia2c_simple_spread --set env.params.continuous_actions=true --set algo_params.reward_norm=scale
+train maa2c-gru maa2c_simple_reference --set model.recurrent=true
+train mappo-gru mappo_simple_speaker_listener --set model.recurrent=true --set algo_params.chunk_length=5 --set env.threads=2
+
+step "resume mappo"
+"$covey" train --resume "$work/mappo" --set train.total_env_steps=4500 --quiet >"$work/resume.log" 2>&1 ||
+  { cat "$work/resume.log" >&2; exit 1; }
+
+step "eval across seeds"
+"$covey" eval "$work/mappo" "$work/mappo-seed1" --episodes 8 --out "$work/eval.json" >"$work/eval.log" 2>&1 ||
+  { cat "$work/eval.log" >&2; exit 1; }
+
+step "eval a checkpoint, stochastic"
+checkpoint=$(ls -d "$work"/mappo-gru/checkpoints/* | tail -n 1)
+"$covey" eval "$checkpoint" --episodes 8 --stochastic --out "$work/eval-gru.json" >"$work/eval-gru.log" 2>&1 ||
+  { cat "$work/eval-gru.log" >&2; exit 1; }
+
+step "divergence stop"
+cat >"$work/diverge.toml" <<'TOML'
+# Rewards past float32's range: the first update's losses are infinite.
+name = "diverge"
+algo = "mappo"
+[env]
+name = "toy/bandit"
+num_envs = 4
+[env.params]
+reward_scale = 1e300
+[algo_params]
+rollout_steps = 4
+[train]
+total_env_steps = 64
+eval_every = 0
+checkpoint_every = 16
+torch_threads = 1
+TOML
+set +e
+"$covey" train "$work/diverge.toml" --run-dir "$work/diverge" --quiet >"$work/diverge.log" 2>&1
+rc=$?
+set -e
+if [[ $rc -ne 1 ]] || ! grep -q "training diverged" "$work/diverge.log"; then
+  cat "$work/diverge.log" >&2
+  echo "sanitized: the diverging run should exit 1 naming the divergence (exit code $rc)" >&2
+  exit 1
+fi
+echo "sanitized: all training runs clean"
