@@ -1,14 +1,16 @@
 // `covey replay --env X [--param k=v ...] --state START.json --actions ACTIONS.json`: reproduce an
 // episode from a recorded start, one JSON line per step.
 //
-// START.json is what the env's load_state() takes (for MPE: entities and hidden choices; an
-// optional "t" says how many steps the episode has already run). ACTIONS.json is
-// {"steps":[{"agent_0":3,...},...]}: an integer per agent for Discrete spaces, an array of numbers
-// for Box spaces. Everything is validated before anything is printed: the steps are checked and
+// START.json is what the env's load_state() takes (for MPE: entities and hidden choices; for CACC:
+// headways, velocities, accelerations and the leader's profile; an optional "t" says how many
+// steps the episode has already run). ACTIONS.json is {"steps":[{"agent_0":3,...},...]}, or each
+// step an array of actions in the env's agent order ([3, 0, 1, ...]): an integer per agent for
+// Discrete spaces, an array of numbers for Box spaces. Everything is validated before anything is printed: the steps are checked and
 // stepped once silently (legal-action masks depend on the state), then replayed from the start
 // while printing. Each line is {"t":..,"obs":{..},"rewards":{..},"terminated":{..},"truncated":{..}}
-// with agents in env order and numbers printed with 17 significant digits (round-trip exact;
-// observations are float32 widened to double). Box actions outside their bounds are clipped as the
+// plus the env's step_facts() (CACC: "collision", "done"), with agents in env order and numbers
+// printed with 17 significant digits (round-trip exact; observations are the env's float64 ones
+// where it has them, as CACC's reference does, else float32 widened to double). Box actions outside their bounds are clipped as the
 // reference does, or rejected with strict_actions=true.
 #include <cfloat>
 #include <cmath>
@@ -90,22 +92,41 @@ ParsedActions parse_actions(const nlohmann::json& file, const EnvSpec& spec, int
   for (size_t s = 0; s < steps.size(); ++s) {
     const std::string path = "steps[" + std::to_string(s) + "]";
     const nlohmann::json& step = steps[s];
-    if (!step.is_object()) throw InputError(path + " must be an object of agent actions, got " + step.dump());
-    for (const auto& [agent, value] : step.items()) {
-      if (spec.group_of(agent) < 0) {
-        throw InputError(path + " names unknown agent '" + agent + "'; agents: " + agent_list(spec));
+    if (step.is_array()) {
+      if (static_cast<int64_t>(step.size()) != spec.num_agents()) {
+        throw InputError(path + " has " + std::to_string(step.size()) + " actions; it needs one per agent (" +
+                         std::to_string(spec.num_agents()) + ": " + agent_list(spec) + ")");
       }
+    } else if (step.is_object()) {
+      for (const auto& [agent, value] : step.items()) {
+        if (spec.group_of(agent) < 0) {
+          throw InputError(path + " names unknown agent '" + agent + "'; agents: " + agent_list(spec));
+        }
+      }
+    } else {
+      throw InputError(path + " must be an object of agent actions or an array of them in agent order, got " +
+                       step.dump());
     }
     EnvActions& actions = out.emplace_back(spec);
+    size_t position = 0;  // the agent's index in global agent order
     for (size_t g = 0; g < groups; ++g) {
       const AgentGroup& group = spec.groups[g];
       auto& discrete = actions.discrete[g];
       auto& box = actions.box[g];
-      for (int64_t i = 0; i < group.num_agents(); ++i) {
+      for (int64_t i = 0; i < group.num_agents(); ++i, ++position) {
         const std::string& agent = group.agents[i];
-        auto it = step.find(agent);
-        if (it == step.end()) throw InputError(path + " has no action for agent " + agent);
-        parse_agent_action(group, *it, path + "." + agent, discrete.empty() ? nullptr : &discrete[i],
+        const nlohmann::json* value = nullptr;
+        std::string at;
+        if (step.is_array()) {
+          value = &step[position];
+          at = path + "[" + std::to_string(position) + "] (" + agent + ")";
+        } else {
+          auto it = step.find(agent);
+          if (it == step.end()) throw InputError(path + " has no action for agent " + agent);
+          value = &*it;
+          at = path + "." + agent;
+        }
+        parse_agent_action(group, *value, at, discrete.empty() ? nullptr : &discrete[i],
                            box.empty() ? nullptr : &box[i * group.action_size()]);
       }
     }
@@ -135,17 +156,21 @@ void append_flags(std::string& line, const char* key, const EnvSpec& spec, const
   line += "}";
 }
 
-std::string step_line(int64_t t, const EnvSpec& spec, const EnvOutputs& outputs) {
+std::string step_line(int64_t t, const Env& env, const EnvOutputs& outputs) {
+  const EnvSpec& spec = env.spec();
   std::string line = "{\"t\":" + std::to_string(t) + ",\"obs\":{";
   bool first = true;
+  std::vector<double> exact;
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     const int64_t size = spec.groups[g].obs_size();
+    exact.resize(spec.groups[g].num_agents() * size);
+    const bool has_exact = env.observe_f64(g, exact.data());
     for (int64_t i = 0; i < spec.groups[g].num_agents(); ++i) {
       line += first ? "\"" : ",\"";
       line += spec.groups[g].agents[i] + "\":[";
       for (int64_t k = 0; k < size; ++k) {
         if (k) line += ",";
-        append_number(line, static_cast<double>(outputs.groups[g].obs[i * size + k]));
+        append_number(line, has_exact ? exact[i * size + k] : static_cast<double>(outputs.groups[g].obs[i * size + k]));
       }
       line += "]";
       first = false;
@@ -164,6 +189,15 @@ std::string step_line(int64_t t, const EnvSpec& spec, const EnvOutputs& outputs)
   line += "}";
   append_flags(line, "terminated", spec, outputs, true);
   append_flags(line, "truncated", spec, outputs, false);
+  const nlohmann::json facts = env.step_facts();
+  for (const auto& [key, value] : facts.items()) {
+    line += ",\"" + key + "\":";
+    if (value.is_number_float()) {
+      append_number(line, value.get<double>());
+    } else {
+      line += value.dump();
+    }
+  }
   line += "}\n";
   return line;
 }
@@ -217,7 +251,7 @@ void run(const ReplayOptions& options) {
   env->observe(replay.slot);
   for (size_t s = 0; s < actions.size(); ++s) {
     env->step(actions[s].slot, replay.slot);
-    const std::string line = step_line(t0 + static_cast<int64_t>(s) + 1, spec, replay);
+    const std::string line = step_line(t0 + static_cast<int64_t>(s) + 1, *env, replay);
     std::fwrite(line.data(), 1, line.size(), stdout);
   }
   std::fflush(stdout);
@@ -233,7 +267,7 @@ void add_replay_command(CLI::App& app) {
       "(t, obs, rewards, terminated, truncated) with 17 significant digits");
   add_env_options(command, options->env);
   command->add_option("--state", options->state_file, "START.json: the state the episode starts from")->required();
-  command->add_option("--actions", options->actions_file, "ACTIONS.json: {\"steps\":[{agent: action, ...}, ...]}")
+  command->add_option("--actions", options->actions_file, "ACTIONS.json: {\"steps\":[{agent: action, ...} or [action, ...], ...]}")
       ->required();
   command->callback([options] { run(*options); });
 }

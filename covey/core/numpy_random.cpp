@@ -1,6 +1,7 @@
 #include "covey/core/numpy_random.h"
 
 #include <cstddef>
+#include <random>
 
 namespace covey {
 
@@ -122,6 +123,13 @@ int64_t NumpyRandom::integer_below(int64_t n) {
     while (static_cast<uint64_t>(m) < threshold) m = static_cast<u128>(next_uint64()) * bound;
   }
   return static_cast<int64_t>(m >> 64);
+}
+
+double numpy_legacy_first_rand(uint32_t seed) {
+  std::mt19937 mt(seed);
+  const uint32_t a = static_cast<uint32_t>(mt()) >> 5;
+  const uint32_t b = static_cast<uint32_t>(mt()) >> 6;
+  return (a * 67108864.0 + b) / 9007199254740992.0;
 }
 
 }  // namespace covey

@@ -53,4 +53,9 @@ class NumpyRandom final : public RandomSource {
   uint32_t kept_ = 0;
 };
 
+// np.random.seed(seed); np.random.rand(): the first double of numpy's legacy RandomState, whose
+// MT19937 is seeded as std::mt19937 is (init_genrand) and whose doubles take 27 + 26 bits of two
+// 32-bit outputs.
+double numpy_legacy_first_rand(uint32_t seed);
+
 }  // namespace covey

@@ -1,6 +1,10 @@
 #include "covey/env/env.h"
 
+#include <nlohmann/json.hpp>
+
 namespace covey {
+
+nlohmann::json Env::step_facts() const { return nlohmann::json::object(); }
 
 EnvOutputs::EnvOutputs(const EnvSpec& spec) {
   groups.resize(spec.groups.size());

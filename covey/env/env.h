@@ -19,6 +19,10 @@
 //    and restores it (throws InputError naming the bad field and leaves the env unchanged);
 //    observe() writes the outputs reset would write (metrics too), for the current state.
 //  - Stepping allocates nothing, builds no strings and makes no per-agent virtual calls.
+//  - Tools that print episodes (covey replay) may ask for more: observe_f64() gives a group's
+//    observations in the double precision an env computes them in, when its reference's are
+//    float64 (CACC; MPE's are float32 by definition and say no), and step_facts() names facts of
+//    the last step beyond rewards and flags (CACC: "collision", "done").
 #pragma once
 
 #include <cstdint>
@@ -64,6 +68,11 @@ class Env {
   virtual void observe(const OutputSlot& out) const = 0;
   virtual nlohmann::json save_state() const = 0;
   virtual void load_state(const nlohmann::json& state) = 0;
+  // Writes group `group`'s observations, [agents, obs_size], as float64 and returns true; or
+  // returns false when the env's observations are float32 by definition.
+  virtual bool observe_f64(size_t /*group*/, double* /*out*/) const { return false; }
+  // Facts of the current step a replay prints beside rewards and flags; an empty object if none.
+  virtual nlohmann::json step_facts() const;
 };
 
 // Buffers for ONE env, laid out as a spec asks, with an OutputSlot pointing into them. For tools

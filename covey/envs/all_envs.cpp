@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "covey/env/registry.h"
+#include "covey/envs/cacc/cacc_env.h"
 #include "covey/envs/mpe/register.h"
 #include "covey/envs/toy/toy_envs.h"
 
@@ -10,6 +11,7 @@ namespace covey {
 const std::vector<EnvEntry>& env_registry() {
   static const std::vector<EnvEntry> all = [] {
     std::vector<EnvEntry> entries;
+    cacc::register_envs(entries);
     mpe::register_envs(entries);
     toy::register_envs(entries);
     std::sort(entries.begin(), entries.end(), [](const EnvEntry& a, const EnvEntry& b) { return a.name < b.name; });

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -218,6 +219,59 @@ TEST_F(CliTest, ReplayRejectsBadInputNamingTheField) {
   };
   for (const auto& c : cases) run(c, discrete);
   for (const auto& c : box_cases) run(c, continuous);
+}
+
+// CACC: the explicit start, actions as arrays in agent order, float64 observations printed to 17
+// digits, and the reference's collision and done beside the flags.
+TEST_F(CliTest, ReplayReproducesARecordedCaccEpisodeWithCollisionAndDone) {
+  const nlohmann::json data = read_json_file(data_path("cacc/deeprl_network_cacc_catchup_slowdown.json"));
+  const nlohmann::json& episode = data.at("episodes").at(0);  // catch-up, 8 vehicles, collides at t = 228
+  nlohmann::json start = episode.at("initial_state");
+  start["leader_velocity_mps"] = episode.at("leader_velocity_mps");
+  const nlohmann::json& steps = episode.at("steps");
+  const size_t length = steps.at("obs").size();
+  nlohmann::json actions = {{"steps", nlohmann::json::array()}};
+  for (size_t s = 0; s < length; ++s) actions["steps"].push_back(episode["actions"][s]);
+  const std::string start_file = write("start.json", start);
+  const Result r = covey("replay --env cacc/catchup --param train_reward=true --state " + start_file + " --actions " +
+                         write("actions.json", actions));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), length);
+  for (size_t s = 0; s < length; ++s) {
+    const auto& line = lines[s];
+    ASSERT_EQ(line["t"].get<size_t>(), s + 1);
+    ASSERT_EQ(line["collision"], steps["collision"][s]) << s;
+    ASSERT_EQ(line["done"], steps["done"][s]) << s;
+    for (int i = 0; i < 8; ++i) {
+      const std::string v = "vehicle_" + std::to_string(i);
+      const double want = steps["reward_train"][s][i].get<double>();
+      ASSERT_NEAR(line["rewards"][v].get<double>(), want, 1e-9 * std::max(1.0, std::fabs(want))) << s << " " << v;
+      for (int k = 0; k < 5; ++k) {
+        const double o = steps["obs"][s][i][k].get<double>();
+        ASSERT_NEAR(line["obs"][v][k].get<double>(), o, 1e-9 * std::max(1.0, std::fabs(o))) << s << " " << v;
+      }
+    }
+  }
+  EXPECT_EQ(lines.back()["terminated"]["vehicle_0"], true);
+  EXPECT_EQ(lines.back()["truncated"]["vehicle_0"], false);
+
+  actions["steps"][5] = {0, 1, 2};
+  const Result bad = covey("replay --env cacc/catchup --state " + start_file + " --actions " +
+                           write("short.json", actions));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(bad.out.empty());
+  EXPECT_NE(bad.err.find("steps[5] has 3 actions; it needs one per agent (8"), std::string::npos) << bad.err;
+  actions["steps"][5] = {0, 1, 2, 3, 4, 0, 1, 2};
+  const Result range = covey("replay --env cacc/catchup --state " + start_file + " --actions " +
+                             write("range.json", actions));
+  EXPECT_EQ(range.code, 2);
+  EXPECT_NE(range.err.find("steps[5][4] (vehicle_4) is 4, outside Discrete(4)"), std::string::npos) << range.err;
+  start.erase("leader_velocity_mps");
+  const Result missing = covey("replay --env cacc/catchup --state " + write("nolead.json", start) + " --actions " +
+                               write("a.json", nlohmann::json{{"steps", nlohmann::json::array()}}));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("leader_velocity_mps"), std::string::npos) << missing.err;
 }
 
 TEST_F(CliTest, ReplayRejectsNumbersJsonCannotHold) {

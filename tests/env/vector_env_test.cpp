@@ -74,12 +74,15 @@ void copy_actions(VectorEnv& from, VectorEnv& to) {
 struct Case {
   const char* env;
   std::map<std::string, std::string> params;
+  int steps = 120;
+  int64_t episodes_per_env = 4;  // at least this many end in every env, on average
 };
 
 TEST(VectorEnv, BuffersAreBitIdenticalForOneTwoAndThreeThreads) {
   const Case cases[] = {{"mpe/simple_spread", {}},
                         {"mpe/simple_tag", {}},
-                        {"mpe/simple_spread", {{"continuous_actions", "true"}, {"max_cycles", "13"}}}};
+                        {"mpe/simple_spread", {{"continuous_actions", "true"}, {"max_cycles", "13"}}},
+                        {"cacc/catchup", {{"n_vehicle", "4"}}, 700, 1}};
   for (const auto& c : cases) {
     const EnvFactory factory(c.env, c.params);
     for (int64_t num_envs : {7, 64}) {
@@ -88,7 +91,7 @@ TEST(VectorEnv, BuffersAreBitIdenticalForOneTwoAndThreeThreads) {
       ASSERT_TRUE(same_outputs(one, three));
       FastRandom random(7);
       int64_t ended = 0;
-      for (int step = 0; step < 120; ++step) {
+      for (int step = 0; step < c.steps; ++step) {
         random_actions(one, random);
         copy_actions(one, two);
         copy_actions(one, three);
@@ -99,7 +102,7 @@ TEST(VectorEnv, BuffersAreBitIdenticalForOneTwoAndThreeThreads) {
         ASSERT_TRUE(same_outputs(one, three)) << c.env << " B=" << num_envs << " step " << step;
         for (uint8_t e : one.episode_ended()) ended += e;
       }
-      EXPECT_GE(ended, 4 * num_envs) << "auto-reset must be exercised";
+      EXPECT_GE(ended, c.episodes_per_env * num_envs) << c.env << ": auto-reset must be exercised";
     }
   }
 }

@@ -1,0 +1,233 @@
+#include "covey/envs/cacc/cacc_env.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+#include "covey/core/numpy_random.h"
+#include "covey/core/random.h"
+#include "covey/envs/cacc/platoon.h"
+
+namespace covey::cacc {
+
+namespace {
+
+enum Metric { kCollision, kRBar, kMeanHeadway, kMeanSpeed, kMeanAbsAccel, kNumMetrics };
+
+// Running sums behind the episode metrics.
+struct EpisodeStats {
+  int64_t points = 0;        // time points recorded (t = 0 and every step)
+  double headway = 0;        // sum over points of the followers' mean headway
+  double speed = 0;          // sum over points of the mean speed
+  double abs_accel = 0;      // sum over points of the mean |acceleration|
+  int64_t steps = 0;
+  double eval_reward = 0;    // sum over steps of the evaluation variant's global reward
+
+  void record(const Platoon& p) {
+    const int n = p.n();
+    double h = 0, v = 0, u = 0;
+    for (int i = 0; i < n; ++i) {
+      if (i) h += p.headway[i];
+      v += p.velocity[i];
+      u += std::fabs(p.accel[i]);
+    }
+    headway += h / (n - 1);
+    speed += v / n;
+    abs_accel += u / n;
+    ++points;
+  }
+};
+
+class CaccEnv final : public Env {
+ public:
+  CaccEnv(const std::string& name, Scenario scenario, const ParamValues& params)
+      : scenario_(scenario),
+        n_(static_cast<int>(params.get_int("n_vehicle"))),
+        train_reward_(params.get_bool("train_reward")),
+        reference_seeding_(params.get_bool("reference_seeding")) {
+    spec_.name = name;
+    AgentGroup g;
+    g.name = "vehicle";
+    for (int i = 0; i < n_; ++i) g.agents.push_back("vehicle_" + std::to_string(i));
+    g.obs_shape = {kObsSize};
+    g.action_space = Space::discrete(kNumActions);
+    spec_.groups.push_back(std::move(g));
+    spec_.state_shape = {static_cast<int64_t>(n_) * kObsSize};
+    spec_.episode_limit = kEpisodeSteps;
+    spec_.metrics = {
+        {"collision", "1 if the episode ended in a collision"},
+        {"r_bar", "mean per-step global reward, evaluation variant (the reference's R_bar of one episode)"},
+        {"mean_headway_m", "mean headway of vehicles 1..n-1 over the episode's time points"},
+        {"mean_speed_mps", "mean speed of all vehicles over the episode's time points"},
+        {"mean_abs_accel_mps2", "mean |acceleration| of all vehicles over the episode's time points"},
+    };
+    platoon_ = initial_platoon(scenario_, n_, 0.0);
+    eval_reward_.assign(n_, 0.0);
+    train_reward_values_.assign(n_, 0.0);
+    stats_.record(platoon_);
+  }
+
+  const EnvSpec& spec() const override { return spec_; }
+
+  void reset(uint64_t seed, const OutputSlot& out) override {
+    const double draw = reference_seeding_ ? numpy_legacy_first_rand(static_cast<uint32_t>(seed))
+                                           : FastRandom(seed).next_double();
+    platoon_ = initial_platoon(scenario_, n_, draw);
+    stats_ = EpisodeStats{};
+    stats_.record(platoon_);
+    observe(out);
+  }
+
+  void step(const ActionSlot& actions, const OutputSlot& out) override {
+    cacc::step(platoon_, actions[0].discrete, scratch_, eval_reward_.data(), train_reward_values_.data());
+    stats_.record(platoon_);
+    ++stats_.steps;
+    stats_.eval_reward += numpy_sum(eval_reward_.data(), n_);
+    const bool terminated = platoon_.collision && platoon_.t % kDoneEvery == 0;
+    const bool truncated = !terminated && platoon_.t >= kEpisodeSteps;
+    const double* reward = train_reward_ ? train_reward_values_.data() : eval_reward_.data();
+    const GroupOutputs& g = out.groups[0];
+    for (int i = 0; i < n_; ++i) {
+      g.reward[i] = reward[i];
+      g.terminated[i] = terminated;
+      g.truncated[i] = truncated;
+    }
+    *out.episode_end = terminated || truncated;
+    observe(out);
+  }
+
+  void observe(const OutputSlot& out) const override {
+    const GroupOutputs& g = out.groups[0];
+    double tuple[kObsSize];
+    for (int i = 0; i < n_; ++i) {
+      cacc::observe(platoon_, i, tuple);
+      for (int k = 0; k < kObsSize; ++k) {
+        g.obs[i * kObsSize + k] = static_cast<float>(tuple[k]);
+        out.state[i * kObsSize + k] = static_cast<float>(tuple[k]);
+      }
+      g.active[i] = 1;
+    }
+    out.metrics[kCollision] = platoon_.collision ? 1.0 : 0.0;
+    out.metrics[kRBar] = stats_.steps ? stats_.eval_reward / static_cast<double>(stats_.steps) : 0.0;
+    const double points = static_cast<double>(stats_.points);
+    out.metrics[kMeanHeadway] = stats_.headway / points;
+    out.metrics[kMeanSpeed] = stats_.speed / points;
+    out.metrics[kMeanAbsAccel] = stats_.abs_accel / points;
+  }
+
+  bool observe_f64(size_t group, double* out) const override {
+    if (group != 0) return false;
+    for (int i = 0; i < n_; ++i) cacc::observe(platoon_, i, out + i * kObsSize);
+    return true;
+  }
+
+  nlohmann::json step_facts() const override {
+    const bool done = (platoon_.collision && platoon_.t % kDoneEvery == 0) || platoon_.t >= kEpisodeSteps;
+    return {{"collision", platoon_.collision}, {"done", done}};
+  }
+
+  nlohmann::json save_state() const override {
+    return {{"t", platoon_.t},
+            {"collision", platoon_.collision},
+            {"headway_m", platoon_.headway},
+            {"velocity_mps", platoon_.velocity},
+            {"accel_mps2", platoon_.accel},
+            {"leader_velocity_mps", platoon_.leader_velocity},
+            {"episode_stats",
+             {{"points", stats_.points},
+              {"headway", stats_.headway},
+              {"speed", stats_.speed},
+              {"abs_accel", stats_.abs_accel},
+              {"steps", stats_.steps},
+              {"eval_reward", stats_.eval_reward}}}};
+  }
+
+  void load_state(const nlohmann::json& state) override {
+    if (!state.is_object()) throw InputError("the state must be a JSON object, got " + state.dump().substr(0, 60));
+    Platoon p;
+    p.headway = json_numbers(json_field(state, "headway_m", ""), "headway_m", n_);
+    p.velocity = json_numbers(json_field(state, "velocity_mps", ""), "velocity_mps", n_);
+    p.accel = json_numbers(json_field(state, "accel_mps2", ""), "accel_mps2", n_);
+    p.leader_velocity = json_numbers(json_field(state, "leader_velocity_mps", ""), "leader_velocity_mps",
+                                     kEpisodeSteps + 1);
+    for (int i = 0; i < n_; ++i) {
+      if (p.velocity[i] < 0) {
+        throw InputError("velocity_mps[" + std::to_string(i) + "] is " + std::to_string(p.velocity[i]) +
+                         ": speeds cannot be negative");
+      }
+    }
+    for (int k = 0; k <= kEpisodeSteps; ++k) {
+      if (p.leader_velocity[k] < 0) {
+        throw InputError("leader_velocity_mps[" + std::to_string(k) + "] is " + std::to_string(p.leader_velocity[k]) +
+                         ": speeds cannot be negative");
+      }
+    }
+    if (const auto* t = json_optional_field(state, "t", "")) {
+      const int64_t value = json_integer(*t, "t");
+      if (value < 0 || value >= kEpisodeSteps) {
+        throw InputError("t must be an integer in [0, 600), got " + t->dump());
+      }
+      p.t = value;
+    }
+    if (const auto* c = json_optional_field(state, "collision", "")) {
+      if (!c->is_boolean()) throw InputError("collision must be true or false, got " + c->dump());
+      p.collision = c->get<bool>();
+    }
+    EpisodeStats stats;
+    if (const auto* s = json_optional_field(state, "episode_stats", "")) {
+      if (!s->is_object()) throw InputError("episode_stats must be an object, got " + s->dump().substr(0, 60));
+      stats.points = json_integer(json_field(*s, "points", "episode_stats"), "episode_stats.points");
+      stats.headway = json_number(json_field(*s, "headway", "episode_stats"), "episode_stats.headway");
+      stats.speed = json_number(json_field(*s, "speed", "episode_stats"), "episode_stats.speed");
+      stats.abs_accel = json_number(json_field(*s, "abs_accel", "episode_stats"), "episode_stats.abs_accel");
+      stats.steps = json_integer(json_field(*s, "steps", "episode_stats"), "episode_stats.steps");
+      stats.eval_reward = json_number(json_field(*s, "eval_reward", "episode_stats"), "episode_stats.eval_reward");
+      if (stats.points < 1 || stats.steps < 0 || stats.steps >= stats.points) {
+        throw InputError("episode_stats: points must be at least 1 and steps in [0, points), got points=" +
+                         std::to_string(stats.points) + " steps=" + std::to_string(stats.steps));
+      }
+    } else {
+      stats.record(p);
+    }
+    platoon_ = std::move(p);
+    stats_ = stats;
+  }
+
+ private:
+  Scenario scenario_;
+  int n_;
+  bool train_reward_;
+  bool reference_seeding_;
+  EnvSpec spec_;
+  Platoon platoon_;
+  EpisodeStats stats_;
+  StepScratch scratch_;
+  std::vector<double> eval_reward_, train_reward_values_;
+};
+
+std::vector<ParamDef> cacc_params() {
+  return {
+      ParamDef::integer("n_vehicle", 8, 2, 64, "vehicles in the platoon (the reference's configs: 8)"),
+      ParamDef::boolean("train_reward", false,
+                        "add the training-only close-headway term -5*min(h-10, 0)^2 to each reward"),
+      ParamDef::boolean("reference_seeding", false,
+                        "reset(seed) draws np.random.seed(seed); np.random.rand() as the reference does, "
+                        "giving its start for that seed"),
+  };
+}
+
+}  // namespace
+
+void register_envs(std::vector<EnvEntry>& into) {
+  into.push_back({"cacc/catchup",
+                  "a platoon closes a long gap to its leader (deeprl_network CACC catch-up)", cacc_params(),
+                  [](const ParamValues& p) { return std::make_unique<CaccEnv>("cacc/catchup", Scenario::kCatchup, p); }});
+  into.push_back({"cacc/slowdown",
+                  "a fast platoon follows its leader slowing to 15 m/s (deeprl_network CACC slow-down)", cacc_params(),
+                  [](const ParamValues& p) { return std::make_unique<CaccEnv>("cacc/slowdown", Scenario::kSlowdown, p); }});
+}
+
+}  // namespace covey::cacc
