@@ -131,5 +131,29 @@ TEST(CaccConformance, ReferenceSeedingGivesTheRecordedStartForTheRecordedSeed) {
   }
 }
 
+// The scripted reference points, measured with the reference env over its 50 evaluation
+// seeds (2000, 2010, ..., 2490), 8 vehicles: the best constant action (alpha = beta = 0.5 for
+// every vehicle) scores R_bar -78.2 on catch-up and -478.1 on slow-down without a collision.
+TEST(CaccConformance, TheBestConstantActionScoresTheReferenceRBarOnTheEvaluationSeeds) {
+  for (const auto& [scenario, expected] : {std::pair{"catchup", -78.2}, std::pair{"slowdown", -478.1}}) {
+    const EnvFactory factory(std::string("cacc/") + scenario, {{"reference_seeding", "true"}});
+    const auto env = factory.make();
+    EnvOutputs out(factory.spec());
+    EnvActions actions(factory.spec());
+    std::fill(actions.discrete[0].begin(), actions.discrete[0].end(), 3);
+    double r_bar = 0, collisions = 0;
+    for (uint64_t seed = 2000; seed < 2500; seed += 10) {
+      env->reset(seed, out.slot);
+      do {
+        env->step(actions.slot, out.slot);
+      } while (!out.episode_end);
+      r_bar += out.metrics[factory.spec().metric_index("r_bar")] / 50;
+      collisions += out.metrics[factory.spec().metric_index("collision")];
+    }
+    EXPECT_NEAR(r_bar, expected, 0.05) << scenario;
+    EXPECT_EQ(collisions, 0) << scenario;
+  }
+}
+
 }  // namespace
 }  // namespace covey::testing
