@@ -41,9 +41,10 @@ if(COVEY_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()
 
-# The simulation library: core, env, envs. Never links LibTorch, so it builds fast.
+# The simulation library: core, comm, env, envs. Never links LibTorch, so it builds fast.
 file(GLOB_RECURSE COVEY_SIM_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/covey/core/*.cpp
+  ${PROJECT_SOURCE_DIR}/covey/comm/*.cpp
   ${PROJECT_SOURCE_DIR}/covey/env/*.cpp
   ${PROJECT_SOURCE_DIR}/covey/envs/*.cpp)
 add_library(covey_sim STATIC ${COVEY_SIM_SOURCES})

@@ -1,14 +1,18 @@
 #include "covey/env/registry.h"
 
+#include "covey/comm/shared_observations.h"
 #include "covey/core/error.h"
 
 namespace covey {
 
 const std::vector<ParamDef>& framework_params() {
-  static const std::vector<ParamDef> params = {
-      ParamDef::boolean("strict_actions", false,
-                        "reject Box actions outside their bounds instead of clipping them"),
-  };
+  static const std::vector<ParamDef> params = [] {
+    std::vector<ParamDef> all = {
+        ParamDef::boolean("strict_actions", false, "reject Box actions outside their bounds instead of clipping them"),
+    };
+    for (auto& p : comm::comm_params()) all.push_back(std::move(p));
+    return all;
+  }();
   return params;
 }
 
@@ -32,7 +36,9 @@ EnvFactory::EnvFactory(const std::string& name, const std::map<std::string, std:
   std::vector<ParamDef> defs = entry_->params;
   defs.insert(defs.end(), framework_params().begin(), framework_params().end());
   params_ = resolve_params("env " + name, defs, params);
-  spec_ = entry_->make(params_)->spec();
+  spec_ = make()->spec();
 }
+
+std::unique_ptr<Env> EnvFactory::make() const { return comm::with_shared_observations(entry_->make(params_), params_); }
 
 }  // namespace covey

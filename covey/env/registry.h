@@ -2,8 +2,9 @@
 //
 // An EnvFactory resolves and validates parameters once (InputError for an unknown env, listing the
 // valid names, or a bad parameter) and then makes any number of identical envs. Every env also
-// accepts the framework parameter strict_actions (reject out-of-bounds Box actions instead of
-// clipping them), which the tools read from the factory.
+// accepts the framework parameters: strict_actions (reject out-of-bounds Box actions instead of
+// clipping them), which the tools read from the factory, and the comm_* parameters of
+// covey/comm/shared_observations.h, which share observations over a noisy, delayed, lossy channel.
 #pragma once
 
 #include <functional>
@@ -33,7 +34,8 @@ const std::vector<ParamDef>& framework_params();
 class EnvFactory {
  public:
   EnvFactory(const std::string& name, const std::map<std::string, std::string>& params);
-  std::unique_ptr<Env> make() const { return entry_->make(params_); }
+  // The env, wrapped for observation sharing when the comm_* parameters ask for it.
+  std::unique_ptr<Env> make() const;
   const EnvSpec& spec() const { return spec_; }
   const ParamValues& params() const { return params_; }
   bool strict_actions() const { return params_.get_bool("strict_actions"); }

@@ -1,0 +1,71 @@
+#include "covey/comm/topology.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "covey/core/error.h"
+
+namespace covey::comm {
+
+Topology chain_topology(int agents, int hops) {
+  Topology t{agents, 2 * hops, std::vector<int32_t>(static_cast<size_t>(agents) * 2 * hops, -1)};
+  for (int i = 0; i < agents; ++i) {
+    int k = 0;
+    for (int j = std::max(0, i - hops); j <= std::min(agents - 1, i + hops); ++j) {
+      if (j != i) t.senders[i * t.slots + k++] = j;
+    }
+  }
+  return t;
+}
+
+Topology all_to_all_topology(int agents) {
+  Topology t{agents, agents - 1, std::vector<int32_t>(static_cast<size_t>(agents) * (agents - 1), -1)};
+  for (int i = 0; i < agents; ++i) {
+    int k = 0;
+    for (int j = 0; j < agents; ++j) {
+      if (j != i) t.senders[i * t.slots + k++] = j;
+    }
+  }
+  return t;
+}
+
+Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours) {
+  const int agents = static_cast<int>(neighbours.size());
+  size_t longest = 0;
+  for (const auto& list : neighbours) longest = std::max(longest, list.size());
+  Topology t{agents, static_cast<int>(longest), std::vector<int32_t>(agents * longest, -1)};
+  for (int i = 0; i < agents; ++i) {
+    std::vector<int> seen;
+    for (size_t k = 0; k < neighbours[i].size(); ++k) {
+      const int j = neighbours[i][k];
+      const std::string at = "adjacency[" + std::to_string(i) + "][" + std::to_string(k) + "]";
+      if (j < 0 || j >= agents) throw InputError(at + " is " + std::to_string(j) + ", not an agent index in [0, " + std::to_string(agents) + ")");
+      if (j == i) throw InputError(at + " is the receiver itself");
+      if (std::find(seen.begin(), seen.end(), j) != seen.end()) throw InputError(at + " repeats agent " + std::to_string(j));
+      seen.push_back(j);
+      t.senders[i * t.slots + k] = j;
+    }
+  }
+  return t;
+}
+
+void range_limited_senders(const float* positions, int agents, int dim, double range, int slots, int32_t* senders,
+                           std::vector<std::pair<double, int>>& near) {
+  for (int i = 0; i < agents; ++i) {
+    near.clear();
+    for (int j = 0; j < agents; ++j) {
+      if (j == i) continue;
+      double d2 = 0;
+      for (int k = 0; k < dim; ++k) {
+        const double d = static_cast<double>(positions[j * dim + k]) - positions[i * dim + k];
+        d2 += d * d;
+      }
+      if (d2 <= range * range) near.emplace_back(d2, j);
+    }
+    std::sort(near.begin(), near.end());
+    for (int k = 0; k < slots; ++k) senders[i * slots + k] = k < static_cast<int>(near.size()) ? near[k].second : -1;
+  }
+}
+
+}  // namespace covey::comm

@@ -1,0 +1,42 @@
+// Who hears whom. A topology gives every receiving agent K neighbour slots, each holding a
+// sender's index or -1 (an empty slot, masked out), so messages batch as [agents, K, size] arrays
+// whatever the graph. Agents are in the env's global order.
+//
+//   chain_topology(n, hops)   i hears every j with 0 < |i - j| <= hops, ascending (CACC's line
+//                             graph is hops = 1; the end vehicles have one empty slot), K = 2*hops
+//   all_to_all_topology(n)    i hears every other agent, ascending, K = n - 1
+//   adjacency_topology(lists) i hears lists[i] in the order given, K = the longest list
+//   range_limited_senders()   recomputed each step from positions: the K nearest agents within
+//                             `range` (Euclidean), nearest first, ties by index
+//
+// chain_distance(i, j) = |i - j| is the distance spatial discounts use, whatever the channel's
+// graph (an all-to-all channel over a platoon still discounts by place in the chain).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace covey::comm {
+
+struct Topology {
+  int agents = 0;
+  int slots = 0;                 // K
+  std::vector<int32_t> senders;  // [agents * slots], -1 = empty
+
+  int32_t sender(int receiver, int slot) const { return senders[receiver * slots + slot]; }
+};
+
+Topology chain_topology(int agents, int hops);
+Topology all_to_all_topology(int agents);
+// InputError if a list names an agent out of range, the receiver itself, or one agent twice.
+Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours);
+
+// positions: [agents, dim]; writes senders [agents, slots]. `scratch` is reused between calls, so
+// a step allocates nothing once it has grown.
+void range_limited_senders(const float* positions, int agents, int dim, double range, int slots, int32_t* senders,
+                           std::vector<std::pair<double, int>>& scratch);
+
+inline int chain_distance(int i, int j) { return i > j ? i - j : j - i; }
+
+}  // namespace covey::comm
