@@ -23,10 +23,11 @@ void copy_row(const std::vector<T>& from, std::vector<T>& to, int64_t row, int64
 }  // namespace
 
 VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads,
-                     SeedScheme scheme)
+                     SeedScheme scheme, std::vector<uint64_t> listed_seeds)
     : spec_(factory.spec()),
       strict_actions_(factory.strict_actions()),
       scheme_(scheme),
+      listed_seeds_(std::move(listed_seeds)),
       num_envs_(num_envs),
       seed_(seed),
       pool_(std::max(1, num_threads)) {
@@ -98,7 +99,10 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
 }
 
 uint64_t VectorEnv::episode_seed(int64_t k, int64_t episode) const {
-  if (scheme_ == SeedScheme::kPerEpisode) return derive_seed(seed_, static_cast<uint64_t>(episode * num_envs_ + k));
+  if (scheme_ == SeedScheme::kPerEpisode) {
+    const auto j = static_cast<uint64_t>(episode * num_envs_ + k);
+    return j < listed_seeds_.size() ? listed_seeds_[j] : derive_seed(seed_, j);
+  }
   return derive_seed(seed_, k, episode);
 }
 

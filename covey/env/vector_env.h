@@ -65,8 +65,10 @@ class VectorEnv {
 
   // Makes num_envs >= 1 envs from the factory and resets them (episode 0 of each); num_threads
   // >= 1 counts the calling thread.
+  // Under kPerEpisode, `listed_seeds` (optional) gives episodes 0, 1, ... their reset seeds
+  // directly (a reference's evaluation seeds); episodes past the list derive theirs as usual.
   VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads = 1,
-            SeedScheme scheme = SeedScheme::kPerEnv);
+            SeedScheme scheme = SeedScheme::kPerEnv, std::vector<uint64_t> listed_seeds = {});
 
   const EnvSpec& spec() const { return spec_; }
   int64_t num_envs() const { return num_envs_; }
@@ -116,6 +118,7 @@ class VectorEnv {
   EnvSpec spec_;
   bool strict_actions_;
   SeedScheme scheme_;
+  std::vector<uint64_t> listed_seeds_;
   int64_t num_envs_;
   uint64_t seed_;
   ThreadPool pool_;

@@ -1,5 +1,7 @@
 #include "covey/eval/evaluate.h"
 
+#include "covey/core/error.h"
+
 #include <cmath>
 
 #include "covey/core/random.h"
@@ -87,7 +89,11 @@ void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stocha
 
 EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options) {
   const int64_t envs = std::max<int64_t>(1, std::min(options.num_envs, options.episodes));
-  VectorEnv env(factory, envs, options.seed, options.threads, VectorEnv::SeedScheme::kPerEpisode);
+  if (!options.episode_seeds.empty() && static_cast<int64_t>(options.episode_seeds.size()) != options.episodes) {
+    throw InputError("evaluation: " + std::to_string(options.episode_seeds.size()) + " episode seeds for " +
+                     std::to_string(options.episodes) + " episodes");
+  }
+  VectorEnv env(factory, envs, options.seed, options.threads, VectorEnv::SeedScheme::kPerEpisode, options.episode_seeds);
   const EnvSpec& spec = env.spec();
   EvalResult result;
   result.episodes = options.episodes;
@@ -143,6 +149,7 @@ nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result
   out["episodes"] = result.episodes;
   out["seed"] = options.seed;
   out["stochastic"] = options.stochastic;
+  if (!options.episode_seeds.empty()) out["episode_seeds"] = options.episode_seeds;
   out["groups"] = nlohmann::ordered_json::object();
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     const Summary s = summarize(result.group_returns[g]);

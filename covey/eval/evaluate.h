@@ -1,6 +1,7 @@
 // Evaluation: N episodes of a set of group policies, run in parallel, independent of how many.
 //
-// Episode j (0 <= j < N) starts from derive_seed(seed, j) (VectorEnv's per-episode seeding) and,
+// Episode j (0 <= j < N) starts from derive_seed(seed, j) (VectorEnv's per-episode seeding), or
+// from episode_seeds[j] when a seed list is given, and,
 // with stochastic actions, samples from its own generator seeded from (seed, j): so every episode
 // is the same whatever num_envs is, and two runs evaluated with one seed face the same episodes.
 // Training seeds envs from (seed, env, episode) through another derivation, so the evaluation
@@ -35,6 +36,10 @@ struct EvalOptions {
   uint64_t seed = 0;
   bool stochastic = false;
   int64_t num_envs = 200;
+  // When set: episode j resets with episode_seeds[j] itself (episodes must equal its size), as a
+  // reference's evaluation does with its seed list (CACC's 2000, 2010, ..., 2490 with
+  // reference_seeding=true).
+  std::vector<uint64_t> episode_seeds;
   int threads = 1;
   torch::Device device = torch::kCPU;
 };
@@ -49,7 +54,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
 
 extern const char* const kReturnDefinition;
 
-// {"env", "episodes", "seed", "stochastic", "groups": {g: {return_mean, return_std, return_ci95}},
+// {"env", "episodes", "seed", "stochastic", ["episode_seeds",] "groups": {g: {return_mean, return_std, return_ci95}},
 //  "metrics": {m: {mean, std, ci95}}, "return_definition"}
 nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result, const EvalOptions& options);
 

@@ -124,6 +124,55 @@ torch_threads = 1
   EXPECT_TRUE(!fs::exists(fs::path(run) / "checkpoints") || fs::is_empty(fs::path(run) / "checkpoints"));
 }
 
+// Evaluation on a reference's own seeds, with evaluation-only env parameters: the listed seeds are
+// the episodes' reset seeds, whatever their order; parameters that would change what the policy
+// sees are refused.
+TEST_F(LearnCli, EvalRunsTheListedEpisodeSeedsWithEvaluationOnlyParameters) {
+  const std::string config = write("cacc.toml", std::string(R"(
+name = "cacc"
+algo = "ia2c"
+[env]
+name = "cacc/catchup"
+num_envs = 2
+[env.params]
+n_vehicle = 3
+train_reward = true
+[train]
+total_env_steps = 1200
+eval_every = 0
+final_eval_episodes = 2
+torch_threads = 1
+)"));
+  const std::string run = (dir_ / "run").string();
+  ASSERT_EQ(covey("train " + config + " --run-dir " + run + " --quiet").code, 0);
+  const std::string common = "eval " + run + " --param train_reward=false --param reference_seeding=true";
+  auto r = covey(common + " --episode-seeds 2000:2500:10 --out " + (dir_ / "fifty.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto fifty = nlohmann::json::parse(slurp(dir_ / "fifty.json"));
+  EXPECT_EQ(fifty["episodes"], 50);
+  ASSERT_EQ(fifty["episode_seeds"].size(), 50u);
+  EXPECT_EQ(fifty["episode_seeds"][49], 2490);
+  r = covey(common + " --episode-seeds 2000:2020:10 --out " + (dir_ / "a.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = covey(common + " --episode-seeds 2010,2000 --out " + (dir_ / "b.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = nlohmann::json::parse(slurp(dir_ / "a.json")), b = nlohmann::json::parse(slurp(dir_ / "b.json"));
+  EXPECT_EQ(a["metrics"]["r_bar"]["mean"], b["metrics"]["r_bar"]["mean"]);
+  r = covey(common + " --episode-seeds 2000,2000 --out " + (dir_ / "same.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "same.json"))["metrics"]["r_bar"]["std"], 0.0);
+
+  r = covey("eval " + run + " --param comm_topology=chain --episodes 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("differ from those"), std::string::npos) << r.err;
+  r = covey("eval " + run + " --episode-seeds 3,x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("'x' is not a seed"), std::string::npos) << r.err;
+  r = covey("eval " + run + " --episodes 4 --episode-seeds 1,2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("disagrees"), std::string::npos) << r.err;
+}
+
 TEST_F(LearnCli, AlgosListsEveryHyperparameterWithItsSource) {
   const auto r = covey("algos");
   ASSERT_EQ(r.code, 0) << r.err;

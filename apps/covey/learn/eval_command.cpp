@@ -1,7 +1,10 @@
 // `covey eval RUN_DIR|CHECKPOINT [...] [--episodes N] [--stochastic] [--seed S] [--num-envs E]
-// [--threads T] [--out FILE]`: greedy (or stochastic) evaluation of trained policies
+// [--threads T] [--param KEY=VALUE ...] [--episode-seeds LIST] [--out FILE]`: greedy (or stochastic) evaluation of trained policies
 // (covey/eval/evaluate.h), written to eval.json.
 //
+// --episode-seeds gives each episode its reset seed directly (the reference's evaluation seeds).
+// --param KEY=VALUE overrides the trained run's env parameters where that keeps the agents,
+// observations and actions (train_reward=false, reference_seeding=true).
 // One target: the report for it, saved as <target>/eval.json unless --out says otherwise.
 // Several targets (runs of one config with different seeds): a report per run plus
 // "across_seeds", the mean over runs of each run's mean with a 95% Student-t interval over runs;
@@ -10,6 +13,7 @@
 // only those its config gave).
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "apps/covey/cli_common.h"
@@ -17,6 +21,7 @@
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
+#include "covey/core/params.h"
 #include "covey/eval/evaluate.h"
 #include "covey/eval/statistics.h"
 #include "covey/train/policy.h"
@@ -33,7 +38,43 @@ struct EvalCommandOptions {
   int64_t num_envs = 200;
   int threads = 1;
   std::string out;
+  std::string episode_seeds;
+  bool episodes_given = false;
+  std::vector<std::string> params;  // KEY=VALUE env parameters overriding the trained run's
 };
+
+// "2000:2500:10" (first, end exclusive, step, as Python's range) or "3,7,11": the reset seed of
+// each episode in turn.
+std::vector<uint64_t> parse_episode_seeds(const std::string& text) {
+  auto number = [&](const std::string& word) -> uint64_t {
+    if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos || word.size() > 19) {
+      throw InputError("--episode-seeds '" + text + "': '" + word + "' is not a seed (a non-negative integer)");
+    }
+    return std::stoull(word);
+  };
+  std::vector<uint64_t> seeds;
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (size_t colon; (colon = text.find(':', start)) != std::string::npos; start = colon + 1) {
+      parts.push_back(text.substr(start, colon - start));
+    }
+    parts.push_back(text.substr(start));
+    if (parts.size() != 3) throw InputError("--episode-seeds '" + text + "' must be FIRST:END:STEP or a comma list");
+    const uint64_t first = number(parts[0]), end = number(parts[1]), step = number(parts[2]);
+    if (step == 0 || end <= first || (end - first) / step > 1'000'000) {
+      throw InputError("--episode-seeds '" + text + "' must have END > FIRST, STEP > 0 and at most 1,000,000 seeds");
+    }
+    for (uint64_t s = first; s < end; s += step) seeds.push_back(s);
+  } else {
+    size_t start = 0;
+    for (size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1) {
+      seeds.push_back(number(text.substr(start, comma - start)));
+    }
+    seeds.push_back(number(text.substr(start)));
+  }
+  return seeds;
+}
 
 nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key, const char* std_key,
                                     const char* ci_key) {
@@ -46,16 +87,43 @@ void run(const EvalCommandOptions& o) {
   if (o.threads < 1 || o.threads > 1024) throw InputError("--threads must be in [1, 1024], got " + std::to_string(o.threads));
   eval::EvalOptions options;
   options.episodes = o.episodes;
+  if (!o.episode_seeds.empty()) {
+    options.episode_seeds = parse_episode_seeds(o.episode_seeds);
+    const auto listed = static_cast<int64_t>(options.episode_seeds.size());
+    if (o.episodes_given && o.episodes != listed) {
+      throw InputError("--episodes " + std::to_string(o.episodes) + " disagrees with --episode-seeds, which lists " +
+                       std::to_string(listed) + " episodes");
+    }
+    options.episodes = listed;
+  }
   options.stochastic = o.stochastic;
   options.seed = o.seed;
   options.num_envs = o.num_envs;
   options.threads = o.threads;
 
+  std::map<std::string, std::string> overrides;
+  for (const std::string& assignment : o.params) parse_param_assignment(assignment, overrides);
+
   std::vector<nlohmann::ordered_json> reports;
   std::string env_key;
   for (const auto& target : o.targets) {
     const auto policy = train::Policy::load(target);
-    const EnvFactory factory(policy.env_name(), policy.env_params());
+    std::map<std::string, std::string> params = policy.env_params();
+    for (const auto& [key, value] : overrides) params[key] = value;
+    const EnvFactory factory(policy.env_name(), params);
+    if (!overrides.empty()) {
+      const EnvFactory trained(policy.env_name(), policy.env_params());
+      for (size_t g = 0; g < trained.spec().groups.size(); ++g) {
+        if (factory.spec().groups.size() != trained.spec().groups.size() ||
+            factory.spec().groups[g].obs_shape != trained.spec().groups[g].obs_shape ||
+            factory.spec().groups[g].agents != trained.spec().groups[g].agents ||
+            factory.spec().groups[g].action_space.to_string() != trained.spec().groups[g].action_space.to_string()) {
+          throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
+                           " was trained on; only parameters that keep them (such as train_reward or "
+                           "reference_seeding) can change for evaluation");
+        }
+      }
+    }
     const std::string key = policy.env_name() + " " + factory.params().describe();
     if (env_key.empty()) env_key = key;
     if (key != env_key) {
@@ -76,8 +144,9 @@ void run(const EvalCommandOptions& o) {
     print_eval_summary(out);
   } else {
     out["env"] = reports[0]["env"];
-    out["episodes"] = o.episodes;
+    out["episodes"] = options.episodes;
     out["seed"] = o.seed;
+    if (!options.episode_seeds.empty()) out["episode_seeds"] = options.episode_seeds;
     out["stochastic"] = o.stochastic;
     nlohmann::ordered_json across;
     across["runs"] = reports.size();
@@ -118,7 +187,17 @@ void add_eval_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json");
   command->add_option("targets", options->targets, "run directories or checkpoint directories")->required();
-  command->add_option("--episodes", options->episodes, "episodes per target")->capture_default_str();
+  command->add_option("--episodes", options->episodes, "episodes per target")
+      ->capture_default_str()
+      ->each([options](const std::string&) { options->episodes_given = true; });
+  command->add_option("--param", options->params,
+                      "env parameter overriding the trained run's, KEY=VALUE (repeatable): for evaluation-only "
+                      "settings such as train_reward=false or reference_seeding=true")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  command->add_option("--episode-seeds", options->episode_seeds,
+                      "reset seeds of the episodes, FIRST:END:STEP (END exclusive) or a comma list; with an "
+                      "env's reference_seeding=true these are the reference's seeds (CACC: 2000:2500:10)");
   command->add_flag("--stochastic", options->stochastic, "sample actions instead of taking the greedy one");
   command->add_option("--seed", options->seed, "evaluation seed: episode j starts from (seed, j)")
       ->check(non_negative_seed())->capture_default_str();
