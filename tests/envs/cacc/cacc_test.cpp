@@ -24,6 +24,19 @@ Platoon two_vehicles(double h0, double v0, double h1, double v1) {
   return p;
 }
 
+// One platoon step of two vehicles, with both reward variants.
+struct StepRewards {
+  double eval[2];
+  double train[2];
+};
+StepRewards step_two(Platoon& p, int32_t a0, int32_t a1) {
+  cacc::StepScratch scratch;
+  const int32_t actions[2] = {a0, a1};
+  StepRewards r{};
+  cacc::step(p, actions, scratch, r.eval, r.train);
+  return r;
+}
+
 nlohmann::json state_of(const Platoon& p) {
   return {{"headway_m", p.headway},
           {"velocity_mps", p.velocity},
@@ -44,10 +57,7 @@ TEST(CaccPlatoon, AStepAppliesTheOvmClipsAccelerationAndUpdatesHeadwaysTrapezoid
   // Vehicle 0: h = 30, v = 10, action 3 (alpha = beta = 0.5): u = 0.5*(vh(30)-10) + 0.5*(15-10)
   // is far above 2.5, so v' = 10.25 and the realised u is 2.5. Vehicle 1: action 0, u = 0.
   Platoon p = two_vehicles(30.0, 10.0, 20.0, 12.0);
-  cacc::StepScratch scratch;
-  const int32_t actions[2] = {3, 0};
-  double eval[2], train[2];
-  cacc::step(p, actions, scratch, eval, train);
+  const auto [eval, train] = step_two(p, 3, 0);
   EXPECT_DOUBLE_EQ(p.velocity[0], 10.25);
   EXPECT_NEAR(p.accel[0], 2.5, 1e-12);
   EXPECT_EQ(p.velocity[1], 12.0);
@@ -64,10 +74,7 @@ TEST(CaccPlatoon, AStepAppliesTheOvmClipsAccelerationAndUpdatesHeadwaysTrapezoid
 
 TEST(CaccPlatoon, VelocityIsClippedToTheSpeedLimitAndTheRealisedAccelerationFollows) {
   Platoon p = two_vehicles(40.0, 37.0, 20.0, 15.0);
-  cacc::StepScratch scratch;
-  const int32_t actions[2] = {0, 0};
-  double eval[2], train[2];
-  cacc::step(p, actions, scratch, eval, train);
+  step_two(p, 0, 0);
   EXPECT_EQ(p.velocity[0], 30.0);
   EXPECT_NEAR(p.accel[0], -70.0, 1e-9);  // (30 - 37) / 0.1: beyond accel_min, as the reference has it
   double obs[cacc::kObsSize];
@@ -77,10 +84,7 @@ TEST(CaccPlatoon, VelocityIsClippedToTheSpeedLimitAndTheRealisedAccelerationFoll
 
 TEST(CaccPlatoon, TheTrainingRewardAddsTheCloseHeadwayTermBelowTenMetres) {
   Platoon p = two_vehicles(20.0, 15.0, 6.0, 15.0);
-  cacc::StepScratch scratch;
-  const int32_t actions[2] = {0, 0};
-  double eval[2], train[2];
-  cacc::step(p, actions, scratch, eval, train);
+  const auto [eval, train] = step_two(p, 0, 0);
   EXPECT_EQ(p.headway[1], 6.0);
   EXPECT_DOUBLE_EQ(eval[1], -(14.0 * 14.0));
   EXPECT_DOUBLE_EQ(train[1], -(14.0 * 14.0) - 5 * 16.0);
