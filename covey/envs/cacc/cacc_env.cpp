@@ -192,6 +192,7 @@ class CaccEnv final : public Env {
     } else {
       stats.record(p);
     }
+    p.refresh_desired_speed();
     platoon_ = std::move(p);
     stats_ = stats;
   }

@@ -18,6 +18,11 @@ double ovm_speed(double headway) {
   return kSpeedMax;
 }
 
+void Platoon::refresh_desired_speed() {
+  desired_speed.resize(headway.size());
+  for (size_t i = 0; i < headway.size(); ++i) desired_speed[i] = ovm_speed(headway[i]);
+}
+
 Platoon initial_platoon(Scenario scenario, int n, double draw) {
   Platoon p;
   p.headway.assign(n, kHeadwayTarget);
@@ -35,6 +40,7 @@ Platoon initial_platoon(Scenario scenario, int n, double draw) {
     for (int k = 0; k < kSlowdownSteps - 1; ++k) p.leader_velocity[k] = k * step + start;
     p.leader_velocity[kSlowdownSteps - 1] = kSpeedTarget;
   }
+  p.refresh_desired_speed();
   return p;
 }
 
@@ -50,7 +56,7 @@ void step(Platoon& p, const int32_t* actions, StepScratch& scratch, double* eval
   scratch.next_accel.resize(n);
   for (int i = 0; i < n; ++i) {
     const double v = p.velocity[i];
-    const double u = kActionAlpha[actions[i]] * (ovm_speed(p.headway[i]) - v) +
+    const double u = kActionAlpha[actions[i]] * (p.desired_speed[i] - v) +
                      kActionBeta[actions[i]] * (p.lead_velocity(i) - v);
     const double v_next = clip(v + clip(u, -kAccelMax, kAccelMax) * kDt, 0.0, kSpeedMax);
     scratch.next_velocity[i] = v_next;
@@ -61,6 +67,7 @@ void step(Platoon& p, const int32_t* actions, StepScratch& scratch, double* eval
     const double lead_next = i ? scratch.next_velocity[i - 1] : p.leader_velocity[p.t + 1];
     p.headway[i] = p.headway[i] + 0.5 * kDt * (lead + lead_next - p.velocity[i] - scratch.next_velocity[i]);
   }
+  for (int i = 0; i < n; ++i) p.desired_speed[i] = ovm_speed(p.headway[i]);
   std::copy(scratch.next_velocity.begin(), scratch.next_velocity.end(), p.velocity.begin());
   std::copy(scratch.next_accel.begin(), scratch.next_accel.end(), p.accel.begin());
   ++p.t;
@@ -87,7 +94,7 @@ void observe(const Platoon& p, int i, double out[kObsSize]) {
   const double lead = p.lead_velocity(i);
   out[0] = (v - kSpeedTarget) / kSpeedTarget;
   out[1] = clip((lead - v) / kVelocityDiffScale, -2.0, 2.0);
-  out[2] = clip((ovm_speed(p.headway[i]) - v) / kVelocityDiffScale, -2.0, 2.0);
+  out[2] = clip((p.desired_speed[i] - v) / kVelocityDiffScale, -2.0, 2.0);
   out[3] = (p.headway[i] + (lead - v) * kDt - kHeadwayTarget) / kHeadwayTarget;
   out[4] = p.accel[i] / kAccelMax;
 }

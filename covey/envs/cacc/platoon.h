@@ -56,6 +56,12 @@ struct Platoon {
   std::vector<double> leader_velocity;           // [kEpisodeSteps + 1]
   int64_t t = 0;
   bool collision = false;
+  // ovm_speed(headway[i]), kept with the headways (the step and the observation both need it,
+  // and the cosine is most of a step's cost).
+  std::vector<double> desired_speed;
+
+  // Recomputes desired_speed after the headways were set from outside.
+  void refresh_desired_speed();
 
   int n() const { return static_cast<int>(headway.size()); }
   double lead_velocity(int i) const { return i ? velocity[i - 1] : leader_velocity[t]; }

@@ -21,6 +21,7 @@ Platoon two_vehicles(double h0, double v0, double h1, double v1) {
   Platoon p = cacc::initial_platoon(cacc::Scenario::kCatchup, 2, 0.0);
   p.headway = {h0, h1};
   p.velocity = {v0, v1};
+  p.refresh_desired_speed();
   return p;
 }
 
