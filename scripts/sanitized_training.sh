@@ -2,8 +2,9 @@
 # Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and
 # the learning code (LibTorch itself is not instrumented; covey's code around it is). Together the
 # runs reach every algorithm, Discrete and Box actions, several groups, recurrent and per-agent
-# models, observation and reward normalisation, checkpoints, resume, evaluation across seeds, a
-# deployed Policy (through eval of a checkpoint file) and the divergence stop. Any sanitizer
+# models, observation and reward normalisation, a CACC platoon sharing observations over a noisy
+# channel, checkpoints, resume, evaluation across seeds and on listed seeds, a deployed Policy
+# (through eval of a checkpoint file) and the divergence stop. Any sanitizer
 # report fails the run: UBSan does not recover, and ASan and LeakSanitizer (which reports at exit)
 # end the process with exit code 23. No leak suppressions are needed: LibTorch 1.13's static
 # registries stay reachable from globals, so LeakSanitizer reports none of them (checked on
@@ -40,6 +41,37 @@ train ippo-tag ippo_simple_tag --set model.share_parameters=false
 train ia2c-box ia2c_simple_spread --set env.params.continuous_actions=true --set algo_params.reward_norm=scale
 train maa2c-gru maa2c_simple_reference --set model.recurrent=true
 train mappo-gru mappo_simple_speaker_listener --set model.recurrent=true --set algo_params.chunk_length=5 --set env.threads=2
+
+step "train ippo-cacc-comm"
+cat >"$work/cacc.toml" <<'TOML'
+# A CACC platoon sharing observations over a private, delayed, lossy chain channel.
+name = "cacc"
+algo = "ippo"
+[env]
+name = "cacc/slowdown"
+num_envs = 4
+threads = 2
+[env.params]
+n_vehicle = 4
+train_reward = true
+comm_topology = "chain"
+comm_noise = "laplace"
+comm_epsilon = 1.0
+comm_clip = 2.0
+comm_delay = 1
+comm_drop = 0.1
+[train]
+total_env_steps = 2400
+eval_every = 1200
+eval_episodes = 2
+final_eval_episodes = 2
+checkpoint_every = 1200
+torch_threads = 2
+TOML
+"$covey" train "$work/cacc.toml" --run-dir "$work/cacc" --quiet >"$work/cacc.log" 2>&1 ||
+  { cat "$work/cacc.log" >&2; echo "sanitized: ippo-cacc-comm failed" >&2; exit 1; }
+"$covey" eval "$work/cacc" --param train_reward=false --param reference_seeding=true --episode-seeds 2000:2040:10 \
+  --out "$work/eval-cacc.json" >"$work/eval-cacc.log" 2>&1 || { cat "$work/eval-cacc.log" >&2; exit 1; }
 
 step "resume mappo"
 "$covey" train --resume "$work/mappo" --set train.total_env_steps=4500 --quiet >"$work/resume.log" 2>&1 ||
