@@ -61,7 +61,8 @@ nlohmann::ordered_json env_json(const EnvEntry& entry, const EnvSpec& spec) {
   for (const auto& p : all_params(entry)) {
     nlohmann::ordered_json param = {
         {"name", p.name}, {"type", p.type_name()}, {"default", param_value_json(p, p.default_value)}, {"doc", p.doc}};
-    if (p.type != ParamDef::Type::kBool) {
+    // A choice's type already lists its words; only numbers have a range.
+    if (p.type == ParamDef::Type::kInt || p.type == ParamDef::Type::kDouble) {
       param["min"] = param_value_json(p, p.min);
       param["max"] = param_value_json(p, p.max);
     }
@@ -88,8 +89,8 @@ void print_env(const EnvEntry& entry, const EnvSpec& spec) {
   for (const auto& m : spec.metrics) std::printf("    %-20s %s\n", m.name.c_str(), m.doc.c_str());
   std::printf("  parameters:\n");
   for (const auto& p : all_params(entry)) {
-    const std::string range =
-        p.type == ParamDef::Type::kBool ? "" : "[" + p.format(p.min) + ", " + p.format(p.max) + "]";
+    const bool numeric = p.type == ParamDef::Type::kInt || p.type == ParamDef::Type::kDouble;
+    const std::string range = numeric ? "[" + p.format(p.min) + ", " + p.format(p.max) + "]" : "";
     std::printf("    %-20s %-5s default %-7s %-14s %s\n", p.name.c_str(), p.type_name().c_str(),
                 p.format(p.default_value).c_str(), range.c_str(), p.doc.c_str());
   }
