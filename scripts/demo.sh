@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `make demo`: covey's main job. Trains MAPPO on mpe/simple_spread (N=3) with its default config
-# until a greedy evaluation reaches the -12.0 per-agent return threshold (or the 10M env-step
-# budget is spent), evaluates the result over 1000 greedy episodes, and prints the summary and
+# until a 1000-episode greedy evaluation reaches the -12.0 per-agent return threshold (or the 10M
+# env-step budget is spent), evaluates the result over those 1000 episodes, and prints the summary and
 # where the run is (runs/mappo_simple_spread-<UTC time>/: config.toml, metrics.csv, checkpoints/,
 # eval.json).
 #
@@ -18,4 +18,6 @@ fi
 echo "covey demo: MAPPO on mpe/simple_spread until the greedy evaluation reaches -12.0 per agent"
 echo "(random policy: -26.6; a scripted oracle: -7.8)"
 echo
-"$covey" train configs/mappo_simple_spread.toml
+# The periodic evaluations use the same 1000 episodes as the final one (a few seconds in all), so
+# the run stops exactly when the figure it prints reaches the threshold.
+"$covey" train configs/mappo_simple_spread.toml --set train.eval_episodes=1000
