@@ -8,9 +8,6 @@
 //   adjacency_topology(lists) i hears lists[i] in the order given, K = the longest list
 //   range_limited_senders()   recomputed each step from positions: the K nearest agents within
 //                             `range` (Euclidean), nearest first, ties by index
-//
-// chain_distance(i, j) = |i - j| is the distance spatial discounts use, whatever the channel's
-// graph (an all-to-all channel over a platoon still discounts by place in the chain).
 #pragma once
 
 #include <cstdint>
@@ -36,7 +33,5 @@ Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours);
 // a step allocates nothing once it has grown.
 void range_limited_senders(const float* positions, int agents, int dim, double range, int slots, int32_t* senders,
                            std::vector<std::pair<double, int>>& scratch);
-
-inline int chain_distance(int i, int j) { return i > j ? i - j : j - i; }
 
 }  // namespace covey::comm

@@ -35,7 +35,6 @@ TEST(CommTopology, ChainAllToAllAndAdjacencyListNeighboursInOrderWithEmptySlots)
   EXPECT_THROW(comm::adjacency_topology({{1}, {1}}), InputError);     // itself
   EXPECT_THROW(comm::adjacency_topology({{1, 1}, {0}}), InputError);  // twice
   EXPECT_THROW(comm::adjacency_topology({{5}, {0}}), InputError);     // out of range
-  EXPECT_EQ(comm::chain_distance(1, 4), 3);
 }
 
 TEST(CommTopology, RangeLimitedNeighboursAreTheNearestWithinRange) {
