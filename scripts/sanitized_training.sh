@@ -26,13 +26,19 @@ short=(--set train.total_env_steps=3000 --set train.eval_every=1500 --set train.
 
 step() { echo "sanitized: $*"; }
 
+# checked NAME covey-arguments...: runs covey, its output in $work/NAME.log, shown if it fails.
+checked() {
+  local name=$1
+  shift
+  "$covey" "$@" >"$work/$name.log" 2>&1 || { cat "$work/$name.log" >&2; echo "sanitized: $name failed" >&2; exit 1; }
+}
+
 # name config extra-settings...: one short run into $work/name
 train() {
   local name=$1 config=$2
   shift 2
   step "train $name"
-  "$covey" train "configs/$config.toml" "${short[@]}" "$@" --run-dir "$work/$name" >"$work/$name.log" 2>&1 ||
-    { cat "$work/$name.log" >&2; echo "sanitized: $name failed" >&2; exit 1; }
+  checked "$name" train "configs/$config.toml" "${short[@]}" "$@" --run-dir "$work/$name"
 }
 
 train mappo mappo_simple_spread --set model.input_norm=true --set algo_params.reward_norm=standardise
@@ -68,23 +74,19 @@ final_eval_episodes = 2
 checkpoint_every = 1200
 torch_threads = 2
 TOML
-"$covey" train "$work/cacc.toml" --run-dir "$work/cacc" --quiet >"$work/cacc.log" 2>&1 ||
-  { cat "$work/cacc.log" >&2; echo "sanitized: ippo-cacc-comm failed" >&2; exit 1; }
-"$covey" eval "$work/cacc" --param train_reward=false --param reference_seeding=true --episode-seeds 2000:2040:10 \
-  --out "$work/eval-cacc.json" >"$work/eval-cacc.log" 2>&1 || { cat "$work/eval-cacc.log" >&2; exit 1; }
+checked cacc train "$work/cacc.toml" --run-dir "$work/cacc" --quiet
+checked eval-cacc eval "$work/cacc" --param train_reward=false --param reference_seeding=true \
+  --episode-seeds 2000:2040:10 --out "$work/eval-cacc.json"
 
 step "resume mappo"
-"$covey" train --resume "$work/mappo" --set train.total_env_steps=4500 --quiet >"$work/resume.log" 2>&1 ||
-  { cat "$work/resume.log" >&2; exit 1; }
+checked resume train --resume "$work/mappo" --set train.total_env_steps=4500 --quiet
 
 step "eval across seeds"
-"$covey" eval "$work/mappo" "$work/mappo-seed1" --episodes 8 --out "$work/eval.json" >"$work/eval.log" 2>&1 ||
-  { cat "$work/eval.log" >&2; exit 1; }
+checked eval eval "$work/mappo" "$work/mappo-seed1" --episodes 8 --out "$work/eval.json"
 
 step "eval a checkpoint, stochastic"
 checkpoint=$(ls -d "$work"/mappo-gru/checkpoints/* | tail -n 1)
-"$covey" eval "$checkpoint" --episodes 8 --stochastic --out "$work/eval-gru.json" >"$work/eval-gru.log" 2>&1 ||
-  { cat "$work/eval-gru.log" >&2; exit 1; }
+checked eval-gru eval "$checkpoint" --episodes 8 --stochastic --out "$work/eval-gru.json"
 
 step "divergence stop"
 cat >"$work/diverge.toml" <<'TOML'

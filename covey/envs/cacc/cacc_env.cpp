@@ -41,6 +41,15 @@ struct EpisodeStats {
   }
 };
 
+void require_non_negative(const std::vector<double>& speeds, const std::string& field) {
+  for (size_t k = 0; k < speeds.size(); ++k) {
+    if (speeds[k] < 0) {
+      throw InputError(field + "[" + std::to_string(k) + "] is " + std::to_string(speeds[k]) +
+                       ": speeds cannot be negative");
+    }
+  }
+}
+
 class CaccEnv final : public Env {
  public:
   CaccEnv(const std::string& name, Scenario scenario, const ParamValues& params)
@@ -86,8 +95,8 @@ class CaccEnv final : public Env {
     stats_.record(platoon_);
     ++stats_.steps;
     stats_.eval_reward += numpy_sum(eval_reward_.data(), n_);
-    const bool terminated = platoon_.collision && platoon_.t % kDoneEvery == 0;
-    const bool truncated = !terminated && platoon_.t >= kEpisodeSteps;
+    const bool terminated = platoon_.collision_done();
+    const bool truncated = !terminated && platoon_.done();
     const double* reward = train_reward_ ? train_reward_values_.data() : eval_reward_.data();
     const GroupOutputs& g = out.groups[0];
     for (int i = 0; i < n_; ++i) {
@@ -125,8 +134,7 @@ class CaccEnv final : public Env {
   }
 
   nlohmann::json step_facts() const override {
-    const bool done = (platoon_.collision && platoon_.t % kDoneEvery == 0) || platoon_.t >= kEpisodeSteps;
-    return {{"collision", platoon_.collision}, {"done", done}};
+    return {{"collision", platoon_.collision}, {"done", platoon_.done()}};
   }
 
   nlohmann::json save_state() const override {
@@ -153,18 +161,8 @@ class CaccEnv final : public Env {
     p.accel = json_numbers(json_field(state, "accel_mps2", ""), "accel_mps2", n_);
     p.leader_velocity = json_numbers(json_field(state, "leader_velocity_mps", ""), "leader_velocity_mps",
                                      kEpisodeSteps + 1);
-    for (int i = 0; i < n_; ++i) {
-      if (p.velocity[i] < 0) {
-        throw InputError("velocity_mps[" + std::to_string(i) + "] is " + std::to_string(p.velocity[i]) +
-                         ": speeds cannot be negative");
-      }
-    }
-    for (int k = 0; k <= kEpisodeSteps; ++k) {
-      if (p.leader_velocity[k] < 0) {
-        throw InputError("leader_velocity_mps[" + std::to_string(k) + "] is " + std::to_string(p.leader_velocity[k]) +
-                         ": speeds cannot be negative");
-      }
-    }
+    require_non_negative(p.velocity, "velocity_mps");
+    require_non_negative(p.leader_velocity, "leader_velocity_mps");
     if (const auto* t = json_optional_field(state, "t", "")) {
       const int64_t value = json_integer(*t, "t");
       if (value < 0 || value >= kEpisodeSteps) {

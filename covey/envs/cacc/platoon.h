@@ -64,6 +64,9 @@ struct Platoon {
   void refresh_desired_speed();
 
   int n() const { return static_cast<int>(headway.size()); }
+  // The reference's `done`: after a collision at the next multiple of 60 steps, else at 600.
+  bool done() const { return collision_done() || t >= kEpisodeSteps; }
+  bool collision_done() const { return collision && t % kDoneEvery == 0; }
   double lead_velocity(int i) const { return i ? velocity[i - 1] : leader_velocity[t]; }
 };
 
