@@ -13,7 +13,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -76,18 +75,7 @@ class OnPolicyLearner {
   std::vector<nn::ReturnScaler> return_scalers_;
 };
 
-struct AlgorithmEntry {
-  std::string name;
-  std::string summary;
-  bool centralised_critic;
-  std::vector<ParamDef> params;
-  std::function<std::unique_ptr<OnPolicyLearner>(const LearnerSetup&)> make;
-};
-
-// ippo, mappo, ia2c, maa2c, sorted by name.
-const std::vector<AlgorithmEntry>& algorithm_registry();
 // Mean of x over the entries where mask is 1 (mask is 0/1 float, broadcastable to x).
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask);
-const AlgorithmEntry& find_algorithm(const std::string& name);  // InputError listing the valid ones
 
 }  // namespace covey::algos

@@ -1,7 +1,9 @@
 #include <algorithm>
 
 #include "covey/algos/a2c.h"
+#include "covey/algos/networked/networked.h"
 #include "covey/algos/on_policy.h"
+#include "covey/algos/registry.h"
 #include "covey/algos/ppo.h"
 #include "covey/core/error.h"
 
@@ -22,16 +24,26 @@ LearnerSetup without_value_norm(LearnerSetup setup) {
 }  // namespace
 
 const std::vector<AlgorithmEntry>& algorithm_registry() {
-  static const std::vector<AlgorithmEntry> entries = {
-      {"ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)", false,
-       a2c_params(0.001, 0.01), [](const LearnerSetup& s) { return make_a2c(without_value_norm(s), false); }},
-      {"ippo", "independent PPO: clipped surrogate, GAE, critics on local observations", false, ppo_params(25),
-       [](const LearnerSetup& s) { return make_ppo(with_value_norm(s), false); }},
-      {"maa2c", "advantage actor-critic with a centralised critic on the global state (EPyMARL)", true,
-       a2c_params(0.01, 200), [](const LearnerSetup& s) { return make_a2c(without_value_norm(s), true); }},
-      {"mappo", "multi-agent PPO: clipped surrogate, GAE, centralised critic on the global state", true,
-       ppo_params(25), [](const LearnerSetup& s) { return make_ppo(with_value_norm(s), true); }},
-  };
+  using train::on_policy_training;
+  using train::TrainingSetup;
+  static const std::vector<AlgorithmEntry> entries = [] {
+    std::vector<AlgorithmEntry> e = {
+        {"ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)", false,
+         a2c_params(0.001, 0.01),
+         [](const TrainingSetup& s) { return on_policy_training(make_a2c(without_value_norm(s.learner), false), s); }},
+        {"ippo", "independent PPO: clipped surrogate, GAE, critics on local observations", false, ppo_params(25),
+         [](const TrainingSetup& s) { return on_policy_training(make_ppo(with_value_norm(s.learner), false), s); }},
+        {"maa2c", "advantage actor-critic with a centralised critic on the global state (EPyMARL)", true,
+         a2c_params(0.01, 200),
+         [](const TrainingSetup& s) { return on_policy_training(make_a2c(without_value_norm(s.learner), true), s); }},
+        {"mappo", "multi-agent PPO: clipped surrogate, GAE, centralised critic on the global state", true,
+         ppo_params(25),
+         [](const TrainingSetup& s) { return on_policy_training(make_ppo(with_value_norm(s.learner), true), s); }},
+    };
+    for (auto& n : networked_algorithms()) e.push_back(std::move(n));
+    std::sort(e.begin(), e.end(), [](const AlgorithmEntry& a, const AlgorithmEntry& b) { return a.name < b.name; });
+    return e;
+  }();
   return entries;
 }
 

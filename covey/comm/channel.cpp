@@ -12,20 +12,38 @@
 
 namespace covey::comm {
 
-Channel::Channel(const ChannelConfig& config, int agents, int message_size)
-    : config_(config), agents_(agents), size_(message_size) {
+uint64_t link_seed(uint64_t seed, uint64_t link) { return derive_seed(seed, 0x636f6d6dULL, link); }  // "comm"
+
+double noise_sample(ChannelConfig::Noise noise, double scale, FastRandom& random) {
+  if (noise == ChannelConfig::Noise::kLaplace) {
+    // Inverse CDF: u uniform in (-1/2, 1/2), x = -b * sign(u) * ln(1 - 2|u|).
+    double u = random.next_double() - 0.5;
+    while (u == -0.5) u = random.next_double() - 0.5;  // ln(0): probability 2^-53
+    return -scale * std::copysign(1.0, u) * std::log1p(-2 * std::fabs(u));
+  }
+  // Box-Muller on (0, 1] x [0, 1).
+  const double r = std::sqrt(-2 * std::log(1.0 - random.next_double()));
+  return scale * r * std::cos(2 * std::numbers::pi * random.next_double());
+}
+
+double channel_scale(const ChannelConfig& config, int message_size) {
   using Noise = ChannelConfig::Noise;
   if (config.epsilon > 0) {
     if (config.noise != Noise::kLaplace) throw InputError("comm_epsilon needs comm_noise=laplace");
     if (config.clip <= 0) throw InputError("comm_epsilon needs a clip bound comm_clip > 0 (the sensitivity is 2*clip*d)");
-    scale_ = 2 * config.clip * message_size / config.epsilon;
-  } else {
-    scale_ = config.scale;
-    if (config.noise != Noise::kNone && scale_ <= 0) {
-      throw InputError("comm_noise=" + std::string(config.noise == Noise::kLaplace ? "laplace" : "gaussian") +
-                       " needs comm_noise_scale > 0 or comm_epsilon > 0");
-    }
+    return 2 * config.clip * message_size / config.epsilon;
   }
+  if (config.noise != Noise::kNone && config.scale <= 0) {
+    throw InputError("comm_noise=" + std::string(config.noise == Noise::kLaplace ? "laplace" : "gaussian") +
+                     " needs comm_noise_scale > 0 or comm_epsilon > 0");
+  }
+  return config.scale;
+}
+
+Channel::Channel(const ChannelConfig& config, int agents, int message_size)
+    : config_(config), agents_(agents), size_(message_size) {
+  using Noise = ChannelConfig::Noise;
+  scale_ = channel_scale(config, message_size);
   if (config.noise == Noise::kLaplace && config.clip > 0) epsilon_ = 2 * config.clip * message_size / scale_;
   if (config.delay < 0) throw InputError("comm_delay must be at least 0");
   if (!(config.drop >= 0 && config.drop <= 1)) throw InputError("comm_drop must be in [0, 1]");
@@ -43,23 +61,11 @@ void Channel::reset(uint64_t seed) {
   t_ = 0;
   for (size_t k = 0; k < links_.size(); ++k) {
     Link& l = links_[k];
-    l.random.reseed(derive_seed(seed, 0x636f6d6dULL, k));  // "comm"
+    l.random.reseed(link_seed(seed, k));
     std::fill(l.sent_at.begin(), l.sent_at.end(), -1);
     std::fill(l.last.begin(), l.last.end(), 0.0f);
   }
   std::fill(releases_.begin(), releases_.end(), 0);
-}
-
-double Channel::noise(FastRandom& random) {
-  if (config_.noise == ChannelConfig::Noise::kLaplace) {
-    // Inverse CDF: u uniform in (-1/2, 1/2), x = -b * sign(u) * ln(1 - 2|u|).
-    double u = random.next_double() - 0.5;
-    while (u == -0.5) u = random.next_double() - 0.5;  // ln(0): probability 2^-53
-    return -scale_ * std::copysign(1.0, u) * std::log1p(-2 * std::fabs(u));
-  }
-  // Box-Muller on (0, 1] x [0, 1).
-  const double r = std::sqrt(-2 * std::log(1.0 - random.next_double()));
-  return scale_ * r * std::cos(2 * std::numbers::pi * random.next_double());
 }
 
 void Channel::transmit(const float* sent, const int32_t* senders, int slots, float* received, uint8_t* mask) {
@@ -80,7 +86,7 @@ void Channel::transmit(const float* sent, const int32_t* senders, int slots, flo
       for (int e = 0; e < size_; ++e) {
         double x = sent[static_cast<size_t>(j) * size_ + e];
         if (config_.clip > 0) x = std::clamp(x, -config_.clip, config_.clip);
-        if (config_.noise != ChannelConfig::Noise::kNone) x += noise(l.random);
+        if (config_.noise != ChannelConfig::Noise::kNone) x += noise_sample(config_.noise, scale_, l.random);
         slot[e] = static_cast<float>(x);
       }
       l.sent_at[now % depth] = now;

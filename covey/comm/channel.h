@@ -38,6 +38,14 @@ struct ChannelConfig {
   bool drop_to_zeros = false;
 };
 
+// The generator of ordered link `link` (sender * agents + receiver) for an episode reset with
+// `seed`, and one noise sample of the configured kind at scale b: what every channel form draws.
+uint64_t link_seed(uint64_t seed, uint64_t link);
+double noise_sample(ChannelConfig::Noise noise, double scale, FastRandom& random);
+// The noise scale a configuration implies for d-dimensional messages (b, or 2*c*d/epsilon);
+// InputError naming the comm_* parameter when the configuration is inconsistent.
+double channel_scale(const ChannelConfig& config, int message_size);
+
 class Channel {
  public:
   // InputError (naming the comm_* parameter) for an inconsistent configuration.
@@ -67,7 +75,6 @@ class Channel {
     std::vector<float> last;           // [d]: the last copy received
   };
   Link& link(int sender, int receiver) { return links_[static_cast<size_t>(sender) * agents_ + receiver]; }
-  double noise(FastRandom& random);
 
   ChannelConfig config_;
   int agents_;

@@ -32,8 +32,6 @@ std::vector<ParamDef> comm_params() {
   };
 }
 
-namespace {
-
 ChannelConfig channel_config(const ParamValues& p) {
   ChannelConfig c;
   const std::string& noise = p.get_choice("comm_noise");
@@ -48,6 +46,8 @@ ChannelConfig channel_config(const ParamValues& p) {
   c.drop_to_zeros = p.get_choice("comm_drop_fill") == "zeros";
   return c;
 }
+
+namespace {
 
 int64_t shared_obs_size(const EnvSpec& spec) {
   const int64_t d = spec.groups.at(0).obs_size();

@@ -19,6 +19,7 @@
 #include <memory>
 #include <vector>
 
+#include "covey/comm/channel.h"
 #include "covey/core/params.h"
 #include "covey/env/env.h"
 
@@ -28,6 +29,8 @@ namespace covey::comm {
 // laplace, gaussian), comm_noise_scale, comm_epsilon, comm_clip, comm_delay, comm_drop,
 // comm_drop_fill (last, zeros).
 std::vector<ParamDef> comm_params();
+// The channel the resolved comm_* parameters describe (learners' exchanges use it too).
+ChannelConfig channel_config(const ParamValues& params);
 
 // `env` itself when comm_topology is "none", else `env` wrapped. InputError (naming the
 // parameter) when the configuration does not fit the env.

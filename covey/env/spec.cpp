@@ -33,4 +33,15 @@ int EnvSpec::metric_index(const std::string& metric) const {
   return -1;
 }
 
+bool same_agent_interface(const EnvSpec& a, const EnvSpec& b) {
+  if (a.groups.size() != b.groups.size()) return false;
+  for (size_t g = 0; g < a.groups.size(); ++g) {
+    if (a.groups[g].obs_shape != b.groups[g].obs_shape || a.groups[g].agents != b.groups[g].agents ||
+        a.groups[g].action_space.to_string() != b.groups[g].action_space.to_string()) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace covey

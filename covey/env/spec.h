@@ -57,4 +57,8 @@ struct EnvSpec {
   int metric_index(const std::string& metric) const;  // -1 if absent
 };
 
+// Whether a policy trained on `a` can act in `b`: the same groups, agents, observation shapes
+// and action spaces (parameters that change only rewards, starts or metrics keep them).
+bool same_agent_interface(const EnvSpec& a, const EnvSpec& b);
+
 }  // namespace covey

@@ -46,29 +46,7 @@ void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stocha
   const auto& group = env.spec().groups[g];
   const int64_t b = env.num_envs(), a = group.num_agents();
   if (dist.discrete()) {
-    auto probs = dist.probs().to(torch::kCPU).to(torch::kFloat64).contiguous();
-    const int64_t n = probs.size(-1);
-    const double* p = probs.data_ptr<double>();
-    int32_t* out = env.discrete_actions(g);
-    for (int64_t k = 0; k < b; ++k) {
-      for (int64_t i = 0; i < a; ++i) {
-        const double* row = p + (k * a + i) * n;
-        const double u = rngs[k].next_double();
-        double total = 0;
-        for (int64_t c = 0; c < n; ++c) total += row[c];
-        double acc = 0;
-        int64_t pick = n - 1;
-        for (int64_t c = 0; c < n; ++c) {
-          acc += row[c];
-          if (u * total < acc && row[c] > 0) {
-            pick = c;
-            break;
-          }
-        }
-        while (pick > 0 && row[pick] == 0) --pick;  // never an illegal action from rounding
-        out[k * a + i] = static_cast<int32_t>(pick);
-      }
-    }
+    write_sampled_actions(env, g, dist.probs(), rngs);
     return;
   }
   auto mean = dist.mean().to(torch::kCPU).contiguous();
@@ -86,6 +64,34 @@ void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stocha
 }
 
 }  // namespace
+
+void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs_in, std::vector<FastRandom>& rngs) {
+  const auto& group = env.spec().groups[g];
+  const int64_t b = env.num_envs(), a = group.num_agents();
+  auto probs = probs_in.to(torch::kCPU).to(torch::kFloat64).contiguous();
+  const int64_t n = probs.size(-1);
+  const double* p = probs.data_ptr<double>();
+  int32_t* out = env.discrete_actions(g);
+  for (int64_t k = 0; k < b; ++k) {
+    for (int64_t i = 0; i < a; ++i) {
+      const double* row = p + (k * a + i) * n;
+      const double u = rngs[k].next_double();
+      double total = 0;
+      for (int64_t c = 0; c < n; ++c) total += row[c];
+      double acc = 0;
+      int64_t pick = n - 1;
+      for (int64_t c = 0; c < n; ++c) {
+        acc += row[c];
+        if (u * total < acc && row[c] > 0) {
+          pick = c;
+          break;
+        }
+      }
+      while (pick > 0 && row[pick] == 0) --pick;  // never an illegal action from rounding
+      out[k * a + i] = static_cast<int32_t>(pick);
+    }
+  }
+}
 
 EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options) {
   const int64_t envs = std::max<int64_t>(1, std::min(options.num_envs, options.episodes));
@@ -109,11 +115,16 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
                                torch::TensorOptions().device(options.device));
     }
   }
+  for (const auto& actor : actors) {
+    if (actor.stateful) actor.stateful->start(env, options.seed);
+  }
   int64_t finished = 0;
   while (finished < options.episodes) {
     for (size_t g = 0; g < spec.groups.size(); ++g) {
       const auto& actor = actors[g];
-      if (actor.model) {
+      if (actor.stateful) {
+        actor.stateful->act(env, static_cast<int>(g), options.stochastic, rngs);
+      } else if (actor.model) {
         auto model = actor.model;
         act_learned(env, static_cast<int>(g), model, options.stochastic, rngs, options.device, hidden[g]);
       } else {
@@ -122,6 +133,9 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
     }
     env.step();
     returns.add_step(env);
+    for (const auto& actor : actors) {
+      if (actor.stateful) actor.stateful->stepped(env);
+    }
     auto restarts = 1.0 - train::episode_ended_tensor(env).to(torch::kFloat32).to(options.device).view({-1, 1, 1});
     for (auto& h : hidden) {
       if (h.defined()) h = h * restarts;  // a new episode starts from a zero state

@@ -13,23 +13,47 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include "covey/core/random.h"
 #include "covey/env/registry.h"
+#include "covey/env/vector_env.h"
 #include "covey/nn/actor_critic.h"
 #include "covey/train/acting.h"
 
 namespace covey::eval {
 
-// How one spec group acts: its model, or a fixed policy when model is empty.
+// A learned policy that carries its own per-env state between steps (the networked agents'
+// LSTMs, fingerprints and channels): evaluate() calls start() once, act() before every step and
+// stepped() after it.
+class StatefulPolicy {
+ public:
+  virtual ~StatefulPolicy() = default;
+  // Fresh state for `envs` envs; env k's episode number is env.episode_number(k) (its channels
+  // are seeded from it, so an episode does not depend on how many envs run).
+  virtual void start(const VectorEnv& env, uint64_t seed) = 0;
+  // Writes group g's actions for the coming step: the mode, or (stochastic) a draw from env k's
+  // generator rngs[k].
+  virtual void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) = 0;
+  // After env.step(): the state follows, restarting where an episode ended.
+  virtual void stepped(const VectorEnv& env) = 0;
+};
+
+// How one spec group acts: its model, its stateful policy, or a fixed policy when both are empty.
 struct GroupActor {
   nn::GroupActorCritic model{nullptr};
+  std::shared_ptr<StatefulPolicy> stateful;
   train::FixedPolicy fixed = train::FixedPolicy::kRandom;
 };
+
+// Writes group g's actions drawn from probs [B, A, n] (any device), env k drawing from rngs[k]
+// (never an action of probability 0).
+void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs, std::vector<FastRandom>& rngs);
 
 struct EvalOptions {
   int64_t episodes = 1000;

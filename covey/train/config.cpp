@@ -8,7 +8,7 @@
 
 #include <toml++/toml.h>
 
-#include "covey/algos/on_policy.h"
+#include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
 
@@ -52,6 +52,10 @@ const std::vector<ParamDef>& train_params() {
       ParamDef::integer("eval_seed", 0, 0, int64_t{1} << 52,
                         "evaluation episode j starts from seed (eval_seed, j): the same episodes for every run"),
       ParamDef::integer("eval_num_envs", 200, 1, 1 << 20, "envs stepped together while evaluating"),
+      ParamDef::integer("eval_seeds_from", -1, -1, int64_t{1} << 52,
+                        ">= 0: evaluation episode j resets with seed eval_seeds_from + j * eval_seeds_step "
+                        "itself (a reference's seed list, CACC's 2000, 2010, ...); -1: derived seeds"),
+      ParamDef::integer("eval_seeds_step", 1, 1, int64_t{1} << 40, "step of the listed evaluation seeds"),
       ParamDef::integer("checkpoint_every", 1'000'000, 1, int64_t{1} << 50, "env-steps between checkpoints"),
       ParamDef::integer("keep_checkpoints", 3, 1, 1 << 20, "checkpoints kept (oldest deleted first)"),
       ParamDef::real("stop_at_return", std::numeric_limits<double>::quiet_NaN(), -1e300, 1e300,
@@ -227,11 +231,23 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
       c.env_params = section_values(node.as_table(), source + " [env.params]");
       continue;
     }
+    if (k == "eval_params") {
+      if (!node.is_table()) throw InputError(source + " [env]: 'eval_params' must be a table ([env.eval_params])");
+      c.eval_env_params = section_values(node.as_table(), source + " [env.eval_params]");
+      continue;
+    }
     env_keys[k] = scalar_text(node, source + " [env] key '" + k + "'");
   }
   std::vector<ParamDef> env_defs = env_section_params();
   c.env = resolve_params(source + " [env]", env_defs, env_keys);
   const EnvFactory factory(c.env_name, c.env_params);  // validates the env and its parameters
+  if (!c.eval_env_params.empty()) {
+    const EnvFactory evaluated(c.env_name, c.resolved_eval_env_params());
+    if (!same_agent_interface(factory.spec(), evaluated.spec())) {
+      throw InputError(source + " [env.eval_params]: these parameters change the agents, observations or actions; "
+                                "only parameters that keep them (such as train_reward) may differ in evaluation");
+    }
+  }
 
   c.algo_params = resolve_params(source + " [algo_params] (" + c.algo + ")", algo.params,
                                  section_values(optional_table(root, "algo_params", source), source + " [algo_params]"));
@@ -275,6 +291,12 @@ RunConfig load_run_config(const std::string& path, const std::vector<std::string
   return parse_run_config(buffer.str(), path, overrides);
 }
 
+std::map<std::string, std::string> RunConfig::resolved_eval_env_params() const {
+  auto params = env_params;
+  for (const auto& [k, v] : eval_env_params) params[k] = v;
+  return params;
+}
+
 std::string RunConfig::to_toml() const {
   std::ostringstream out;
   out << "# The resolved configuration of this run: every key, defaults included.\n";
@@ -288,6 +310,14 @@ std::string RunConfig::to_toml() const {
   const EnvFactory factory(env_name, env_params);
   for (const auto& def : factory.params().defs()) {
     out << def.name << " = " << toml_value_text(def, factory.params()) << "\n";
+  }
+  if (!eval_env_params.empty()) {
+    out << "\n[env.eval_params]\n";
+    for (const auto& def : factory.params().defs()) {
+      if (eval_env_params.count(def.name)) {
+        out << def.name << " = " << toml_value_text(def, EnvFactory(env_name, resolved_eval_env_params()).params()) << "\n";
+      }
+    }
   }
   write_section(out, "algo_params", algo_params);
   write_section(out, "model", model);

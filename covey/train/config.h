@@ -6,7 +6,8 @@
 //   seed = 0                       fixes the run: envs, initial weights, sampling
 //   algo = "mappo"                 ippo | mappo | ia2c | maa2c
 //   device = "cpu"                 torch device for models and rollouts ("cpu", "cuda", "cuda:1")
-//   [env]        name, num_envs, threads, and [env.params] (the env's own parameters)
+//   [env]        name, num_envs, threads, [env.params] (the env's own parameters) and
+//                [env.eval_params] (those that differ in evaluations)
 //   [algo_params] the algorithm's hyperparameters (`covey algos` lists them with defaults)
 //   [model]      network sizes and options
 //   [train]      budget, logging, evaluation, checkpoints, stopping
@@ -34,6 +35,10 @@ struct RunConfig {
   std::string device;
   std::string env_name;
   std::map<std::string, std::string> env_params;  // as given; the env's factory validates them
+  // [env.eval_params]: env parameters that differ in evaluations (CACC's train_reward = false,
+  // reference_seeding = true); they may not change the agents, observations or actions.
+  std::map<std::string, std::string> eval_env_params;
+  std::map<std::string, std::string> resolved_eval_env_params() const;  // env_params, then eval_env_params
   ParamValues env;        // num_envs, threads
   ParamValues algo_params;
   ParamValues model;

@@ -16,7 +16,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
-#include "covey/algos/on_policy.h"
+#include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
 #include "covey/core/json_fields.h"
@@ -152,6 +152,7 @@ class Training {
       : config_(std::move(config)),
         options_(options),
         factory_(config_.env_name, config_.env_params),
+        eval_factory_(config_.env_name, config_.resolved_eval_env_params()),
         spec_(factory_.spec()),
         device_(parse_device(config_.device)) {
     configure_threads(config_.train.get_int("torch_threads"));
@@ -181,13 +182,14 @@ class Training {
     setup.params = config_.algo_params;
     setup.device = device_;
     setup.num_envs = config_.env.get_int("num_envs");
-    learner_ = algos::find_algorithm(config_.algo).make(setup);
-    for (size_t i = 0; i < learner_->num_models(); ++i) {
-      rollouts_.emplace_back(spec_.groups[setup.learning_groups[i]], learner_->model(i), learner_->rollout_steps(),
-                             setup.num_envs, device_);
-    }
-    runner_ = std::make_unique<OnPolicyRunner>(factory_, setup.num_envs, static_cast<int>(config_.env.get_int("threads")),
-                                               config_.seed, control, device_);
+    learning_groups_ = setup.learning_groups;
+    TrainingSetup training;
+    training.factory = &factory_;
+    training.learner = setup;
+    training.control = control;
+    training.seed = config_.seed;
+    training.threads = static_cast<int>(config_.env.get_int("threads"));
+    algorithm_ = algos::find_algorithm(config_.algo).make(training);
     columns();
   }
 
@@ -202,16 +204,15 @@ class Training {
       counters_.next_eval = t.get_int("eval_every") > 0 ? t.get_int("eval_every") : -1;
       counters_.next_checkpoint = t.get_int("checkpoint_every");
     }
-    while (runner_->env_steps() < total) {
+    while (algorithm_->env_steps() < total) {
       const auto start = Clock::now();
-      runner_->collect(models(), rollouts_);
-      auto stats = learner_->update(rollouts_);
+      auto stats = algorithm_->iterate();
       ++counters_.updates;
       counters_.train_seconds += std::chrono::duration<double>(Clock::now() - start).count();
       check_finite(stats);
       for (const auto& [k, v] : stats) counters_.stat_sums[k] += v;
       ++counters_.stat_count;
-      const int64_t steps = runner_->env_steps();
+      const int64_t steps = algorithm_->env_steps();
 
       std::vector<double> eval_returns;
       nlohmann::ordered_json eval_json;
@@ -240,12 +241,12 @@ class Training {
 
     TrainSummary summary;
     summary.run_dir = run_dir_;
-    summary.env_steps = runner_->env_steps();
+    summary.env_steps = algorithm_->env_steps();
     summary.stop_reason = stop_reason;
     if (t.get_int("final_eval_episodes") > 0) {
       summary.final_eval = evaluate(t.get_int("final_eval_episodes"));
       summary.final_eval["checkpoint"] = latest_checkpoint_;
-      summary.final_eval["env_steps"] = runner_->env_steps();
+      summary.final_eval["env_steps"] = algorithm_->env_steps();
       write_file_atomically((fs::path(run_dir_) / "eval.json").string(), summary.final_eval.dump(2) + "\n");
     }
     summary.train_seconds = counters_.train_seconds;
@@ -266,18 +267,11 @@ class Training {
     }
   }
 
-  std::vector<nn::GroupActorCritic>& models() {
-    if (model_list_.empty()) {
-      for (size_t i = 0; i < learner_->num_models(); ++i) model_list_.push_back(learner_->model(i));
-    }
-    return model_list_;
-  }
-
   void columns() {
     header_ = {"env_steps", "updates", "episodes", "wall_s", "eval_wall_s", "steps_per_s"};
     for (const auto& g : spec_.groups) header_.push_back("return/" + g.name);
     for (const auto& m : spec_.metrics) header_.push_back(m.name);
-    stat_names_ = learner_->stat_names();
+    stat_names_ = algorithm_->stat_names();
     for (const auto& s : stat_names_) header_.push_back(s);
     for (const auto& g : spec_.groups) header_.push_back("eval_return/" + g.name);
     for (const auto& m : spec_.metrics) header_.push_back("eval_" + m.name);
@@ -324,7 +318,7 @@ class Training {
       throw InputError("--resume: " + path + " does not have the columns this configuration writes");
     }
     std::string kept = lines[0] + "\n";
-    const int64_t steps = runner_->env_steps();
+    const int64_t steps = algorithm_->env_steps();
     for (size_t i = 1; i < lines.size(); ++i) {
       if (lines[i].empty()) continue;
       if (std::strtoll(lines[i].c_str(), nullptr, 10) > steps) break;
@@ -334,8 +328,8 @@ class Training {
   }
 
   void write_row(const nlohmann::ordered_json* eval_json) {
-    const int64_t steps = runner_->env_steps();
-    const EpisodeStats episodes = runner_->take_episode_stats();
+    const int64_t steps = algorithm_->env_steps();
+    const EpisodeStats episodes = algorithm_->take_episode_stats();
     counters_.episodes += episodes.episodes;
     const double interval_seconds = counters_.train_seconds - counters_.interval_start_seconds;
     const double rate = interval_seconds > 0 ? static_cast<double>(steps - counters_.interval_start_steps) / interval_seconds : 0;
@@ -365,8 +359,8 @@ class Training {
     if (!out) throw std::runtime_error("cannot append to " + run_dir_ + "/metrics.csv");
     if (episodes.episodes) {
       double team = 0;
-      for (int g : learner_->learning_groups()) team += episodes.return_sum[g] / episodes.episodes;
-      recent_return_ = team / static_cast<double>(learner_->learning_groups().size());
+      for (int g : learning_groups_) team += episodes.return_sum[g] / episodes.episodes;
+      recent_return_ = team / static_cast<double>(learning_groups_.size());
     }
     if (eval_json) last_eval_return_ = team_return(*eval_json);
     if (options_.progress && !options_.progress_is_terminal) {
@@ -387,7 +381,7 @@ class Training {
     const auto now = Clock::now();
     if (!force && now - last_progress_ < std::chrono::milliseconds(250)) return;
     last_progress_ = now;
-    const double steps = static_cast<double>(runner_->env_steps());
+    const double steps = static_cast<double>(algorithm_->env_steps());
     const double seconds = counters_.train_seconds - resume_seconds_;
     const double rate = seconds > 0 ? (steps - resumed_steps_) / seconds : 0;
     const double eta = rate > 0 ? (static_cast<double>(total) - steps) / rate : 0;
@@ -400,29 +394,24 @@ class Training {
   // The mean over learning groups of an evaluation's group returns.
   double team_return(const nlohmann::ordered_json& eval_json) const {
     double sum = 0;
-    for (int g : learner_->learning_groups()) sum += eval_json["groups"][spec_.groups[g].name]["return_mean"].get<double>();
-    return sum / static_cast<double>(learner_->learning_groups().size());
+    for (int g : learning_groups_) sum += eval_json["groups"][spec_.groups[g].name]["return_mean"].get<double>();
+    return sum / static_cast<double>(learning_groups_.size());
   }
 
   nlohmann::ordered_json evaluate(int64_t episodes) {
     const auto start = Clock::now();
-    std::vector<eval::GroupActor> actors(spec_.groups.size());
-    size_t learner = 0;
-    for (size_t g = 0; g < spec_.groups.size(); ++g) {
-      const std::string& policy = config_.group_policy.at(spec_.groups[g].name);
-      if (policy == "learn") {
-        actors[g].model = learner_->model(learner++);
-      } else {
-        actors[g].fixed = parse_fixed_policy(policy);
-      }
-    }
+    const std::vector<eval::GroupActor> actors = algorithm_->actors();
     eval::EvalOptions o;
     o.episodes = episodes;
+    if (const int64_t from = config_.train.get_int("eval_seeds_from"); from >= 0) {
+      const int64_t step = config_.train.get_int("eval_seeds_step");
+      for (int64_t j = 0; j < episodes; ++j) o.episode_seeds.push_back(static_cast<uint64_t>(from + j * step));
+    }
     o.seed = static_cast<uint64_t>(config_.train.get_int("eval_seed"));
     o.num_envs = config_.train.get_int("eval_num_envs");
     o.threads = static_cast<int>(config_.env.get_int("threads"));
     o.device = device_;
-    auto report = eval::eval_report(spec_, eval::evaluate(factory_, actors, o), o);
+    auto report = eval::eval_report(spec_, eval::evaluate(eval_factory_, actors, o), o);
     counters_.eval_seconds += std::chrono::duration<double>(Clock::now() - start).count();
     return report;
   }
@@ -436,17 +425,11 @@ class Training {
       }
     }
     if (bad.empty()) {
-      for (size_t i = 0; i < learner_->num_models() && bad.empty(); ++i) {
-        for (const auto& p : learner_->model(i)->named_parameters()) {
-          if (!torch::isfinite(p.value()).all().item<bool>()) {
-            bad = "parameter " + p.key() + " of group " + spec_.groups[learner_->learning_groups()[i]].name;
-            break;
-          }
-        }
-      }
+      const std::string parameter = algorithm_->non_finite_parameter();
+      if (!parameter.empty()) bad = "parameter " + parameter;
     }
     if (bad.empty()) return;
-    throw TrainingDiverged("training diverged at env step " + std::to_string(runner_->env_steps()) + ": " + bad +
+    throw TrainingDiverged("training diverged at env step " + std::to_string(algorithm_->env_steps()) + ": " + bad +
                            " is not finite; last good checkpoint: " +
                            (latest_checkpoint_.empty() ? std::string("none") : latest_checkpoint_));
   }
@@ -456,31 +439,31 @@ class Training {
     size_t learner = 0;
     for (const auto& g : spec_.groups) {
       nlohmann::json entry = {{"name", g.name}, {"policy", config_.group_policy.at(g.name)}};
-      if (config_.group_policy.at(g.name) == "learn") entry["model"] = nn::options_to_json(learner_->model(learner++)->options());
+      if (config_.group_policy.at(g.name) == "learn") entry["model"] = algorithm_->model_json(learner++);
       groups.push_back(entry);
     }
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : config_.env_params) params[k] = v;
     return {{"format", 1}, {"env", config_.env_name}, {"env_params", params}, {"algo", config_.algo},
-            {"env_steps", runner_->env_steps()}, {"groups", groups}};
+            {"env_steps", algorithm_->env_steps()}, {"groups", groups}};
   }
 
   void write_checkpoint() {
     const fs::path dir = fs::path(run_dir_) / "checkpoints";
-    const std::string name = checkpoint_name(runner_->env_steps());
+    const std::string name = checkpoint_name(algorithm_->env_steps());
     const fs::path partial = dir / ("." + name + ".partial");
     fs::remove_all(partial);
     fs::create_directories(partial);
     torch::serialize::OutputArchive archive;
-    learner_->save(archive);
+    algorithm_->save(archive);
     {
       auto generator = at::detail::getDefaultCPUGenerator();
       std::lock_guard<std::mutex> lock(generator.mutex());
       archive.write("torch_rng", generator.get_state());
     }
     archive.save_to((partial / "learner.pt").string());
-    nlohmann::json state = {{"format", 1}, {"env_steps", runner_->env_steps()}, {"counters", counters_.to_json()},
-                            {"runner", runner_->save_state()}};
+    nlohmann::json state = {{"format", 1}, {"env_steps", algorithm_->env_steps()}, {"counters", counters_.to_json()},
+                            {"runner", algorithm_->save_state()}};
     write_file_atomically((partial / "state.json").string(), state.dump() + "\n");
     write_file_atomically((partial / "policy.json").string(), manifest().dump(2) + "\n");
     commit_checkpoint(partial.string(), (dir / name).string());
@@ -494,7 +477,7 @@ class Training {
     const std::string state_file = (fs::path(checkpoint) / "state.json").string();
     const nlohmann::json state = read_json(state_file);
     try {
-      learner_->load(archive);
+      algorithm_->load(archive);
       torch::Tensor rng;
       archive.read("torch_rng", rng);
       auto generator = at::detail::getDefaultCPUGenerator();
@@ -506,21 +489,19 @@ class Training {
     }
     if (!state.is_object()) throw InputError(state_file + ": must be a JSON object");
     counters_.from_json(json_field(state, "counters", state_file), state_file + ".counters");
-    runner_->load_state(json_field(state, "runner", state_file));
+    algorithm_->load_state(json_field(state, "runner", state_file));
     latest_checkpoint_ = checkpoint;
-    resumed_steps_ = static_cast<double>(runner_->env_steps());
+    resumed_steps_ = static_cast<double>(algorithm_->env_steps());
     resume_seconds_ = counters_.train_seconds;
   }
 
   RunConfig config_;
   TrainOptions options_;
-  EnvFactory factory_;
+  EnvFactory factory_, eval_factory_;
   EnvSpec spec_;
   torch::Device device_;
-  std::unique_ptr<algos::OnPolicyLearner> learner_;
-  std::vector<GroupRollout> rollouts_;
-  std::vector<nn::GroupActorCritic> model_list_;
-  std::unique_ptr<OnPolicyRunner> runner_;
+  std::unique_ptr<TrainingAlgorithm> algorithm_;
+  std::vector<int> learning_groups_;
   std::vector<std::string> header_, stat_names_;
   std::string run_dir_, latest_checkpoint_;
   Counters counters_;

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "apps/covey/commands.h"
-#include "covey/algos/on_policy.h"
+#include "covey/algos/registry.h"
 
 namespace covey::cli {
 

@@ -113,15 +113,10 @@ void run(const EvalCommandOptions& o) {
     const EnvFactory factory(policy.env_name(), params);
     if (!overrides.empty()) {
       const EnvFactory trained(policy.env_name(), policy.env_params());
-      for (size_t g = 0; g < trained.spec().groups.size(); ++g) {
-        if (factory.spec().groups.size() != trained.spec().groups.size() ||
-            factory.spec().groups[g].obs_shape != trained.spec().groups[g].obs_shape ||
-            factory.spec().groups[g].agents != trained.spec().groups[g].agents ||
-            factory.spec().groups[g].action_space.to_string() != trained.spec().groups[g].action_space.to_string()) {
-          throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
-                           " was trained on; only parameters that keep them (such as train_reward or "
-                           "reference_seeding) can change for evaluation");
-        }
+      if (!same_agent_interface(factory.spec(), trained.spec())) {
+        throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
+                         " was trained on; only parameters that keep them (such as train_reward or "
+                         "reference_seeding) can change for evaluation");
       }
     }
     const std::string key = policy.env_name() + " " + factory.params().describe();

@@ -1,0 +1,593 @@
+#include "covey/algos/networked/networked.h"
+
+#include <cmath>
+#include <optional>
+
+#include "covey/algos/networked/model.h"
+#include "covey/comm/shared_observations.h"
+#include "covey/comm/topology.h"
+#include "covey/core/error.h"
+#include "covey/core/json_fields.h"
+#include "covey/nn/tensor_channel.h"
+#include "covey/train/acting.h"
+
+namespace covey::algos {
+
+torch::Tensor spatial_discount_matrix(int64_t agents, double alpha) {
+  auto w = torch::empty({agents, agents});
+  for (int64_t j = 0; j < agents; ++j) {
+    for (int64_t i = 0; i < agents; ++i) w[j][i] = std::pow(alpha, static_cast<double>(std::llabs(i - j)));
+  }
+  return w;
+}
+
+torch::Tensor consensus_average(const torch::Tensor& weights, const torch::Tensor& received,
+                                const torch::Tensor& slot_mask) {
+  auto mask = slot_mask.to(weights.dtype());
+  std::vector<int64_t> slots_shape = {mask.size(0), mask.size(1)}, agent_shape = {mask.size(0)};
+  for (int64_t d = 1; d < weights.dim(); ++d) {
+    slots_shape.push_back(1);
+    agent_shape.push_back(1);
+  }
+  auto from_neighbours = (received * mask.reshape(slots_shape)).sum(1);
+  return (weights + from_neighbours) / (1.0 + mask.sum(1).reshape(agent_shape));
+}
+
+namespace {
+
+constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
+
+std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool consensus) {
+  std::vector<ParamDef> p = {
+      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
+      ParamDef::real("rmsp_alpha", 0.99, 0.0, 1.0, "RMSProp decay (deeprl_network rmsp_alpha 0.99)"),
+      ParamDef::real("rmsp_epsilon", 1e-5, 1e-12, 1.0, "RMSProp epsilon (deeprl_network rmsp_epsilon 1e-5)"),
+      ParamDef::real("max_grad_norm", 40.0, 0.0, 1e9, "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)"),
+      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (deeprl_network gamma 0.99)"),
+      ParamDef::real("entropy_coef", 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)"),
+      ParamDef::real("value_coef", 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)"),
+      ParamDef::integer("rollout_steps", 60, 1, 100000, "steps per env between updates (deeprl_network batch_size 60)"),
+      ParamDef::real("reward_norm", reward_norm, 1e-9, 1e12,
+                     "rewards are divided by this (deeprl_network reward_norm: 800 for ia2c/ia2c_fp/ia2c_cu, "
+                     "5000 for ma2c_nc/cnet/dial)"),
+      ParamDef::real("spatial_discount", alpha, 0.0, 1.0,
+                     "alpha of the spatially discounted reward; 1 = every agent learns the global reward "
+                     "(deeprl_network coop_gamma: -1, i.e. global, on catch-up; slow-down ia2c 0.8, ia2c_fp 0.9, "
+                     "ia2c_cu 0.8, the others -1)"),
+      ParamDef::integer("fc", 64, 1, 4096, "units of the input layers (deeprl_network num_fc 64)"),
+      ParamDef::integer("hidden", 64, 1, 4096, "LSTM units (deeprl_network num_lstm 64)"),
+      ParamDef::choice("critic_channel", "comm", {"comm", "clean"},
+                       "neighbours' actions reach the critics over the env's channel, or clean"),
+  };
+  if (consensus) {
+    p.push_back(ParamDef::choice("consensus_channel", "comm", {"comm", "clean"},
+                                 "consensus weights cross the env's channel (its noise, delay and loss), or clean"));
+  }
+  return p;
+}
+
+// The graph the agents exchange over: the env's comm topology, or CACC's chain of comm_hops when
+// the env shares no observations.
+comm::Topology make_topology(const ParamValues& env, int agents) {
+  const std::string& t = env.get_choice("comm_topology");
+  if (t == "range") {
+    throw InputError("networked algorithms need a fixed graph: comm_topology must be none, chain or all, not range");
+  }
+  if (t == "all") return comm::all_to_all_topology(agents);
+  return comm::chain_topology(agents, static_cast<int>(env.get_int("comm_hops")));
+}
+
+comm::ChannelConfig clean_channel() { return comm::ChannelConfig{}; }
+
+// Acting state of a team over B envs.
+struct ActingState {
+  torch::Tensor h, c, h_msg;   // [B, A, H]; h_msg: the last hidden state, before episode resets
+  torch::Tensor fingerprint;   // [B, A, n_a]: the policy of the previous step (uniform at a start)
+  torch::Tensor start;         // [B, 1, 1]: 1 where the coming step starts an episode
+  std::unique_ptr<nn::TensorChannel> messages, fingerprints, actions;
+};
+
+// One forward of the team at the current observation, and what it needs to be replayed.
+struct TeamStep {
+  // The state it started from (the first step of a rollout replays from here).
+  torch::Tensor h0, c0, h_msg0, start;
+  std::optional<nn::ChannelState> messages0;
+  torch::Tensor obs, fp_received, own_fp, actions_received, probs, actions, value, h, c;
+  nn::ChannelDraw message_draw;
+};
+
+class NetworkedTeam {
+ public:
+  NetworkedTeam(NetworkedModel model, comm::Topology topology, comm::ChannelConfig channel,
+                comm::ChannelConfig critic_channel, torch::Device device)
+      : model_(std::move(model)),
+        topology_(std::move(topology)),
+        channel_(channel),
+        critic_channel_(critic_channel),
+        device_(device) {}
+
+  NetworkedModel& model() { return model_; }
+  const comm::Topology& topology() const { return topology_; }
+  const comm::ChannelConfig& channel() const { return channel_; }
+
+  ActingState initial_state(int64_t envs) const {
+    const auto& o = model_->options();
+    auto f = torch::TensorOptions().device(device_);
+    ActingState s;
+    s.h = torch::zeros({envs, o.agents, o.hidden}, f);
+    s.c = torch::zeros_like(s.h);
+    s.h_msg = torch::zeros_like(s.h);
+    s.fingerprint = torch::full({envs, o.agents, o.actions}, 1.0 / static_cast<double>(o.actions), f);
+    s.start = torch::ones({envs, 1, 1}, f);
+    s.messages = std::make_unique<nn::TensorChannel>(channel_, topology_, envs, model_->message_size(), device_);
+    s.fingerprints = std::make_unique<nn::TensorChannel>(channel_, topology_, envs, o.actions, device_);
+    s.actions = std::make_unique<nn::TensorChannel>(critic_channel_, topology_, envs, o.actions, device_);
+    return s;
+  }
+
+  void restart_channels(ActingState& s, int64_t env, uint64_t episode_seed) const {
+    s.messages->restart(env, derive_seed(episode_seed, kChannelStream, 0));
+    s.fingerprints->restart(env, derive_seed(episode_seed, kChannelStream, 1));
+    s.actions->restart(env, derive_seed(episode_seed, kChannelStream, 2));
+  }
+
+  // greedy: argmax; else sampled with torch's generator (training).
+  TeamStep forward(ActingState& s, const torch::Tensor& obs, bool greedy) {
+    torch::NoGradGuard no_grad;
+    TeamStep t;
+    t.h0 = s.h;
+    t.c0 = s.c;
+    t.h_msg0 = s.h_msg;
+    t.start = s.start;
+    t.obs = obs.clone();
+    auto& m = model_;
+    if (m->uses_fingerprints()) t.fp_received = s.fingerprints->transmit(s.fingerprint, s.fingerprints->draw());
+    if (m->uses_own_fingerprint()) t.own_fp = s.fingerprint;
+    torch::Tensor messages;
+    if (m->uses_messages()) {
+      t.messages0 = s.messages->state();
+      t.message_draw = s.messages->draw();
+      messages = s.messages->transmit(m->message(s.h_msg), t.message_draw);
+    }
+    const auto keep = 1.0 - s.start;
+    std::tie(t.h, t.c) = m->core(t.obs, t.fp_received, t.own_fp, messages, s.messages->slot_mask(), s.h * keep,
+                                 s.c * keep);
+    t.probs = torch::softmax(m->logits(t.h), -1);
+    const auto& o = m->options();
+    t.actions = greedy ? t.probs.argmax(-1)
+                       : torch::multinomial(t.probs.reshape({-1, o.actions}), 1).reshape({t.probs.size(0), o.agents});
+    auto one_hot = torch::one_hot(t.actions, o.actions).to(torch::kFloat32);
+    t.actions_received = s.actions->transmit(one_hot, s.actions->draw());
+    t.value = m->value(t.h, t.actions_received);
+    return t;
+  }
+
+  // After the env stepped with t.actions: ended [B] (uint8, CPU), episode_seed(k) the seed of env
+  // k's next episode.
+  template <typename SeedOf>
+  void advance(ActingState& s, const TeamStep& t, const torch::Tensor& ended, SeedOf episode_seed) const {
+    auto e = ended.to(torch::kFloat32).to(device_).view({-1, 1, 1});
+    s.h = t.h;
+    s.c = t.c;
+    s.h_msg = t.h;
+    const double uniform = 1.0 / static_cast<double>(model_->options().actions);
+    s.fingerprint = t.probs * (1.0 - e) + uniform * e;
+    s.start = e;
+    const uint8_t* flags = ended.data_ptr<uint8_t>();
+    for (int64_t k = 0; k < ended.size(0); ++k) {
+      if (flags[k]) restart_channels(s, k, episode_seed(k));
+    }
+  }
+
+ private:
+  NetworkedModel model_;
+  comm::Topology topology_;
+  comm::ChannelConfig channel_, critic_channel_;
+  torch::Device device_;
+};
+
+// Greedy (or sampled) acting in an evaluation.
+class NetworkedEvalPolicy final : public eval::StatefulPolicy {
+ public:
+  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team) : team_(std::move(team)) {}
+
+  void start(const VectorEnv& env, uint64_t seed) override {
+    seed_ = seed;
+    state_ = team_->initial_state(env.num_envs());
+    for (int64_t k = 0; k < env.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(env.episode_number(k)));
+  }
+  void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
+    torch::InferenceMode inference;
+    step_ = team_->forward(state_, train::obs_tensor(env, group, state_.h.device()), true);
+    if (stochastic) {
+      eval::write_sampled_actions(env, group, step_.probs, rngs);
+      // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
+      // are the policy's probabilities either way.
+    } else {
+      train::write_actions(env, group, step_.actions);
+    }
+  }
+  void stepped(const VectorEnv& env) override {
+    torch::InferenceMode inference;
+    auto ended = train::episode_ended_tensor(env);
+    team_->advance(state_, step_, ended, [&](int64_t k) { return episode_seed(env.episode_number(k)); });
+  }
+
+ private:
+  uint64_t episode_seed(int64_t episode) const { return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episode)); }
+  std::shared_ptr<NetworkedTeam> team_;
+  ActingState state_;
+  TeamStep step_;
+  uint64_t seed_ = 0;
+};
+
+void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t) {
+  a.write(name + "/defined", torch::tensor(t.defined() ? 1 : 0));
+  if (t.defined()) a.write(name, t);
+}
+torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& name) {
+  torch::Tensor defined;
+  a.read(name + "/defined", defined);
+  if (defined.item<int64_t>() == 0) return {};
+  torch::Tensor t;
+  a.read(name, t);
+  return t;
+}
+
+class NetworkedTraining final : public train::TrainingAlgorithm {
+ public:
+  NetworkedTraining(NetVariant variant, const train::TrainingSetup& setup)
+      : variant_(variant),
+        setup_(setup.learner),
+        params_(setup.learner.params),
+        env_(*setup.factory, setup.learner.num_envs, setup.seed, setup.threads),
+        returns_(env_) {
+    const EnvSpec& spec = setup.learner.spec;
+    if (spec.groups.size() != 1 || setup.learner.learning_groups.size() != 1 ||
+        !spec.groups[0].action_space.is_discrete()) {
+      throw InputError(std::string("algo ") + net_variant_name(variant) + ": networked algorithms need an env with one " +
+                       "learning group of Discrete agents (such as cacc/catchup); " + spec.name + " has " +
+                       std::to_string(spec.groups.size()) + " group(s)");
+    }
+    const auto& group = spec.groups[0];
+    const int agents = static_cast<int>(group.num_agents());
+    const ParamValues& env_params = setup.factory->params();
+    comm::Topology topology = make_topology(env_params, agents);
+    const comm::ChannelConfig channel = comm::channel_config(env_params);
+    NetworkedModelOptions o;
+    o.variant = variant;
+    o.agents = agents;
+    o.slots = topology.slots;
+    o.obs_size = group.obs_size();
+    o.actions = group.action_space.n();
+    o.fc = params_.get_int("fc");
+    o.hidden = params_.get_int("hidden");
+    NetworkedModel model(o);
+    model->to(setup_.device);
+    team_ = std::make_shared<NetworkedTeam>(model, topology, channel,
+                                            params_.get_choice("critic_channel") == "clean" ? clean_channel() : channel,
+                                            setup_.device);
+    optimizer_ = std::make_unique<torch::optim::RMSprop>(
+        model->parameters(), torch::optim::RMSpropOptions(params_.get_double("lr"))
+                                 .alpha(params_.get_double("rmsp_alpha"))
+                                 .eps(params_.get_double("rmsp_epsilon")));
+    discount_ = spatial_discount_matrix(agents, params_.get_double("spatial_discount")).to(setup_.device);
+    state_ = team_->initial_state(env_.num_envs());
+    for (int64_t k = 0; k < env_.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(k));
+    replay_ = std::make_unique<nn::TensorChannel>(channel, topology, env_.num_envs(), model->message_size(), setup_.device);
+    if (variant == NetVariant::kConsensus) {
+      int64_t size = 0;
+      for (const auto& p : model->lstm_parameters()) size += p[0].numel();
+      consensus_ = std::make_unique<nn::TensorChannel>(
+          params_.get_choice("consensus_channel") == "clean" ? clean_channel() : channel, topology, 1, size, setup_.device);
+      consensus_->restart(0, derive_seed(setup.seed, kChannelStream, 3));
+    }
+    stats_.return_sum.assign(spec.groups.size(), 0.0);
+    stats_.metric_sum.assign(static_cast<size_t>(spec.num_metrics()), 0.0);
+  }
+
+  int64_t env_steps() const override { return env_steps_; }
+
+  std::vector<std::string> stat_names() const override {
+    std::vector<std::string> names;
+    for (const char* s : {"policy_loss", "value_loss", "entropy", "grad_norm"}) names.push_back(std::string(s) + "/" + group());
+    return names;
+  }
+
+  std::map<std::string, double> iterate() override {
+    collect();
+    return update();
+  }
+
+  train::EpisodeStats take_episode_stats() override {
+    auto out = stats_;
+    stats_.episodes = 0;
+    std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
+    std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
+    return out;
+  }
+
+  std::vector<eval::GroupActor> actors() override {
+    std::vector<eval::GroupActor> out(1);
+    out[0].stateful = std::make_shared<NetworkedEvalPolicy>(team_);
+    return out;
+  }
+
+  std::string non_finite_parameter() override {
+    for (const auto& p : team_->model()->named_parameters()) {
+      if (!torch::isfinite(p.value()).all().item<bool>()) return p.key() + " of group " + group();
+    }
+    return "";
+  }
+
+  nlohmann::json model_json(size_t) override {
+    const auto& o = team_->model()->options();
+    return {{"networked", net_variant_name(o.variant)}, {"agents", o.agents}, {"slots", o.slots},
+            {"obs_size", o.obs_size}, {"actions", o.actions}, {"fc", o.fc}, {"hidden", o.hidden}};
+  }
+
+  void save(torch::serialize::OutputArchive& archive) override {
+    torch::serialize::OutputArchive model, optimizer, acting;
+    team_->model()->save(model);
+    optimizer_->save(optimizer);
+    archive.write("model/" + group(), model);
+    archive.write("optimizer/" + group(), optimizer);
+    save_tensor(acting, "h", state_.h);
+    save_tensor(acting, "c", state_.c);
+    save_tensor(acting, "h_msg", state_.h_msg);
+    save_tensor(acting, "fingerprint", state_.fingerprint);
+    save_tensor(acting, "start", state_.start);
+    state_.messages->save(acting, "messages");
+    state_.fingerprints->save(acting, "fingerprints");
+    state_.actions->save(acting, "actions");
+    if (consensus_) consensus_->save(acting, "consensus");
+    archive.write("acting", acting);
+  }
+
+  void load(torch::serialize::InputArchive& archive) override {
+    torch::serialize::InputArchive model, optimizer, acting;
+    archive.read("model/" + group(), model);
+    archive.read("optimizer/" + group(), optimizer);
+    archive.read("acting", acting);
+    team_->model()->load(model);
+    optimizer_->load(optimizer);
+    state_.h = load_tensor(acting, "h").to(setup_.device);
+    state_.c = load_tensor(acting, "c").to(setup_.device);
+    state_.h_msg = load_tensor(acting, "h_msg").to(setup_.device);
+    state_.fingerprint = load_tensor(acting, "fingerprint").to(setup_.device);
+    state_.start = load_tensor(acting, "start").to(setup_.device);
+    state_.messages->load(acting, "messages");
+    state_.fingerprints->load(acting, "fingerprints");
+    state_.actions->load(acting, "actions");
+    if (consensus_) consensus_->load(acting, "consensus");
+    if (state_.h.sizes() != std::vector<int64_t>{env_.num_envs(), team_->model()->options().agents,
+                                                 team_->model()->options().hidden}) {
+      throw InputError("checkpoint's acting state does not match num_envs and the model");
+    }
+    carried_.reset();  // recomputed from the restored state: the same draws, the same actions
+  }
+
+  nlohmann::json save_state() const override {
+    return {{"env", env_.save_state()},
+            {"env_steps", env_steps_},
+            {"partial_returns", returns_.partial()},
+            {"pending_episodes", stats_.episodes},
+            {"pending_return_sum", stats_.return_sum},
+            {"pending_metric_sum", stats_.metric_sum}};
+  }
+
+  void load_state(const nlohmann::json& state) override {
+    const std::string where = "runner state";
+    const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
+                                      static_cast<long>(returns_.partial().size()));
+    const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
+    const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
+    const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
+                                         static_cast<long>(stats_.return_sum.size()));
+    const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
+                                         static_cast<long>(stats_.metric_sum.size()));
+    env_.load_state(json_field(state, "env", where));
+    returns_.set_partial(partial);
+    env_steps_ = steps;
+    stats_.episodes = episodes;
+    stats_.return_sum = return_sum;
+    stats_.metric_sum = metric_sum;
+  }
+
+ private:
+  struct Step {
+    TeamStep team;
+    torch::Tensor rewards;  // [B, A]
+    torch::Tensor ended;    // [B] float
+  };
+
+  std::string group() const { return setup_.spec.groups[0].name; }
+  // The seed of the episode env k runs now (its channels are restarted from it).
+  uint64_t episode_seed(int64_t k) const {
+    return derive_seed(env_.seed(), kChannelStream, static_cast<uint64_t>(env_.episode_number(k)));
+  }
+
+  void collect() {
+    rollout_.clear();
+    const int64_t steps = params_.get_int("rollout_steps");
+    auto obs = [&] { return train::obs_tensor(env_, 0, setup_.device); };
+    if (!carried_) carried_ = team_->forward(state_, obs(), false);
+    for (int64_t t = 0; t < steps; ++t) {
+      Step s;
+      s.team = std::move(*carried_);
+      train::write_actions(env_, 0, s.team.actions);
+      env_.step();
+      env_steps_ += env_.num_envs();
+      s.rewards = train::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
+      auto ended = train::episode_ended_tensor(env_);
+      s.ended = ended.to(torch::kFloat32).to(setup_.device);
+      record_episodes();
+      team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
+      rollout_.push_back(std::move(s));
+      carried_ = team_->forward(state_, obs(), false);
+    }
+  }
+
+  void record_episodes() {
+    returns_.add_step(env_);
+    const int64_t metrics = env_.spec().num_metrics();
+    for (int64_t k = 0; k < env_.num_envs(); ++k) {
+      if (!env_.episode_ended()[k]) continue;
+      const auto group_returns = returns_.finish(k);
+      for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
+      for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env_.final_metrics()[k * metrics + m];
+      ++stats_.episodes;
+    }
+  }
+
+  std::map<std::string, double> update() {
+    auto& model = team_->model();
+    const int64_t steps = static_cast<int64_t>(rollout_.size());
+    const TeamStep& first = rollout_.front().team;
+
+    // Unroll again, with gradients, from the state acting started from.
+    torch::Tensor h = first.h0, c = first.c0, h_msg = first.h_msg0;
+    if (model->uses_messages()) replay_->set_state(*first.messages0);
+    std::vector<torch::Tensor> logits, values;
+    for (const Step& s : rollout_) {
+      const TeamStep& t = s.team;
+      torch::Tensor messages;
+      if (model->uses_messages()) messages = replay_->transmit(model->message(h_msg), t.message_draw);
+      const auto keep = 1.0 - t.start;
+      std::tie(h, c) = model->core(t.obs, t.fp_received, t.own_fp, messages, replay_->slot_mask(), h * keep, c * keep);
+      h_msg = h;
+      logits.push_back(model->logits(h));
+      values.push_back(model->value(h, t.actions_received));
+    }
+    auto logit = torch::stack(logits);  // [T, B, A, n]
+    auto value = torch::stack(values);  // [T, B, A]
+
+    torch::Tensor returns;
+    {
+      torch::NoGradGuard no_grad;
+      std::vector<torch::Tensor> r, ended;
+      for (const Step& s : rollout_) {
+        r.push_back(s.rewards);
+        ended.push_back(s.ended);
+      }
+      auto rewards = torch::matmul(torch::stack(r), discount_) / params_.get_double("reward_norm");
+      auto done = torch::stack(ended).unsqueeze(-1);  // [T, B, 1]
+      returns = torch::empty_like(rewards);
+      auto next = carried_->value;
+      const double gamma = params_.get_double("gamma");
+      for (int64_t t = steps - 1; t >= 0; --t) {
+        next = rewards[t] + gamma * next * (1.0 - done[t]);
+        returns[t].copy_(next);
+      }
+    }
+    std::vector<torch::Tensor> acts;
+    for (const Step& s : rollout_) acts.push_back(s.team.actions);
+    auto actions = torch::stack(acts).unsqueeze(-1);  // [T, B, A, 1]
+    auto log_probs = torch::log_softmax(logit, -1);
+    auto chosen = log_probs.gather(-1, actions).squeeze(-1);
+    auto entropy = -(log_probs.exp() * log_probs).sum(-1);
+    auto advantages = (returns - value).detach();
+    // Means over time and envs, per agent; the team's loss sums the agents'.
+    const std::vector<int64_t> time_and_envs = {0, 1};
+    auto policy_loss = -(chosen * advantages).mean(time_and_envs);
+    auto value_loss = 0.5 * params_.get_double("value_coef") * (returns - value).pow(2).mean(time_and_envs);
+    auto mean_entropy = entropy.mean(time_and_envs);
+    auto loss = (policy_loss + value_loss - params_.get_double("entropy_coef") * mean_entropy).sum();
+    optimizer_->zero_grad();
+    loss.backward();
+    const double norm = clip_gradients();
+    optimizer_->step();
+    if (consensus_) consensus_step();
+    rollout_.clear();
+    const std::string g = "/" + group();
+    return {{"policy_loss" + g, policy_loss.sum().item<double>()},
+            {"value_loss" + g, value_loss.sum().item<double>()},
+            {"entropy" + g, mean_entropy.mean().item<double>()},
+            {"grad_norm" + g, norm}};
+  }
+
+  // Clips the gradient's global norm to max_grad_norm: per agent (every parameter's leading
+  // dimension is the agent) for net_ia2c and net_ia2c_fp, over the team otherwise. Returns the
+  // norm before clipping (per agent: the largest).
+  double clip_gradients() {
+    torch::NoGradGuard no_grad;
+    const double max_norm = params_.get_double("max_grad_norm");
+    auto params = team_->model()->parameters();
+    const int64_t agents = team_->model()->options().agents;
+    auto sq = torch::zeros({agents}, torch::TensorOptions().device(setup_.device));
+    for (const auto& p : params) {
+      if (p.grad().defined()) sq += p.grad().reshape({agents, -1}).pow(2).sum(1);
+    }
+    const bool per_agent = variant_ == NetVariant::kIa2c || variant_ == NetVariant::kFingerprint;
+    auto norms = per_agent ? sq.sqrt() : sq.sum().sqrt().expand({agents});
+    if (max_norm > 0) {
+      auto scale = (max_norm / (norms + 1e-6)).clamp_max(1.0);
+      for (auto& p : params) {
+        if (!p.grad().defined()) continue;
+        std::vector<int64_t> shape(p.dim(), 1);
+        shape[0] = agents;
+        p.grad().mul_(scale.reshape(shape));
+      }
+    }
+    return norms.max().item<double>();
+  }
+
+  void consensus_step() {
+    torch::NoGradGuard no_grad;
+    auto params = team_->model()->lstm_parameters();
+    const int64_t agents = team_->model()->options().agents;
+    std::vector<torch::Tensor> flat;
+    for (const auto& p : params) flat.push_back(p.reshape({agents, -1}));
+    auto weights = torch::cat(flat, 1);  // [A, P]
+    auto received = consensus_->transmit(weights.unsqueeze(0), consensus_->draw())[0];  // [A, K, P]
+    auto averaged = consensus_average(weights, received, consensus_->slot_mask().squeeze(-1));
+    int64_t offset = 0;
+    for (auto& p : params) {
+      const int64_t n = p[0].numel();
+      p.copy_(averaged.slice(1, offset, offset + n).reshape(p.sizes()));
+      offset += n;
+    }
+  }
+
+  NetVariant variant_;
+  algos::LearnerSetup setup_;
+  ParamValues params_;
+  VectorEnv env_;
+  train::EpisodeReturns returns_;
+  train::EpisodeStats stats_;
+  int64_t env_steps_ = 0;
+  std::shared_ptr<NetworkedTeam> team_;
+  std::unique_ptr<torch::optim::RMSprop> optimizer_;
+  torch::Tensor discount_;
+  ActingState state_;
+  std::optional<TeamStep> carried_;
+  std::vector<Step> rollout_;
+  std::unique_ptr<nn::TensorChannel> replay_, consensus_;
+};
+
+AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
+  const NetVariant v = parse_net_variant(name);
+  return {name, summary, false, networked_params(reward_norm, 1.0, v == NetVariant::kConsensus),
+          [v](const train::TrainingSetup& s) -> std::unique_ptr<train::TrainingAlgorithm> {
+            return std::make_unique<NetworkedTraining>(v, s);
+          }};
+}
+
+}  // namespace
+
+std::vector<AlgorithmEntry> networked_algorithms() {
+  return {
+      entry("net_ia2c", "networked IA2C: per-agent LSTM actor-critics on neighbourhood observations, "
+                        "spatially discounted rewards, critics see neighbours' actions (deeprl_network ia2c)", 800),
+      entry("net_ia2c_fp", "networked IA2C with neighbours' policy fingerprints (deeprl_network ia2c_fp, FPrint)", 800),
+      entry("consensusnet", "per-agent LSTM actor-critics whose LSTM weights are averaged with the neighbours' "
+                            "after every update (deeprl_network ia2c_cu / ma2c_cu)", 800),
+      entry("neurcomm", "NeurComm: observations, fingerprints and neighbours' hidden states as messages "
+                        "(deeprl_network ma2c_nc)", 5000),
+      entry("commnet", "CommNet: the mean of the neighbours' hidden states added to the input (deeprl_network ma2c_ic3)",
+            5000),
+      entry("dial", "DIAL: learned messages from the neighbours' hidden states (deeprl_network ma2c_dial)", 5000),
+  };
+}
+
+}  // namespace covey::algos

@@ -1,0 +1,48 @@
+// The networked actor-critics of deeprl_network (Chu et al., ICLR 2020): net_ia2c, net_ia2c_fp,
+// consensusnet, neurcomm, commnet, dial, as registry entries (covey/algos/registry.h).
+//
+// Each agent has its own LSTM actor-critic (covey/algos/networked/model.h), all agents' copies
+// stacked so that a step of the whole team is a few batched matmuls. The graph is the env's
+// communication topology (comm_topology chain or all; with none, the chain of comm_hops); what
+// agents exchange besides their observations (the env's channel shares those) crosses a
+// TensorChannel with the env's comm_* configuration: fingerprints and learned messages as the
+// actors read them, neighbours' current actions as the critics read them (clean with
+// critic_channel = "clean") and, for ConsensusNet, the LSTM weights (clean with
+// consensus_channel = "clean").
+//
+// One update, every rollout_steps steps of every env (the reference's batch_size 60, one env):
+//  1. Spatially discounted rewards r~_i = sum_d alpha^d sum_{j : |i - j| = d} r_j (chain distance,
+//     whatever the topology), divided by reward_norm.
+//  2. Returns R_t = r~_t + gamma * R_{t+1} * (1 - done_t), bootstrapped after the last step with
+//     V(next observation, the neighbours' sampled next actions): the action then really taken.
+//     As in the reference, an episode's end stops the return whether it was a collision or the
+//     600-step limit.
+//  3. The LSTMs unroll the rollout again from the states acting started from, replaying the
+//     channel's recorded randomness, so learned messages get their gradients through it.
+//  4. Loss per agent -mean(log pi(a) A) + 0.5 value_coef mean((R - V)^2) - entropy_coef mean(H),
+//     A = R - V, summed over agents; one RMSProp step with the global gradient norm clipped to
+//     max_grad_norm, per agent for net_ia2c / net_ia2c_fp (the reference's one optimiser per
+//     agent), over the whole team for the others (its joint MA2C policies).
+//  5. consensusnet only: every agent's LSTM weights become the mean of its own and its
+//     neighbours' (as received), all agents at once (the TensorFlow version's simultaneous
+//     assigns).
+#pragma once
+
+#include <vector>
+
+#include "covey/algos/registry.h"
+
+namespace covey::algos {
+
+std::vector<AlgorithmEntry> networked_algorithms();
+
+// The spatial discount matrix W [A, A] with W[j, i] = alpha^|i - j| (alpha 1: the global
+// reward for everyone); r~ = r W.
+torch::Tensor spatial_discount_matrix(int64_t agents, double alpha);
+
+// The consensus step on stacked weights [A, ...]: w_i <- (w_i + sum_k received[i, k]) /
+// (1 + neighbours of i), received [A, K, ...] with slot_mask [A, K] (1 where slot k has a sender).
+torch::Tensor consensus_average(const torch::Tensor& weights, const torch::Tensor& received,
+                                const torch::Tensor& slot_mask);
+
+}  // namespace covey::algos

@@ -1,0 +1,60 @@
+// TrainingAlgorithm: what the training loop (covey/train/trainer.h) drives. An algorithm owns its
+// envs' runner, its buffers and its networks; the loop owns budget, logging, evaluation,
+// checkpoints and stopping. Two families implement it: the on-policy actor-critics
+// (covey/algos/on_policy.h, collected by OnPolicyRunner) and the networked agents
+// (covey/algos/networked/networked.h), whose acting carries LSTM states, fingerprints and
+// channels of their own.
+//
+// iterate() collects one rollout and updates once, returning the statistics named by
+// stat_names(). actors() says how each spec group acts in an evaluation (fixed groups included).
+// save()/load() write every tensor (networks, optimisers, acting state) into the torch archive;
+// save_state()/load_state() the JSON the runner keeps (envs, partial returns, counters).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "covey/algos/on_policy.h"
+#include "covey/env/registry.h"
+#include "covey/eval/evaluate.h"
+#include "covey/train/runner.h"
+
+namespace covey::train {
+
+struct TrainingSetup {
+  const EnvFactory* factory = nullptr;
+  algos::LearnerSetup learner;       // spec, learning groups, model options, algorithm params
+  std::vector<GroupControl> control;  // per spec group
+  uint64_t seed = 0;
+  int threads = 1;
+};
+
+class TrainingAlgorithm {
+ public:
+  virtual ~TrainingAlgorithm() = default;
+  virtual int64_t env_steps() const = 0;
+  virtual std::map<std::string, double> iterate() = 0;
+  virtual std::vector<std::string> stat_names() const = 0;
+  virtual EpisodeStats take_episode_stats() = 0;
+  virtual std::vector<eval::GroupActor> actors() = 0;
+  // The name of the first parameter that is not finite, or "" when all are.
+  virtual std::string non_finite_parameter() = 0;
+  // policy.json's "model" entry for the i-th learning group.
+  virtual nlohmann::json model_json(size_t i) = 0;
+  virtual void save(torch::serialize::OutputArchive& archive) = 0;
+  virtual void load(torch::serialize::InputArchive& archive) = 0;
+  virtual nlohmann::json save_state() const = 0;
+  virtual void load_state(const nlohmann::json& state) = 0;
+};
+
+// The on-policy family: an OnPolicyLearner fed by an OnPolicyRunner.
+std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<algos::OnPolicyLearner> learner,
+                                                      const TrainingSetup& setup);
+
+}  // namespace covey::train
