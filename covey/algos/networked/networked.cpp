@@ -39,7 +39,7 @@ constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
 
 std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool consensus) {
   std::vector<ParamDef> p = {
-      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
+      ParamDef::real("lr", 5e-4, 0.0, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
       ParamDef::real("rmsp_alpha", 0.99, 0.0, 1.0, "RMSProp decay (deeprl_network rmsp_alpha 0.99)"),
       ParamDef::real("rmsp_epsilon", 1e-5, 1e-12, 1.0, "RMSProp epsilon (deeprl_network rmsp_epsilon 1e-5)"),
       ParamDef::real("max_grad_norm", 40.0, 0.0, 1e9, "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)"),
@@ -234,6 +234,59 @@ torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& 
   return t;
 }
 
+// Every tensor of a TeamStep, under "step/<name>".
+template <typename Archive, typename Visit>
+void visit_step(Archive& archive, TeamStep& t, Visit visit) {
+  visit(archive, "step/h0", t.h0);
+  visit(archive, "step/c0", t.c0);
+  visit(archive, "step/h_msg0", t.h_msg0);
+  visit(archive, "step/start", t.start);
+  visit(archive, "step/obs", t.obs);
+  visit(archive, "step/fp_received", t.fp_received);
+  visit(archive, "step/own_fp", t.own_fp);
+  visit(archive, "step/actions_received", t.actions_received);
+  visit(archive, "step/probs", t.probs);
+  visit(archive, "step/actions", t.actions);
+  visit(archive, "step/value", t.value);
+  visit(archive, "step/h", t.h);
+  visit(archive, "step/c", t.c);
+  visit(archive, "step/draw/noise", t.message_draw.noise);
+  visit(archive, "step/draw/arrived", t.message_draw.arrived);
+  visit(archive, "step/draw/kept", t.message_draw.kept);
+  visit(archive, "step/draw/restart", t.message_draw.restart);
+}
+
+void save_step(torch::serialize::OutputArchive& archive, TeamStep t) {
+  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { save_tensor(a, name, x); });
+  archive.write("step/messages0", torch::tensor(t.messages0 ? 1 : 0));
+  if (t.messages0) {
+    save_tensor(archive, "step/messages0/last", t.messages0->last);
+    archive.write("step/messages0/count", torch::tensor(static_cast<int64_t>(t.messages0->in_flight.size())));
+    for (size_t q = 0; q < t.messages0->in_flight.size(); ++q) {
+      archive.write("step/messages0/in_flight/" + std::to_string(q), t.messages0->in_flight[q]);
+    }
+  }
+}
+
+TeamStep load_step(torch::serialize::InputArchive& archive) {
+  TeamStep t;
+  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { x = load_tensor(a, name); });
+  torch::Tensor has, count;
+  archive.read("step/messages0", has);
+  if (has.item<int64_t>()) {
+    nn::ChannelState m;
+    m.last = load_tensor(archive, "step/messages0/last");
+    archive.read("step/messages0/count", count);
+    for (int64_t q = 0; q < count.item<int64_t>(); ++q) {
+      torch::Tensor x;
+      archive.read("step/messages0/in_flight/" + std::to_string(q), x);
+      m.in_flight.push_back(x);
+    }
+    t.messages0 = m;
+  }
+  return t;
+}
+
 class NetworkedTraining final : public train::TrainingAlgorithm {
  public:
   NetworkedTraining(NetVariant variant, const train::TrainingSetup& setup)
@@ -341,6 +394,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     state_.fingerprints->save(acting, "fingerprints");
     state_.actions->save(acting, "actions");
     if (consensus_) consensus_->save(acting, "consensus");
+    // The step acting computed ahead (its value bootstraps the last update) has drawn from the
+    // channels and torch's generator already: it is part of the state.
+    acting.write("carried", torch::tensor(carried_ ? 1 : 0));
+    if (carried_) save_step(acting, *carried_);
     archive.write("acting", acting);
   }
 
@@ -364,7 +421,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
                                                  team_->model()->options().hidden}) {
       throw InputError("checkpoint's acting state does not match num_envs and the model");
     }
-    carried_.reset();  // recomputed from the restored state: the same draws, the same actions
+    torch::Tensor carried;
+    acting.read("carried", carried);
+    carried_.reset();
+    if (carried.item<int64_t>()) carried_ = load_step(acting);
   }
 
   nlohmann::json save_state() const override {

@@ -1,0 +1,298 @@
+// The networked family: the tensor channel (the float channel's twin, differentiable, replayable),
+// the stacked LSTM, spatial discounting, the consensus step, and whole runs (every algorithm
+// trains, resumes exactly, evaluates on listed seeds; bad setups are clear errors).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "covey/algos/networked/model.h"
+#include "covey/algos/networked/networked.h"
+#include "covey/comm/channel.h"
+#include "covey/comm/topology.h"
+#include "covey/core/error.h"
+#include "covey/nn/lstm.h"
+#include "covey/nn/tensor_channel.h"
+#include "covey/train/checkpoint.h"
+#include "tests/learn/learn_test_support.h"
+
+namespace covey::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using comm::ChannelConfig;
+
+// Sends a fixed sequence through the float channel and the tensor channel with one seed: they
+// must deliver the same values, step by step.
+void expect_twins(const ChannelConfig& config) {
+  const int agents = 4, size = 3, steps = 40;
+  const auto topology = comm::chain_topology(agents, 1);
+  comm::Channel floats(config, agents, size);
+  nn::TensorChannel tensors(config, topology, 1, size, torch::kCPU);
+  floats.reset(77);
+  tensors.restart(0, 77);
+  std::vector<float> received(static_cast<size_t>(agents * topology.slots * size));
+  std::vector<uint8_t> mask(static_cast<size_t>(agents * topology.slots));
+  for (int t = 0; t < steps; ++t) {
+    auto sent = torch::arange(agents * size, torch::kFloat32).reshape({1, agents, size}) * 0.37 - 2.0 + t * 0.11;
+    floats.transmit(sent.data_ptr<float>(), topology.senders.data(), topology.slots, received.data(), mask.data());
+    auto out = tensors.transmit(sent, tensors.draw()).contiguous();
+    for (size_t e = 0; e < received.size(); ++e) {
+      ASSERT_NEAR(out.data_ptr<float>()[e], received[e], 1e-5) << "step " << t << " element " << e;
+    }
+  }
+}
+
+TEST(TensorChannel, DeliversWhatTheFloatChannelDeliversForTheSameSeed) {
+  ChannelConfig clean;
+  expect_twins(clean);
+  ChannelConfig noisy;
+  noisy.noise = ChannelConfig::Noise::kLaplace;
+  noisy.scale = 0.7;
+  noisy.clip = 1.5;
+  expect_twins(noisy);
+  ChannelConfig late;
+  late.noise = ChannelConfig::Noise::kGaussian;
+  late.scale = 0.3;
+  late.delay = 3;
+  late.drop = 0.3;
+  expect_twins(late);
+  late.drop_to_zeros = true;
+  expect_twins(late);
+}
+
+TEST(TensorChannel, GradientsFlowThroughDelayAndReplayReproducesActing) {
+  ChannelConfig config;
+  config.noise = ChannelConfig::Noise::kLaplace;
+  config.scale = 1.0;
+  config.delay = 2;
+  config.drop = 0.25;
+  const auto topology = comm::chain_topology(3, 1);
+  nn::TensorChannel acting(config, topology, 2, 4, torch::kCPU);
+  acting.restart(0, 5);
+  acting.restart(1, 6);
+  const auto start = acting.state();
+  std::vector<nn::ChannelDraw> draws;
+  std::vector<torch::Tensor> sent, seen;
+  for (int t = 0; t < 12; ++t) {
+    sent.push_back(torch::randn({2, 3, 4}).requires_grad_(true));
+    draws.push_back(acting.draw());
+    seen.push_back(acting.transmit(sent.back(), draws.back()).detach());
+  }
+  // Replaying the recorded draws from the starting state gives what acting received.
+  nn::TensorChannel replay(config, topology, 2, 4, torch::kCPU);
+  replay.set_state(start);
+  torch::Tensor last;
+  for (int t = 0; t < 12; ++t) {
+    last = replay.transmit(sent[t], draws[t]);
+    EXPECT_TRUE(torch::equal(last, seen[t])) << "step " << t;
+  }
+  // What arrives at step 11 was sent at step 9 (delay 2) where it was kept: its gradient is 1 on
+  // the sender's elements and nothing reaches the other steps' messages through a kept copy.
+  last.sum().backward();
+  auto kept = draws[11].kept;  // [B, A, K, 1]
+  ASSERT_TRUE(sent[9].grad().defined());
+  // Agent 1 receives from 0 and 2; agent 0 from 1; agent 2 from 1: agent 1's message reaches two
+  // receivers, so its gradient counts the slots that kept it.
+  const float to_agent1 = kept[0][0][0][0].item<float>() + kept[0][2][0][0].item<float>();
+  EXPECT_FLOAT_EQ(sent[9].grad()[0][1][0].item<float>(), to_agent1);
+  EXPECT_FLOAT_EQ(sent[9].grad()[0][0][2].item<float>(), kept[0][1][0][0].item<float>());
+}
+
+TEST(StackedLstm, EachCopyFollowsTheReferenceGateOrder) {
+  torch::manual_seed(3);
+  nn::StackedLstm lstm(2, 3, 4, 1.0);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : lstm->parameters()) p.uniform_(-0.5, 0.5);
+  }
+  auto x = torch::randn({2, 5, 3}), h = torch::randn({2, 5, 4}), c = torch::randn({2, 5, 4});
+  auto [h1, c1] = lstm->forward(x, h, c);
+  auto p = lstm->lstm_parameters();  // wx [2, 3, 16], wh [2, 4, 16], b [2, 1, 16]
+  for (int64_t k = 0; k < 2; ++k) {
+    auto z = x[k].matmul(p[0][k]) + h[k].matmul(p[1][k]) + p[2][k];
+    auto i = torch::sigmoid(z.slice(1, 0, 4)), f = torch::sigmoid(z.slice(1, 4, 8));
+    auto o = torch::sigmoid(z.slice(1, 8, 12)), u = torch::tanh(z.slice(1, 12, 16));
+    auto c_ref = f * c[k] + i * u;
+    EXPECT_TRUE(torch::allclose(c1[k], c_ref, 1e-5, 1e-6));
+    EXPECT_TRUE(torch::allclose(h1[k], o * torch::tanh(c_ref), 1e-5, 1e-6));
+  }
+}
+
+TEST(Networked, SpatialDiscountWeighsNeighboursByAlphaToTheirChainDistance) {
+  // Rewards of a 4-vehicle chain; alpha 0.5: vehicle 1 gets r1 + 0.5 (r0 + r2) + 0.25 r3.
+  auto r = torch::tensor({1.0f, 10.0f, 100.0f, 1000.0f}).reshape({1, 4});
+  auto discounted = torch::matmul(r, algos::spatial_discount_matrix(4, 0.5));
+  EXPECT_FLOAT_EQ(discounted[0][0].item<float>(), 1 + 5 + 25 + 125);
+  EXPECT_FLOAT_EQ(discounted[0][1].item<float>(), 10 + 0.5f * 101 + 250);
+  EXPECT_FLOAT_EQ(discounted[0][3].item<float>(), 1000 + 50 + 2.5f + 0.125f);
+  // alpha 1: everyone learns the global reward; alpha 0: its own.
+  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(4, 1.0)), torch::full({1, 4}, 1111.0f)));
+  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(4, 0.0)), r));
+}
+
+TEST(Networked, ConsensusAveragesEachAgentWithItsNeighboursAtOnce) {
+  // Chain of 3: w0 <- (w0 + w1) / 2, w1 <- (w0 + w1 + w2) / 3, w2 <- (w1 + w2) / 2, all from the
+  // weights before the step (Jacobi, the TensorFlow version's simultaneous assigns).
+  const auto topology = comm::chain_topology(3, 1);
+  nn::TensorChannel clean(ChannelConfig{}, topology, 1, 2, torch::kCPU);
+  auto w = torch::tensor({0.0f, 3.0f, 6.0f, 9.0f, 12.0f, 15.0f}).reshape({3, 2});
+  auto received = clean.transmit(w.unsqueeze(0), clean.draw())[0];
+  auto averaged = algos::consensus_average(w, received, clean.slot_mask().squeeze(-1));
+  auto expected = torch::tensor({3.0f, 6.0f, 6.0f, 9.0f, 9.0f, 12.0f}).reshape({3, 2});
+  EXPECT_TRUE(torch::allclose(averaged, expected)) << averaged;
+}
+
+const char* kPlatoon = R"(
+name = "networked"
+seed = 4
+algo = "net_ia2c"
+[env]
+name = "cacc/catchup"
+num_envs = 2
+[env.params]
+n_vehicle = 4
+train_reward = true
+comm_topology = "chain"
+[env.eval_params]
+train_reward = false
+reference_seeding = true
+[algo_params]
+hidden = 16
+fc = 16
+[train]
+total_env_steps = 1200
+log_every = 120
+eval_every = 600
+eval_episodes = 3
+eval_num_envs = 3
+eval_seeds_from = 2000
+eval_seeds_step = 10
+checkpoint_every = 600
+final_eval_episodes = 4
+torch_threads = 1
+)";
+
+std::string csv_without_timing(const std::string& path) {
+  std::stringstream in(read_text(path)), out;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream cells(line);
+    std::string cell;
+    for (int col = 0; std::getline(cells, cell, ','); ++col) {
+      if (col < 3 || col > 5) out << cell << ",";  // wall_s, eval_wall_s, steps_per_s vary
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+// Loads a checkpoint's team networks into a model of the same options.
+algos::NetworkedModel load_model(const std::string& checkpoint, const algos::NetworkedModelOptions& o) {
+  torch::serialize::InputArchive archive, model;
+  train::read_archive(checkpoint + "/learner.pt", archive);
+  archive.read("model/vehicle", model);
+  algos::NetworkedModel m(o);
+  m->load(model);
+  return m;
+}
+
+TEST(Networked, ConsensusNetAveragesExactlyTheLstmWeightsAfterItsUpdate) {
+  // With lr = 0 the update changes nothing, so after one update every LSTM weight is its
+  // neighbourhood's mean of the initial weights, and every other weight is as initialised.
+  const std::string dir = temp_dir("consensus");
+  train_toml(kPlatoon,
+             {"algo=consensusnet", "algo_params.lr=0", "algo_params.consensus_channel=clean", "train.total_env_steps=120",
+              "train.eval_every=0", "train.final_eval_episodes=0"},
+             dir);
+  algos::NetworkedModelOptions o;
+  o.variant = algos::NetVariant::kConsensus;
+  o.agents = 4;
+  o.slots = 2;
+  o.obs_size = 5 + 2 * 5 + 2;
+  o.actions = 4;
+  o.fc = 16;
+  o.hidden = 16;
+  torch::manual_seed(4);  // the trainer seeds torch with the run's seed before building the model
+  algos::NetworkedModel initial(o);
+  auto trained = load_model(train::list_checkpoints(dir).back(), o);
+  const auto topology = comm::chain_topology(4, 1);
+  nn::TensorChannel clean(ChannelConfig{}, topology, 1, 1, torch::kCPU);
+  auto before = initial->named_parameters(), after = trained->named_parameters();
+  for (const auto& p : before) {
+    const auto& a = after[p.key()];
+    if (p.key().rfind("lstm.", 0) == 0) {
+      auto flat = p.value().reshape({4, -1});
+      auto received = torch::stack({torch::stack({flat[1], torch::zeros_like(flat[0])}),
+                                    torch::stack({flat[0], flat[2]}), torch::stack({flat[1], flat[3]}),
+                                    torch::stack({flat[2], torch::zeros_like(flat[0])})});
+      auto expected = algos::consensus_average(flat, received, clean.slot_mask().squeeze(-1));
+      EXPECT_TRUE(torch::allclose(a.reshape({4, -1}), expected, 1e-5, 1e-6)) << p.key();
+      if (p.key() != "lstm.bias") {
+        EXPECT_FALSE(torch::allclose(a, p.value())) << p.key() << " was not averaged";
+      }
+    } else {
+      EXPECT_TRUE(torch::equal(a, p.value())) << p.key() << " changed";
+    }
+  }
+  fs::remove_all(dir);
+}
+
+class NetworkedResume : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+TEST_P(NetworkedResume, EveryAlgorithmTrainsAndAResumedRunWritesTheSameRows) {
+  const std::string whole = temp_dir("net_whole"), parts = temp_dir("net_parts");
+  auto first_half = GetParam();
+  first_half.push_back("train.total_env_steps=600");
+  auto a = train_toml(kPlatoon, GetParam(), whole);
+  train_toml(kPlatoon, first_half, parts);
+  train::TrainOptions options;
+  options.run_dir = parts;
+  options.resume = true;
+  auto b = train::train(train::load_resume_config(parts, {"train.total_env_steps=1200"}), options);
+  EXPECT_EQ(csv_without_timing(whole + "/metrics.csv"), csv_without_timing(parts + "/metrics.csv"));
+  // The final evaluation ran the listed reference seeds with the evaluation reward.
+  EXPECT_EQ(a.final_eval["episode_seeds"], (nlohmann::json{2000, 2010, 2020, 2030}));
+  EXPECT_EQ(a.final_eval["metrics"]["r_bar"], b.final_eval["metrics"]["r_bar"]);
+  EXPECT_TRUE(std::isfinite(a.final_eval["metrics"]["r_bar"]["mean"].get<double>()));
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
+
+// Every algorithm, over a noisy, delayed, lossy channel (whose state the checkpoint carries).
+const std::vector<std::string> kRough = {"env.params.comm_noise=laplace", "env.params.comm_noise_scale=0.5",
+                                         "env.params.comm_delay=2", "env.params.comm_drop=0.2"};
+std::vector<std::string> with(std::vector<std::string> v, const std::string& algo) {
+  v.push_back("algo=" + algo);
+  return v;
+}
+INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
+                         ::testing::Values(with(kRough, "net_ia2c"), with(kRough, "net_ia2c_fp"),
+                                           with(kRough, "consensusnet"), with(kRough, "neurcomm"),
+                                           with(kRough, "commnet"), with(kRough, "dial"),
+                                           std::vector<std::string>{"algo=consensusnet", "env.params.comm_topology=none"},
+                                           std::vector<std::string>{"algo=dial", "env.params.comm_topology=all"}));
+
+TEST(Networked, SetupsThatDoNotFitAreInputErrorsNamingTheProblem) {
+  auto message = [](const std::vector<std::string>& overrides) {
+    try {
+      train_toml(kPlatoon, overrides);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  try {
+    train_toml("algo = \"dial\"\n[env]\nname = \"mpe/simple_tag\"\n[train]\ntotal_env_steps = 100\n");
+    ADD_FAILURE() << "simple_tag's two groups were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("one learning group"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(message({"env.params.comm_topology=range"}).find("comm_topology"), std::string::npos);
+  EXPECT_NE(message({"env.eval_params.n_vehicle=8"}).find("eval_params"), std::string::npos);
+  EXPECT_NE(message({"algo_params.spatial_discount=1.5"}).find("spatial_discount"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace covey::testing
