@@ -7,6 +7,7 @@
 // ones) or an unknown or out-of-range parameter (listing the valid ones).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,9 @@ EnvFactory make_factory(const EnvOptions& options);
 
 // For --seed options: seeds are integers in [0, 2^64); CLI11 alone would wrap "-1" around.
 CLI::Validator non_negative_seed();
+
+// "2000:2500:10" (first, end exclusive, step, as Python's range) or "3,7,11": the reset seed of
+// each episode in turn.
+std::vector<uint64_t> parse_episode_seeds(const std::string& text);
 
 }  // namespace covey::cli

@@ -1,8 +1,11 @@
-// `covey rollout --env X --episodes N [--seed S] [--param k=v ...] [--json]`: a uniform random
-// policy on one env, reporting mean episode return per group and the mean of each episode metric.
+// `covey rollout --env X --episodes N [--seed S] [--param k=v ...] [--action K]
+// [--episode-seeds LIST] [--json]`: a uniform random policy (or, with --action K, every agent of
+// every Discrete group always taking action K) on one env, reporting mean episode return per
+// group and the mean of each episode metric.
 //
 // Episode e starts with reset(derive_seed(S, 0, e)), the seed VectorEnv gives env 0's e-th episode,
-// so a rollout and env 0 of a batch see the same starts. The policy draws from its own stream
+// so a rollout and env 0 of a batch see the same starts; with --episode-seeds, episode e resets
+// with the e-th listed seed itself (a reference's evaluation seeds, as covey eval takes them). The policy draws from its own stream
 // (derive_seed(S, kPolicyStream)): Discrete uniformly over the legal actions, Box uniformly inside
 // its bounds. A group's episode return is the sum over steps of the mean reward over its agents.
 #include <cmath>
@@ -28,6 +31,8 @@ struct RolloutOptions {
   EnvOptions env;
   int64_t episodes = 10;
   uint64_t seed = 0;
+  int64_t action = -1;  // >= 0: the constant action
+  std::string episode_seeds;
   bool json = false;
 };
 
@@ -46,7 +51,17 @@ MeanStd mean_std(const std::vector<double>& xs) {
 
 class RandomPolicy {
  public:
-  RandomPolicy(const EnvSpec& spec, uint64_t seed) : spec_(spec), random_(seed), actions_(spec) {}
+  RandomPolicy(const EnvSpec& spec, uint64_t seed, int64_t constant)
+      : spec_(spec), random_(seed), constant_(constant), actions_(spec) {
+    for (const auto& group : spec.groups) {
+      if (constant < 0) continue;
+      if (!group.action_space.is_discrete() || constant >= group.action_space.n()) {
+        throw InputError("--action " + std::to_string(constant) + ": group " + group.name + "'s actions are " +
+                         group.action_space.to_string() + " (a constant action needs Discrete groups with more than " +
+                         std::to_string(constant) + " actions)");
+      }
+    }
+  }
 
   const ActionSlot& act(const OutputSlot& out) {
     for (size_t g = 0; g < spec_.groups.size(); ++g) {
@@ -54,7 +69,10 @@ class RandomPolicy {
       if (group.action_space.is_discrete()) {
         const int64_t n = group.action_space.n();
         const uint8_t* mask = out.groups[g].action_mask;
-        for (int64_t i = 0; i < group.num_agents(); ++i) actions_.discrete[g][i] = draw_discrete(n, mask ? mask + i * n : nullptr);
+        for (int64_t i = 0; i < group.num_agents(); ++i) {
+          actions_.discrete[g][i] = constant_ >= 0 ? static_cast<int32_t>(constant_)
+                                                   : draw_discrete(n, mask ? mask + i * n : nullptr);
+        }
       } else {
         const auto& low = group.action_space.low();
         const auto& high = group.action_space.high();
@@ -84,6 +102,7 @@ class RandomPolicy {
 
   const EnvSpec& spec_;
   FastRandom random_;
+  int64_t constant_;
   EnvActions actions_;
 };
 
@@ -93,13 +112,16 @@ void run(const RolloutOptions& options) {
   const std::unique_ptr<Env> env = factory.make();
   const EnvSpec& spec = env->spec();
   EnvOutputs outputs(spec);
-  RandomPolicy policy(spec, derive_seed(options.seed, kPolicyStream));
+  RandomPolicy policy(spec, derive_seed(options.seed, kPolicyStream), options.action);
+  const std::vector<uint64_t> listed = options.episode_seeds.empty() ? std::vector<uint64_t>{}
+                                                                     : parse_episode_seeds(options.episode_seeds);
+  const int64_t episodes = listed.empty() ? options.episodes : static_cast<int64_t>(listed.size());
 
   std::vector<std::vector<double>> returns(spec.groups.size());  // [group][episode]
   std::vector<std::vector<double>> metrics(spec.metrics.size());  // [metric][episode]
   std::vector<double> lengths;
-  for (int64_t e = 0; e < options.episodes; ++e) {
-    env->reset(derive_seed(options.seed, 0, static_cast<uint64_t>(e)), outputs.slot);
+  for (int64_t e = 0; e < episodes; ++e) {
+    env->reset(listed.empty() ? derive_seed(options.seed, 0, static_cast<uint64_t>(e)) : listed[e], outputs.slot);
     std::vector<double> episode_return(spec.groups.size(), 0.0);
     int64_t steps = 0;
     do {
@@ -124,7 +146,8 @@ void run(const RolloutOptions& options) {
   if (options.json) {
     nlohmann::ordered_json out = {{"env", spec.name},
                           {"params", factory.params().describe()},
-                          {"episodes", options.episodes},
+                          {"policy", options.action >= 0 ? "action " + std::to_string(options.action) : "random"},
+                          {"episodes", episodes},
                           {"seed", options.seed},
                           {"mean_episode_length", length.mean}};
     for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -139,8 +162,9 @@ void run(const RolloutOptions& options) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%s (%s), random policy, %lld episodes, seed %llu, mean length %.1f steps\n", spec.name.c_str(),
-              factory.params().describe().c_str(), static_cast<long long>(options.episodes),
+  const std::string policy_name = options.action >= 0 ? "constant action " + std::to_string(options.action) : "random policy";
+  std::printf("%s (%s), %s, %lld episodes, seed %llu, mean length %.1f steps\n", spec.name.c_str(),
+              factory.params().describe().c_str(), policy_name.c_str(), static_cast<long long>(episodes),
               static_cast<unsigned long long>(options.seed), length.mean);
   std::printf("episode return per group (sum over steps of the group's mean agent reward), mean +- std:\n");
   for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -169,6 +193,12 @@ void add_rollout_command(CLI::App& app) {
   command->add_option("--seed", options->seed, "root seed: episode e resets with derive_seed(seed, 0, e)")
       ->check(non_negative_seed())
       ->capture_default_str();
+  command->add_option("--action", options->action,
+                      "every agent always takes this Discrete action (a constant policy) instead of random ones")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--episode-seeds", options->episode_seeds,
+                      "reset episode e with the e-th seed itself: FIRST:END:STEP (END exclusive) or a comma list; "
+                      "replaces --episodes");
   command->add_flag("--json", options->json, "print JSON instead of text");
   command->callback([options] { run(*options); });
 }

@@ -63,6 +63,22 @@ void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stocha
   }
 }
 
+// Adds the actions about to be taken in envs whose episode is one of the first `episodes`.
+void count_actions(VectorEnv& env, int64_t episodes, std::vector<std::vector<int64_t>>& counts) {
+  for (size_t g = 0; g < counts.size(); ++g) {
+    if (counts[g].empty()) continue;
+    const int64_t agents = env.spec().groups[g].num_agents();
+    const int32_t* actions = env.discrete_actions(static_cast<int>(g));
+    const auto& active = env.group(static_cast<int>(g)).active;
+    for (int64_t k = 0; k < env.num_envs(); ++k) {
+      if (env.episode_number(k) >= episodes) continue;
+      for (int64_t i = 0; i < agents; ++i) {
+        if (active[k * agents + i]) ++counts[g][actions[k * agents + i]];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs_in, std::vector<FastRandom>& rngs) {
@@ -118,6 +134,10 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
   for (const auto& actor : actors) {
     if (actor.stateful) actor.stateful->start(env, options.seed);
   }
+  result.action_counts.resize(spec.groups.size());
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    if (spec.groups[g].action_space.is_discrete()) result.action_counts[g].assign(spec.groups[g].action_space.n(), 0);
+  }
   int64_t finished = 0;
   while (finished < options.episodes) {
     for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -131,6 +151,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
         train::act_fixed(env, static_cast<int>(g), actor.fixed, rngs.data(), rngs.size());
       }
     }
+    count_actions(env, options.episodes, result.action_counts);
     env.step();
     returns.add_step(env);
     for (const auto& actor : actors) {
@@ -174,6 +195,16 @@ nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result
   for (size_t m = 0; m < spec.metrics.size(); ++m) {
     const Summary s = summarize(result.metrics[m]);
     out["metrics"][spec.metrics[m].name] = {{"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci95_low, s.ci95_high}}};
+  }
+  out["action_histogram"] = nlohmann::ordered_json::object();
+  for (size_t g = 0; g < spec.groups.size() && g < result.action_counts.size(); ++g) {
+    const auto& counts = result.action_counts[g];
+    if (counts.empty()) continue;
+    int64_t total = 0;
+    for (int64_t c : counts) total += c;
+    std::vector<double> fractions;
+    for (int64_t c : counts) fractions.push_back(total ? static_cast<double>(c) / static_cast<double>(total) : 0.0);
+    out["action_histogram"][spec.groups[g].name] = fractions;
   }
   out["return_definition"] = kReturnDefinition;
   return out;

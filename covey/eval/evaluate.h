@@ -72,6 +72,9 @@ struct EvalResult {
   int64_t episodes = 0;
   std::vector<std::vector<double>> group_returns;  // [group][episode]
   std::vector<std::vector<double>> metrics;        // [metric][episode]
+  // Discrete groups: how often each action was taken, over every active agent-step of the counted
+  // episodes, [group][action] (empty for a Box group).
+  std::vector<std::vector<int64_t>> action_counts;
 };
 
 EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options);
@@ -79,7 +82,8 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
 extern const char* const kReturnDefinition;
 
 // {"env", "episodes", "seed", "stochastic", ["episode_seeds",] "groups": {g: {return_mean, return_std, return_ci95}},
-//  "metrics": {m: {mean, std, ci95}}, "return_definition"}
+//  "metrics": {m: {mean, std, ci95}}, "action_histogram": {g: [fraction of each action]} (Discrete
+//  groups), "return_definition"}
 nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result, const EvalOptions& options);
 
 }  // namespace covey::eval

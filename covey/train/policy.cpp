@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "covey/algos/networked/networked.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/train/checkpoint.h"
@@ -28,7 +29,17 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
     const std::string gw = where + ".groups." + group.name;
     group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
-    if (group.policy == "learn") {
+    if (group.policy == "learn" && algos::is_networked_model(json_field(g, "model", gw))) {
+      torch::serialize::InputArchive model_archive;
+      try {
+        archive.read("model/" + group.name, model_archive);
+        group.stateful = algos::load_networked_policy(json_field(g, "model", gw), model_archive,
+                                                      EnvFactory(p.env_name_, p.env_params_), device, gw + ".model");
+      } catch (const c10::Error& e) {
+        throw InputError(p.checkpoint_ + "/learner.pt: no usable network for group '" + group.name +
+                         "': " + e.what_without_backtrace());
+      }
+    } else if (group.policy == "learn") {
       group.model = nn::GroupActorCritic(nn::options_from_json(json_field(g, "model", gw), gw + ".model"));
       torch::serialize::InputArchive model_archive;
       try {
@@ -50,6 +61,10 @@ Policy Policy::load(const std::string& path, torch::Device device) {
 
 const Policy::Group& Policy::learned_group(size_t g) const {
   if (g >= groups_.size()) throw InputError("policy has no group " + std::to_string(g));
+  if (groups_[g].stateful) {
+    throw InputError("group '" + groups_[g].name + "' is a networked team: it acts in evaluations (covey eval), "
+                     "carrying its LSTM states and channels, not through act()");
+  }
   if (!groups_[g].model) {
     throw InputError("group '" + groups_[g].name + "' did not learn (policy " + groups_[g].policy + "): it has no network");
   }
@@ -134,7 +149,8 @@ std::vector<eval::GroupActor> Policy::actors() const {
   for (const auto& g : groups_) {
     eval::GroupActor a;
     a.model = g.model;
-    if (!g.model) a.fixed = parse_fixed_policy(g.policy);
+    a.stateful = g.stateful;
+    if (!g.model && !g.stateful) a.fixed = parse_fixed_policy(g.policy);
     out.push_back(a);
   }
   return out;

@@ -11,7 +11,8 @@
 // have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
 // A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
-// recurrent policy.
+// recurrent policy. A networked team (covey/algos/networked) carries LSTM states, fingerprints
+// and channels: it acts through actors() (covey eval), and act() on it throws.
 #pragma once
 
 #include <cstdint>
@@ -37,7 +38,7 @@ class Policy {
   int64_t env_steps() const { return env_steps_; }
   size_t num_groups() const { return groups_.size(); }
   const std::string& group_name(size_t g) const { return groups_[g].name; }
-  bool learned(size_t g) const { return static_cast<bool>(groups_[g].model); }
+  bool learned(size_t g) const { return groups_[g].model || groups_[g].stateful; }
 
   std::vector<int64_t> act_discrete(size_t group, std::span<const float> obs,
                                     std::span<const uint8_t> action_mask = {}) const;
@@ -45,7 +46,7 @@ class Policy {
   // obs [M, agents, obs_size] -> int64 [M, agents] or float [M, agents, d] (clipped to the Box).
   torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {},
                     torch::Tensor* hidden = nullptr) const;
-  bool recurrent(size_t group) const { return learned(group) && groups_[group].model->recurrent(); }
+  bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }
   torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
 
   // How each group acts in an evaluation (covey eval).
@@ -56,6 +57,7 @@ class Policy {
     std::string name;
     std::string policy;  // learn | random | noop
     nn::GroupActorCritic model{nullptr};
+    std::shared_ptr<eval::StatefulPolicy> stateful;  // a networked team (acts in evaluations only)
   };
   const Group& learned_group(size_t g) const;
   // One env's observations of a group as a [1, agents, obs_size] view; InputError on a wrong size.

@@ -362,5 +362,23 @@ TEST_F(CliTest, RolloutPrintsReturnsPerGroupAndMetricsReproducibly) {
             j.out);
 }
 
+TEST_F(CliTest, RolloutTakesAConstantActionOnListedSeeds) {
+  // The best constant action (alpha = beta = 0.5 for every vehicle) on the reference's 50
+  // evaluation seeds: R_bar -78.24, no collision (deeprl_network's env gives -78.2).
+  const Result r = covey("rollout --env cacc/catchup --param reference_seeding=true --action 3 "
+                         "--episode-seeds 2000:2500:10 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json.at("episodes"), 50);
+  EXPECT_EQ(json.at("policy"), "action 3");
+  EXPECT_NEAR(json.at("metrics").at("r_bar").at("mean").get<double>(), -78.24, 0.01);
+  EXPECT_EQ(json.at("metrics").at("collision").at("mean").get<double>(), 0.0);
+  const Result bad = covey("rollout --env cacc/catchup --action 4");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--action 4"), std::string::npos) << bad.err;
+  EXPECT_EQ(covey("rollout --env mpe/simple_spread --param continuous_actions=true --action 0").code, 2);
+  EXPECT_EQ(covey("rollout --env cacc/catchup --episode-seeds 5:2:1").code, 2);
+}
+
 }  // namespace
 }  // namespace covey::testing

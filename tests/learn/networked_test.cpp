@@ -15,6 +15,7 @@
 #include "covey/nn/lstm.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/train/checkpoint.h"
+#include "covey/train/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -273,6 +274,29 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
                                            with(kRough, "commnet"), with(kRough, "dial"),
                                            std::vector<std::string>{"algo=consensusnet", "env.params.comm_topology=none"},
                                            std::vector<std::string>{"algo=dial", "env.params.comm_topology=all"}));
+
+TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
+  const std::string dir = temp_dir("net_policy");
+  auto summary = train_toml(kPlatoon, {"algo=neurcomm", "train.eval_every=0"}, dir);
+  const auto policy = train::Policy::load(dir);
+  ASSERT_TRUE(policy.learned(0));
+  EXPECT_THROW(policy.act(0, torch::zeros({1, 4, 17})), InputError);
+  std::map<std::string, std::string> params = policy.env_params();
+  params["train_reward"] = "false";
+  params["reference_seeding"] = "true";
+  eval::EvalOptions o;
+  o.episodes = 4;
+  o.num_envs = 3;  // as the trainer: with another count, batched-product rounding can flip a rare argmax
+  o.episode_seeds = {2000, 2010, 2020, 2030};
+  const EnvFactory factory(policy.env_name(), params);
+  auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+  EXPECT_EQ(report["metrics"]["r_bar"], summary.final_eval["metrics"]["r_bar"]);
+  double total = 0;
+  for (double f : report["action_histogram"]["vehicle"]) total += f;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_EQ(report["action_histogram"], summary.final_eval["action_histogram"]);
+  fs::remove_all(dir);
+}
 
 TEST(Networked, SetupsThatDoNotFitAreInputErrorsNamingTheProblem) {
   auto message = [](const std::vector<std::string>& overrides) {

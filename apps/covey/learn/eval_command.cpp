@@ -43,38 +43,6 @@ struct EvalCommandOptions {
   std::vector<std::string> params;  // KEY=VALUE env parameters overriding the trained run's
 };
 
-// "2000:2500:10" (first, end exclusive, step, as Python's range) or "3,7,11": the reset seed of
-// each episode in turn.
-std::vector<uint64_t> parse_episode_seeds(const std::string& text) {
-  auto number = [&](const std::string& word) -> uint64_t {
-    if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos || word.size() > 19) {
-      throw InputError("--episode-seeds '" + text + "': '" + word + "' is not a seed (a non-negative integer)");
-    }
-    return std::stoull(word);
-  };
-  std::vector<uint64_t> seeds;
-  if (text.find(':') != std::string::npos) {
-    std::vector<std::string> parts;
-    size_t start = 0;
-    for (size_t colon; (colon = text.find(':', start)) != std::string::npos; start = colon + 1) {
-      parts.push_back(text.substr(start, colon - start));
-    }
-    parts.push_back(text.substr(start));
-    if (parts.size() != 3) throw InputError("--episode-seeds '" + text + "' must be FIRST:END:STEP or a comma list");
-    const uint64_t first = number(parts[0]), end = number(parts[1]), step = number(parts[2]);
-    if (step == 0 || end <= first || (end - first) / step > 1'000'000) {
-      throw InputError("--episode-seeds '" + text + "' must have END > FIRST, STEP > 0 and at most 1,000,000 seeds");
-    }
-    for (uint64_t s = first; s < end; s += step) seeds.push_back(s);
-  } else {
-    size_t start = 0;
-    for (size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1) {
-      seeds.push_back(number(text.substr(start, comma - start)));
-    }
-    seeds.push_back(number(text.substr(start)));
-  }
-  return seeds;
-}
 
 nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key, const char* std_key,
                                     const char* ci_key) {

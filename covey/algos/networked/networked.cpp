@@ -8,6 +8,7 @@
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/train/acting.h"
 
@@ -47,9 +48,20 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
       ParamDef::real("entropy_coef", 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)"),
       ParamDef::real("value_coef", 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)"),
       ParamDef::integer("rollout_steps", 60, 1, 100000, "steps per env between updates (deeprl_network batch_size 60)"),
+      ParamDef::real("gae_lambda", 1.0, 0.0, 1.0,
+                     "GAE lambda of the advantages; 1 = the reference's bootstrapped n-step returns (a covey "
+                     "departure when lower: less variance)"),
+      ParamDef::choice("terminal_value", "zero", {"zero", "last_reward"},
+                       "the value after a termination: zero (the reference), or the last reward repeated forever, "
+                       "r / (1 - gamma) (a covey departure: CACC's collision then costs more than driving on)"),
+      ParamDef::boolean("normalize_advantages", false,
+                        "standardise each update's advantages (a covey departure; the reference does not)"),
       ParamDef::real("reward_norm", reward_norm, 1e-9, 1e12,
                      "rewards are divided by this (deeprl_network reward_norm: 800 for ia2c/ia2c_fp/ia2c_cu, "
                      "5000 for ma2c_nc/cnet/dial)"),
+      ParamDef::choice("reward_scale", "fixed", {"fixed", "running"},
+                       "fixed: rewards / reward_norm (the reference); running: the spatially discounted rewards / "
+                       "the running std of their discounted return per env and agent (a covey departure)"),
       ParamDef::real("spatial_discount", alpha, 0.0, 1.0,
                      "alpha of the spatially discounted reward; 1 = every agent learns the global reward "
                      "(deeprl_network coop_gamma: -1, i.e. global, on catch-up; slow-down ia2c 0.8, ia2c_fp 0.9, "
@@ -325,6 +337,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
                                  .alpha(params_.get_double("rmsp_alpha"))
                                  .eps(params_.get_double("rmsp_epsilon")));
     discount_ = spatial_discount_matrix(agents, params_.get_double("spatial_discount")).to(setup_.device);
+    if (params_.get_choice("reward_scale") == "running") {
+      scaler_ = nn::ReturnScaler(std::vector<int64_t>{env_.num_envs(), agents}, params_.get_double("gamma"));
+      scaler_->to(setup_.device);
+    }
     state_ = team_->initial_state(env_.num_envs());
     for (int64_t k = 0; k < env_.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(k));
     replay_ = std::make_unique<nn::TensorChannel>(channel, topology, env_.num_envs(), model->message_size(), setup_.device);
@@ -394,6 +410,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     state_.fingerprints->save(acting, "fingerprints");
     state_.actions->save(acting, "actions");
     if (consensus_) consensus_->save(acting, "consensus");
+    if (scaler_) {
+      torch::serialize::OutputArchive scaler;
+      scaler_->save(scaler);
+      archive.write("reward_scaler", scaler);
+    }
     // The step acting computed ahead (its value bootstraps the last update) has drawn from the
     // channels and torch's generator already: it is part of the state.
     acting.write("carried", torch::tensor(carried_ ? 1 : 0));
@@ -417,6 +438,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     state_.fingerprints->load(acting, "fingerprints");
     state_.actions->load(acting, "actions");
     if (consensus_) consensus_->load(acting, "consensus");
+    if (scaler_) {
+      torch::serialize::InputArchive scaler;
+      archive.read("reward_scaler", scaler);
+      scaler_->load(scaler);
+    }
     if (state_.h.sizes() != std::vector<int64_t>{env_.num_envs(), team_->model()->options().agents,
                                                  team_->model()->options().hidden}) {
       throw InputError("checkpoint's acting state does not match num_envs and the model");
@@ -457,8 +483,9 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
  private:
   struct Step {
     TeamStep team;
-    torch::Tensor rewards;  // [B, A]
-    torch::Tensor ended;    // [B] float
+    torch::Tensor rewards;     // [B, A]
+    torch::Tensor ended;       // [B] float
+    torch::Tensor terminated;  // [B, A] float
   };
 
   std::string group() const { return setup_.spec.groups[0].name; }
@@ -481,6 +508,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
       s.rewards = train::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
       auto ended = train::episode_ended_tensor(env_);
       s.ended = ended.to(torch::kFloat32).to(setup_.device);
+      s.terminated = train::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
       record_episodes();
       team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
       rollout_.push_back(std::move(s));
@@ -522,22 +550,42 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     auto logit = torch::stack(logits);  // [T, B, A, n]
     auto value = torch::stack(values);  // [T, B, A]
 
-    torch::Tensor returns;
+    torch::Tensor returns, advantages;
     {
       torch::NoGradGuard no_grad;
-      std::vector<torch::Tensor> r, ended;
+      std::vector<torch::Tensor> r, ended, terminated;
       for (const Step& s : rollout_) {
         r.push_back(s.rewards);
         ended.push_back(s.ended);
+        terminated.push_back(s.terminated);
       }
-      auto rewards = torch::matmul(torch::stack(r), discount_) / params_.get_double("reward_norm");
+      auto rewards = torch::matmul(torch::stack(r), discount_);
       auto done = torch::stack(ended).unsqueeze(-1);  // [T, B, 1]
-      returns = torch::empty_like(rewards);
-      auto next = carried_->value;
-      const double gamma = params_.get_double("gamma");
+      if (scaler_) {
+        for (int64_t t = 0; t < steps; ++t) rewards[t].copy_(scaler_->scale(rewards[t], done[t].expand_as(rewards[t])));
+      } else {
+        rewards = rewards / params_.get_double("reward_norm");
+      }
+      auto v = value.detach();
+      const double gamma = params_.get_double("gamma"), lambda = params_.get_double("gae_lambda");
+      // What follows a termination: nothing, or the last reward for ever.
+      auto after_end = params_.get_choice("terminal_value") == "last_reward" && gamma < 1
+                           ? torch::stack(terminated) * rewards * (gamma / (1.0 - gamma))
+                           : torch::zeros_like(rewards);
+      // lambda = 1: A_t = R_t - V_t with R_t = r_t + gamma R_{t+1} (1 - done_t), R_T = V(s_T).
+      advantages = torch::empty_like(rewards);
+      auto next_value = carried_->value;
+      auto next_advantage = torch::zeros_like(next_value);
       for (int64_t t = steps - 1; t >= 0; --t) {
-        next = rewards[t] + gamma * next * (1.0 - done[t]);
-        returns[t].copy_(next);
+        const auto continues = 1.0 - done[t];
+        const auto delta = rewards[t] + after_end[t] + gamma * next_value * continues - v[t];
+        next_advantage = delta + gamma * lambda * continues * next_advantage;
+        advantages[t].copy_(next_advantage);
+        next_value = v[t];
+      }
+      returns = advantages + v;
+      if (params_.get_bool("normalize_advantages")) {
+        advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
       }
     }
     std::vector<torch::Tensor> acts;
@@ -546,7 +594,6 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     auto log_probs = torch::log_softmax(logit, -1);
     auto chosen = log_probs.gather(-1, actions).squeeze(-1);
     auto entropy = -(log_probs.exp() * log_probs).sum(-1);
-    auto advantages = (returns - value).detach();
     // Means over time and envs, per agent; the team's loss sums the agents'.
     const std::vector<int64_t> time_and_envs = {0, 1};
     auto policy_loss = -(chosen * advantages).mean(time_and_envs);
@@ -623,6 +670,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   std::optional<TeamStep> carried_;
   std::vector<Step> rollout_;
   std::unique_ptr<nn::TensorChannel> replay_, consensus_;
+  nn::ReturnScaler scaler_{nullptr};
 };
 
 AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
@@ -634,6 +682,36 @@ AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) 
 }
 
 }  // namespace
+
+bool is_networked_model(const nlohmann::json& model) { return model.is_object() && model.contains("networked"); }
+
+std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json& model,
+                                                            torch::serialize::InputArchive& archive,
+                                                            const EnvFactory& factory, torch::Device device,
+                                                            const std::string& where) {
+  auto integer = [&](const char* key) { return json_integer(json_field(model, key, where), where + "." + key); };
+  NetworkedModelOptions o;
+  o.variant = parse_net_variant(json_string(json_field(model, "networked", where), where + ".networked"));
+  o.agents = integer("agents");
+  o.slots = integer("slots");
+  o.obs_size = integer("obs_size");
+  o.actions = integer("actions");
+  o.fc = integer("fc");
+  o.hidden = integer("hidden");
+  const EnvSpec& spec = factory.spec();
+  if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {
+    throw InputError(where + ": the team (" + std::to_string(o.agents) + " agents observing " +
+                     std::to_string(o.obs_size) + " values) does not fit env " + spec.name);
+  }
+  comm::Topology topology = make_topology(factory.params(), static_cast<int>(o.agents));
+  if (topology.slots != o.slots) throw InputError(where + ": the env's graph has " + std::to_string(topology.slots) +
+                                                  " neighbour slots, the team " + std::to_string(o.slots));
+  NetworkedModel net(o);
+  net->load(archive);
+  net->to(device);
+  const comm::ChannelConfig channel = comm::channel_config(factory.params());
+  return std::make_shared<NetworkedEvalPolicy>(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
+}
 
 std::vector<AlgorithmEntry> networked_algorithms() {
   return {

@@ -36,6 +36,16 @@ namespace covey::algos {
 
 std::vector<AlgorithmEntry> networked_algorithms();
 
+// Checkpoints: whether a policy.json "model" entry is a networked team's, and the team it
+// describes, its networks read from `archive` (the checkpoint's "model/<group>"), acting on envs
+// made by `factory` (whose comm_* parameters give the graph and the channel). InputError naming
+// `where` for a bad entry.
+bool is_networked_model(const nlohmann::json& model);
+std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json& model,
+                                                            torch::serialize::InputArchive& archive,
+                                                            const EnvFactory& factory, torch::Device device,
+                                                            const std::string& where);
+
 // The spatial discount matrix W [A, A] with W[j, i] = alpha^|i - j| (alpha 1: the global
 // reward for everyone); r~ = r W.
 torch::Tensor spatial_discount_matrix(int64_t agents, double alpha);

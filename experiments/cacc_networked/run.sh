@@ -1,0 +1,72 @@
+#!/bin/bash
+# The networked-control study: every row of grid.txt, 3 seeds, 500k env-steps per run, evaluated
+# greedily on the reference's 50 seeds; then table.md, table.csv and curves.csv in OUT.
+#
+#   experiments/cacc_networked/run.sh [OUT]          (default OUT: runs/cacc_networked)
+#   ROWS='slowdown-4-*' experiments/cacc_networked/run.sh     only rows matching a glob
+#   JOBS=2 SEEDS="0 1 2" STEPS=500000 COVEY=build/covey   the defaults
+#
+# Resumable: a finished run (eval.json present) is skipped, an interrupted one resumes from its
+# newest checkpoint, so the grid can run in parts (by ROWS, or by stopping and starting again).
+# The table is rebuilt from whatever runs have finished.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+out=${1:-runs/cacc_networked}
+covey=${COVEY:-$root/build/covey}
+jobs=${JOBS:-2}
+seeds=${SEEDS:-0 1 2}
+steps=${STEPS:-500000}
+rows=${ROWS:-*}
+mkdir -p "$out/runs"
+[ -x "$covey" ] || { echo "run.sh: $covey not built (make build)" >&2; exit 2; }
+
+jobs_file=$(mktemp)
+trap 'rm -f "$jobs_file"' EXIT
+while IFS='|' read -r id scenario vehicles algo params; do
+  id=$(echo "$id" | xargs); [ -z "$id" ] || [[ "$id" == \#* ]] && continue
+  # shellcheck disable=SC2053
+  [[ "$id" == $rows ]] || continue
+  scenario=$(echo "$scenario" | xargs); vehicles=$(echo "$vehicles" | xargs); algo=$(echo "$algo" | xargs)
+  sets="--set env.params.n_vehicle=$vehicles --set train.total_env_steps=$steps --set train.checkpoint_every=96000"
+  for p in $params; do sets="$sets --set env.params.$p"; done
+  if [ "$algo" = consensusnet ]; then sets="$sets --set algo_params.consensus_channel=clean"; fi
+  sets="$sets --set algo_params.critic_channel=clean"
+  for s in $seeds; do
+    echo "$id|$root/configs/${algo}_${scenario}.toml|$s|$sets" >> "$jobs_file"
+  done
+done < "$here/grid.txt"
+
+run_one() {
+  IFS='|' read -r id config seed sets <<< "$1"
+  dir="$out/runs/$id-s$seed"
+  if [ -f "$dir/eval.json" ]; then return 0; fi
+  if [ -f "$dir/config.toml" ]; then
+    "$covey" train --resume "$dir" > "$dir.log" 2>&1 || { echo "run.sh: $id seed $seed failed (see $dir.log)" >&2; return 1; }
+  else
+    # shellcheck disable=SC2086
+    "$covey" train "$config" --set seed="$seed" $sets --run-dir "$dir" > "$dir.log" 2>&1 ||
+      { echo "run.sh: $id seed $seed failed (see $dir.log)" >&2; return 1; }
+  fi
+  echo "done: $id seed $seed"
+}
+export -f run_one
+export out covey
+status=0
+xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} < "$jobs_file" || status=$?
+
+# Baselines: the random policy and the best constant action on the same 50 seeds.
+for scenario in catchup slowdown; do
+  for vehicles in 4 8; do
+    for policy in random 3; do
+      f="$out/baseline-$scenario-$vehicles-$policy.json"
+      [ -f "$f" ] && continue
+      action=(); [ "$policy" = random ] || action=(--action "$policy")
+      "$covey" rollout --env "cacc/$scenario" --param n_vehicle="$vehicles" --param reference_seeding=true \
+        --episode-seeds 2000:2500:10 "${action[@]}" --json > "$f.partial" && mv "$f.partial" "$f"
+    done
+  done
+done
+python3 "$here/table.py" "$here/grid.txt" "$out"
+echo "results: $out/table.md, $out/table.csv, $out/curves.csv"
+exit $status
