@@ -64,7 +64,8 @@ bench: build
 
 # Learning thresholds (minutes, not part of `make test`); resumes where an earlier call stopped.
 check-learning: build
-	@./scripts/check_learning.sh $(BUILD)
+	@status=0; ./scripts/check_learning.sh $(BUILD) || status=1; \
+	  ./scripts/check_learning_cacc.sh $(BUILD) || status=1; exit $$status
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD) $(SAN_TORCH_BUILD)

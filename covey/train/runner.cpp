@@ -11,9 +11,54 @@ OnPolicyRunner::OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int 
       control_(std::move(control)),
       device_(device),
       fixed_rng_(derive_seed(seed, 0x6669786564ULL)),  // "fixed"
-      returns_(env_) {
-  stats_.return_sum.assign(env_.spec().groups.size(), 0.0);
-  stats_.metric_sum.assign(static_cast<size_t>(env_.spec().num_metrics()), 0.0);
+      tally_(env_) {}
+
+EpisodeTally::EpisodeTally(const VectorEnv& env) : returns_(env) {
+  stats_.return_sum.assign(env.spec().groups.size(), 0.0);
+  stats_.metric_sum.assign(static_cast<size_t>(env.spec().num_metrics()), 0.0);
+}
+
+void EpisodeTally::add_step(const VectorEnv& env) {
+  returns_.add_step(env);
+  const int64_t metrics = env.spec().num_metrics();
+  for (int64_t k = 0; k < env.num_envs(); ++k) {
+    if (!env.episode_ended()[k]) continue;
+    const auto group_returns = returns_.finish(k);
+    for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
+    for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env.final_metrics()[k * metrics + m];
+    ++stats_.episodes;
+  }
+}
+
+EpisodeStats EpisodeTally::take() {
+  EpisodeStats out = stats_;
+  stats_.episodes = 0;
+  std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
+  std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
+  return out;
+}
+
+void EpisodeTally::save_json(nlohmann::json& out) const {
+  // Episode statistics not yet taken are part of the state: a resumed run's next log row must
+  // count the same episodes.
+  out["partial_returns"] = returns_.partial();
+  out["pending_episodes"] = stats_.episodes;
+  out["pending_return_sum"] = stats_.return_sum;
+  out["pending_metric_sum"] = stats_.metric_sum;
+}
+
+void EpisodeTally::load_json(const nlohmann::json& state, const std::string& where) {
+  const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
+                                    static_cast<long>(returns_.partial().size()));
+  const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
+  const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
+                                       static_cast<long>(stats_.return_sum.size()));
+  const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
+                                       static_cast<long>(stats_.metric_sum.size()));
+  returns_.set_partial(partial);
+  stats_.episodes = episodes;
+  stats_.return_sum = return_sum;
+  stats_.metric_sum = metric_sum;
 }
 
 void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts) {
@@ -86,7 +131,7 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
         critic_h_[i] = critic_h_[i] * r.continues[t].unsqueeze(-1);
       }
     }
-    record_step();
+    tally_.add_step(env_);
   }
   // The critic's input after the last step, for bootstrapping.
   size_t learner = 0;
@@ -111,25 +156,7 @@ void OnPolicyRunner::ensure_hidden(size_t learner, const nn::GroupActorCritic& m
   critic_h_[learner] = torch::zeros(shape, torch::TensorOptions().device(device_));
 }
 
-void OnPolicyRunner::record_step() {
-  returns_.add_step(env_);
-  const int64_t metrics = env_.spec().num_metrics();
-  for (int64_t k = 0; k < env_.num_envs(); ++k) {
-    if (!env_.episode_ended()[k]) continue;
-    const auto group_returns = returns_.finish(k);
-    for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
-    for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env_.final_metrics()[k * metrics + m];
-    ++stats_.episodes;
-  }
-}
-
-EpisodeStats OnPolicyRunner::take_episode_stats() {
-  EpisodeStats out = stats_;
-  stats_.episodes = 0;
-  std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
-  std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
-  return out;
-}
+EpisodeStats OnPolicyRunner::take_episode_stats() { return tally_.take(); }
 
 nlohmann::json OnPolicyRunner::hidden_json() const {
   nlohmann::json out = nlohmann::json::array();
@@ -170,22 +197,16 @@ void OnPolicyRunner::load_hidden(const nlohmann::json& hidden, const std::string
 }
 
 nlohmann::json OnPolicyRunner::save_state() const {
-  // Episode statistics not yet taken are part of the state: a resumed run's next log row must
-  // count the same episodes.
-  return {{"env", env_.save_state()},
-          {"env_steps", env_steps_},
-          {"partial_returns", returns_.partial()},
-          {"fixed_rng", fixed_rng_.state()},
-          {"pending_episodes", stats_.episodes},
-          {"pending_return_sum", stats_.return_sum},
-          {"pending_metric_sum", stats_.metric_sum},
-          {"hidden", hidden_json()}};
+  nlohmann::json out = {{"env", env_.save_state()},
+                        {"env_steps", env_steps_},
+                        {"fixed_rng", fixed_rng_.state()},
+                        {"hidden", hidden_json()}};
+  tally_.save_json(out);
+  return out;
 }
 
 void OnPolicyRunner::load_state(const nlohmann::json& state) {
   const std::string where = "runner state";
-  const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
-                                    static_cast<long>(returns_.partial().size()));
   const auto rng = json_array(json_field(state, "fixed_rng", where), where + ".fixed_rng");
   if (rng.size() != 4) throw InputError(where + ".fixed_rng must hold 4 integers");
   std::array<uint64_t, 4> rng_state{};
@@ -194,19 +215,11 @@ void OnPolicyRunner::load_state(const nlohmann::json& state) {
     rng_state[i] = rng[i].get<uint64_t>();
   }
   const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
-  const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
-  const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
-                                       static_cast<long>(stats_.return_sum.size()));
-  const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
-                                       static_cast<long>(stats_.metric_sum.size()));
   if (const auto* hidden = json_optional_field(state, "hidden", where)) load_hidden(*hidden, where + ".hidden");
+  tally_.load_json(state, where);
   env_.load_state(json_field(state, "env", where));
-  returns_.set_partial(partial);
   fixed_rng_.set_state(rng_state);
   env_steps_ = steps;
-  stats_.episodes = episodes;
-  stats_.return_sum = return_sum;
-  stats_.metric_sum = metric_sum;
 }
 
 }  // namespace covey::train

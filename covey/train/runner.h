@@ -42,6 +42,24 @@ struct EpisodeStats {
   std::vector<double> metric_sum;  // per spec metric
 };
 
+// The episodes a training loop completes, in covey's return definition: add_step() after every
+// env.step() adds the step's rewards and counts each episode that ended (its group returns and
+// final metrics); take() hands the completed ones over and starts counting afresh.
+// save_json()/load_json() cover the partial returns and the completed episodes not yet taken,
+// so a resumed run's next log row counts the same episodes.
+class EpisodeTally {
+ public:
+  explicit EpisodeTally(const VectorEnv& env);
+  void add_step(const VectorEnv& env);
+  EpisodeStats take();
+  void save_json(nlohmann::json& out) const;  // adds partial_returns and pending_* to `out`
+  void load_json(const nlohmann::json& state, const std::string& where);  // InputError naming the field
+
+ private:
+  EpisodeReturns returns_;
+  EpisodeStats stats_;
+};
+
 class OnPolicyRunner {
  public:
   OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
@@ -58,7 +76,6 @@ class OnPolicyRunner {
   void load_state(const nlohmann::json& state);
 
  private:
-  void record_step();
   void ensure_hidden(size_t learner, const nn::GroupActorCritic& model);
   nlohmann::json hidden_json() const;
   void load_hidden(const nlohmann::json& hidden, const std::string& where);
@@ -68,11 +85,10 @@ class OnPolicyRunner {
   torch::Device device_;
   FastRandom fixed_rng_;
   int64_t env_steps_ = 0;
-  EpisodeReturns returns_;
+  EpisodeTally tally_;
   // Recurrent learning groups: the hidden states the next step starts from, [B, A, hidden]
   // (undefined for MLP models), per learning group in spec order.
   std::vector<torch::Tensor> actor_h_, critic_h_;
-  EpisodeStats stats_;
 };
 
 }  // namespace covey::train

@@ -306,7 +306,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
         setup_(setup.learner),
         params_(setup.learner.params),
         env_(*setup.factory, setup.learner.num_envs, setup.seed, setup.threads),
-        returns_(env_) {
+        tally_(env_) {
     const EnvSpec& spec = setup.learner.spec;
     if (spec.groups.size() != 1 || setup.learner.learning_groups.size() != 1 ||
         !spec.groups[0].action_space.is_discrete()) {
@@ -351,8 +351,6 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
           params_.get_choice("consensus_channel") == "clean" ? clean_channel() : channel, topology, 1, size, setup_.device);
       consensus_->restart(0, derive_seed(setup.seed, kChannelStream, 3));
     }
-    stats_.return_sum.assign(spec.groups.size(), 0.0);
-    stats_.metric_sum.assign(static_cast<size_t>(spec.num_metrics()), 0.0);
   }
 
   int64_t env_steps() const override { return env_steps_; }
@@ -368,13 +366,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     return update();
   }
 
-  train::EpisodeStats take_episode_stats() override {
-    auto out = stats_;
-    stats_.episodes = 0;
-    std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
-    std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
-    return out;
-  }
+  train::EpisodeStats take_episode_stats() override { return tally_.take(); }
 
   std::vector<eval::GroupActor> actors() override {
     std::vector<eval::GroupActor> out(1);
@@ -454,30 +446,17 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   }
 
   nlohmann::json save_state() const override {
-    return {{"env", env_.save_state()},
-            {"env_steps", env_steps_},
-            {"partial_returns", returns_.partial()},
-            {"pending_episodes", stats_.episodes},
-            {"pending_return_sum", stats_.return_sum},
-            {"pending_metric_sum", stats_.metric_sum}};
+    nlohmann::json out = {{"env", env_.save_state()}, {"env_steps", env_steps_}};
+    tally_.save_json(out);
+    return out;
   }
 
   void load_state(const nlohmann::json& state) override {
     const std::string where = "runner state";
-    const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
-                                      static_cast<long>(returns_.partial().size()));
     const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
-    const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
-    const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
-                                         static_cast<long>(stats_.return_sum.size()));
-    const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
-                                         static_cast<long>(stats_.metric_sum.size()));
+    tally_.load_json(state, where);
     env_.load_state(json_field(state, "env", where));
-    returns_.set_partial(partial);
     env_steps_ = steps;
-    stats_.episodes = episodes;
-    stats_.return_sum = return_sum;
-    stats_.metric_sum = metric_sum;
   }
 
  private:
@@ -509,22 +488,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
       auto ended = train::episode_ended_tensor(env_);
       s.ended = ended.to(torch::kFloat32).to(setup_.device);
       s.terminated = train::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
-      record_episodes();
+      tally_.add_step(env_);
       team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
       rollout_.push_back(std::move(s));
       carried_ = team_->forward(state_, obs(), false);
-    }
-  }
-
-  void record_episodes() {
-    returns_.add_step(env_);
-    const int64_t metrics = env_.spec().num_metrics();
-    for (int64_t k = 0; k < env_.num_envs(); ++k) {
-      if (!env_.episode_ended()[k]) continue;
-      const auto group_returns = returns_.finish(k);
-      for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
-      for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env_.final_metrics()[k * metrics + m];
-      ++stats_.episodes;
     }
   }
 
@@ -660,8 +627,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   algos::LearnerSetup setup_;
   ParamValues params_;
   VectorEnv env_;
-  train::EpisodeReturns returns_;
-  train::EpisodeStats stats_;
+  train::EpisodeTally tally_;
   int64_t env_steps_ = 0;
   std::shared_ptr<NetworkedTeam> team_;
   std::unique_ptr<torch::optim::RMSprop> optimizer_;

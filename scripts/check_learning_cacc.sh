@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# The networked-control learning thresholds (part of `make check-learning`): the six networked
+# algorithms on cacc/catchup and cacc/slowdown, 8 vehicles, 3 seeds, 1M env-steps each, scored by
+# a greedy evaluation on the reference's 50 seeds (2000, 2010, ..., 2490) with its starts and its
+# evaluation reward: R_bar (mean per-step global reward) and episodes ending in a collision, each
+# the mean over seeds, with the greedy actions' histogram beside every figure.
+#
+# Required (the issue's thresholds; the best constant action scores -78.2 and -478.1):
+#   - at least one algorithm above -78.2 on catch-up with at most 2 of 50 episodes colliding;
+#   - consensusnet and at least two others at -97.8 or better on catch-up and -597.6 or better on
+#     slow-down, each with at most 2 of 50 episodes colliding.
+# Goal (reported, not required): every algorithm above the best constant action in both.
+#
+# Runs live in runs/check-learning/<algo>_<scenario>-seed<S>/; a finished run (eval.json) is only
+# re-reported, an interrupted one resumes. Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."]
+#   scripts/check_learning_cacc.sh BUILD_DIR
+set -uo pipefail
+
+build=${1:?usage: scripts/check_learning_cacc.sh BUILD_DIR}
+covey="$build/covey"
+root=runs/check-learning
+jobs=${JOBS:-$(nproc)}
+seeds=(${SEEDS:-0 1 2})
+algos=(${ALGOS:-net_ia2c net_ia2c_fp consensusnet neurcomm commnet dial})
+scenarios=(catchup slowdown)
+mkdir -p "$root"
+
+run_one() {
+  local name=$1 seed=$2 dir="$root/$1-seed$2"
+  [[ -f $dir/eval.json ]] && return 0
+  if [[ -d $dir/checkpoints ]] && ls "$dir/checkpoints" | grep -q '^[0-9]'; then
+    echo "resuming $dir"
+    "$covey" train --resume "$dir" --quiet >>"$dir/train.log" 2>&1
+  else
+    echo "training $dir"
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    "$covey" train "configs/$name.toml" --run-dir "$dir" --set seed="$seed" --quiet >"$dir/train.log.tmp" 2>&1
+    local rc=$?
+    mv "$dir/train.log.tmp" "$dir/train.log"
+    return $rc
+  fi
+}
+
+started=$(date +%s)
+for algo in "${algos[@]}"; do
+  for scenario in "${scenarios[@]}"; do
+    for seed in "${seeds[@]}"; do
+      while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
+      run_one "${algo}_$scenario" "$seed" &
+    done
+  done
+done
+wait
+
+# metric EVAL_JSON: prints "R_BAR COLLISION_FRACTION A0 A1 A2 A3" (eval.json holds one key a line).
+metric() {
+  awk '
+    /"r_bar": \{/ { key = "r_bar" } /"collision": \{/ { key = "collision" }
+    /"mean":/ && key != "" { gsub(/[ ,]/, "", $2); v[key] = $2; key = "" }
+    /"action_histogram"/ { hist = 1 } hist && /^ *[0-9.e-]+,?$/ { gsub(/[ ,]/, ""); h = h " " $0 }
+    /\]/ { hist = 0 }
+    END { printf "%s %s%s\n", v["r_bar"], v["collision"], h }' "$1"
+}
+
+echo
+echo "networked-control checks (greedy, the reference's 50 seeds, 8 vehicles; mean over seeds $(( $(date +%s) - started )) s):"
+declare -A r_bar collide
+missing=0
+for algo in "${algos[@]}"; do
+  for scenario in "${scenarios[@]}"; do
+    sum=0; coll=0; n=0; hist=(0 0 0 0); per_seed=""
+    for seed in "${seeds[@]}"; do
+      f="$root/${algo}_$scenario-seed$seed/eval.json"
+      if [[ ! -f $f ]]; then missing=$((missing + 1)); per_seed+=" seed$seed:missing"; continue; fi
+      read -r rb co a0 a1 a2 a3 <<<"$(metric "$f")"
+      sum=$(awk -v a="$sum" -v b="$rb" 'BEGIN{print a+b}'); coll=$(awk -v a="$coll" -v b="$co" 'BEGIN{print a+b*50}')
+      hist=($(awk -v h="${hist[*]}" -v a="$a0 $a1 $a2 $a3" 'BEGIN{split(h,x," ");split(a,y," ");for(i=1;i<=4;i++)printf "%s ", x[i]+y[i]}'))
+      per_seed+=$(printf " %.1f" "$rb")
+      n=$((n + 1))
+    done
+    if [[ $n -eq 0 ]]; then printf '  %-14s %-9s no evaluation\n' "$algo" "$scenario"; continue; fi
+    r_bar[$algo,$scenario]=$(awk -v a="$sum" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
+    collide[$algo,$scenario]=$(awk -v a="$coll" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
+    printf '  %-14s %-9s R_bar %9s  collisions %5s of 50  actions %s  (seeds:%s)\n' "$algo" "$scenario" \
+      "${r_bar[$algo,$scenario]}" "${collide[$algo,$scenario]}" \
+      "$(awk -v h="${hist[*]}" -v n="$n" 'BEGIN{split(h,x," ");printf "%.2f/%.2f/%.2f/%.2f", x[1]/n, x[2]/n, x[3]/n, x[4]/n}')" "$per_seed"
+  done
+done
+
+ok() { awk -v r="${r_bar[$1,$2]:--1e300}" -v c="${collide[$1,$2]:-99}" -v t="$3" 'BEGIN{exit !(r >= t && c <= 2)}'; }
+best=""; for algo in "${algos[@]}"; do ok "$algo" catchup -78.2 && awk -v r="${r_bar[$algo,catchup]}" 'BEGIN{exit !(r > -78.2)}' && best+=" $algo"; done
+both=""; for algo in "${algos[@]}"; do ok "$algo" catchup -97.8 && ok "$algo" slowdown -597.6 && both+=" $algo"; done
+goal=""; for algo in "${algos[@]}"; do ok "$algo" catchup -78.2 && ok "$algo" slowdown -478.1 || goal+=" $algo"; done
+failures=0
+echo
+if [[ -n $best ]]; then echo "  PASS above the best constant action (-78.2) on catch-up, <= 2 collisions:$best"
+else echo "  FAIL no algorithm above -78.2 on catch-up with <= 2 of 50 colliding"; failures=$((failures + 1)); fi
+count=$(wc -w <<<"$both")
+if [[ " $both " == *" consensusnet "* && $count -ge 3 ]]; then
+  echo "  PASS -97.8 on catch-up and -597.6 on slow-down, <= 2 collisions:$both"
+else
+  echo "  FAIL -97.8 on catch-up and -597.6 on slow-down (needs consensusnet and two others), met by:${both:- none}"
+  failures=$((failures + 1))
+fi
+if [[ -z $goal ]]; then echo "  goal met: every algorithm beats the best constant action in both scenarios"
+else echo "  goal not met (every algorithm above the best constant action in both scenarios); short:$goal"; fi
+[[ $missing -gt 0 ]] && { echo "  $missing run(s) without an evaluation"; failures=$((failures + 1)); }
+[[ $failures -eq 0 ]] || exit 1
