@@ -78,6 +78,17 @@ checked cacc train "$work/cacc.toml" --run-dir "$work/cacc" --quiet
 checked eval-cacc eval "$work/cacc" --param train_reward=false --param reference_seeding=true \
   --episode-seeds 2000:2040:10 --out "$work/eval-cacc.json"
 
+# The networked family over the same rough channel: messages with gradients through noise, delay
+# and loss (dial), consensus through the channel, and a networked checkpoint resumed and evaluated.
+for algo in dial consensusnet; do
+  step "train $algo-cacc-comm"
+  checked "$algo" train "$work/cacc.toml" --set algo="$algo" --set algo_params.rollout_steps=20 \
+    --set env.eval_params.train_reward=false --run-dir "$work/$algo" --quiet
+done
+checked resume-dial train --resume "$work/dial" --set train.total_env_steps=3200 --quiet
+checked eval-dial eval "$work/dial" --param train_reward=false --param reference_seeding=true \
+  --episode-seeds 2000:2040:10 --out "$work/eval-dial.json"
+
 step "resume mappo"
 checked resume train --resume "$work/mappo" --set train.total_env_steps=4500 --quiet
 

@@ -20,14 +20,17 @@ steps=${STEPS:-500000}
 rows=${ROWS:-*}
 mkdir -p "$out/runs"
 [ -x "$covey" ] || { echo "run.sh: $covey not built (make build)" >&2; exit 2; }
+command -v python3 > /dev/null || { echo "run.sh: the table needs python3 (apt-get install python3)" >&2; exit 2; }
 
 jobs_file=$(mktemp)
 trap 'rm -f "$jobs_file"' EXIT
+trim() { local s=$1; s=${s#"${s%%[![:space:]]*}"}; echo "${s%"${s##*[![:space:]]}"}"; }
 while IFS='|' read -r id scenario vehicles algo params; do
-  id=$(echo "$id" | xargs); [ -z "$id" ] || [[ "$id" == \#* ]] && continue
+  id=$(trim "$id")
+  if [[ -z "$id" || "$id" == \#* ]]; then continue; fi
   # shellcheck disable=SC2053
   [[ "$id" == $rows ]] || continue
-  scenario=$(echo "$scenario" | xargs); vehicles=$(echo "$vehicles" | xargs); algo=$(echo "$algo" | xargs)
+  scenario=$(trim "$scenario"); vehicles=$(trim "$vehicles"); algo=$(trim "$algo")
   sets="--set env.params.n_vehicle=$vehicles --set train.total_env_steps=$steps --set train.checkpoint_every=96000"
   for p in $params; do sets="$sets --set env.params.$p"; done
   if [ "$algo" = consensusnet ]; then sets="$sets --set algo_params.consensus_channel=clean"; fi
