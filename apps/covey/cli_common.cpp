@@ -2,6 +2,7 @@
 
 #include <map>
 
+#include "covey/core/error.h"
 #include "covey/core/params.h"
 
 namespace covey::cli {
