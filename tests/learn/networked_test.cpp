@@ -273,7 +273,13 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
                                            with(kRough, "consensusnet"), with(kRough, "neurcomm"),
                                            with(kRough, "commnet"), with(kRough, "dial"),
                                            std::vector<std::string>{"algo=consensusnet", "env.params.comm_topology=none"},
-                                           std::vector<std::string>{"algo=dial", "env.params.comm_topology=all"}));
+                                           std::vector<std::string>{"algo=dial", "env.params.comm_topology=all"},
+                                           // Every departure option (the running reward scaler's
+                                           // statistics are checkpointed too).
+                                           std::vector<std::string>{"algo=net_ia2c", "algo_params.gae_lambda=0.9",
+                                                                    "algo_params.normalize_advantages=true",
+                                                                    "algo_params.terminal_value=last_reward",
+                                                                    "algo_params.reward_scale=running"}));
 
 TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
   const std::string dir = temp_dir("net_policy");

@@ -12,11 +12,13 @@
 //
 // One update, every rollout_steps steps of every env (the reference's batch_size 60, one env):
 //  1. Spatially discounted rewards r~_i = sum_d alpha^d sum_{j : |i - j| = d} r_j (chain distance,
-//     whatever the topology), divided by reward_norm.
-//  2. Returns R_t = r~_t + gamma * R_{t+1} * (1 - done_t), bootstrapped after the last step with
-//     V(next observation, the neighbours' sampled next actions): the action then really taken.
-//     As in the reference, an episode's end stops the return whether it was a collision or the
-//     600-step limit.
+//     whatever the topology), divided by reward_norm (or, reward_scale = "running", by the
+//     running std of their discounted return).
+//  2. Advantages A = R - V with R_t = r~_t + gamma * R_{t+1} * (1 - done_t) (gae_lambda = 1), or
+//     GAE(lambda); bootstrapped after the last step with V(next observation, the neighbours'
+//     sampled next actions): the action then really taken. As in the reference, an episode's end
+//     stops the return, the 600-step limit included; after a termination the value is zero, or
+//     (terminal_value = "last_reward") the last reward repeated for ever, r / (1 - gamma).
 //  3. The LSTMs unroll the rollout again from the states acting started from, replaying the
 //     channel's recorded randomness, so learned messages get their gradients through it.
 //  4. Loss per agent -mean(log pi(a) A) + 0.5 value_coef mean((R - V)^2) - entropy_coef mean(H),
