@@ -45,6 +45,11 @@ void TensorChannel::restart(int64_t env, uint64_t seed) {
 }
 
 ChannelDraw TensorChannel::draw() {
+  // A clean channel delivers sent[sender] whatever the draw: nothing to draw but the rounds.
+  if (clean()) {
+    for (auto& round : round_) ++round;
+    return {};
+  }
   const bool noisy = config_.noise != comm::ChannelConfig::Noise::kNone;
   std::vector<float> noise(noisy ? static_cast<size_t>(batch_ * agents_ * slots_ * size_) : 0);
   std::vector<float> arrived(static_cast<size_t>(batch_ * agents_ * slots_), 0.0f);

@@ -10,6 +10,7 @@
 //               clip(sent[sender]) + noise; what arrives is the copy sent `delay` rounds earlier
 //               in the same episode (zeros before the first arrival); a lost copy becomes the last
 //               one received on the link (or zeros, drop_to_zeros). Differentiable in `sent`.
+// A clean channel's draw is empty (transmit() then only gathers).
 // Envs restart their episodes independently: restart(b, seed) reseeds env b's links from
 // (seed, link) and empties them, as Channel::reset does.
 // state()/set_state() hold what transmit() carries between rounds (the copies still in flight and
