@@ -34,6 +34,7 @@ nlohmann::ordered_json param_value_json(const ParamDef& def, double value) {
     case ParamDef::Type::kInt: return static_cast<int64_t>(value);
     case ParamDef::Type::kDouble: return value;
     case ParamDef::Type::kChoice: return def.format(value);
+    case ParamDef::Type::kText: return def.default_text;
   }
   return value;
 }
@@ -92,7 +93,7 @@ void print_env(const EnvEntry& entry, const EnvSpec& spec) {
     const bool numeric = p.type == ParamDef::Type::kInt || p.type == ParamDef::Type::kDouble;
     const std::string range = numeric ? "[" + p.format(p.min) + ", " + p.format(p.max) + "]" : "";
     std::printf("    %-20s %-5s default %-7s %-14s %s\n", p.name.c_str(), p.type_name().c_str(),
-                p.format(p.default_value).c_str(), range.c_str(), p.doc.c_str());
+                p.default_string().c_str(), range.c_str(), p.doc.c_str());
   }
 }
 

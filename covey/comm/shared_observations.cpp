@@ -16,8 +16,12 @@ namespace covey::comm {
 
 std::vector<ParamDef> comm_params() {
   return {
-      ParamDef::choice("comm_topology", "none", {"none", "chain", "all", "range"},
-                       "share observations over a channel: none, chain (agents in order), all, or range"),
+      ParamDef::choice("comm_topology", "none", {"none", "chain", "all", "adjacency", "range"},
+                       "share observations over a channel: none, chain (agents in order), all, adjacency (the "
+                       "graph comm_adjacency gives), or range"),
+      ParamDef::text("comm_adjacency", "",
+                     "adjacency: who hears whom, receivers in order separated by ';', each the comma-separated "
+                     "agents it hears, in slot order (\"1; 0,2; 1\" is a chain of 3)"),
       ParamDef::integer("comm_hops", 1, 1, 64, "chain: agents within this many places are neighbours"),
       ParamDef::real("comm_range", 1.0, 0.0, 1e9, "range: agents within this distance are neighbours"),
       ParamDef::integer("comm_slots", 0, 0, 1024, "range: neighbour slots K, nearest first (0: every other agent)"),
@@ -30,6 +34,14 @@ std::vector<ParamDef> comm_params() {
       ParamDef::real("comm_drop", 0.0, 0.0, 1.0, "probability that an arriving copy is lost"),
       ParamDef::choice("comm_drop_fill", "last", {"last", "zeros"}, "a lost copy becomes the last one received, or zeros"),
   };
+}
+
+Topology fixed_topology(const ParamValues& p, int agents) {
+  const std::string& kind = p.get_choice("comm_topology");
+  if (kind == "range") throw InputError("comm_topology=range has no fixed graph: it follows the agents' positions");
+  if (kind == "all") return all_to_all_topology(agents);
+  if (kind == "adjacency") return parse_adjacency(p.get_text("comm_adjacency"), agents, "comm_adjacency");
+  return chain_topology(agents, static_cast<int>(p.get_int("comm_hops")));
 }
 
 ChannelConfig channel_config(const ParamValues& p) {
@@ -72,11 +84,8 @@ class SharedObservationEnv final : public Env {
         channel_(channel_config(p), agents_, d_),
         inner_out_(inner_->spec()) {
     const EnvSpec& inner_spec = inner_->spec();
-    const std::string& kind = p.get_choice("comm_topology");
-    if (kind == "chain") {
-      topology_ = chain_topology(agents_, static_cast<int>(p.get_int("comm_hops")));
-    } else if (kind == "all") {
-      topology_ = all_to_all_topology(agents_);
+    if (!range_) {
+      topology_ = fixed_topology(p, agents_);
     } else {
       if (inner_spec.position_dim <= 0) {
         throw InputError("comm_topology=range needs an env that reports positions; " + inner_spec.name + " does not");
@@ -215,6 +224,10 @@ class SharedObservationEnv final : public Env {
 }  // namespace
 
 std::unique_ptr<Env> with_shared_observations(std::unique_ptr<Env> env, const ParamValues& params) {
+  if (!params.get_text("comm_adjacency").empty() && params.get_choice("comm_topology") != "adjacency") {
+    throw InputError("comm_adjacency is set but comm_topology=" + params.get_choice("comm_topology") +
+                     " ignores it; use comm_topology=adjacency");
+  }
   if (params.get_choice("comm_topology") == "none") return env;
   return std::make_unique<SharedObservationEnv>(std::move(env), params);
 }

@@ -20,15 +20,20 @@
 #include <vector>
 
 #include "covey/comm/channel.h"
+#include "covey/comm/topology.h"
 #include "covey/core/params.h"
 #include "covey/env/env.h"
 
 namespace covey::comm {
 
-// comm_topology (none, chain, all, range), comm_hops, comm_range, comm_slots, comm_noise (none,
+// comm_topology (none, chain, all, adjacency, range), comm_adjacency, comm_hops, comm_range, comm_slots, comm_noise (none,
 // laplace, gaussian), comm_noise_scale, comm_epsilon, comm_clip, comm_delay, comm_drop,
 // comm_drop_fill (last, zeros).
 std::vector<ParamDef> comm_params();
+// The graph of comm_topology chain (none: the chain of comm_hops too), all or adjacency, for
+// `agents` agents in the env's global order; InputError for range, whose graph moves, or a bad
+// comm_adjacency.
+Topology fixed_topology(const ParamValues& params, int agents);
 // The channel the resolved comm_* parameters describe (learners' exchanges use it too).
 ChannelConfig channel_config(const ParamValues& params);
 

@@ -1,6 +1,7 @@
 #include "covey/comm/topology.h"
 
 #include <algorithm>
+#include <charconv>
 #include <string>
 #include <utility>
 
@@ -48,6 +49,54 @@ Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours) {
     }
   }
   return t;
+}
+
+namespace {
+
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char separator) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t at; (at = s.find(separator, start)) != std::string::npos; start = at + 1) {
+    parts.push_back(s.substr(start, at - start));
+  }
+  parts.push_back(s.substr(start));
+  return parts;
+}
+
+}  // namespace
+
+Topology parse_adjacency(const std::string& text, int agents, const std::string& field) {
+  const std::string where = field + "=\"" + text + "\"";
+  const std::vector<std::string> lists = split(text, ';');
+  if (static_cast<int>(lists.size()) != agents) {
+    throw InputError(where + ": gives " + std::to_string(lists.size()) + " neighbour lists separated by ';', the env has " +
+                     std::to_string(agents) + " agents (\"1; 0,2; 1\" is a chain of 3)");
+  }
+  std::vector<std::vector<int>> neighbours(agents);
+  for (int i = 0; i < agents; ++i) {
+    const std::string list = trimmed(lists[i]);
+    if (list.empty()) continue;
+    for (const std::string& item : split(list, ',')) {
+      const std::string number = trimmed(item);
+      int j = 0;
+      const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), j);
+      if (number.empty() || error != std::errc() || end != number.data() + number.size()) {
+        throw InputError(where + ": agent " + std::to_string(i) + "'s list has '" + number + "', not an agent index");
+      }
+      neighbours[i].push_back(j);
+    }
+  }
+  try {
+    return adjacency_topology(neighbours);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
 }
 
 void range_limited_senders(const float* positions, int agents, int dim, double range, int slots, int32_t* senders,

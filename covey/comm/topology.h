@@ -6,11 +6,15 @@
 //                             graph is hops = 1; the end vehicles have one empty slot), K = 2*hops
 //   all_to_all_topology(n)    i hears every other agent, ascending, K = n - 1
 //   adjacency_topology(lists) i hears lists[i] in the order given, K = the longest list
+//   parse_adjacency(text, n)  the lists written as text: receivers in order separated by ';', each
+//                             the comma-separated agents it hears ("1; 0,2; 1" is a chain of 3;
+//                             an empty entry hears no one)
 //   range_limited_senders()   recomputed each step from positions: the K nearest agents within
 //                             `range` (Euclidean), nearest first, ties by index
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -28,6 +32,9 @@ Topology chain_topology(int agents, int hops);
 Topology all_to_all_topology(int agents);
 // InputError if a list names an agent out of range, the receiver itself, or one agent twice.
 Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours);
+// InputError, naming `field` and the text, if it is not `agents` lists of integers or a list
+// breaks adjacency_topology's rules.
+Topology parse_adjacency(const std::string& text, int agents, const std::string& field);
 
 // positions: [agents, dim]; writes senders [agents, slots]. `scratch` is reused between calls, so
 // a step allocates nothing once it has grown.

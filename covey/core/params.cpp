@@ -11,24 +11,30 @@
 namespace covey {
 
 ParamDef ParamDef::boolean(std::string name, bool def, std::string doc) {
-  return {std::move(name), Type::kBool, def ? 1.0 : 0.0, 0, 1, std::move(doc), {}};
+  return {std::move(name), Type::kBool, def ? 1.0 : 0.0, 0, 1, std::move(doc), {}, {}};
 }
 ParamDef ParamDef::integer(std::string name, int64_t def, int64_t min, int64_t max, std::string doc) {
   return {std::move(name), Type::kInt, static_cast<double>(def), static_cast<double>(min),
-          static_cast<double>(max), std::move(doc), {}};
+          static_cast<double>(max), std::move(doc), {}, {}};
 }
 ParamDef ParamDef::real(std::string name, double def, double min, double max, std::string doc) {
-  return {std::move(name), Type::kDouble, def, min, max, std::move(doc), {}};
+  return {std::move(name), Type::kDouble, def, min, max, std::move(doc), {}, {}};
 }
 
 ParamDef ParamDef::choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
   const auto it = std::find(choices.begin(), choices.end(), def);
   if (it == choices.end()) throw std::logic_error("choice parameter '" + name + "': default is not a choice");
   const double index = static_cast<double>(it - choices.begin());
-  ParamDef d{std::move(name), Type::kChoice, index, 0, static_cast<double>(choices.size() - 1), std::move(doc), {}};
+  ParamDef d{std::move(name), Type::kChoice, index, 0, static_cast<double>(choices.size() - 1), std::move(doc), {}, {}};
   d.choices = std::move(choices);
   return d;
 }
+
+ParamDef ParamDef::text(std::string name, std::string def, std::string doc) {
+  return {std::move(name), Type::kText, 0, 0, 0, std::move(doc), {}, std::move(def)};
+}
+
+std::string ParamDef::default_string() const { return type == Type::kText ? default_text : format(default_value); }
 
 std::string ParamDef::type_name() const {
   switch (type) {
@@ -40,6 +46,7 @@ std::string ParamDef::type_name() const {
       for (const auto& c : choices) out += (out.empty() ? "" : "|") + c;
       return out;
     }
+    case Type::kText: return "text";
   }
   return "?";
 }
@@ -48,6 +55,7 @@ std::string ParamDef::format(double value) const {
   if (type == Type::kBool) return value != 0 ? "true" : "false";
   if (type == Type::kInt) return std::to_string(static_cast<int64_t>(value));
   if (type == Type::kChoice) return choices.at(static_cast<size_t>(value));
+  if (type == Type::kText) throw std::logic_error("parameter '" + name + "' is text, not a number");
   // Shortest text that reads back as the same double ("0.1", not "0.10000000000000001").
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
@@ -60,7 +68,7 @@ double ParamValues::get(const std::string& name, ParamDef::Type type) const {
     // A programming error (the env asked for a parameter it did not declare), not user input.
     throw std::logic_error("parameter '" + name + "' is not declared with that type");
   }
-  return values_.at(name);
+  return type == ParamDef::Type::kText ? 0.0 : values_.at(name);
 }
 
 bool ParamValues::get_bool(const std::string& name) const { return get(name, ParamDef::Type::kBool) != 0; }
@@ -76,9 +84,14 @@ const std::string& ParamValues::get_choice(const std::string& name) const {
   throw std::logic_error("parameter '" + name + "' is not declared");
 }
 
+const std::string& ParamValues::get_text(const std::string& name) const {
+  get(name, ParamDef::Type::kText);
+  return texts_.at(name);
+}
+
 std::string ParamValues::text(const std::string& name) const {
   for (const auto& d : defs_) {
-    if (d.name == name) return d.format(values_.at(name));
+    if (d.name == name) return d.type == ParamDef::Type::kText ? texts_.at(name) : d.format(values_.at(name));
   }
   throw std::logic_error("parameter '" + name + "' is not declared");
 }
@@ -87,7 +100,7 @@ std::string ParamValues::describe() const {
   std::string out;
   for (const auto& d : defs_) {
     if (!out.empty()) out += " ";
-    out += d.name + "=" + d.format(values_.at(d.name));
+    out += d.name + "=" + text(d.name);
   }
   return out;
 }
@@ -149,7 +162,13 @@ ParamValues resolve_params(const std::string& owner, const std::vector<ParamDef>
                            const std::map<std::string, std::string>& given) {
   ParamValues out;
   out.defs_ = defs;
-  for (const auto& d : defs) out.values_[d.name] = d.default_value;
+  for (const auto& d : defs) {
+    if (d.type == ParamDef::Type::kText) {
+      out.texts_[d.name] = d.default_text;
+    } else {
+      out.values_[d.name] = d.default_value;
+    }
+  }
   std::vector<std::string> names;
   for (const auto& d : defs) names.push_back(d.name);
   for (const auto& [key, text] : given) {
@@ -160,7 +179,11 @@ ParamValues resolve_params(const std::string& owner, const std::vector<ParamDef>
       if (!near.empty()) msg += " (did you mean '" + near + "'?)";
       throw InputError(msg + "; valid parameters: " + join_names(defs));
     }
-    out.values_[key] = parse_value(owner, *def, text);
+    if (def->type == ParamDef::Type::kText) {
+      out.texts_[key] = text;
+    } else {
+      out.values_[key] = parse_value(owner, *def, text);
+    }
   }
   return out;
 }

@@ -15,7 +15,7 @@
 namespace covey {
 
 struct ParamDef {
-  enum class Type { kBool, kInt, kDouble, kChoice };
+  enum class Type { kBool, kInt, kDouble, kChoice, kText };
   std::string name;
   Type type = Type::kInt;
   double default_value = 0;  // bools: 0 or 1
@@ -23,15 +23,19 @@ struct ParamDef {
   double max = 0;
   std::string doc;
   std::vector<std::string> choices;  // kChoice: the allowed words; the value is an index into them
+  std::string default_text;          // kText: the default (its content is checked by its user)
 
   static ParamDef boolean(std::string name, bool def, std::string doc);
   static ParamDef integer(std::string name, int64_t def, int64_t min, int64_t max, std::string doc);
   static ParamDef real(std::string name, double def, double min, double max, std::string doc);
   // One word out of a fixed list ("relu" or "tanh"); `def` must be one of `choices`.
   static ParamDef choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
+  // Free text ("1; 0,2; 1"), taken as given; whoever reads it validates it, naming the parameter.
+  static ParamDef text(std::string name, std::string def, std::string doc);
 
   std::string type_name() const;
-  std::string format(double value) const;  // "true", "3", "0.5", "relu"
+  std::string format(double value) const;  // "true", "3", "0.5", "relu" (not for kText)
+  std::string default_string() const;      // the default, formatted (kText: as declared)
 };
 
 class ParamValues {
@@ -40,6 +44,7 @@ class ParamValues {
   int64_t get_int(const std::string& name) const;
   double get_double(const std::string& name) const;
   const std::string& get_choice(const std::string& name) const;
+  const std::string& get_text(const std::string& name) const;
   const std::vector<ParamDef>& defs() const { return defs_; }
   // The value formatted as it would be given ("3", "true", "relu").
   std::string text(const std::string& name) const;
@@ -51,7 +56,8 @@ class ParamValues {
                                     const std::map<std::string, std::string>&);
   double get(const std::string& name, ParamDef::Type type) const;
   std::vector<ParamDef> defs_;
-  std::map<std::string, double> values_;
+  std::map<std::string, double> values_;      // every parameter but kText ones
+  std::map<std::string, std::string> texts_;  // kText parameters
 };
 
 // `owner` names what the parameters belong to in error messages ("env mpe/simple_spread").

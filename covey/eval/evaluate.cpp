@@ -132,8 +132,12 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
     }
   }
   for (const auto& actor : actors) {
-    if (actor.stateful) actor.stateful->start(env, options.seed);
+    if (!actor.stateful) continue;
+    actor.stateful->start(env, options.seed);
+    for (const auto& m : actor.stateful->episode_metric_specs()) result.policy_metric_specs.push_back(m);
   }
+  result.policy_metrics.assign(result.policy_metric_specs.size(), std::vector<double>(options.episodes, 0.0));
+  std::vector<double> policy_values;
   result.action_counts.resize(spec.groups.size());
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     if (spec.groups[g].action_space.is_discrete()) result.action_counts[g].assign(spec.groups[g].action_space.n(), 0);
@@ -154,6 +158,17 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
     count_actions(env, options.episodes, result.action_counts);
     env.step();
     returns.add_step(env);
+    for (int64_t k = 0; k < envs && !result.policy_metric_specs.empty(); ++k) {
+      const int64_t j = env.episode_number(k) - envs;  // the episode that just ended, if it did
+      if (!env.episode_ended()[k] || j >= options.episodes) continue;
+      size_t m = 0;
+      for (const auto& actor : actors) {
+        if (!actor.stateful) continue;
+        policy_values.assign(actor.stateful->episode_metric_specs().size(), 0.0);
+        actor.stateful->episode_metrics(k, policy_values.data());
+        for (double v : policy_values) result.policy_metrics[m++][j] = v;
+      }
+    }
     for (const auto& actor : actors) {
       if (actor.stateful) actor.stateful->stepped(env);
     }
@@ -195,6 +210,11 @@ nlohmann::ordered_json eval_report(const EnvSpec& spec, const EvalResult& result
   for (size_t m = 0; m < spec.metrics.size(); ++m) {
     const Summary s = summarize(result.metrics[m]);
     out["metrics"][spec.metrics[m].name] = {{"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci95_low, s.ci95_high}}};
+  }
+  for (size_t m = 0; m < result.policy_metric_specs.size(); ++m) {
+    const Summary s = summarize(result.policy_metrics[m]);
+    out["metrics"][result.policy_metric_specs[m].name] = {
+        {"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci95_low, s.ci95_high}}};
   }
   out["action_histogram"] = nlohmann::ordered_json::object();
   for (size_t g = 0; g < spec.groups.size() && g < result.action_counts.size(); ++g) {

@@ -42,6 +42,11 @@ class StatefulPolicy {
   virtual void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) = 0;
   // After env.step(): the state follows, restarting where an episode ended.
   virtual void stepped(const VectorEnv& env) = 0;
+  // Figures the policy keeps per episode (none by default), reported beside the env's metrics:
+  // their names, and env k's values for the episode that has just ended (called after env.step(),
+  // before stepped()).
+  virtual std::vector<MetricDef> episode_metric_specs() const { return {}; }
+  virtual void episode_metrics(int64_t /*env*/, double* /*out*/) const {}
 };
 
 // How one spec group acts: its model, its stateful policy, or a fixed policy when both are empty.
@@ -72,6 +77,9 @@ struct EvalResult {
   int64_t episodes = 0;
   std::vector<std::vector<double>> group_returns;  // [group][episode]
   std::vector<std::vector<double>> metrics;        // [metric][episode]
+  // What stateful policies report per episode (StatefulPolicy::episode_metrics), after the env's.
+  std::vector<MetricDef> policy_metric_specs;
+  std::vector<std::vector<double>> policy_metrics;  // [metric][episode]
   // Discrete groups: how often each action was taken, over every active agent-step of the counted
   // episodes, [group][action] (empty for a Box group).
   std::vector<std::vector<int64_t>> action_counts;

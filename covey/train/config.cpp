@@ -1,6 +1,7 @@
 #include "covey/train/config.h"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -161,9 +162,27 @@ void check_top_level(const toml::table& root, const std::string& source) {
   }
 }
 
+// A TOML basic string.
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string toml_value_text(const ParamDef& def, const ParamValues& values) {
   const std::string text = values.text(def.name);
-  if (def.type == ParamDef::Type::kChoice) return "\"" + text + "\"";
+  if (def.type == ParamDef::Type::kChoice || def.type == ParamDef::Type::kText) return quoted(text);
   if (def.type == ParamDef::Type::kDouble && text.find_first_of(".eEn") == std::string::npos) return text + ".0";
   return text;
 }
@@ -180,14 +199,6 @@ void write_section(std::ostringstream& out, const std::string& header, const Par
   }
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 }  // namespace
 

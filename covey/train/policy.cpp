@@ -62,13 +62,20 @@ Policy Policy::load(const std::string& path, torch::Device device) {
 const Policy::Group& Policy::learned_group(size_t g) const {
   if (g >= groups_.size()) throw InputError("policy has no group " + std::to_string(g));
   if (groups_[g].stateful) {
-    throw InputError("group '" + groups_[g].name + "' is a networked team: it acts in evaluations (covey eval), "
-                     "carrying its LSTM states and channels, not through act()");
+    throw InputError("group '" + groups_[g].name + "' is a networked team: it carries LSTM states and channels, "
+                     "so it acts through team_actor() (or covey eval), not act()");
   }
   if (!groups_[g].model) {
     throw InputError("group '" + groups_[g].name + "' did not learn (policy " + groups_[g].policy + "): it has no network");
   }
   return groups_[g];
+}
+
+std::unique_ptr<algos::NetworkedActor> Policy::team_actor(size_t group, int64_t envs, uint64_t seed) const {
+  if (!networked(group)) {
+    throw InputError("policy group " + std::to_string(group) + " is not a networked team: use act()");
+  }
+  return algos::make_networked_actor(groups_[group].stateful, envs, seed);
 }
 
 torch::Tensor Policy::initial_hidden(size_t group, int64_t rows) const {

@@ -12,7 +12,9 @@
 // A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
 // recurrent policy. A networked team (covey/algos/networked) carries LSTM states, fingerprints
-// and channels: it acts through actors() (covey eval), and act() on it throws.
+// and channels: act() on it throws; team_actor(group, M, seed) gives its deployment form
+// (algos::NetworkedActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts
+// through actors().
 #pragma once
 
 #include <cstdint>
@@ -23,6 +25,7 @@
 
 #include <torch/torch.h>
 
+#include "covey/algos/networked/networked.h"
 #include "covey/eval/evaluate.h"
 #include "covey/nn/actor_critic.h"
 
@@ -48,6 +51,10 @@ class Policy {
                     torch::Tensor* hidden = nullptr) const;
   bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }
   torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
+
+  bool networked(size_t group) const { return group < groups_.size() && groups_[group].stateful != nullptr; }
+  // A networked group's team acting on M envs; InputError for any other group.
+  std::unique_ptr<algos::NetworkedActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
 
   // How each group acts in an evaluation (covey eval).
   std::vector<eval::GroupActor> actors() const;

@@ -334,6 +334,16 @@ TEST_F(CliTest, BadParameterValuesAndFlagsExitTwo) {
   EXPECT_NE(r.err.find("N=0"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, AnExplicitGraphIsAParameterAndABadOneExitsTwoNamingIt) {
+  const Result ok = covey("rollout --env cacc/catchup --param n_vehicle=3 --param comm_topology=adjacency "
+                          "--param 'comm_adjacency=1;0,2;1' --episodes 2");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const Result bad = covey("rollout --env cacc/catchup --param n_vehicle=3 --param comm_topology=adjacency "
+                           "--param 'comm_adjacency=1;0,3;1' --episodes 2");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("comm_adjacency=\"1;0,3;1\""), std::string::npos) << bad.err;
+}
+
 TEST_F(CliTest, HelpExitsZero) {
   for (const std::string args : {"--help", "envs --help", "rollout --help", "replay --help", "bench --help"}) {
     const Result r = covey(args);

@@ -37,6 +37,25 @@ TEST(CommTopology, ChainAllToAllAndAdjacencyListNeighboursInOrderWithEmptySlots)
   EXPECT_THROW(comm::adjacency_topology({{5}, {0}}), InputError);     // out of range
 }
 
+TEST(CommTopology, AdjacencyTextListsEachReceiversNeighboursInSlotOrder) {
+  const auto t = comm::parse_adjacency(" 2 ;0, 2;", 3, "comm_adjacency");
+  EXPECT_EQ(t.slots, 2);
+  EXPECT_EQ(t.senders, (std::vector<int32_t>{2, -1, 0, 2, -1, -1}));
+  auto error_of = [](const std::string& text) {
+    try {
+      comm::parse_adjacency(text, 3, "comm_adjacency");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("1; 0").find("gives 2 neighbour lists"), std::string::npos) << error_of("1; 0");
+  EXPECT_NE(error_of("1; x; 1").find("agent 1's list has 'x'"), std::string::npos) << error_of("1; x; 1");
+  EXPECT_NE(error_of("1; 0,,2; 1").find("comm_adjacency=\"1; 0,,2; 1\""), std::string::npos);
+  EXPECT_NE(error_of("1; 1; 0").find("the receiver itself"), std::string::npos) << error_of("1; 1; 0");
+  EXPECT_NE(error_of("3; 0; 1").find("not an agent index"), std::string::npos) << error_of("3; 0; 1");
+}
+
 TEST(CommTopology, RangeLimitedNeighboursAreTheNearestWithinRange) {
   const float positions[] = {0, 0, 0.3f, 0, -0.1f, 0, 5, 5};
   std::vector<int32_t> senders(4 * 2);
@@ -267,7 +286,34 @@ TEST(CommSharedObservations, SteppingIsBitIdenticalForAnyThreadCountAndResumesEx
   }
 }
 
+TEST(CommSharedObservations, AnExplicitGraphFromParametersFillsTheSlotsAsListed) {
+  // Vehicle 0 hears 3 then 1, vehicle 1 hears nobody, vehicle 2 hears 0, vehicle 3 hears 2.
+  const EnvFactory clean("cacc/catchup", {{"n_vehicle", "4"}});
+  const EnvFactory shared("cacc/catchup",
+                          {{"n_vehicle", "4"}, {"comm_topology", "adjacency"}, {"comm_adjacency", "3,1;;0;2"}});
+  ASSERT_EQ(shared.spec().groups[0].obs_shape, (std::vector<int64_t>{5 * 3 + 2}));
+  const auto a = clean.make(), b = shared.make();
+  EnvOutputs out_a(clean.spec()), out_b(shared.spec());
+  a->reset(4, out_a.slot);
+  b->reset(4, out_b.slot);
+  const std::vector<std::vector<int>> hears = {{3, 1}, {}, {0}, {2}};
+  for (int i = 0; i < 4; ++i) {
+    const float* seen = out_b.groups[0].obs.data() + i * 17;
+    for (int slot = 0; slot < 2; ++slot) {
+      const bool filled = slot < static_cast<int>(hears[i].size());
+      EXPECT_EQ(seen[15 + slot], filled ? 1.0f : 0.0f) << "vehicle " << i << " slot " << slot;
+      for (int k = 0; k < 5; ++k) {
+        EXPECT_EQ(seen[5 * (1 + slot) + k], filled ? out_a.groups[0].obs[hears[i][slot] * 5 + k] : 0.0f);
+      }
+    }
+  }
+}
+
 TEST(CommSharedObservations, ConfigurationsThatDoNotFitTheEnvAreRejected) {
+  EXPECT_THROW(EnvFactory("cacc/catchup", {{"n_vehicle", "4"}, {"comm_topology", "adjacency"}, {"comm_adjacency", "1;0"}}),
+               InputError);  // two lists for four vehicles
+  EXPECT_THROW(EnvFactory("cacc/catchup", {{"comm_topology", "chain"}, {"comm_adjacency", "1;0"}}),
+               InputError);  // a graph the topology would ignore
   EXPECT_THROW(EnvFactory("cacc/catchup", {{"comm_topology", "range"}}), InputError);  // no positions
   EXPECT_THROW(EnvFactory("mpe/simple_tag", {{"comm_topology", "all"}}), InputError);   // mixed sizes
   EXPECT_THROW(EnvFactory("cacc/catchup", {{"comm_topology", "ring"}}), InputError);

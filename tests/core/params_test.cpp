@@ -37,6 +37,19 @@ TEST(Params, GivenValuesAreParsedByType) {
   EXPECT_TRUE(v.get_bool("continuous_actions"));
 }
 
+TEST(Params, TextIsKeptAsGivenAndDescribedLikeTheOthers) {
+  const std::vector<ParamDef> with_text = {ParamDef::integer("N", 3, 1, 64, "agents"),
+                                           ParamDef::text("graph", "", "who hears whom")};
+  const ParamValues by_default = resolve_params("env test", with_text, {});
+  EXPECT_EQ(by_default.get_text("graph"), "");
+  const ParamValues given = resolve_params("env test", with_text, {{"graph", "1; 0,2; 1"}});
+  EXPECT_EQ(given.get_text("graph"), "1; 0,2; 1");
+  EXPECT_EQ(given.text("graph"), "1; 0,2; 1");
+  EXPECT_EQ(given.describe(), "N=3 graph=1; 0,2; 1");
+  EXPECT_EQ(with_text[1].type_name(), "text");
+  EXPECT_THROW(given.get_int("graph"), std::logic_error);  // asked with the wrong type: a programming error
+}
+
 TEST(Params, UnknownNameListsValidOnesAndSuggestsNearest) {
   const std::string e = error_of({{"locl_ratio", "0.3"}});
   EXPECT_NE(e.find("unknown parameter 'locl_ratio'"), std::string::npos) << e;

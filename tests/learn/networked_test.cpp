@@ -1,6 +1,8 @@
 // The networked family: the tensor channel (the float channel's twin, differentiable, replayable),
 // the stacked LSTM, spatial discounting, the consensus step, and whole runs (every algorithm
 // trains, resumes exactly, evaluates on listed seeds; bad setups are clear errors).
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -199,22 +201,30 @@ algos::NetworkedModel load_model(const std::string& checkpoint, const algos::Net
   return m;
 }
 
-TEST(Networked, ConsensusNetAveragesExactlyTheLstmWeightsAfterItsUpdate) {
-  // With lr = 0 the update changes nothing, so after one update every LSTM weight is its
-  // neighbourhood's mean of the initial weights, and every other weight is as initialised.
-  const std::string dir = temp_dir("consensus");
-  train_toml(kPlatoon,
-             {"algo=consensusnet", "algo_params.lr=0", "algo_params.consensus_channel=clean", "train.total_env_steps=120",
-              "train.eval_every=0", "train.final_eval_episodes=0"},
-             dir);
+// The options of kPlatoon's team (4 vehicles, chain observations, 16 units).
+algos::NetworkedModelOptions platoon_team(algos::NetVariant variant) {
   algos::NetworkedModelOptions o;
-  o.variant = algos::NetVariant::kConsensus;
+  o.variant = variant;
   o.agents = 4;
   o.slots = 2;
   o.obs_size = 5 + 2 * 5 + 2;
   o.actions = 4;
   o.fc = 16;
   o.hidden = 16;
+  return o;
+}
+
+// With lr = 0 the update changes nothing, so after one update every weight in the consensus's
+// scope is its neighbourhood's mean of the initial weights, and every other weight is as
+// initialised.
+void expect_consensus_of(const std::string& scope) {
+  const std::string dir = temp_dir("consensus");
+  train_toml(kPlatoon,
+             {"algo=consensusnet", "algo_params.lr=0", "algo_params.consensus_channel=clean",
+              "algo_params.consensus_scope=" + scope, "train.total_env_steps=120", "train.eval_every=0",
+              "train.final_eval_episodes=0"},
+             dir);
+  const auto o = platoon_team(algos::NetVariant::kConsensus);
   torch::manual_seed(4);  // the trainer seeds torch with the run's seed before building the model
   algos::NetworkedModel initial(o);
   auto trained = load_model(train::list_checkpoints(dir).back(), o);
@@ -223,21 +233,73 @@ TEST(Networked, ConsensusNetAveragesExactlyTheLstmWeightsAfterItsUpdate) {
   auto before = initial->named_parameters(), after = trained->named_parameters();
   for (const auto& p : before) {
     const auto& a = after[p.key()];
-    if (p.key().rfind("lstm.", 0) == 0) {
+    if (scope == "all" || p.key().rfind("lstm.", 0) == 0) {
       auto flat = p.value().reshape({4, -1});
       auto received = torch::stack({torch::stack({flat[1], torch::zeros_like(flat[0])}),
                                     torch::stack({flat[0], flat[2]}), torch::stack({flat[1], flat[3]}),
                                     torch::stack({flat[2], torch::zeros_like(flat[0])})});
       auto expected = algos::consensus_average(flat, received, clean.slot_mask().squeeze(-1));
-      EXPECT_TRUE(torch::allclose(a.reshape({4, -1}), expected, 1e-5, 1e-6)) << p.key();
-      if (p.key() != "lstm.bias") {
-        EXPECT_FALSE(torch::allclose(a, p.value())) << p.key() << " was not averaged";
+      EXPECT_TRUE(torch::allclose(a.reshape({4, -1}), expected, 1e-5, 1e-6)) << scope << ": " << p.key();
+      if (!torch::equal(flat, flat[0].expand_as(flat))) {  // agents that differed have moved
+        EXPECT_FALSE(torch::allclose(a, p.value())) << scope << ": " << p.key() << " was not averaged";
       }
     } else {
-      EXPECT_TRUE(torch::equal(a, p.value())) << p.key() << " changed";
+      EXPECT_TRUE(torch::equal(a, p.value())) << scope << ": " << p.key() << " changed";
     }
   }
   fs::remove_all(dir);
+}
+
+TEST(Networked, ConsensusNetAveragesExactlyTheLstmWeightsAfterItsUpdate) { expect_consensus_of("lstm"); }
+
+TEST(Networked, ConsensusOfEveryWeightAveragesTheInputLayersAndHeadsToo) { expect_consensus_of("all"); }
+
+TEST(Networked, SharedParametersStayEqualAcrossAgentsWhileTheyLearn) {
+  const std::string dir = temp_dir("shared");
+  train_toml(kPlatoon,
+             {"algo=net_ia2c", "algo_params.share_parameters=true", "train.total_env_steps=480", "train.eval_every=0",
+              "train.final_eval_episodes=0"},
+             dir);
+  const auto o = platoon_team(algos::NetVariant::kIa2c);
+  torch::manual_seed(4);
+  algos::NetworkedModel initial(o);
+  auto trained = load_model(train::list_checkpoints(dir).back(), o);
+  auto before = initial->named_parameters();
+  bool learned = false;
+  for (const auto& p : trained->named_parameters()) {
+    const auto& w = p.value();
+    EXPECT_TRUE(torch::equal(w, w[0].unsqueeze(0).expand_as(w))) << p.key() << " differs between agents";
+    learned = learned || !torch::allclose(w[0], before[p.key()][0]);
+  }
+  EXPECT_TRUE(learned) << "no weight changed in 4 updates";
+  fs::remove_all(dir);
+}
+
+TEST(Networked, TheLearningRateDecaysLinearlyToZeroOverLrDecaySteps) {
+  // Updates come every 120 env-steps: the one at 120 uses half the rate, the later ones none.
+  const std::string short_run = temp_dir("decay_short"), long_run = temp_dir("decay_long");
+  const std::vector<std::string> decay = {"algo_params.lr_decay_steps=240", "train.eval_every=0",
+                                          "train.final_eval_episodes=0"};
+  auto with_steps = [&](const std::string& steps) {
+    auto v = decay;
+    v.push_back("train.total_env_steps=" + steps);
+    return v;
+  };
+  train_toml(kPlatoon, with_steps("240"), short_run);
+  train_toml(kPlatoon, with_steps("600"), long_run);
+  const auto o = platoon_team(algos::NetVariant::kIa2c);
+  torch::manual_seed(4);
+  algos::NetworkedModel initial(o);
+  auto a = load_model(train::list_checkpoints(short_run).back(), o)->named_parameters();
+  auto b = load_model(train::list_checkpoints(long_run).back(), o)->named_parameters();
+  bool moved = false;
+  for (const auto& p : initial->named_parameters()) {
+    EXPECT_TRUE(torch::equal(a[p.key()], b[p.key()])) << p.key() << " changed after the rate reached 0";
+    moved = moved || !torch::equal(a[p.key()], p.value());
+  }
+  EXPECT_TRUE(moved) << "the first update, at half the rate, changed nothing";
+  fs::remove_all(short_run);
+  fs::remove_all(long_run);
 }
 
 class NetworkedResume : public ::testing::TestWithParam<std::vector<std::string>> {};
@@ -272,14 +334,23 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
                          ::testing::Values(with(kRough, "net_ia2c"), with(kRough, "net_ia2c_fp"),
                                            with(kRough, "consensusnet"), with(kRough, "neurcomm"),
                                            with(kRough, "commnet"), with(kRough, "dial"),
-                                           std::vector<std::string>{"algo=consensusnet", "env.params.comm_topology=none"},
+                                           std::vector<std::string>{"algo=consensusnet", "env.params.comm_topology=none",
+                                                                    "algo_params.consensus_scope=all"},
                                            std::vector<std::string>{"algo=dial", "env.params.comm_topology=all"},
+                                           // An explicit graph: vehicle 0 hears 3 and 1, 1 hears 0, 2 hears 1 and 3, 3 hears 2.
+                                           std::vector<std::string>{"algo=neurcomm", "env.params.comm_topology=adjacency",
+                                                                    "env.params.comm_adjacency=3,1;0;1,3;2"},
                                            // Every departure option (the running reward scaler's
                                            // statistics are checkpointed too).
                                            std::vector<std::string>{"algo=net_ia2c", "algo_params.gae_lambda=0.9",
                                                                     "algo_params.normalize_advantages=true",
                                                                     "algo_params.terminal_value=last_reward",
-                                                                    "algo_params.reward_scale=running"}));
+                                                                    "algo_params.reward_scale=running",
+                                                                    "algo_params.value_norm=true",
+                                                                    "algo_params.share_parameters=true",
+                                                                    "algo_params.lr_decay_steps=1000",
+                                                                    "algo_params.update_epochs=3", "algo_params.clip_ratio=0.2",
+                                                                    "env.params.collision_ends_episode=true"}));
 
 TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
   const std::string dir = temp_dir("net_policy");
@@ -302,6 +373,90 @@ TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) 
   EXPECT_NEAR(total, 1.0, 1e-12);
   EXPECT_EQ(report["action_histogram"], summary.final_eval["action_histogram"]);
   fs::remove_all(dir);
+}
+
+TEST(Networked, ATeamActorFedTheEnvsObservationsPlaysTheEvaluationsEpisodes) {
+  // Deployment: the loaded team acting on raw observations, three envs stepped by hand, scores what
+  // covey eval scores over three envs on the same seeds (an episode's channels follow its number).
+  const std::string dir = temp_dir("net_actor");
+  train_toml(kPlatoon, {"algo=dial", "env.params.comm_noise=laplace", "env.params.comm_noise_scale=0.5",
+                        "env.params.comm_delay=1", "train.eval_every=0", "train.final_eval_episodes=0"},
+             dir);
+  const auto policy = train::Policy::load(dir);
+  ASSERT_TRUE(policy.networked(0));
+  std::map<std::string, std::string> params = policy.env_params();
+  params["train_reward"] = "false";
+  params["reference_seeding"] = "true";
+  const EnvFactory factory(policy.env_name(), params);
+  const std::vector<uint64_t> seeds = {2000, 2010, 2020};
+  eval::EvalOptions o;
+  o.episodes = 3;
+  o.num_envs = 3;
+  o.episode_seeds = seeds;
+  auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+
+  auto actor = policy.team_actor(0, 3, o.seed);
+  EXPECT_EQ(actor->agents(), 4);
+  std::vector<std::unique_ptr<Env>> envs;
+  std::vector<std::unique_ptr<EnvOutputs>> out_of;
+  EnvActions actions(factory.spec());
+  for (size_t k = 0; k < 3; ++k) {
+    envs.push_back(factory.make());
+    out_of.push_back(std::make_unique<EnvOutputs>(factory.spec()));
+    envs[k]->reset(seeds[k], out_of[k]->slot);
+  }
+  const int64_t obs_size = actor->obs_size();
+  std::vector<double> r_bar(3, std::nan(""));
+  for (int step = 0; step < 700 && std::isnan(r_bar[0] + r_bar[1] + r_bar[2]); ++step) {
+    auto obs = torch::empty({3, 4, obs_size});
+    for (int64_t k = 0; k < 3; ++k) {
+      std::memcpy(obs[k].data_ptr<float>(), out_of[k]->groups[0].obs.data(), sizeof(float) * 4 * obs_size);
+    }
+    auto chosen = actor->act(obs);
+    auto ended = torch::zeros({3}, torch::kUInt8);
+    for (int64_t k = 0; k < 3; ++k) {
+      for (int i = 0; i < 4; ++i) actions.discrete[0][i] = chosen[k][i].item<int64_t>();
+      EnvOutputs& out = *out_of[k];
+      envs[k]->step(actions.slot, out.slot);
+      if (out.episode_end) {
+        ended[k] = 1;
+        if (std::isnan(r_bar[k])) r_bar[k] = out.metrics[factory.spec().metric_index("r_bar")];
+        envs[k]->reset(seeds[k], out.slot);  // goes on; only the first episode counts
+      }
+    }
+    actor->stepped(ended);
+  }
+  EXPECT_DOUBLE_EQ((r_bar[0] + r_bar[1] + r_bar[2]) / 3, report["metrics"]["r_bar"]["mean"].get<double>());
+  // Out of order, or the wrong shape: named errors.
+  EXPECT_THROW(actor->stepped(torch::zeros({3})), InputError);
+  EXPECT_THROW(actor->act(torch::zeros({2, 4, obs_size})), InputError);
+  actor->act(torch::zeros({3, 4, obs_size}));
+  EXPECT_THROW(actor->act(torch::zeros({3, 4, obs_size})), InputError);
+  EXPECT_THROW(actor->stepped(torch::zeros({2})), InputError);
+  EXPECT_THROW(train::Policy::load(dir).act(0, torch::zeros({1, 4, obs_size})), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Networked, AnEvaluationCountsTheEpsilonTheTeamsExchangesSpend) {
+  // epsilon 1 per release for every message size; the chain's middle vehicles are heard by two.
+  // The env spends 2 per step on shared observations, plus the reset's round; DIAL's messages 2
+  // per step; NeurComm's messages and fingerprints 4.
+  const std::vector<std::string> fixed = {"env.params.comm_noise=laplace", "env.params.comm_epsilon=1",
+                                          "env.params.comm_clip=2", "train.eval_every=0"};
+  for (const auto& [algo, per_step] : std::vector<std::pair<std::string, double>>{{"dial", 2}, {"neurcomm", 4}}) {
+    auto overrides = fixed;
+    overrides.push_back("algo=" + algo);
+    auto summary = train_toml(kPlatoon, overrides);
+    const auto& m = summary.final_eval["metrics"];
+    ASSERT_TRUE(m.contains("team_epsilon_episode")) << algo;
+    const double env_epsilon = m["comm_epsilon_episode"]["mean"].get<double>();
+    EXPECT_NEAR(m["team_epsilon_episode"]["mean"].get<double>(), per_step / 2 * (env_epsilon - 2), 1e-9) << algo;
+    EXPECT_GT(env_epsilon, 2.0);
+  }
+  // Without privacy (no clip bound) there is nothing to count.
+  auto open = train_toml(kPlatoon, {"algo=dial", "env.params.comm_noise=laplace", "env.params.comm_noise_scale=1",
+                                    "train.eval_every=0"});
+  EXPECT_FALSE(open.final_eval["metrics"].contains("team_epsilon_episode"));
 }
 
 TEST(Networked, SetupsThatDoNotFitAreInputErrorsNamingTheProblem) {

@@ -17,7 +17,7 @@ void add_algos_command(CLI::App& app) {
       std::printf("%s: %s\n", entry.name.c_str(), entry.summary.c_str());
       for (const auto& p : entry.params) {
         std::printf("  %-22s %-8s default %-10s %s\n", p.name.c_str(), p.type_name().c_str(),
-                    p.format(p.default_value).c_str(), p.doc.c_str());
+                    p.default_string().c_str(), p.doc.c_str());
       }
     }
   });

@@ -1,9 +1,13 @@
 #include "covey/algos/networked/networked.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <utility>
 
 #include "covey/algos/networked/model.h"
+#include "covey/comm/channel.h"
 #include "covey/comm/shared_observations.h"
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
@@ -41,6 +45,10 @@ constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
 std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool consensus) {
   std::vector<ParamDef> p = {
       ParamDef::real("lr", 5e-4, 0.0, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
+      ParamDef::integer("lr_decay_steps", 0, 0, int64_t{1} << 50,
+                        "> 0: the learning rate falls linearly from lr to 0 over this many env-steps; 0 = "
+                        "constant (the reference; a covey departure when set: late updates stop undoing what "
+                        "was learned)"),
       ParamDef::real("rmsp_alpha", 0.99, 0.0, 1.0, "RMSProp decay (deeprl_network rmsp_alpha 0.99)"),
       ParamDef::real("rmsp_epsilon", 1e-5, 1e-12, 1.0, "RMSProp epsilon (deeprl_network rmsp_epsilon 1e-5)"),
       ParamDef::real("max_grad_norm", 40.0, 0.0, 1e9, "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)"),
@@ -54,6 +62,23 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
       ParamDef::choice("terminal_value", "zero", {"zero", "last_reward"},
                        "the value after a termination: zero (the reference), or the last reward repeated forever, "
                        "r / (1 - gamma) (a covey departure: CACC's collision then costs more than driving on)"),
+      ParamDef::integer("update_epochs", 1, 1, 1000,
+                        "passes over each rollout per update, each one optimiser step; 1 = the reference's single "
+                        "A2C step (a covey departure when higher: more learning per sample)"),
+      ParamDef::real("clip_ratio", 0.0, 0.0, 10.0,
+                     "PPO's clip of the probability ratio to the acting policy's, 1 +- clip_ratio; 0 = no ratio, "
+                     "the reference's A2C loss (a covey departure when positive: with update_epochs > 1 it keeps "
+                     "the passes near the policy that collected the data)"),
+      ParamDef::boolean("same_initial_weights", false,
+                        "every agent starts from agent 0's initial weights (a covey departure; the reference "
+                        "initialises each agent's network on its own, and averaging independent weights, as "
+                        "consensus does, shrinks them)"),
+      ParamDef::boolean("share_parameters", false,
+                        "every agent uses the same weights (agent 0's initial ones; the gradient is the agents' "
+                        "mean); a covey departure: each network learns from every vehicle's data"),
+      ParamDef::boolean("value_norm", false,
+                        "the critics regress returns standardised by MAPPO's ValueNorm (running mean and variance) "
+                        "and their outputs are mapped back; a covey departure: CACC's returns reach hundreds"),
       ParamDef::boolean("normalize_advantages", false,
                         "standardise each update's advantages (a covey departure; the reference does not)"),
       ParamDef::real("reward_norm", reward_norm, 1e-9, 1e12,
@@ -74,6 +99,13 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
   if (consensus) {
     p.push_back(ParamDef::choice("consensus_channel", "comm", {"comm", "clean"},
                                  "consensus weights cross the env's channel (its noise, delay and loss), or clean"));
+    p.push_back(ParamDef::choice("consensus_scope", "lstm", {"lstm", "all"},
+                                 "the weights averaged after each update: the LSTM's (deeprl_network ia2c_cu), or "
+                                 "every weight, input layers and heads too (a covey departure: the agents' networks "
+                                 "then pool what each learns from its own vehicle)"));
+    p.push_back(ParamDef::integer("consensus_rounds", 1, 1, 1000,
+                                  "averaging rounds after each update, each one exchange over the channel (the "
+                                  "reference: 1; more bring every agent closer to the team's mean)"));
   }
   return p;
 }
@@ -81,12 +113,11 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
 // The graph the agents exchange over: the env's comm topology, or CACC's chain of comm_hops when
 // the env shares no observations.
 comm::Topology make_topology(const ParamValues& env, int agents) {
-  const std::string& t = env.get_choice("comm_topology");
-  if (t == "range") {
-    throw InputError("networked algorithms need a fixed graph: comm_topology must be none, chain or all, not range");
+  if (env.get_choice("comm_topology") == "range") {
+    throw InputError("networked algorithms need a fixed graph: comm_topology must be none, chain, all or adjacency, "
+                     "not range");
   }
-  if (t == "all") return comm::all_to_all_topology(agents);
-  return comm::chain_topology(agents, static_cast<int>(env.get_int("comm_hops")));
+  return comm::fixed_topology(env, agents);
 }
 
 comm::ChannelConfig clean_channel() { return comm::ChannelConfig{}; }
@@ -119,6 +150,7 @@ class NetworkedTeam {
         device_(device) {}
 
   NetworkedModel& model() { return model_; }
+  const NetworkedModel& model() const { return model_; }
   const comm::Topology& topology() const { return topology_; }
   const comm::ChannelConfig& channel() const { return channel_; }
 
@@ -198,19 +230,45 @@ class NetworkedTeam {
   torch::Device device_;
 };
 
+// Epsilon the most-heard agent spends per step on what a team exchanges while acting (its
+// messages and fingerprints, each copy to each neighbour one release); infinite when the channel
+// is not private, 0 when the team exchanges nothing.
+double team_epsilon_per_step(const NetworkedTeam& team) {
+  const auto& model = team.model();
+  const comm::Topology& t = team.topology();
+  std::vector<int> heard_by(static_cast<size_t>(t.agents), 0);
+  for (int32_t sender : t.senders) {
+    if (sender >= 0) ++heard_by[sender];
+  }
+  const int most = t.agents ? *std::max_element(heard_by.begin(), heard_by.end()) : 0;
+  if (!std::isfinite(comm::Channel(team.channel(), t.agents, 1).epsilon_per_release())) {
+    return std::numeric_limits<double>::infinity();
+  }
+  double per_copy = 0;
+  auto add = [&](int64_t size) {
+    per_copy += comm::Channel(team.channel(), t.agents, static_cast<int>(size)).epsilon_per_release();
+  };
+  if (model->uses_messages()) add(model->message_size());
+  if (model->uses_fingerprints()) add(model->options().actions);
+  return per_copy * most;
+}
+
 // Greedy (or sampled) acting in an evaluation.
 class NetworkedEvalPolicy final : public eval::StatefulPolicy {
  public:
-  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team) : team_(std::move(team)) {}
+  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team)
+      : team_(std::move(team)), epsilon_per_step_(team_epsilon_per_step(*team_)) {}
 
   void start(const VectorEnv& env, uint64_t seed) override {
     seed_ = seed;
     state_ = team_->initial_state(env.num_envs());
+    steps_.assign(static_cast<size_t>(env.num_envs()), 0);
     for (int64_t k = 0; k < env.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(env.episode_number(k)));
   }
   void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
     torch::InferenceMode inference;
     step_ = team_->forward(state_, train::obs_tensor(env, group, state_.h.device()), true);
+    for (auto& s : steps_) ++s;
     if (stochastic) {
       eval::write_sampled_actions(env, group, step_.probs, rngs);
       // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
@@ -222,15 +280,92 @@ class NetworkedEvalPolicy final : public eval::StatefulPolicy {
   void stepped(const VectorEnv& env) override {
     torch::InferenceMode inference;
     auto ended = train::episode_ended_tensor(env);
+    for (int64_t k = 0; k < env.num_envs(); ++k) {
+      if (env.episode_ended()[k]) steps_[k] = 0;
+    }
     team_->advance(state_, step_, ended, [&](int64_t k) { return episode_seed(env.episode_number(k)); });
   }
+
+  std::vector<MetricDef> episode_metric_specs() const override {
+    if (!std::isfinite(epsilon_per_step_)) return {};
+    return {{"team_epsilon_episode",
+             "largest epsilon any agent has spent this episode on what the team exchanges while acting "
+             "(messages, fingerprints: basic composition, one release per neighbour per step); the env's "
+             "comm_epsilon_episode counts the shared observations"}};
+  }
+  void episode_metrics(int64_t env, double* out) const override {
+    out[0] = epsilon_per_step_ * static_cast<double>(steps_[env]);
+  }
+
+  const std::shared_ptr<NetworkedTeam>& team() const { return team_; }
 
  private:
   uint64_t episode_seed(int64_t episode) const { return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episode)); }
   std::shared_ptr<NetworkedTeam> team_;
+  double epsilon_per_step_;
   ActingState state_;
   TeamStep step_;
+  std::vector<int64_t> steps_;  // per env: steps of its current episode
   uint64_t seed_ = 0;
+};
+
+class TeamActor final : public NetworkedActor {
+ public:
+  TeamActor(std::shared_ptr<NetworkedTeam> team, int64_t envs, uint64_t seed)
+      : team_(std::move(team)), envs_(envs), seed_(seed), episodes_(static_cast<size_t>(envs), 0) {
+    if (envs < 1) throw InputError("a networked actor needs at least one env, got " + std::to_string(envs));
+    state_ = team_->initial_state(envs);
+    for (int64_t k = 0; k < envs; ++k) team_->restart_channels(state_, k, episode_seed(k));
+  }
+
+  int64_t envs() const override { return envs_; }
+  int64_t agents() const override { return team_->model()->options().agents; }
+  int64_t obs_size() const override { return team_->model()->options().obs_size; }
+
+  torch::Tensor act(const torch::Tensor& obs) override {
+    if (acted_) throw InputError("networked actor: act() twice without stepped() between");
+    if (!obs.defined() || obs.sizes() != std::vector<int64_t>{envs_, agents(), obs_size()}) {
+      throw InputError("networked actor: observations must be [" + std::to_string(envs_) + ", " +
+                       std::to_string(agents()) + ", " + std::to_string(obs_size()) + "], got " +
+                       (obs.defined() ? shape_text(obs) : std::string("none")));
+    }
+    torch::InferenceMode inference;
+    step_ = team_->forward(state_, obs.to(state_.h.device(), torch::kFloat32), true);
+    acted_ = true;
+    return step_.actions.to(torch::kCPU, torch::kInt64);
+  }
+
+  void stepped(const torch::Tensor& ended) override {
+    if (!acted_) throw InputError("networked actor: stepped() before act()");
+    if (!ended.defined() || ended.dim() != 1 || ended.size(0) != envs_) {
+      throw InputError("networked actor: ended must be [" + std::to_string(envs_) + "], got " +
+                       (ended.defined() ? shape_text(ended) : std::string("none")));
+    }
+    torch::InferenceMode inference;
+    auto flags = (ended.to(torch::kCPU) != 0).to(torch::kUInt8).contiguous();
+    const uint8_t* f = flags.data_ptr<uint8_t>();
+    for (int64_t k = 0; k < envs_; ++k) episodes_[k] += f[k];
+    team_->advance(state_, step_, flags, [&](int64_t k) { return episode_seed(k); });
+    acted_ = false;
+  }
+
+ private:
+  static std::string shape_text(const torch::Tensor& t) {
+    std::string out = "[";
+    for (int64_t d = 0; d < t.dim(); ++d) out += (d ? ", " : "") + std::to_string(t.size(d));
+    return out + "]";
+  }
+  uint64_t episode_seed(int64_t k) const {
+    return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episodes_[k] * envs_ + k));
+  }
+
+  std::shared_ptr<NetworkedTeam> team_;
+  int64_t envs_;
+  uint64_t seed_;
+  std::vector<int64_t> episodes_;
+  ActingState state_;
+  TeamStep step_;
+  bool acted_ = false;
 };
 
 void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t) {
@@ -329,6 +464,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     o.hidden = params_.get_int("hidden");
     NetworkedModel model(o);
     model->to(setup_.device);
+    if (params_.get_bool("share_parameters") || params_.get_bool("same_initial_weights")) {
+      torch::NoGradGuard no_grad;
+      for (auto& p : model->parameters()) p.copy_(p.narrow(0, 0, 1).expand_as(p));
+    }
     team_ = std::make_shared<NetworkedTeam>(model, topology, channel,
                                             params_.get_choice("critic_channel") == "clean" ? clean_channel() : channel,
                                             setup_.device);
@@ -337,6 +476,10 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
                                  .alpha(params_.get_double("rmsp_alpha"))
                                  .eps(params_.get_double("rmsp_epsilon")));
     discount_ = spatial_discount_matrix(agents, params_.get_double("spatial_discount")).to(setup_.device);
+    if (params_.get_bool("value_norm")) {
+      value_norm_ = nn::ValueNorm();
+      value_norm_->to(setup_.device);
+    }
     if (params_.get_choice("reward_scale") == "running") {
       scaler_ = nn::ReturnScaler(std::vector<int64_t>{env_.num_envs(), agents}, params_.get_double("gamma"));
       scaler_->to(setup_.device);
@@ -346,7 +489,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     replay_ = std::make_unique<nn::TensorChannel>(channel, topology, env_.num_envs(), model->message_size(), setup_.device);
     if (variant == NetVariant::kConsensus) {
       int64_t size = 0;
-      for (const auto& p : model->lstm_parameters()) size += p[0].numel();
+      for (const auto& p : consensus_parameters()) size += p[0].numel();
       consensus_ = std::make_unique<nn::TensorChannel>(
           params_.get_choice("consensus_channel") == "clean" ? clean_channel() : channel, topology, 1, size, setup_.device);
       consensus_->restart(0, derive_seed(setup.seed, kChannelStream, 3));
@@ -402,6 +545,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     state_.fingerprints->save(acting, "fingerprints");
     state_.actions->save(acting, "actions");
     if (consensus_) consensus_->save(acting, "consensus");
+    if (value_norm_) {
+      torch::serialize::OutputArchive norm;
+      value_norm_->save(norm);
+      archive.write("value_norm", norm);
+    }
     if (scaler_) {
       torch::serialize::OutputArchive scaler;
       scaler_->save(scaler);
@@ -430,6 +578,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     state_.fingerprints->load(acting, "fingerprints");
     state_.actions->load(acting, "actions");
     if (consensus_) consensus_->load(acting, "consensus");
+    if (value_norm_) {
+      torch::serialize::InputArchive norm;
+      archive.read("value_norm", norm);
+      value_norm_->load(norm);
+    }
     if (scaler_) {
       torch::serialize::InputArchive scaler;
       archive.read("reward_scaler", scaler);
@@ -495,12 +648,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     }
   }
 
-  std::map<std::string, double> update() {
+  // The rollout's logits [T, B, A, n] and values [T, B, A], unrolled again with gradients from the
+  // state acting started from, replaying the recorded channel randomness.
+  std::pair<torch::Tensor, torch::Tensor> unroll() {
     auto& model = team_->model();
-    const int64_t steps = static_cast<int64_t>(rollout_.size());
     const TeamStep& first = rollout_.front().team;
-
-    // Unroll again, with gradients, from the state acting started from.
     torch::Tensor h = first.h0, c = first.c0, h_msg = first.h_msg0;
     if (model->uses_messages()) replay_->set_state(*first.messages0);
     std::vector<torch::Tensor> logits, values;
@@ -514,70 +666,131 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
       logits.push_back(model->logits(h));
       values.push_back(model->value(h, t.actions_received));
     }
-    auto logit = torch::stack(logits);  // [T, B, A, n]
-    auto value = torch::stack(values);  // [T, B, A]
+    return {torch::stack(logits), torch::stack(values)};
+  }
 
-    torch::Tensor returns, advantages;
-    {
-      torch::NoGradGuard no_grad;
-      std::vector<torch::Tensor> r, ended, terminated;
-      for (const Step& s : rollout_) {
-        r.push_back(s.rewards);
-        ended.push_back(s.ended);
-        terminated.push_back(s.terminated);
+  // The critics' outputs as values (value_norm: mapped back from the normalised scale).
+  torch::Tensor as_value(const torch::Tensor& critic) const {
+    return value_norm_ ? value_norm_->denormalize(critic) : critic;
+  }
+
+  // Returns and advantages [T, B, A] of the rollout, given its critics' outputs (no gradient).
+  std::pair<torch::Tensor, torch::Tensor> returns_and_advantages(const torch::Tensor& critic) {
+    torch::NoGradGuard no_grad;
+    const int64_t steps = static_cast<int64_t>(rollout_.size());
+    std::vector<torch::Tensor> r, ended, terminated;
+    for (const Step& s : rollout_) {
+      r.push_back(s.rewards);
+      ended.push_back(s.ended);
+      terminated.push_back(s.terminated);
+    }
+    auto rewards = torch::matmul(torch::stack(r), discount_);
+    auto done = torch::stack(ended).unsqueeze(-1);  // [T, B, 1]
+    if (scaler_) {
+      for (int64_t t = 0; t < steps; ++t) rewards[t].copy_(scaler_->scale(rewards[t], done[t].expand_as(rewards[t])));
+    } else {
+      rewards = rewards / params_.get_double("reward_norm");
+    }
+    const double gamma = params_.get_double("gamma"), lambda = params_.get_double("gae_lambda");
+    // What follows a termination: nothing, or the last reward for ever.
+    auto after_end = params_.get_choice("terminal_value") == "last_reward" && gamma < 1
+                         ? torch::stack(terminated) * rewards * (gamma / (1.0 - gamma))
+                         : torch::zeros_like(rewards);
+    // lambda = 1: A_t = R_t - V_t with R_t = r_t + gamma R_{t+1} (1 - done_t), R_T = V(s_T).
+    const auto v = as_value(critic);
+    auto advantages = torch::empty_like(rewards);
+    auto next_value = as_value(carried_->value);
+    auto next_advantage = torch::zeros_like(next_value);
+    for (int64_t t = steps - 1; t >= 0; --t) {
+      const auto continues = 1.0 - done[t];
+      const auto delta = rewards[t] + after_end[t] + gamma * next_value * continues - v[t];
+      next_advantage = delta + gamma * lambda * continues * next_advantage;
+      advantages[t].copy_(next_advantage);
+      next_value = v[t];
+    }
+    auto returns = advantages + v;
+    if (params_.get_bool("normalize_advantages")) {
+      advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
+    }
+    return {returns, advantages};
+  }
+
+  std::map<std::string, double> update() {
+    std::vector<torch::Tensor> acts, probs;
+    for (const Step& s : rollout_) {
+      acts.push_back(s.team.actions);
+      probs.push_back(s.team.probs);
+    }
+    auto actions = torch::stack(acts).unsqueeze(-1);  // [T, B, A, 1]
+    const auto acting_log_prob = torch::stack(probs).gather(-1, actions).squeeze(-1).log();
+    set_learning_rate();
+    const int64_t epochs = params_.get_int("update_epochs");
+    const double clip = params_.get_double("clip_ratio");
+    torch::Tensor returns, advantages, target;  // target: what the critics regress
+    std::map<std::string, double> stats;
+    for (int64_t epoch = 0; epoch < epochs; ++epoch) {
+      auto [logit, value] = unroll();
+      if (epoch == 0) {
+        std::tie(returns, advantages) = returns_and_advantages(value.detach());
+        target = returns;
+        if (value_norm_) {
+          value_norm_->update(returns);
+          target = value_norm_->normalize(returns);
+        }
       }
-      auto rewards = torch::matmul(torch::stack(r), discount_);
-      auto done = torch::stack(ended).unsqueeze(-1);  // [T, B, 1]
-      if (scaler_) {
-        for (int64_t t = 0; t < steps; ++t) rewards[t].copy_(scaler_->scale(rewards[t], done[t].expand_as(rewards[t])));
+      auto log_probs = torch::log_softmax(logit, -1);
+      auto chosen = log_probs.gather(-1, actions).squeeze(-1);
+      auto entropy = -(log_probs.exp() * log_probs).sum(-1);
+      // Means over time and envs, per agent; the team's loss sums the agents'.
+      const std::vector<int64_t> time_and_envs = {0, 1};
+      torch::Tensor policy_loss;
+      if (clip > 0) {
+        auto ratio = (chosen - acting_log_prob).exp();
+        policy_loss = -torch::min(ratio * advantages, ratio.clamp(1.0 - clip, 1.0 + clip) * advantages)
+                           .mean(time_and_envs);
       } else {
-        rewards = rewards / params_.get_double("reward_norm");
+        policy_loss = -(chosen * advantages).mean(time_and_envs);
       }
-      auto v = value.detach();
-      const double gamma = params_.get_double("gamma"), lambda = params_.get_double("gae_lambda");
-      // What follows a termination: nothing, or the last reward for ever.
-      auto after_end = params_.get_choice("terminal_value") == "last_reward" && gamma < 1
-                           ? torch::stack(terminated) * rewards * (gamma / (1.0 - gamma))
-                           : torch::zeros_like(rewards);
-      // lambda = 1: A_t = R_t - V_t with R_t = r_t + gamma R_{t+1} (1 - done_t), R_T = V(s_T).
-      advantages = torch::empty_like(rewards);
-      auto next_value = carried_->value;
-      auto next_advantage = torch::zeros_like(next_value);
-      for (int64_t t = steps - 1; t >= 0; --t) {
-        const auto continues = 1.0 - done[t];
-        const auto delta = rewards[t] + after_end[t] + gamma * next_value * continues - v[t];
-        next_advantage = delta + gamma * lambda * continues * next_advantage;
-        advantages[t].copy_(next_advantage);
-        next_value = v[t];
-      }
-      returns = advantages + v;
-      if (params_.get_bool("normalize_advantages")) {
-        advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
+      auto value_loss = 0.5 * params_.get_double("value_coef") * (target - value).pow(2).mean(time_and_envs);
+      auto mean_entropy = entropy.mean(time_and_envs);
+      auto loss = (policy_loss + value_loss - params_.get_double("entropy_coef") * mean_entropy).sum();
+      optimizer_->zero_grad();
+      loss.backward();
+      if (params_.get_bool("share_parameters")) share_gradients();
+      const double norm = clip_gradients();
+      optimizer_->step();
+      if (epoch == 0) {  // the figures at the policy that collected the rollout
+        std::string g("/");  // appended, not "/" + group(): GCC 12's stringop-overflow false positive
+        g += group();
+        stats = {{"policy_loss" + g, policy_loss.sum().item<double>()},
+                 {"value_loss" + g, value_loss.sum().item<double>()},
+                 {"entropy" + g, mean_entropy.mean().item<double>()},
+                 {"grad_norm" + g, norm}};
       }
     }
-    std::vector<torch::Tensor> acts;
-    for (const Step& s : rollout_) acts.push_back(s.team.actions);
-    auto actions = torch::stack(acts).unsqueeze(-1);  // [T, B, A, 1]
-    auto log_probs = torch::log_softmax(logit, -1);
-    auto chosen = log_probs.gather(-1, actions).squeeze(-1);
-    auto entropy = -(log_probs.exp() * log_probs).sum(-1);
-    // Means over time and envs, per agent; the team's loss sums the agents'.
-    const std::vector<int64_t> time_and_envs = {0, 1};
-    auto policy_loss = -(chosen * advantages).mean(time_and_envs);
-    auto value_loss = 0.5 * params_.get_double("value_coef") * (returns - value).pow(2).mean(time_and_envs);
-    auto mean_entropy = entropy.mean(time_and_envs);
-    auto loss = (policy_loss + value_loss - params_.get_double("entropy_coef") * mean_entropy).sum();
-    optimizer_->zero_grad();
-    loss.backward();
-    const double norm = clip_gradients();
-    optimizer_->step();
-    if (consensus_) consensus_step();
+    if (consensus_) {
+      for (int64_t round = 0; round < params_.get_int("consensus_rounds"); ++round) consensus_step();
+    }
     rollout_.clear();
-    const std::string g = "/" + group();
-    return {{"policy_loss" + g, policy_loss.sum().item<double>()},
-            {"value_loss" + g, value_loss.sum().item<double>()},
-            {"entropy" + g, mean_entropy.mean().item<double>()},
-            {"grad_norm" + g, norm}};
+    return stats;
+  }
+
+  // lr, or with lr_decay_steps its linear decay at the env-steps done so far.
+  void set_learning_rate() {
+    const int64_t decay = params_.get_int("lr_decay_steps");
+    if (decay <= 0) return;
+    const double left = std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(decay));
+    for (auto& group : optimizer_->param_groups()) {
+      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(params_.get_double("lr") * left);
+    }
+  }
+
+  // Every agent's gradient becomes the agents' mean, so weights that start equal stay equal.
+  void share_gradients() {
+    torch::NoGradGuard no_grad;
+    for (auto& p : team_->model()->parameters()) {
+      if (p.grad().defined()) p.grad().copy_(p.grad().mean(0, true).expand_as(p));
+    }
   }
 
   // Clips the gradient's global norm to max_grad_norm: per agent (every parameter's leading
@@ -606,9 +819,14 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     return norms.max().item<double>();
   }
 
+  std::vector<torch::Tensor> consensus_parameters() const {
+    return params_.get_choice("consensus_scope") == "all" ? team_->model()->parameters()
+                                                          : team_->model()->lstm_parameters();
+  }
+
   void consensus_step() {
     torch::NoGradGuard no_grad;
-    auto params = team_->model()->lstm_parameters();
+    auto params = consensus_parameters();
     const int64_t agents = team_->model()->options().agents;
     std::vector<torch::Tensor> flat;
     for (const auto& p : params) flat.push_back(p.reshape({agents, -1}));
@@ -637,6 +855,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   std::vector<Step> rollout_;
   std::unique_ptr<nn::TensorChannel> replay_, consensus_;
   nn::ReturnScaler scaler_{nullptr};
+  nn::ValueNorm value_norm_{nullptr};
 };
 
 AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
@@ -677,6 +896,13 @@ std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json
   net->to(device);
   const comm::ChannelConfig channel = comm::channel_config(factory.params());
   return std::make_shared<NetworkedEvalPolicy>(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
+}
+
+std::unique_ptr<NetworkedActor> make_networked_actor(const std::shared_ptr<eval::StatefulPolicy>& team,
+                                                     int64_t envs, uint64_t seed) {
+  const auto* networked = dynamic_cast<const NetworkedEvalPolicy*>(team.get());
+  if (!networked) throw InputError("not a networked team: only networked policies have a networked actor");
+  return std::make_unique<TeamActor>(networked->team(), envs, seed);
 }
 
 std::vector<AlgorithmEntry> networked_algorithms() {

@@ -28,8 +28,16 @@
 //  5. consensusnet only: every agent's LSTM weights become the mean of its own and its
 //     neighbours' (as received), all agents at once (the TensorFlow version's simultaneous
 //     assigns).
+// Departure options, each off by default (docs/networked.md says when they help): update_epochs
+// repeats 3-4 (clip_ratio > 0: PPO's clipped ratio to the acting policy); value_norm makes the
+// critics regress ValueNorm-standardised returns; share_parameters gives every agent the agents'
+// mean gradient from equal initial weights (same_initial_weights: equal start only);
+// consensus_scope = "all" averages every weight in 5, consensus_rounds times.
+// Evaluations over a private channel report team_epsilon_episode: the epsilon the most-heard
+// agent spent in the episode on the messages and fingerprints it sent (basic composition).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "covey/algos/registry.h"
@@ -47,6 +55,27 @@ std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json
                                                             torch::serialize::InputArchive& archive,
                                                             const EnvFactory& factory, torch::Device device,
                                                             const std::string& where);
+
+// A loaded networked team acting on raw observations, M envs stepped together, with no env or
+// trainer attached (the deployment form; make_networked_actor gives one). Each step: act(obs)
+// with obs [M, agents, obs_size] (float) returns the greedy actions int64 [M, agents] (CPU); then
+// stepped(ended), ended [M] (nonzero where that step ended env k's episode), before the next
+// act(). An env whose episode ended starts afresh: zero LSTM state, uniform fingerprints, its
+// channels reseeded. Env k's e-th episode (e = 0, 1, ...) seeds its channels from (seed,
+// e * M + k), as `covey eval` over M envs with that seed does, so an actor fed an evaluation's
+// observations takes its actions. Wrong shapes or calls out of order are InputErrors.
+class NetworkedActor {
+ public:
+  virtual ~NetworkedActor() = default;
+  virtual int64_t envs() const = 0;
+  virtual int64_t agents() const = 0;
+  virtual int64_t obs_size() const = 0;
+  virtual torch::Tensor act(const torch::Tensor& obs) = 0;
+  virtual void stepped(const torch::Tensor& ended) = 0;
+};
+// `team`: what load_networked_policy returned; InputError for any other policy.
+std::unique_ptr<NetworkedActor> make_networked_actor(const std::shared_ptr<eval::StatefulPolicy>& team,
+                                                     int64_t envs, uint64_t seed);
 
 // The spatial discount matrix W [A, A] with W[j, i] = alpha^|i - j| (alpha 1: the global
 // reward for everyone); r~ = r W.

@@ -56,7 +56,8 @@ class CaccEnv final : public Env {
       : scenario_(scenario),
         n_(static_cast<int>(params.get_int("n_vehicle"))),
         train_reward_(params.get_bool("train_reward")),
-        reference_seeding_(params.get_bool("reference_seeding")) {
+        reference_seeding_(params.get_bool("reference_seeding")),
+        collision_ends_episode_(params.get_bool("collision_ends_episode")) {
     spec_.name = name;
     AgentGroup g;
     g.name = "vehicle";
@@ -95,7 +96,7 @@ class CaccEnv final : public Env {
     stats_.record(platoon_);
     ++stats_.steps;
     stats_.eval_reward += numpy_sum(eval_reward_.data(), n_);
-    const bool terminated = platoon_.collision_done();
+    const bool terminated = collision_ends_episode_ ? platoon_.collision : platoon_.collision_done();
     const bool truncated = !terminated && platoon_.done();
     const double* reward = train_reward_ ? train_reward_values_.data() : eval_reward_.data();
     const GroupOutputs& g = out.groups[0];
@@ -200,6 +201,7 @@ class CaccEnv final : public Env {
   int n_;
   bool train_reward_;
   bool reference_seeding_;
+  bool collision_ends_episode_;
   EnvSpec spec_;
   Platoon platoon_;
   EpisodeStats stats_;
@@ -215,6 +217,10 @@ std::vector<ParamDef> cacc_params() {
       ParamDef::boolean("reference_seeding", false,
                         "reset(seed) draws np.random.seed(seed); np.random.rand() as the reference does, "
                         "giving its start for that seed"),
+      ParamDef::boolean("collision_ends_episode", false,
+                        "a collision terminates the episode at once, instead of the reference's frozen steps of "
+                        "-1000 per vehicle until t is a multiple of 60 (a training departure: the frozen steps "
+                        "carry no decision; keep it off for R_bar)"),
   };
 }
 

@@ -122,6 +122,23 @@ TEST(CaccPlatoon, ACollisionFreezesTheStateAndPaysMinusOneThousandUntilTheEpisod
   EXPECT_TRUE(env->step_facts()["done"].get<bool>());
 }
 
+TEST(CaccPlatoon, WithCollisionEndsEpisodeTheCollisionStepTerminatesTheEpisode) {
+  const EnvFactory factory("cacc/catchup", {{"n_vehicle", "2"}, {"collision_ends_episode", "true"}});
+  const auto env = factory.make();
+  nlohmann::json start = state_of(two_vehicles(20.0, 15.0, 1.2, 20.0));
+  start["t"] = 55;
+  env->load_state(start);
+  EnvOutputs out(factory.spec());
+  EnvActions actions(factory.spec());
+  actions.discrete[0] = {0, 0};
+  env->step(actions.slot, out.slot);  // the collision of the test above, at t = 56
+  EXPECT_EQ(out.episode_end, 1);
+  EXPECT_EQ(out.groups[0].terminated[1], 1);
+  EXPECT_EQ(out.groups[0].truncated[1], 0);
+  EXPECT_EQ(out.groups[0].reward[1], -1000.0);
+  EXPECT_EQ(out.metrics[factory.spec().metric_index("collision")], 1.0);
+}
+
 TEST(CaccEnv, AnEpisodeWithoutCollisionIsTruncatedAtSixHundredSteps) {
   const EnvFactory factory("cacc/catchup", {{"n_vehicle", "4"}});
   const auto env = factory.make();
