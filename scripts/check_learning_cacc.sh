@@ -25,9 +25,19 @@ algos=(${ALGOS:-net_ia2c net_ia2c_fp consensusnet neurcomm commnet dial})
 scenarios=(catchup slowdown)
 mkdir -p "$root"
 
+# A finished run counts while its config is unchanged: config.sha256 records the config it trained
+# with (a run finished before the hash was kept is taken as current, and gets it now); a changed
+# config retrains it.
 run_one() {
   local name=$1 seed=$2 dir="$root/$1-seed$2"
-  [[ -f $dir/eval.json ]] && return 0
+  local sha
+  sha=$(sha256sum "configs/$name.toml" | cut -d' ' -f1)
+  if [[ -f $dir/eval.json ]]; then
+    [[ -f $dir/config.sha256 ]] || echo "$sha" > "$dir/config.sha256"
+    [[ $(cat "$dir/config.sha256") == "$sha" ]] && return 0
+    echo "configs/$name.toml changed since $dir trained: training it again"
+    rm -rf "$dir"
+  fi
   if [[ -d $dir/checkpoints ]] && ls "$dir/checkpoints" | grep -q '^[0-9]'; then
     echo "resuming $dir"
     "$covey" train --resume "$dir" --quiet >>"$dir/train.log" 2>&1
@@ -38,6 +48,7 @@ run_one() {
     "$covey" train "configs/$name.toml" --run-dir "$dir" --set seed="$seed" --quiet >"$dir/train.log.tmp" 2>&1
     local rc=$?
     mv "$dir/train.log.tmp" "$dir/train.log"
+    [[ $rc -eq 0 ]] && echo "$sha" > "$dir/config.sha256"
     return $rc
   fi
 }

@@ -85,6 +85,20 @@ for algo in dial consensusnet; do
   checked "$algo" train "$work/cacc.toml" --set algo="$algo" --set algo_params.rollout_steps=20 \
     --set env.eval_params.train_reward=false --run-dir "$work/$algo" --quiet
 done
+# The departure options, on an explicit graph (the chain written out as comm_adjacency).
+step "train net_ia2c-departures"
+checked net-ia2c-departures train "$work/cacc.toml" --set algo=net_ia2c --set algo_params.rollout_steps=20 \
+  --set env.eval_params.train_reward=false --set env.params.comm_topology=adjacency \
+  --set 'env.params.comm_adjacency=1;0,2;1,3;2' --set env.params.collision_ends_episode=true \
+  --set env.eval_params.collision_ends_episode=false --set algo_params.share_parameters=true \
+  --set algo_params.value_norm=true --set algo_params.normalize_advantages=true \
+  --set algo_params.update_epochs=2 --set algo_params.clip_ratio=0.2 --set algo_params.lr_decay_steps=2400 \
+  --run-dir "$work/net-ia2c-departures" --quiet
+step "train consensusnet-departures"
+checked consensusnet-departures train "$work/cacc.toml" --set algo=consensusnet --set algo_params.rollout_steps=20 \
+  --set env.eval_params.train_reward=false --set algo_params.same_initial_weights=true \
+  --set algo_params.consensus_scope=all --set algo_params.consensus_rounds=3 \
+  --run-dir "$work/consensusnet-departures" --quiet
 checked resume-dial train --resume "$work/dial" --set train.total_env_steps=3200 --quiet
 checked eval-dial eval "$work/dial" --param train_reward=false --param reference_seeding=true \
   --episode-seeds 2000:2040:10 --out "$work/eval-dial.json"
