@@ -12,6 +12,7 @@
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/core/spaces.h"
 #include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/train/acting.h"
@@ -325,8 +326,8 @@ class TeamActor final : public NetworkedActor {
   torch::Tensor act(const torch::Tensor& obs) override {
     if (acted_) throw InputError("networked actor: act() twice without stepped() between");
     if (!obs.defined() || obs.sizes() != std::vector<int64_t>{envs_, agents(), obs_size()}) {
-      throw InputError("networked actor: observations must be [" + std::to_string(envs_) + ", " +
-                       std::to_string(agents()) + ", " + std::to_string(obs_size()) + "], got " +
+      throw InputError("networked actor: observations must have shape " +
+                       shape_to_string({envs_, agents(), obs_size()}) + ", got " +
                        (obs.defined() ? shape_text(obs) : std::string("none")));
     }
     torch::InferenceMode inference;
@@ -338,7 +339,7 @@ class TeamActor final : public NetworkedActor {
   void stepped(const torch::Tensor& ended) override {
     if (!acted_) throw InputError("networked actor: stepped() before act()");
     if (!ended.defined() || ended.dim() != 1 || ended.size(0) != envs_) {
-      throw InputError("networked actor: ended must be [" + std::to_string(envs_) + "], got " +
+      throw InputError("networked actor: ended must have shape " + shape_to_string({envs_}) + ", got " +
                        (ended.defined() ? shape_text(ended) : std::string("none")));
     }
     torch::InferenceMode inference;
@@ -350,11 +351,7 @@ class TeamActor final : public NetworkedActor {
   }
 
  private:
-  static std::string shape_text(const torch::Tensor& t) {
-    std::string out = "[";
-    for (int64_t d = 0; d < t.dim(); ++d) out += (d ? ", " : "") + std::to_string(t.size(d));
-    return out + "]";
-  }
+  static std::string shape_text(const torch::Tensor& t) { return shape_to_string(t.sizes().vec()); }
   uint64_t episode_seed(int64_t k) const {
     return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episodes_[k] * envs_ + k));
   }
@@ -722,10 +719,11 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
       probs.push_back(s.team.probs);
     }
     auto actions = torch::stack(acts).unsqueeze(-1);  // [T, B, A, 1]
-    const auto acting_log_prob = torch::stack(probs).gather(-1, actions).squeeze(-1).log();
     set_learning_rate();
     const int64_t epochs = params_.get_int("update_epochs");
     const double clip = params_.get_double("clip_ratio");
+    torch::Tensor acting_log_prob;  // the ratio's denominator, for clip_ratio > 0
+    if (clip > 0) acting_log_prob = torch::stack(probs).gather(-1, actions).squeeze(-1).log();
     torch::Tensor returns, advantages, target;  // target: what the critics regress
     std::map<std::string, double> stats;
     for (int64_t epoch = 0; epoch < epochs; ++epoch) {
