@@ -131,10 +131,13 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
                                torch::TensorOptions().device(options.device));
     }
   }
-  for (const auto& actor : actors) {
-    if (!actor.stateful) continue;
-    actor.stateful->start(env, options.seed);
-    for (const auto& m : actor.stateful->episode_metric_specs()) result.policy_metric_specs.push_back(m);
+  std::vector<size_t> policy_metric_counts(actors.size(), 0);  // per actor: how many figures it reports
+  for (size_t a = 0; a < actors.size(); ++a) {
+    if (!actors[a].stateful) continue;
+    actors[a].stateful->start(env, options.seed);
+    const auto specs = actors[a].stateful->episode_metric_specs();
+    policy_metric_counts[a] = specs.size();
+    result.policy_metric_specs.insert(result.policy_metric_specs.end(), specs.begin(), specs.end());
   }
   result.policy_metrics.assign(result.policy_metric_specs.size(), std::vector<double>(options.episodes, 0.0));
   std::vector<double> policy_values;
@@ -162,10 +165,10 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
       const int64_t j = env.episode_number(k) - envs;  // the episode that just ended, if it did
       if (!env.episode_ended()[k] || j >= options.episodes) continue;
       size_t m = 0;
-      for (const auto& actor : actors) {
-        if (!actor.stateful) continue;
-        policy_values.assign(actor.stateful->episode_metric_specs().size(), 0.0);
-        actor.stateful->episode_metrics(k, policy_values.data());
+      for (size_t a = 0; a < actors.size(); ++a) {
+        if (policy_metric_counts[a] == 0) continue;
+        policy_values.assign(policy_metric_counts[a], 0.0);
+        actors[a].stateful->episode_metrics(k, policy_values.data());
         for (double v : policy_values) result.policy_metrics[m++][j] = v;
       }
     }
