@@ -12,7 +12,8 @@
 # Goal (reported, not required): every algorithm above the best constant action in both.
 #
 # Runs live in runs/check-learning/<algo>_<scenario>-seed<S>/; a finished run (eval.json) is only
-# re-reported, an interrupted one resumes. Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."]
+# re-reported, an interrupted one resumes. A config that selects its policy by validation
+# (select_policy = "best_validation") is judged by the chosen policy; the last one is shown beside. Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."]
 #   scripts/check_learning_cacc.sh BUILD_DIR
 set -uo pipefail
 
@@ -80,14 +81,23 @@ declare -A r_bar collide
 missing=0
 for algo in "${algos[@]}"; do
   for scenario in "${scenarios[@]}"; do
-    sum=0; coll=0; n=0; hist=(0 0 0 0); per_seed=""
+    sum=0; coll=0; n=0; hist=(0 0 0 0); per_seed=""; last_seeds=""; last_sum=0; last_coll=0
     for seed in "${seeds[@]}"; do
       f="$root/${algo}_$scenario-seed$seed/eval.json"
       if [[ ! -f $f ]]; then missing=$((missing + 1)); per_seed+=" seed$seed:missing"; continue; fi
       read -r rb co a0 a1 a2 a3 <<<"$(metric "$f")"
+      # A config with select_policy = "best_validation" scores its chosen policy in eval.json and
+      # its last one in eval_last.json; the check judges the chosen one and shows both.
+      if [[ -f ${f%.json}_last.json ]]; then
+        read -r lrb lco _ <<<"$(metric "${f%.json}_last.json")"
+        last_seeds+=$(printf " %.1f" "$lrb")
+        last_sum=$(awk -v a="$last_sum" -v b="$lrb" 'BEGIN{print a+b}'); last_coll=$(awk -v a="$last_coll" -v b="$lco" 'BEGIN{print a+b*50}')
+        per_seed+=$(printf " %.1f@%dk" "$rb" "$(( $(grep -m1 '"env_steps"' "$f" | tr -dc 0-9) / 1000 ))")
+      else
+        per_seed+=$(printf " %.1f" "$rb")
+      fi
       sum=$(awk -v a="$sum" -v b="$rb" 'BEGIN{print a+b}'); coll=$(awk -v a="$coll" -v b="$co" 'BEGIN{print a+b*50}')
       hist=($(awk -v h="${hist[*]}" -v a="$a0 $a1 $a2 $a3" 'BEGIN{split(h,x," ");split(a,y," ");for(i=1;i<=4;i++)printf "%s ", x[i]+y[i]}'))
-      per_seed+=$(printf " %.1f" "$rb")
       n=$((n + 1))
     done
     if [[ $n -eq 0 ]]; then printf '  %-14s %-9s no evaluation\n' "$algo" "$scenario"; continue; fi
@@ -96,6 +106,10 @@ for algo in "${algos[@]}"; do
     printf '  %-14s %-9s R_bar %9s  collisions %5s of 50  actions %s  (seeds:%s)\n' "$algo" "$scenario" \
       "${r_bar[$algo,$scenario]}" "${collide[$algo,$scenario]}" \
       "$(awk -v h="${hist[*]}" -v n="$n" 'BEGIN{split(h,x," ");printf "%.2f/%.2f/%.2f/%.2f", x[1]/n, x[2]/n, x[3]/n, x[4]/n}')" "$per_seed"
+    if [[ -n $last_seeds ]]; then
+      printf '  %-14s %-9s   (@: the env-step of the policy chosen on the validation seeds; the last policies: R_bar %.2f, collisions %.2f of 50, seeds:%s)\n' \
+        "" "" "$(awk -v a="$last_sum" -v n="$n" 'BEGIN{print a/n}')" "$(awk -v a="$last_coll" -v n="$n" 'BEGIN{print a/n}')" "$last_seeds"
+    fi
   done
 done
 

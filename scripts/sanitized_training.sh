@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and
-# the learning code (LibTorch itself is not instrumented; covey's code around it is). Together the
-# runs reach every algorithm, Discrete and Box actions, several groups, recurrent and per-agent
-# models, observation and reward normalisation, a CACC platoon sharing observations over a noisy
-# channel, checkpoints, resume, evaluation across seeds and on listed seeds, a deployed Policy
-# (through eval of a checkpoint file) and the divergence stop. Any sanitizer
-# report fails the run: UBSan does not recover, and ASan and LeakSanitizer (which reports at exit)
-# end the process with exit code 23. No leak suppressions are needed: LibTorch 1.13's static
-# registries stay reachable from globals, so LeakSanitizer reports none of them (checked on
+# Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and the
+# learning code (LibTorch itself is not instrumented; covey's code around it is). Together the runs
+# reach every algorithm, Discrete and Box actions, several groups, recurrent and per-agent models,
+# observation and reward normalisation, a CACC platoon sharing observations over a noisy channel,
+# checkpoints, resume, policy selection on validation seeds, evaluation across seeds and on listed
+# seeds, a deployed Policy (through eval of a checkpoint file) and the divergence stop. Any
+# sanitizer report fails the run: UBSan does not recover, and ASan and LeakSanitizer (which reports
+# at exit) end the process with exit code 23. No leak suppressions are needed: LibTorch 1.13's
+# static registries stay reachable from globals, so LeakSanitizer reports none of them (checked on
 # Debian 12's libtorch 1.13 with every run below).
 #
 # Usage: scripts/sanitized_training.sh BUILD_DIR   (a build configured with COVEY_SANITIZE=ON)
@@ -79,11 +79,13 @@ checked eval-cacc eval "$work/cacc" --param train_reward=false --param reference
   --episode-seeds 2000:2040:10 --out "$work/eval-cacc.json"
 
 # The networked family over the same rough channel: messages with gradients through noise, delay
-# and loss (dial), consensus through the channel, and a networked checkpoint resumed and evaluated.
+# and loss (dial), consensus through the channel, and a networked checkpoint resumed and evaluated;
+# both choose their policy on validation seeds, so eval loads checkpoints/best/.
 for algo in dial consensusnet; do
   step "train $algo-cacc-comm"
   checked "$algo" train "$work/cacc.toml" --set algo="$algo" --set algo_params.rollout_steps=20 \
-    --set env.eval_params.train_reward=false --run-dir "$work/$algo" --quiet
+    --set env.eval_params.train_reward=false --set train.select_policy=best_validation \
+    --set train.validation_seeds_from=3000 --run-dir "$work/$algo" --quiet
 done
 # The departure options, on an explicit graph (the chain written out as comm_adjacency).
 step "train net_ia2c-departures"

@@ -46,6 +46,13 @@ std::string resolve_checkpoint(const std::string& path) {
   return all.back();
 }
 
+std::string resolve_policy_checkpoint(const std::string& path) {
+  std::error_code ec;
+  const fs::path best = fs::path(path) / "checkpoints" / "best";
+  if (fs::is_regular_file(best / "policy.json", ec)) return best.string();
+  return resolve_checkpoint(path);
+}
+
 void read_archive(const std::string& file, torch::serialize::InputArchive& archive) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError("checkpoint file " + file + " is missing");

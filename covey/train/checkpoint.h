@@ -6,6 +6,7 @@
 //   state.json   the trainer's counters and the runner's state (envs, partial returns, RNGs)
 //   policy.json  what a Policy needs to act without the trainer: the env, each group's policy
 //                and model options
+// checkpoints/best/ (same files) is the policy a run chose by validation, when it chooses one.
 // A checkpoint is written into checkpoints/.<steps>.partial/ and renamed into place when whole,
 // so a checkpoint directory with a numeric name is always complete.
 #pragma once
@@ -27,6 +28,9 @@ void prune_checkpoints(const std::string& run_dir, int64_t keep);
 // A run directory (its newest checkpoint) or a checkpoint directory -> the checkpoint directory;
 // InputError when there is none.
 std::string resolve_checkpoint(const std::string& path);
+// The policy a path names: a checkpoint directory itself, or a run's checkpoints/best/ (written by
+// train.select_policy = "best_validation"), or else its newest checkpoint.
+std::string resolve_policy_checkpoint(const std::string& path);
 
 // Reads with errors naming the file (InputError): a truncated or corrupt file is bad input.
 void read_archive(const std::string& file, torch::serialize::InputArchive& archive);

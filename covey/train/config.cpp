@@ -57,6 +57,15 @@ const std::vector<ParamDef>& train_params() {
                         ">= 0: evaluation episode j resets with seed eval_seeds_from + j * eval_seeds_step "
                         "itself (a reference's seed list, CACC's 2000, 2010, ...); -1: derived seeds"),
       ParamDef::integer("eval_seeds_step", 1, 1, int64_t{1} << 40, "step of the listed evaluation seeds"),
+      ParamDef::integer("validation_seeds_from", -1, -1, int64_t{1} << 52,
+                        ">= 0: the evaluations during training reset episode j with seed validation_seeds_from + "
+                        "j * validation_seeds_step, held-out seeds that must not meet the final evaluation's; "
+                        "-1: they use the final evaluation's seeds"),
+      ParamDef::integer("validation_seeds_step", 1, 1, int64_t{1} << 40, "step of the validation seeds"),
+      ParamDef::choice("select_policy", "last", {"last", "best_validation"},
+                       "the policy eval.json scores and `covey eval RUN` loads: the last one, or the one whose "
+                       "evaluation during training, on the validation seeds, had the best mean return "
+                       "(checkpoints/best/; eval_last.json then scores the last one)"),
       ParamDef::integer("checkpoint_every", 1'000'000, 1, int64_t{1} << 50, "env-steps between checkpoints"),
       ParamDef::integer("keep_checkpoints", 3, 1, 1 << 20, "checkpoints kept (oldest deleted first)"),
       ParamDef::real("stop_at_return", std::numeric_limits<double>::quiet_NaN(), -1e300, 1e300,
@@ -68,6 +77,34 @@ const std::vector<ParamDef>& train_params() {
 }
 
 namespace {
+
+// select_policy = "best_validation" needs evaluations during training on seeds of their own: a
+// policy chosen on the final evaluation's seeds would be scored on the episodes that chose it.
+void check_validation(const ParamValues& t, const std::string& source) {
+  const int64_t from = t.get_int("validation_seeds_from"), step = t.get_int("validation_seeds_step");
+  if (t.get_choice("select_policy") == "best_validation") {
+    if (from < 0) {
+      throw InputError(source + " [train] select_policy = \"best_validation\" needs validation_seeds_from >= 0 "
+                                "(held-out seeds for the evaluations during training), not " + std::to_string(from));
+    }
+    if (t.get_int("eval_every") == 0) {
+      throw InputError(source + " [train] select_policy = \"best_validation\" needs eval_every > 0 (the "
+                                "evaluations it chooses among), not 0");
+    }
+  }
+  const int64_t eval_from = t.get_int("eval_seeds_from"), eval_step = t.get_int("eval_seeds_step");
+  if (from < 0 || eval_from < 0) return;
+  const int64_t finals = t.get_int("final_eval_episodes");
+  for (int64_t j = 0; j < t.get_int("eval_episodes"); ++j) {
+    const int64_t seed = from + j * step;
+    if (seed >= eval_from && (seed - eval_from) % eval_step == 0 && (seed - eval_from) / eval_step < finals) {
+      throw InputError(source + " [train] validation_seeds_from = " + std::to_string(from) + ": validation seed " +
+                       std::to_string(seed) + " is also a final-evaluation seed (eval_seeds_from = " +
+                       std::to_string(eval_from) + ", eval_seeds_step = " + std::to_string(eval_step) +
+                       "); choose seeds held out from it");
+    }
+  }
+}
 
 std::string scalar_text(const toml::node& node, const std::string& where) {
   if (auto v = node.as_string()) return v->get();
@@ -266,6 +303,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
                            section_values(optional_table(root, "model", source), source + " [model]"));
   c.train = resolve_params(source + " [train]", train_params(),
                            section_values(optional_table(root, "train", source), source + " [train]"));
+  check_validation(c.train, source);
 
   for (const auto& g : factory.spec().groups) c.group_policy[g.name] = "learn";
   if (const toml::table* groups = optional_table(root, "groups", source)) {

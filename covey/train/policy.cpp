@@ -11,7 +11,7 @@ namespace covey::train {
 
 Policy Policy::load(const std::string& path, torch::Device device) {
   Policy p;
-  p.checkpoint_ = resolve_checkpoint(path);
+  p.checkpoint_ = resolve_policy_checkpoint(path);
   p.device_ = device;
   const std::string manifest_file = (std::filesystem::path(p.checkpoint_) / "policy.json").string();
   const nlohmann::json manifest = read_json(manifest_file);

@@ -1,7 +1,8 @@
 // Policy: a trained team's policies, loaded from a checkpoint, acting on raw observations with no
 // trainer, optimiser or env attached (what a deployment needs).
 //
-// Policy::load(path) takes a checkpoint directory or a run directory (its newest checkpoint) and
+// Policy::load(path) takes a checkpoint directory or a run directory (its checkpoints/best/ when
+// the run chose a policy by validation, else its newest checkpoint) and
 // reads policy.json (the env's name and parameters, each group's policy and model options) and the
 // networks from learner.pt; bad or missing files are InputErrors naming the file.
 //

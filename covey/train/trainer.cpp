@@ -108,9 +108,15 @@ struct Counters {
   std::map<std::string, double> stat_sums;
   int64_t stat_count = 0;
   bool evaluated = false;
+  // select_policy = "best_validation": the best validation return so far and its env-steps (-1:
+  // none yet); checkpoints/best/ holds that policy.
+  double best_return = 0;
+  int64_t best_steps = -1;
 
   nlohmann::json to_json() const {
-    return {{"updates", updates},
+    return {{"best_return", best_return},
+            {"best_steps", best_steps},
+            {"updates", updates},
             {"episodes", episodes},
             {"next_log", next_log},
             {"next_eval", next_eval},
@@ -143,6 +149,9 @@ struct Counters {
     const auto& e = json_field(j, "evaluated", where);
     if (!e.is_boolean()) throw InputError(where + ".evaluated must be true or false");
     evaluated = e.get<bool>();
+    // Checkpoints written before policy selection existed have neither key.
+    best_steps = j.contains("best_steps") ? integer("best_steps") : -1;
+    best_return = j.contains("best_return") ? real("best_return") : 0;
   }
 };
 
@@ -183,6 +192,7 @@ class Training {
     setup.device = device_;
     setup.num_envs = config_.env.get_int("num_envs");
     learning_groups_ = setup.learning_groups;
+    select_best_ = config_.train.get_choice("select_policy") == "best_validation";
     TrainingSetup training;
     training.factory = &factory_;
     training.learner = setup;
@@ -217,13 +227,19 @@ class Training {
       std::vector<double> eval_returns;
       nlohmann::ordered_json eval_json;
       bool evaluated_now = false;
-      if (counters_.next_eval > 0 && steps >= counters_.next_eval) {
-        eval_json = evaluate(t.get_int("eval_episodes"));
+      // With policy selection the last policy is a candidate too.
+      if (counters_.next_eval > 0 && (steps >= counters_.next_eval || (select_best_ && steps >= total))) {
+        eval_json = evaluate(t.get_int("eval_episodes"), /*validation=*/true);
         evaluated_now = true;
         while (counters_.next_eval <= steps) counters_.next_eval += t.get_int("eval_every");
         const double team = team_return(eval_json);
         counters_.evaluated = true;
         if (!std::isnan(stop_at) && team >= stop_at) stop_reason = "stop_at_return";
+        if (select_best_ && (counters_.best_steps < 0 || team > counters_.best_return)) {
+          counters_.best_return = team;
+          counters_.best_steps = steps;
+          write_checkpoint_as("best");
+        }
       }
       const bool last = steps >= total || stop_reason != "budget";
       if (steps >= counters_.next_log || evaluated_now || last) {
@@ -244,9 +260,13 @@ class Training {
     summary.env_steps = algorithm_->env_steps();
     summary.stop_reason = stop_reason;
     if (t.get_int("final_eval_episodes") > 0) {
-      summary.final_eval = evaluate(t.get_int("final_eval_episodes"));
+      summary.final_eval = evaluate(t.get_int("final_eval_episodes"), /*validation=*/false);
       summary.final_eval["checkpoint"] = latest_checkpoint_;
       summary.final_eval["env_steps"] = algorithm_->env_steps();
+      if (select_best_ && counters_.best_steps >= 0) {
+        write_file_atomically((fs::path(run_dir_) / "eval_last.json").string(), summary.final_eval.dump(2) + "\n");
+        summary.final_eval = evaluate_best(t.get_int("final_eval_episodes"));
+      }
       write_file_atomically((fs::path(run_dir_) / "eval.json").string(), summary.final_eval.dump(2) + "\n");
     }
     summary.train_seconds = counters_.train_seconds;
@@ -398,13 +418,17 @@ class Training {
     return sum / static_cast<double>(learning_groups_.size());
   }
 
-  nlohmann::ordered_json evaluate(int64_t episodes) {
+  // The learner's policy now, greedy; validation: on the validation seeds where the config has them.
+  nlohmann::ordered_json evaluate(int64_t episodes, bool validation) {
     const auto start = Clock::now();
     const std::vector<eval::GroupActor> actors = algorithm_->actors();
     eval::EvalOptions o;
     o.episodes = episodes;
-    if (const int64_t from = config_.train.get_int("eval_seeds_from"); from >= 0) {
-      const int64_t step = config_.train.get_int("eval_seeds_step");
+    const auto& t = config_.train;
+    const bool held_out = validation && t.get_int("validation_seeds_from") >= 0;
+    const int64_t from = t.get_int(held_out ? "validation_seeds_from" : "eval_seeds_from");
+    const int64_t step = t.get_int(held_out ? "validation_seeds_step" : "eval_seeds_step");
+    if (from >= 0) {
       for (int64_t j = 0; j < episodes; ++j) o.episode_seeds.push_back(static_cast<uint64_t>(from + j * step));
     }
     o.seed = static_cast<uint64_t>(config_.train.get_int("eval_seed"));
@@ -413,6 +437,29 @@ class Training {
     o.device = device_;
     auto report = eval::eval_report(spec_, eval::evaluate(eval_factory_, actors, o), o);
     counters_.eval_seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    return report;
+  }
+
+  // The final evaluation of checkpoints/best/, the policy the validation chose. Training is over:
+  // the learner is overwritten with it (the last checkpoint already holds the last state).
+  nlohmann::ordered_json evaluate_best(int64_t episodes) {
+    const std::string best = (fs::path(run_dir_) / "checkpoints" / "best").string();
+    torch::serialize::InputArchive archive;
+    read_archive((fs::path(best) / "learner.pt").string(), archive);
+    algorithm_->load(archive);
+    // Its own record of when it was chosen, in case a resumed run's counters predate it.
+    const std::string state_file = (fs::path(best) / "state.json").string();
+    Counters chosen;
+    chosen.from_json(json_field(read_json(state_file), "counters", state_file), state_file + ".counters");
+    auto report = evaluate(episodes, /*validation=*/false);
+    report["checkpoint"] = best;
+    report["env_steps"] = chosen.best_steps;
+    report["selected_by"] = {{"select_policy", "best_validation"},
+                             {"validation_return", chosen.best_return},
+                             {"validation_seeds_from", config_.train.get_int("validation_seeds_from")},
+                             {"validation_seeds_step", config_.train.get_int("validation_seeds_step")},
+                             {"validation_episodes", config_.train.get_int("eval_episodes")},
+                             {"last_policy_eval", "eval_last.json"}};
     return report;
   }
 
@@ -449,8 +496,13 @@ class Training {
   }
 
   void write_checkpoint() {
+    latest_checkpoint_ = write_checkpoint_as(checkpoint_name(algorithm_->env_steps()));
+    prune_checkpoints(run_dir_, config_.train.get_int("keep_checkpoints"));
+  }
+
+  // Writes the whole state as checkpoints/<name>/; returns its path.
+  std::string write_checkpoint_as(const std::string& name) {
     const fs::path dir = fs::path(run_dir_) / "checkpoints";
-    const std::string name = checkpoint_name(algorithm_->env_steps());
     const fs::path partial = dir / ("." + name + ".partial");
     fs::remove_all(partial);
     fs::create_directories(partial);
@@ -467,8 +519,7 @@ class Training {
     write_file_atomically((partial / "state.json").string(), state.dump() + "\n");
     write_file_atomically((partial / "policy.json").string(), manifest().dump(2) + "\n");
     commit_checkpoint(partial.string(), (dir / name).string());
-    latest_checkpoint_ = (dir / name).string();
-    prune_checkpoints(run_dir_, config_.train.get_int("keep_checkpoints"));
+    return (dir / name).string();
   }
 
   void restore(const std::string& checkpoint) {
@@ -505,6 +556,7 @@ class Training {
   std::vector<std::string> header_, stat_names_;
   std::string run_dir_, latest_checkpoint_;
   Counters counters_;
+  bool select_best_ = false;  // train.select_policy = "best_validation"
   double recent_return_ = std::nan(""), last_eval_return_ = std::nan("");
   double resumed_steps_ = 0, resume_seconds_ = 0;
   Clock::time_point last_progress_{};

@@ -39,6 +39,9 @@ while IFS='|' read -r id scenario vehicles algo params; do
     sets="$sets --set algo_params.lr_decay_steps=$steps"
   fi
   sets="$sets --set algo_params.critic_channel=clean"
+  # The study scores each run's last policy, its evaluations during training on the reference's
+  # seeds (its table predates the configs' policy selection; docs/results/cacc_networked.md).
+  sets="$sets --set train.select_policy=last --set train.validation_seeds_from=-1"
   for s in $seeds; do
     echo "$id|$root/configs/${algo}_${scenario}.toml|$s|$sets" >> "$jobs_file"
   done
