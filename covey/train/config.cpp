@@ -66,6 +66,10 @@ const std::vector<ParamDef>& train_params() {
                        "the policy eval.json scores and `covey eval RUN` loads: the last one, or the one whose "
                        "evaluation during training, on the validation seeds, had the best mean return "
                        "(checkpoints/best/; eval_last.json then scores the last one)"),
+      ParamDef::text("select_metric", "return",
+                     "what best_validation compares: \"return\", the mean return over the learning groups, or one "
+                     "of the env's episode metrics (CACC: \"r_bar\", its reference's evaluation figure)"),
+      ParamDef::choice("select_goal", "max", {"max", "min"}, "whether a larger or a smaller select_metric is better"),
       ParamDef::integer("checkpoint_every", 1'000'000, 1, int64_t{1} << 50, "env-steps between checkpoints"),
       ParamDef::integer("keep_checkpoints", 3, 1, 1 << 20, "checkpoints kept (oldest deleted first)"),
       ParamDef::real("stop_at_return", std::numeric_limits<double>::quiet_NaN(), -1e300, 1e300,
@@ -80,7 +84,19 @@ namespace {
 
 // select_policy = "best_validation" needs evaluations during training on seeds of their own: a
 // policy chosen on the final evaluation's seeds would be scored on the episodes that chose it.
-void check_validation(const ParamValues& t, const std::string& source) {
+void check_validation(const ParamValues& t, const EnvSpec& spec, const std::string& source) {
+  if (const std::string metric = t.get_text("select_metric"); metric != "return") {
+    std::string names = "return";
+    bool found = false;
+    for (const auto& m : spec.metrics) {
+      names += ", " + m.name;
+      found |= m.name == metric;
+    }
+    if (!found) {
+      throw InputError(source + " [train] select_metric = \"" + metric + "\": env " + spec.name +
+                       " reports no such episode metric (it has: " + names + ")");
+    }
+  }
   const int64_t from = t.get_int("validation_seeds_from"), step = t.get_int("validation_seeds_step");
   if (t.get_choice("select_policy") == "best_validation") {
     if (from < 0) {
@@ -303,7 +319,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
                            section_values(optional_table(root, "model", source), source + " [model]"));
   c.train = resolve_params(source + " [train]", train_params(),
                            section_values(optional_table(root, "train", source), source + " [train]"));
-  check_validation(c.train, source);
+  check_validation(c.train, factory.spec(), source);
 
   for (const auto& g : factory.spec().groups) c.group_policy[g.name] = "learn";
   if (const toml::table* groups = optional_table(root, "groups", source)) {

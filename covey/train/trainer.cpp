@@ -108,13 +108,13 @@ struct Counters {
   std::map<std::string, double> stat_sums;
   int64_t stat_count = 0;
   bool evaluated = false;
-  // select_policy = "best_validation": the best validation return so far and its env-steps (-1:
-  // none yet); checkpoints/best/ holds that policy.
-  double best_return = 0;
+  // select_policy = "best_validation": the best validation select_metric so far and its env-steps
+  // (-1: none yet); checkpoints/best/ holds that policy.
+  double best_score = 0;
   int64_t best_steps = -1;
 
   nlohmann::json to_json() const {
-    return {{"best_return", best_return},
+    return {{"best_score", best_score},
             {"best_steps", best_steps},
             {"updates", updates},
             {"episodes", episodes},
@@ -151,7 +151,7 @@ struct Counters {
     evaluated = e.get<bool>();
     // Checkpoints written before policy selection existed have neither key.
     best_steps = j.contains("best_steps") ? integer("best_steps") : -1;
-    best_return = j.contains("best_return") ? real("best_return") : 0;
+    best_score = j.contains("best_score") ? real("best_score") : 0;
   }
 };
 
@@ -235,10 +235,15 @@ class Training {
         const double team = team_return(eval_json);
         counters_.evaluated = true;
         if (!std::isnan(stop_at) && team >= stop_at) stop_reason = "stop_at_return";
-        if (select_best_ && (counters_.best_steps < 0 || team > counters_.best_return)) {
-          counters_.best_return = team;
-          counters_.best_steps = steps;
-          write_checkpoint_as("best");
+        if (select_best_) {
+          const double score = selection_score(eval_json);
+          const bool better = config_.train.get_choice("select_goal") == "max" ? score > counters_.best_score
+                                                                               : score < counters_.best_score;
+          if (counters_.best_steps < 0 || better) {
+            counters_.best_score = score;
+            counters_.best_steps = steps;
+            write_checkpoint_as("best");
+          }
         }
       }
       const bool last = steps >= total || stop_reason != "budget";
@@ -411,6 +416,13 @@ class Training {
     *options_.progress << "  ETA " << human_duration(eta) << std::flush;
   }
 
+  // What policy selection compares: the team's return or one of the env's episode metrics.
+  double selection_score(const nlohmann::ordered_json& eval_json) const {
+    const std::string metric = config_.train.get_text("select_metric");
+    if (metric == "return") return team_return(eval_json);
+    return eval_json["metrics"][metric]["mean"].get<double>();
+  }
+
   // The mean over learning groups of an evaluation's group returns.
   double team_return(const nlohmann::ordered_json& eval_json) const {
     double sum = 0;
@@ -455,7 +467,9 @@ class Training {
     report["checkpoint"] = best;
     report["env_steps"] = chosen.best_steps;
     report["selected_by"] = {{"select_policy", "best_validation"},
-                             {"validation_return", chosen.best_return},
+                             {"select_metric", config_.train.get_text("select_metric")},
+                             {"select_goal", config_.train.get_choice("select_goal")},
+                             {"validation_score", chosen.best_score},
                              {"validation_seeds_from", config_.train.get_int("validation_seeds_from")},
                              {"validation_seeds_step", config_.train.get_int("validation_seeds_step")},
                              {"validation_episodes", config_.train.get_int("eval_episodes")},

@@ -7,7 +7,7 @@
 //   eval.json     the final greedy evaluation (train.final_eval_episodes episodes)
 // With train.select_policy = "best_validation" the evaluations during training run on the held-out
 // validation seeds (train.validation_seeds_from), one more follows the last update, and each new
-// best mean return writes checkpoints/best/; eval.json then scores that policy ("selected_by"
+// best of train.select_metric (the mean return, or an env metric) writes checkpoints/best/; eval.json then scores that policy ("selected_by"
 // says which and how), eval_last.json the last one, and `covey eval RUN` loads the best.
 // Rows, evaluations and checkpoints happen at update boundaries, the first boundary at or past
 // each multiple of their interval.

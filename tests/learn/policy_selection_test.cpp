@@ -48,14 +48,15 @@ final_eval_episodes = 10
 torch_threads = 1
 )";
 
-// (env_steps, eval_return/agent) of every metrics.csv row with an evaluation.
-std::vector<std::pair<int64_t, double>> evaluations(const std::string& run) {
+// (env_steps, the column's value) of every metrics.csv row with an evaluation.
+std::vector<std::pair<int64_t, double>> evaluations(const std::string& run,
+                                                    const std::string& name = "eval_return/agent") {
   std::stringstream in(read_text(run + "/metrics.csv"));
   std::string line, cell;
   std::getline(in, line);
   std::vector<std::string> header;
   for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
-  const auto column = std::find(header.begin(), header.end(), "eval_return/agent") - header.begin();
+  const auto column = std::find(header.begin(), header.end(), name) - header.begin();
   std::vector<std::pair<int64_t, double>> out;
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -85,7 +86,8 @@ TEST(PolicySelection, KeepsTheBestValidationEvaluationAndScoresItOnTheFinalSeeds
   const auto& report = summary.final_eval;
   ASSERT_TRUE(report.contains("selected_by")) << report.dump(2);
   EXPECT_EQ(report["env_steps"], best.first);
-  EXPECT_NEAR(report["selected_by"]["validation_return"].get<double>(), best.second, 1e-8);  // csv: 10 digits
+  EXPECT_EQ(report["selected_by"]["select_metric"], "return");
+  EXPECT_NEAR(report["selected_by"]["validation_score"].get<double>(), best.second, 1e-8);  // csv: 10 digits
   EXPECT_EQ(report["checkpoint"], run + "/checkpoints/best");
   EXPECT_EQ(read_text(run + "/eval.json"), report.dump(2) + "\n");
   // The final evaluation is on eval_seeds_from's seeds, not the validation seeds.
@@ -108,6 +110,24 @@ TEST(PolicySelection, KeepsTheBestValidationEvaluationAndScoresItOnTheFinalSeeds
   EXPECT_EQ(chosen.env_steps(), best.first);
   EXPECT_EQ(score(chosen), nlohmann::json(report["groups"]));
   EXPECT_EQ(score(train::Policy::load(train::list_checkpoints(run).back())), last["groups"]);
+  fs::remove_all(run);
+}
+
+TEST(PolicySelection, ComparesAnEnvMetricWhenAsked) {
+  const std::string run = temp_dir("select_metric");
+  const auto summary =
+      train_toml(kSelecting, {"train.select_metric=collisions", "train.select_goal=min", "algo_params.lr=3e-2"}, run);
+  const auto evals = evaluations(run, "eval_collisions");
+  ASSERT_EQ(evals.size(), 7u);
+  auto best = evals.front();
+  for (const auto& e : evals) {
+    if (e.second < best.second) best = e;
+  }
+  // The fewest collisions come later than the best return (600 with this learning rate).
+  EXPECT_GT(best.first, 600);
+  EXPECT_EQ(summary.final_eval["env_steps"], best.first);
+  EXPECT_EQ(summary.final_eval["selected_by"]["select_metric"], "collisions");
+  EXPECT_NEAR(summary.final_eval["selected_by"]["validation_score"].get<double>(), best.second, 1e-8);
   fs::remove_all(run);
 }
 
@@ -158,6 +178,10 @@ TEST(PolicySelection, NeedsHeldOutValidationSeeds) {
             std::string::npos);
   EXPECT_EQ(message({"train.validation_seeds_from=10"}), "no error");  // 10.. is past the 10 final seeds
   EXPECT_NE(message({"train.select_policy=first"}).find("select_policy"), std::string::npos);
+  EXPECT_NE(message({"train.select_metric=r_bar"})
+                .find("select_metric = \"r_bar\": env mpe/simple_spread reports no such episode metric (it has: "
+                      "return, "),
+            std::string::npos);
 }
 
 }  // namespace

@@ -45,10 +45,11 @@ void run(const TrainCommandOptions& o) {
               summary.eval_seconds);
   if (!summary.final_eval.is_null()) {
     if (summary.final_eval.contains("selected_by")) {
-      std::printf("policy: checkpoints/best (env step %lld), chosen by its validation return %.4f; the last "
+      const auto& by = summary.final_eval["selected_by"];
+      std::printf("policy: checkpoints/best (env step %lld), chosen by its validation %s %.4f; the last "
                   "policy's evaluation is in eval_last.json\n",
-                  summary.final_eval["env_steps"].get<long long>(),
-                  summary.final_eval["selected_by"]["validation_return"].get<double>());
+                  summary.final_eval["env_steps"].get<long long>(), by["select_metric"].get<std::string>().c_str(),
+                  by["validation_score"].get<double>());
     }
     print_eval_summary(summary.final_eval);
     std::printf("evaluation saved in %s/eval.json\n", summary.run_dir.c_str());
