@@ -10,11 +10,13 @@
 #   - consensusnet and at least two others at -97.8 or better on catch-up and -597.6 or better on
 #     slow-down, each with at most 2 of 50 episodes colliding.
 # Goal (reported, not required): every algorithm above the best constant action in both.
+# "Above the best constant action" also asks that the greedy policy is not a constant action
+# itself (one action in 99% of its steps, mean over seeds): the issue counts that as no achievement.
 #
 # Runs live in runs/check-learning/<algo>_<scenario>-seed<S>/; a finished run (eval.json) is only
 # re-reported, an interrupted one resumes. A config that selects its policy by validation
-# (select_policy = "best_validation") is judged by the chosen policy; the last one is shown beside. Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."]
-#   scripts/check_learning_cacc.sh BUILD_DIR
+# (select_policy = "best_validation") is judged by the chosen policy; the last one is shown beside.
+# Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."] scripts/check_learning_cacc.sh BUILD_DIR
 set -uo pipefail
 
 build=${1:?usage: scripts/check_learning_cacc.sh BUILD_DIR}
@@ -77,7 +79,7 @@ metric() {
 
 echo
 echo "networked-control checks (greedy, the reference's 50 seeds, 8 vehicles; mean over seeds $(( $(date +%s) - started )) s):"
-declare -A r_bar collide
+declare -A r_bar collide constant
 missing=0
 for algo in "${algos[@]}"; do
   for scenario in "${scenarios[@]}"; do
@@ -102,10 +104,14 @@ for algo in "${algos[@]}"; do
     done
     if [[ $n -eq 0 ]]; then printf '  %-14s %-9s no evaluation\n' "$algo" "$scenario"; continue; fi
     r_bar[$algo,$scenario]=$(awk -v a="$sum" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
+    # One action in 99% of the greedy steps (mean over seeds): the policy is a constant action.
+    constant[$algo,$scenario]=$(awk -v h="${hist[*]}" -v n="$n" \
+      'BEGIN{split(h,x," "); m=0; for(i=1;i<=4;i++) if (x[i]/n > m) m = x[i]/n; print (m >= 0.99) ? 1 : 0}')
     collide[$algo,$scenario]=$(awk -v a="$coll" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
     printf '  %-14s %-9s R_bar %9s  collisions %5s of 50  actions %s  (seeds:%s)\n' "$algo" "$scenario" \
       "${r_bar[$algo,$scenario]}" "${collide[$algo,$scenario]}" \
       "$(awk -v h="${hist[*]}" -v n="$n" 'BEGIN{split(h,x," ");printf "%.2f/%.2f/%.2f/%.2f", x[1]/n, x[2]/n, x[3]/n, x[4]/n}')" "$per_seed"
+    [[ ${constant[$algo,$scenario]} == 1 ]] && printf '  %-14s %-9s   (a constant action: one action in 99%% of the greedy steps)\n' "" ""
     if [[ -n $last_seeds ]]; then
       printf '  %-14s %-9s   (@: the env-step of the policy chosen on the validation seeds; the last policies: R_bar %.2f, collisions %.2f of 50, seeds:%s)\n' \
         "" "" "$(awk -v a="$last_sum" -v n="$n" 'BEGIN{print a/n}')" "$(awk -v a="$last_coll" -v n="$n" 'BEGIN{print a/n}')" "$last_seeds"
@@ -114,12 +120,17 @@ for algo in "${algos[@]}"; do
 done
 
 ok() { awk -v r="${r_bar[$1,$2]:--1e300}" -v c="${collide[$1,$2]:-99}" -v t="$3" 'BEGIN{exit !(r >= t && c <= 2)}'; }
-best=""; for algo in "${algos[@]}"; do ok "$algo" catchup -78.2 && awk -v r="${r_bar[$algo,catchup]}" 'BEGIN{exit !(r > -78.2)}' && best+=" $algo"; done
+# Beating the best constant action: above its R_bar with <= 2 collisions, by a policy that is not
+# itself a constant action (the issue: collapsing to the best constant is no achievement).
+beats() {
+  [[ ${constant[$1,$2]:-1} == 0 ]] && ok "$1" "$2" "$3" && awk -v r="${r_bar[$1,$2]}" -v t="$3" 'BEGIN{exit !(r > t)}'
+}
+best=""; for algo in "${algos[@]}"; do beats "$algo" catchup -78.2 && best+=" $algo"; done
 both=""; for algo in "${algos[@]}"; do ok "$algo" catchup -97.8 && ok "$algo" slowdown -597.6 && both+=" $algo"; done
-goal=""; for algo in "${algos[@]}"; do ok "$algo" catchup -78.2 && ok "$algo" slowdown -478.1 || goal+=" $algo"; done
+goal=""; for algo in "${algos[@]}"; do beats "$algo" catchup -78.2 && beats "$algo" slowdown -478.1 || goal+=" $algo"; done
 failures=0
 echo
-if [[ -n $best ]]; then echo "  PASS above the best constant action (-78.2) on catch-up, <= 2 collisions:$best"
+if [[ -n $best ]]; then echo "  PASS above the best constant action (-78.2) on catch-up, <= 2 collisions, not itself a constant action:$best"
 else echo "  FAIL no algorithm above -78.2 on catch-up with <= 2 of 50 colliding"; failures=$((failures + 1)); fi
 count=$(wc -w <<<"$both")
 if [[ " $both " == *" consensusnet "* && $count -ge 3 ]]; then
@@ -129,6 +140,6 @@ else
   failures=$((failures + 1))
 fi
 if [[ -z $goal ]]; then echo "  goal met: every algorithm beats the best constant action in both scenarios"
-else echo "  goal not met (every algorithm above the best constant action in both scenarios); short:$goal"; fi
+else echo "  goal not met (every algorithm above the best constant action in both scenarios, not by a constant action); short:$goal"; fi
 [[ $missing -gt 0 ]] && { echo "  $missing run(s) without an evaluation"; failures=$((failures + 1)); }
 [[ $failures -eq 0 ]] || exit 1
