@@ -46,10 +46,14 @@ std::string resolve_checkpoint(const std::string& path) {
   return all.back();
 }
 
+std::string best_checkpoint_dir(const std::string& run_dir) {
+  return (fs::path(run_dir) / "checkpoints" / kBestCheckpointName).string();
+}
+
 std::string resolve_policy_checkpoint(const std::string& path) {
   std::error_code ec;
-  const fs::path best = fs::path(path) / "checkpoints" / "best";
-  if (fs::is_regular_file(best / "policy.json", ec)) return best.string();
+  const std::string best = best_checkpoint_dir(path);
+  if (fs::is_regular_file(fs::path(best) / "policy.json", ec)) return best;
   return resolve_checkpoint(path);
 }
 

@@ -31,6 +31,9 @@ std::string resolve_checkpoint(const std::string& path);
 // The policy a path names: a checkpoint directory itself, or a run's checkpoints/best/ (written by
 // train.select_policy = "best_validation"), or else its newest checkpoint.
 std::string resolve_policy_checkpoint(const std::string& path);
+// A run's checkpoints/best/ (whether or not it exists).
+std::string best_checkpoint_dir(const std::string& run_dir);
+inline constexpr const char* kBestCheckpointName = "best";
 
 // Reads with errors naming the file (InputError): a truncated or corrupt file is bad input.
 void read_archive(const std::string& file, torch::serialize::InputArchive& archive);

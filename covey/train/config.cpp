@@ -64,7 +64,7 @@ const std::vector<ParamDef>& train_params() {
       ParamDef::integer("validation_seeds_step", 1, 1, int64_t{1} << 40, "step of the validation seeds"),
       ParamDef::choice("select_policy", "last", {"last", "best_validation"},
                        "the policy eval.json scores and `covey eval RUN` loads: the last one, or the one whose "
-                       "evaluation during training, on the validation seeds, had the best mean return "
+                       "evaluation during training, on the validation seeds, had the best select_metric "
                        "(checkpoints/best/; eval_last.json then scores the last one)"),
       ParamDef::text("select_metric", "return",
                      "what best_validation compares: \"return\", the mean return over the learning groups, or one "

@@ -242,7 +242,7 @@ class Training {
           if (counters_.best_steps < 0 || better) {
             counters_.best_score = score;
             counters_.best_steps = steps;
-            write_checkpoint_as("best");
+            write_checkpoint_as(kBestCheckpointName);
           }
         }
       }
@@ -455,7 +455,7 @@ class Training {
   // The final evaluation of checkpoints/best/, the policy the validation chose. Training is over:
   // the learner is overwritten with it (the last checkpoint already holds the last state).
   nlohmann::ordered_json evaluate_best(int64_t episodes) {
-    const std::string best = (fs::path(run_dir_) / "checkpoints" / "best").string();
+    const std::string best = best_checkpoint_dir(run_dir_);
     torch::serialize::InputArchive archive;
     read_archive((fs::path(best) / "learner.pt").string(), archive);
     algorithm_->load(archive);
