@@ -302,6 +302,32 @@ TEST(Networked, TheLearningRateDecaysLinearlyToZeroOverLrDecaySteps) {
   fs::remove_all(long_run);
 }
 
+TEST(Networked, TheEntropyBonusDecaysLinearlyToZeroOverEntropyDecaySteps) {
+  // Updates come every 120 env-steps. Decaying over 120 steps, even the first update has no
+  // bonus left, so the run is the one without a bonus; over 240 steps the first has half of it.
+  auto weights_after = [&](const std::vector<std::string>& sets) {
+    const std::string dir = temp_dir("entropy_decay");
+    auto v = sets;
+    for (const char* s : {"train.total_env_steps=240", "train.eval_every=0", "train.final_eval_episodes=0"}) v.push_back(s);
+    train_toml(kPlatoon, v, dir);
+    auto w = load_model(train::list_checkpoints(dir).back(), platoon_team(algos::NetVariant::kIa2c))->named_parameters();
+    fs::remove_all(dir);
+    return w;
+  };
+  auto no_bonus = weights_after({"algo_params.entropy_coef=0"});
+  auto decayed = weights_after({"algo_params.entropy_coef=0.5", "algo_params.entropy_decay_steps=120"});
+  auto halfway = weights_after({"algo_params.entropy_coef=0.5", "algo_params.entropy_decay_steps=240"});
+  auto constant = weights_after({"algo_params.entropy_coef=0.5"});
+  bool half_differs = false, constant_differs = false;
+  for (const auto& p : no_bonus) {
+    EXPECT_TRUE(torch::equal(p.value(), decayed[p.key()])) << p.key() << ": a bonus decayed to 0 still acted";
+    half_differs = half_differs || !torch::equal(p.value(), halfway[p.key()]);
+    constant_differs = constant_differs || !torch::equal(halfway[p.key()], constant[p.key()]);
+  }
+  EXPECT_TRUE(half_differs) << "half the bonus changed nothing";
+  EXPECT_TRUE(constant_differs) << "the decay changed nothing";
+}
+
 class NetworkedResume : public ::testing::TestWithParam<std::vector<std::string>> {};
 
 TEST_P(NetworkedResume, EveryAlgorithmTrainsAndAResumedRunWritesTheSameRows) {

@@ -55,6 +55,10 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
       ParamDef::real("max_grad_norm", 40.0, 0.0, 1e9, "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)"),
       ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (deeprl_network gamma 0.99)"),
       ParamDef::real("entropy_coef", 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)"),
+      ParamDef::integer("entropy_decay_steps", 0, 0, int64_t{1} << 50,
+                        "> 0: the entropy bonus falls linearly from entropy_coef to 0 over this many env-steps; 0 = "
+                        "constant (the reference; a covey departure when set: the sampled policy sharpens toward "
+                        "the greedy one that evaluation runs)"),
       ParamDef::real("value_coef", 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)"),
       ParamDef::integer("rollout_steps", 60, 1, 100000, "steps per env between updates (deeprl_network batch_size 60)"),
       ParamDef::real("gae_lambda", 1.0, 0.0, 1.0,
@@ -751,7 +755,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
       }
       auto value_loss = 0.5 * params_.get_double("value_coef") * (target - value).pow(2).mean(time_and_envs);
       auto mean_entropy = entropy.mean(time_and_envs);
-      auto loss = (policy_loss + value_loss - params_.get_double("entropy_coef") * mean_entropy).sum();
+      auto loss = (policy_loss + value_loss - entropy_coef() * mean_entropy).sum();
       optimizer_->zero_grad();
       loss.backward();
       if (params_.get_bool("share_parameters")) share_gradients();
@@ -773,13 +777,23 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     return stats;
   }
 
+  // The share of a linearly decaying value left after the env-steps done so far: 1 with
+  // decay_steps 0 (no decay), falling to 0 at decay_steps.
+  double decay_left(int64_t decay_steps) const {
+    if (decay_steps <= 0) return 1.0;
+    return std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(decay_steps));
+  }
+
+  double entropy_coef() const {
+    return params_.get_double("entropy_coef") * decay_left(params_.get_int("entropy_decay_steps"));
+  }
+
   // lr, or with lr_decay_steps its linear decay at the env-steps done so far.
   void set_learning_rate() {
     const int64_t decay = params_.get_int("lr_decay_steps");
     if (decay <= 0) return;
-    const double left = std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(decay));
     for (auto& group : optimizer_->param_groups()) {
-      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(params_.get_double("lr") * left);
+      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(params_.get_double("lr") * decay_left(decay));
     }
   }
 
