@@ -57,8 +57,8 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
       ParamDef::real("entropy_coef", 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)"),
       ParamDef::integer("entropy_decay_steps", 0, 0, int64_t{1} << 50,
                         "> 0: the entropy bonus falls linearly from entropy_coef to 0 over this many env-steps; 0 = "
-                        "constant (the reference; a covey departure when set: the sampled policy sharpens toward "
-                        "the greedy one that evaluation runs)"),
+                        "constant (the reference; a covey departure when set, meant to sharpen the sampled policy "
+                        "toward the greedy one evaluation runs: in docs/networked.md's trials it did not)"),
       ParamDef::real("value_coef", 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)"),
       ParamDef::integer("rollout_steps", 60, 1, 100000, "steps per env between updates (deeprl_network batch_size 60)"),
       ParamDef::real("gae_lambda", 1.0, 0.0, 1.0,
