@@ -104,13 +104,15 @@ for algo in "${algos[@]}"; do
     done
     if [[ $n -eq 0 ]]; then printf '  %-14s %-9s no evaluation\n' "$algo" "$scenario"; continue; fi
     r_bar[$algo,$scenario]=$(awk -v a="$sum" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
-    # One action in 99% of the greedy steps (mean over seeds): the policy is a constant action.
-    constant[$algo,$scenario]=$(awk -v h="${hist[*]}" -v n="$n" \
-      'BEGIN{split(h,x," "); m=0; for(i=1;i<=4;i++) if (x[i]/n > m) m = x[i]/n; print (m >= 0.99) ? 1 : 0}')
+    # The greedy actions' histogram, mean over seeds; one action in 99% of the steps: the policy is
+    # a constant action.
+    mean_hist=($(awk -v h="${hist[*]}" -v n="$n" 'BEGIN{split(h,x," ");for(i=1;i<=4;i++)printf "%.6f ", x[i]/n}'))
+    constant[$algo,$scenario]=$(awk -v h="${mean_hist[*]}" \
+      'BEGIN{split(h,x," "); m=0; for(i=1;i<=4;i++) if (x[i] > m) m = x[i]; print (m >= 0.99) ? 1 : 0}')
     collide[$algo,$scenario]=$(awk -v a="$coll" -v n="$n" 'BEGIN{printf "%.2f", a/n}')
     printf '  %-14s %-9s R_bar %9s  collisions %5s of 50  actions %s  (seeds:%s)\n' "$algo" "$scenario" \
       "${r_bar[$algo,$scenario]}" "${collide[$algo,$scenario]}" \
-      "$(awk -v h="${hist[*]}" -v n="$n" 'BEGIN{split(h,x," ");printf "%.2f/%.2f/%.2f/%.2f", x[1]/n, x[2]/n, x[3]/n, x[4]/n}')" "$per_seed"
+      "$(printf '%.2f/%.2f/%.2f/%.2f' "${mean_hist[@]}")" "$per_seed"
     [[ ${constant[$algo,$scenario]} == 1 ]] && printf '  %-14s %-9s   (a constant action: one action in 99%% of the greedy steps)\n' "" ""
     if [[ -n $last_seeds ]]; then
       printf '  %-14s %-9s   (@: the env-step of the policy chosen on the validation seeds; the last policies: R_bar %.2f, collisions %.2f of 50, seeds:%s)\n' \

@@ -17,9 +17,11 @@ std::string checkpoint_name(int64_t env_steps) {
   return buffer;
 }
 
+std::string checkpoints_dir(const std::string& run_dir) { return (fs::path(run_dir) / "checkpoints").string(); }
+
 std::vector<std::string> list_checkpoints(const std::string& run_dir) {
   std::vector<std::string> out;
-  const fs::path dir = fs::path(run_dir) / "checkpoints";
+  const fs::path dir = checkpoints_dir(run_dir);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -47,7 +49,7 @@ std::string resolve_checkpoint(const std::string& path) {
 }
 
 std::string best_checkpoint_dir(const std::string& run_dir) {
-  return (fs::path(run_dir) / "checkpoints" / kBestCheckpointName).string();
+  return (fs::path(checkpoints_dir(run_dir)) / kBestCheckpointName).string();
 }
 
 std::string resolve_policy_checkpoint(const std::string& path) {

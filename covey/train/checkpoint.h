@@ -21,6 +21,8 @@
 namespace covey::train {
 
 std::string checkpoint_name(int64_t env_steps);
+// A run's checkpoints/ directory, where every checkpoint of the run lives.
+std::string checkpoints_dir(const std::string& run_dir);
 // Complete checkpoints of a run, oldest first (full paths); none -> empty.
 std::vector<std::string> list_checkpoints(const std::string& run_dir);
 // Deletes all but the newest `keep`.

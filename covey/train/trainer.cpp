@@ -324,7 +324,7 @@ class Training {
       throw InputError("--run-dir " + run_dir_ + " already holds a run (use --resume " + run_dir_ +
                        " to continue it, or choose another directory)");
     }
-    fs::create_directories(fs::path(run_dir_) / "checkpoints");
+    fs::create_directories(checkpoints_dir(run_dir_));
     write_file_atomically((fs::path(run_dir_) / "config.toml").string(), config_.to_toml());
     write_file_atomically((fs::path(run_dir_) / "metrics.csv").string(), header_line() + "\n");
   }
@@ -516,7 +516,7 @@ class Training {
 
   // Writes the whole state as checkpoints/<name>/; returns its path.
   std::string write_checkpoint_as(const std::string& name) {
-    const fs::path dir = fs::path(run_dir_) / "checkpoints";
+    const fs::path dir = checkpoints_dir(run_dir_);
     const fs::path partial = dir / ("." + name + ".partial");
     fs::remove_all(partial);
     fs::create_directories(partial);
