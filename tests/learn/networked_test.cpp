@@ -401,6 +401,51 @@ TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) 
   fs::remove_all(dir);
 }
 
+TEST(Networked, DialWithoutItsOwnActionInputIgnoresItsPreviousGreedyAction) {
+  // One step of the LSTM core from the same inputs but two own fingerprints whose argmaxes
+  // differ: the reference's input (the one-hot of that argmax) tells them apart; without it the
+  // step does not depend on the fingerprint at all.
+  auto step_difference = [](bool own_action_input) {
+    torch::manual_seed(3);
+    auto o = platoon_team(algos::NetVariant::kDial);
+    o.own_action_input = own_action_input;
+    algos::NetworkedModel model(o);
+    EXPECT_EQ(model->uses_own_fingerprint(), own_action_input);
+    const auto obs = torch::randn({1, o.agents, o.obs_size});
+    const auto messages = torch::rand({1, o.agents, o.slots, model->message_size()});
+    const auto mask = torch::ones({o.agents, o.slots, 1});
+    const auto h = torch::randn({1, o.agents, o.hidden}), c = torch::randn({1, o.agents, o.hidden});
+    const auto first = torch::tensor({0.7f, 0.1f, 0.1f, 0.1f}).expand({1, o.agents, 4});
+    const auto second = torch::tensor({0.1f, 0.1f, 0.1f, 0.7f}).expand({1, o.agents, 4});
+    torch::NoGradGuard no_grad;
+    auto a = model->core(obs, {}, first, messages, mask, h, c).first;
+    auto b = model->core(obs, {}, second, messages, mask, h, c).first;
+    return (a - b).abs().max().item<double>();
+  };
+  EXPECT_GT(step_difference(true), 1e-4) << "the reference's DIAL ignored its own previous action";
+  EXPECT_EQ(step_difference(false), 0.0) << "own_action_input = false still read the fingerprint";
+}
+
+TEST(Networked, ALoadedDialTeamKeepsItsInputsAndReproducesTheTrainersEvaluation) {
+  // The checkpoint records own_action_input: a team trained without the input is evaluated
+  // without it (with it, the loaded networks would see a one-hot they never trained on).
+  const std::string dir = temp_dir("net_dial_policy");
+  auto summary = train_toml(kPlatoon, {"algo=dial", "algo_params.own_action_input=false", "train.eval_every=0"}, dir);
+  const auto policy = train::Policy::load(dir);
+  std::map<std::string, std::string> params = policy.env_params();
+  params["train_reward"] = "false";
+  params["reference_seeding"] = "true";
+  eval::EvalOptions o;
+  o.episodes = 4;
+  o.num_envs = 3;  // as the trainer
+  o.episode_seeds = {2000, 2010, 2020, 2030};
+  const EnvFactory factory(policy.env_name(), params);
+  auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+  EXPECT_EQ(report["metrics"]["r_bar"], summary.final_eval["metrics"]["r_bar"]);
+  EXPECT_EQ(report["action_histogram"], summary.final_eval["action_histogram"]);
+  fs::remove_all(dir);
+}
+
 TEST(Networked, ATeamActorFedTheEnvsObservationsPlaysTheEvaluationsEpisodes) {
   // Deployment: the loaded team acting on raw observations, three envs stepped by hand, scores what
   // covey eval scores over three envs on the same seeds (an episode's channels follow its number).

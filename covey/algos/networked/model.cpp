@@ -66,7 +66,9 @@ NetworkedModelImpl::NetworkedModelImpl(const NetworkedModelOptions& o) : options
 bool NetworkedModelImpl::uses_fingerprints() const {
   return options_.variant == NetVariant::kFingerprint || options_.variant == NetVariant::kNeurComm;
 }
-bool NetworkedModelImpl::uses_own_fingerprint() const { return options_.variant == NetVariant::kDial; }
+bool NetworkedModelImpl::uses_own_fingerprint() const {
+  return options_.variant == NetVariant::kDial && options_.own_action_input;
+}
 bool NetworkedModelImpl::uses_messages() const {
   return options_.variant == NetVariant::kNeurComm || options_.variant == NetVariant::kCommNet ||
          options_.variant == NetVariant::kDial;
@@ -109,8 +111,11 @@ std::pair<torch::Tensor, torch::Tensor> NetworkedModelImpl::core(const torch::Te
       break;
     }
     case NetVariant::kDial: {
-      auto own = torch::one_hot(own_fingerprint.argmax(-1), options_.fc).to(x.dtype());  // [B, A, fc]
-      s = torch::relu(x) + torch::relu(msg_fc_->forward(copies(flat_slots(messages)))) + copies(own);
+      s = torch::relu(x) + torch::relu(msg_fc_->forward(copies(flat_slots(messages))));
+      if (uses_own_fingerprint()) {
+        auto own = torch::one_hot(own_fingerprint.argmax(-1), options_.fc).to(x.dtype());  // [B, A, fc]
+        s = s + copies(own);
+      }
       break;
     }
   }

@@ -10,7 +10,8 @@
 //   neurcomm     s = [ReLU(W_ob x_i), ReLU(W_fp [fp_k]), ReLU(W_msg [h_k(t-1)])] -> LSTM
 //   commnet      s = tanh(W_ob x_i + b) + W_msg mean_k h_k(t-1) + b_msg           -> LSTM
 //   dial         s = ReLU(W_ob x_i) + ReLU(W_msg [m_k]) + onehot(argmax fp_i, 64) -> LSTM, where
-//                the message each agent sends is m = ReLU(W_out h(t-1))
+//                the message each agent sends is m = ReLU(W_out h(t-1)); with own_action_input =
+//                false the one-hot term is left out (a covey departure)
 // x_i is what the env gives agent i (with comm_topology = chain, its own 5-tuple plus its
 // neighbours' through the env's channel: the reference's neighbourhood observation); fp_k are
 // the neighbours' policies of the previous step (fingerprints) and h_k(t-1) their previous hidden
@@ -44,6 +45,9 @@ struct NetworkedModelOptions {
   int64_t actions = 2;
   int64_t fc = 64;      // num_fc
   int64_t hidden = 64;  // num_lstm
+  // dial: the one-hot of the agent's own previous greedy action (argmax of its fingerprint) joins
+  // the LSTM's input, as in the reference. Off, the greedy action no longer feeds itself back.
+  bool own_action_input = true;
 };
 
 class NetworkedModelImpl : public torch::nn::Module {
@@ -52,7 +56,7 @@ class NetworkedModelImpl : public torch::nn::Module {
   const NetworkedModelOptions& options() const { return options_; }
 
   bool uses_fingerprints() const;      // neighbours' previous policies (net_ia2c_fp, neurcomm)
-  bool uses_own_fingerprint() const;   // dial
+  bool uses_own_fingerprint() const;   // dial, unless own_action_input is off
   bool uses_messages() const;          // neurcomm, commnet, dial
   int64_t message_size() const;        // what one agent sends per step
 

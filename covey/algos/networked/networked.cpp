@@ -43,7 +43,7 @@ namespace {
 
 constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
 
-std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool consensus) {
+std::vector<ParamDef> networked_params(double reward_norm, double alpha, NetVariant variant) {
   std::vector<ParamDef> p = {
       ParamDef::real("lr", 5e-4, 0.0, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
       ParamDef::integer("lr_decay_steps", 0, 0, int64_t{1} << 50,
@@ -101,7 +101,14 @@ std::vector<ParamDef> networked_params(double reward_norm, double alpha, bool co
       ParamDef::choice("critic_channel", "comm", {"comm", "clean"},
                        "neighbours' actions reach the critics over the env's channel, or clean"),
   };
-  if (consensus) {
+  if (variant == NetVariant::kDial) {
+    p.push_back(ParamDef::boolean("own_action_input", true,
+                                  "the one-hot of the agent's own previous greedy action joins its LSTM's input "
+                                  "(deeprl_network ma2c_dial); false leaves it out (a covey departure: the greedy "
+                                  "action no longer feeds itself back; on slow-down the chosen policies then mixed "
+                                  "actions where with it they kept to action 3)"));
+  }
+  if (variant == NetVariant::kConsensus) {
     p.push_back(ParamDef::choice("consensus_channel", "comm", {"comm", "clean"},
                                  "consensus weights cross the env's channel (its noise, delay and loss), or clean"));
     p.push_back(ParamDef::choice("consensus_scope", "lstm", {"lstm", "all"},
@@ -463,6 +470,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     o.actions = group.action_space.n();
     o.fc = params_.get_int("fc");
     o.hidden = params_.get_int("hidden");
+    if (variant == NetVariant::kDial) o.own_action_input = params_.get_bool("own_action_input");
     NetworkedModel model(o);
     model->to(setup_.device);
     if (params_.get_bool("share_parameters") || params_.get_bool("same_initial_weights")) {
@@ -528,7 +536,8 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   nlohmann::json model_json(size_t) override {
     const auto& o = team_->model()->options();
     return {{"networked", net_variant_name(o.variant)}, {"agents", o.agents}, {"slots", o.slots},
-            {"obs_size", o.obs_size}, {"actions", o.actions}, {"fc", o.fc}, {"hidden", o.hidden}};
+            {"obs_size", o.obs_size}, {"actions", o.actions}, {"fc", o.fc}, {"hidden", o.hidden},
+            {"own_action_input", o.own_action_input}};
   }
 
   void save(torch::serialize::OutputArchive& archive) override {
@@ -872,7 +881,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
 
 AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
   const NetVariant v = parse_net_variant(name);
-  return {name, summary, false, networked_params(reward_norm, 1.0, v == NetVariant::kConsensus),
+  return {name, summary, false, networked_params(reward_norm, 1.0, v),
           [v](const train::TrainingSetup& s) -> std::unique_ptr<train::TrainingAlgorithm> {
             return std::make_unique<NetworkedTraining>(v, s);
           }};
@@ -895,6 +904,12 @@ std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json
   o.actions = integer("actions");
   o.fc = integer("fc");
   o.hidden = integer("hidden");
+  // Absent in checkpoints written before the option: the reference's input.
+  if (model.contains("own_action_input")) {
+    const auto& own = model.at("own_action_input");
+    if (!own.is_boolean()) throw InputError(where + ".own_action_input: must be true or false, not " + own.dump());
+    o.own_action_input = own.get<bool>();
+  }
   const EnvSpec& spec = factory.spec();
   if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {
     throw InputError(where + ": the team (" + std::to_string(o.agents) + " agents observing " +
