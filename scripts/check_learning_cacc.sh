@@ -78,7 +78,7 @@ metric() {
 }
 
 echo
-echo "networked-control checks (greedy, the reference's 50 seeds, 8 vehicles; mean over seeds $(( $(date +%s) - started )) s):"
+echo "networked-control checks (greedy, the reference's 50 seeds, 8 vehicles, means over seeds; trained and scored in $(( $(date +%s) - started )) s):"
 declare -A r_bar collide constant
 missing=0
 for algo in "${algos[@]}"; do
