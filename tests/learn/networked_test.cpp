@@ -378,12 +378,9 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
                                                                     "algo_params.update_epochs=3", "algo_params.clip_ratio=0.2",
                                                                     "env.params.collision_ends_episode=true"}));
 
-TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
-  const std::string dir = temp_dir("net_policy");
-  auto summary = train_toml(kPlatoon, {"algo=neurcomm", "train.eval_every=0"}, dir);
-  const auto policy = train::Policy::load(dir);
-  ASSERT_TRUE(policy.learned(0));
-  EXPECT_THROW(policy.act(0, torch::zeros({1, 4, 17})), InputError);
+// Evaluates a loaded kPlatoon team as its trainer's final evaluation did: the same 4 reference
+// seeds, 3 envs, the evaluation reward.
+nlohmann::json evaluate_as_the_trainer(const train::Policy& policy) {
   std::map<std::string, std::string> params = policy.env_params();
   params["train_reward"] = "false";
   params["reference_seeding"] = "true";
@@ -392,7 +389,16 @@ TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) 
   o.num_envs = 3;  // as the trainer: with another count, batched-product rounding can flip a rare argmax
   o.episode_seeds = {2000, 2010, 2020, 2030};
   const EnvFactory factory(policy.env_name(), params);
-  auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+  return eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+}
+
+TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
+  const std::string dir = temp_dir("net_policy");
+  auto summary = train_toml(kPlatoon, {"algo=neurcomm", "train.eval_every=0"}, dir);
+  const auto policy = train::Policy::load(dir);
+  ASSERT_TRUE(policy.learned(0));
+  EXPECT_THROW(policy.act(0, torch::zeros({1, 4, 17})), InputError);
+  auto report = evaluate_as_the_trainer(policy);
   EXPECT_EQ(report["metrics"]["r_bar"], summary.final_eval["metrics"]["r_bar"]);
   double total = 0;
   for (double f : report["action_histogram"]["vehicle"]) total += f;
@@ -431,16 +437,7 @@ TEST(Networked, ALoadedDialTeamKeepsItsInputsAndReproducesTheTrainersEvaluation)
   // without it (with it, the loaded networks would see a one-hot they never trained on).
   const std::string dir = temp_dir("net_dial_policy");
   auto summary = train_toml(kPlatoon, {"algo=dial", "algo_params.own_action_input=false", "train.eval_every=0"}, dir);
-  const auto policy = train::Policy::load(dir);
-  std::map<std::string, std::string> params = policy.env_params();
-  params["train_reward"] = "false";
-  params["reference_seeding"] = "true";
-  eval::EvalOptions o;
-  o.episodes = 4;
-  o.num_envs = 3;  // as the trainer
-  o.episode_seeds = {2000, 2010, 2020, 2030};
-  const EnvFactory factory(policy.env_name(), params);
-  auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
+  auto report = evaluate_as_the_trainer(train::Policy::load(dir));
   EXPECT_EQ(report["metrics"]["r_bar"], summary.final_eval["metrics"]["r_bar"]);
   EXPECT_EQ(report["action_histogram"], summary.final_eval["action_histogram"]);
   fs::remove_all(dir);
