@@ -96,6 +96,10 @@ checked net-ia2c-departures train "$work/cacc.toml" --set algo=net_ia2c --set al
   --set algo_params.value_norm=true --set algo_params.normalize_advantages=true \
   --set algo_params.update_epochs=2 --set algo_params.clip_ratio=0.2 --set algo_params.lr_decay_steps=2400 \
   --run-dir "$work/net-ia2c-departures" --quiet
+step "train dial-departures"
+checked dial-departures train "$work/cacc.toml" --set algo=dial --set algo_params.rollout_steps=20 \
+  --set env.eval_params.train_reward=false --set algo_params.own_action_input=false \
+  --set algo_params.share_parameters=true --run-dir "$work/dial-departures" --quiet
 step "train consensusnet-departures"
 checked consensusnet-departures train "$work/cacc.toml" --set algo=consensusnet --set algo_params.rollout_steps=20 \
   --set env.eval_params.train_reward=false --set algo_params.same_initial_weights=true \
