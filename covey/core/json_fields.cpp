@@ -43,6 +43,11 @@ std::string json_string(const nlohmann::json& value, const std::string& path) {
   return value.get<std::string>();
 }
 
+bool json_bool(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_boolean()) throw InputError(path + " must be true or false, got " + value.dump());
+  return value.get<bool>();
+}
+
 const nlohmann::json& json_array(const nlohmann::json& value, const std::string& path) {
   if (!value.is_array()) throw InputError(path + " must be an array, got " + kind(value));
   return value;

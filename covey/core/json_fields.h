@@ -17,6 +17,7 @@ const nlohmann::json* json_optional_field(const nlohmann::json& object, const st
 double json_number(const nlohmann::json& value, const std::string& path);
 int64_t json_integer(const nlohmann::json& value, const std::string& path);
 std::string json_string(const nlohmann::json& value, const std::string& path);
+bool json_bool(const nlohmann::json& value, const std::string& path);
 // An array of exactly `size` finite numbers (any size when size < 0).
 std::vector<double> json_numbers(const nlohmann::json& value, const std::string& path, long size = -1);
 const nlohmann::json& json_array(const nlohmann::json& value, const std::string& path);

@@ -40,11 +40,7 @@ ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string&
     if (v < min) throw InputError(where + "." + key + " = " + std::to_string(v) + " is below " + std::to_string(min));
     return v;
   };
-  auto get_bool = [&](const char* key) {
-    const auto& v = json_field(j, key, where);
-    if (!v.is_boolean()) throw InputError(where + "." + key + " must be true or false");
-    return v.get<bool>();
-  };
+  auto get_bool = [&](const char* key) { return json_bool(json_field(j, key, where), where + "." + key); };
   ActorCriticOptions o;
   o.num_agents = get_int("num_agents", 1);
   o.obs_size = get_int("obs_size", 1);

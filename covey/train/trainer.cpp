@@ -146,9 +146,7 @@ struct Counters {
     if (!sums.is_object()) throw InputError(where + ".stat_sums must be an object");
     stat_sums.clear();
     for (const auto& [k, v] : sums.items()) stat_sums[k] = json_number(v, where + ".stat_sums." + k);
-    const auto& e = json_field(j, "evaluated", where);
-    if (!e.is_boolean()) throw InputError(where + ".evaluated must be true or false");
-    evaluated = e.get<bool>();
+    evaluated = json_bool(json_field(j, "evaluated", where), where + ".evaluated");
     // Checkpoints written before policy selection existed have neither key.
     best_steps = j.contains("best_steps") ? integer("best_steps") : -1;
     best_score = j.contains("best_score") ? real("best_score") : 0;

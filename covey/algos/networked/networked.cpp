@@ -905,10 +905,8 @@ std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json
   o.fc = integer("fc");
   o.hidden = integer("hidden");
   // Absent in checkpoints written before the option: the reference's input.
-  if (model.contains("own_action_input")) {
-    const auto& own = model.at("own_action_input");
-    if (!own.is_boolean()) throw InputError(where + ".own_action_input: must be true or false, not " + own.dump());
-    o.own_action_input = own.get<bool>();
+  if (const auto* own = json_optional_field(model, "own_action_input", where)) {
+    o.own_action_input = json_bool(*own, where + ".own_action_input");
   }
   const EnvSpec& spec = factory.spec();
   if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {

@@ -172,8 +172,7 @@ class CaccEnv final : public Env {
       p.t = value;
     }
     if (const auto* c = json_optional_field(state, "collision", "")) {
-      if (!c->is_boolean()) throw InputError("collision must be true or false, got " + c->dump());
-      p.collision = c->get<bool>();
+      p.collision = json_bool(*c, "collision");
     }
     EpisodeStats stats;
     if (const auto* s = json_optional_field(state, "episode_stats", "")) {
