@@ -50,6 +50,9 @@ file(GLOB_RECURSE COVEY_SIM_SOURCES CONFIGURE_DEPENDS
 add_library(covey_sim STATIC ${COVEY_SIM_SOURCES})
 target_include_directories(covey_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+# Env families register themselves from static objects that nothing references, which a plain
+# static link would drop: every target links the simulation library whole.
+set(COVEY_SIM_WHOLE "$<LINK_LIBRARY:WHOLE_ARCHIVE,covey_sim>")
 
 # The learning library: models, algorithms, trainer, evaluation. The only code that includes
 # LibTorch; a precompiled header keeps its heavy headers from being parsed once per file, and unity
@@ -63,7 +66,7 @@ if(COVEY_WITH_TORCH)
     ${PROJECT_SOURCE_DIR}/covey/train/*.cpp
     ${PROJECT_SOURCE_DIR}/covey/eval/*.cpp)
   add_library(covey_learn STATIC ${COVEY_LEARN_SOURCES})
-  target_link_libraries(covey_learn PUBLIC covey_sim ${TORCH_LIBRARIES} tomlplusplus::tomlplusplus)
+  target_link_libraries(covey_learn PUBLIC ${COVEY_SIM_WHOLE} ${TORCH_LIBRARIES} tomlplusplus::tomlplusplus)
   target_precompile_headers(covey_learn PRIVATE <torch/torch.h>)
   set_target_properties(covey_learn PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   # LibTorch's headers trip these warnings; they are not ours to fix.
@@ -75,12 +78,15 @@ if(NOT COVEY_WITH_TORCH)
   list(FILTER COVEY_APP_SOURCES EXCLUDE REGEX "apps/covey/learn/")
 endif()
 add_executable(covey ${COVEY_APP_SOURCES})
-target_link_libraries(covey PRIVATE covey_sim CLI11::CLI11)
+target_link_libraries(covey PRIVATE CLI11::CLI11)
 target_include_directories(covey PRIVATE ${PROJECT_SOURCE_DIR})
 if(COVEY_WITH_TORCH)
+  # covey_learn brings the simulation library, whole; naming it again would link it twice.
   target_link_libraries(covey PRIVATE covey_learn)
   target_compile_definitions(covey PRIVATE COVEY_WITH_TORCH=1)
   set_target_properties(covey PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+else()
+  target_link_libraries(covey PRIVATE ${COVEY_SIM_WHOLE})
 endif()
 
 if(COVEY_BUILD_TESTS)
@@ -93,7 +99,7 @@ if(COVEY_BUILD_TESTS)
   list(FILTER COVEY_LEARN_TEST_SOURCES INCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
   list(FILTER COVEY_TEST_SOURCES EXCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
   add_executable(covey_tests ${COVEY_TEST_SOURCES})
-  target_link_libraries(covey_tests PRIVATE covey_sim GTest::gtest GTest::gtest_main)
+  target_link_libraries(covey_tests PRIVATE ${COVEY_SIM_WHOLE} GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first.
   add_dependencies(covey_tests covey)
   target_compile_definitions(covey_tests PRIVATE
@@ -120,6 +126,6 @@ if(COVEY_BUILD_BENCH)
   file(GLOB_RECURSE COVEY_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   if(COVEY_BENCH_SOURCES)
     add_executable(covey_bench ${COVEY_BENCH_SOURCES})
-    target_link_libraries(covey_bench PRIVATE covey_sim benchmark::benchmark)
+    target_link_libraries(covey_bench PRIVATE ${COVEY_SIM_WHOLE} benchmark::benchmark)
   endif()
 endif()

@@ -1,9 +1,33 @@
 #include "covey/env/registry.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "covey/comm/shared_observations.h"
 #include "covey/core/error.h"
 
 namespace covey {
+
+namespace {
+// Function-local, so that a registrar in another file may run before any static of this one is
+// initialised; kept sorted by name as entries arrive.
+std::vector<EnvEntry>& registered_envs() {
+  static std::vector<EnvEntry> envs;
+  return envs;
+}
+}  // namespace
+
+EnvRegistrar::EnvRegistrar(std::vector<EnvEntry> entries) {
+  std::vector<EnvEntry>& envs = registered_envs();
+  for (EnvEntry& entry : entries) {
+    const auto at = std::lower_bound(envs.begin(), envs.end(), entry.name,
+                                     [](const EnvEntry& e, const std::string& name) { return e.name < name; });
+    if (at != envs.end() && at->name == entry.name) throw std::logic_error("env " + entry.name + " is registered twice");
+    envs.insert(at, std::move(entry));
+  }
+}
+
+const std::vector<EnvEntry>& env_registry() { return registered_envs(); }
 
 const std::vector<ParamDef>& framework_params() {
   static const std::vector<ParamDef> params = [] {

@@ -25,7 +25,17 @@ struct EnvEntry {
   std::function<std::unique_ptr<Env>(const ParamValues&)> make;
 };
 
-// All registered envs, sorted by name. Defined in covey/envs/all_envs.cpp.
+// Adds a family's envs to the registry. Each family defines one at namespace scope in its own
+// source file (`const EnvRegistrar registered({...});`), so adding a family edits no central list.
+// Nothing references these objects, so the library that holds them must be linked whole (a plain
+// static link drops them). Registering a name twice is a programming error: std::logic_error
+// while the program starts.
+class EnvRegistrar {
+ public:
+  explicit EnvRegistrar(std::vector<EnvEntry> entries);
+};
+
+// All registered envs, sorted by name.
 const std::vector<EnvEntry>& env_registry();
 const EnvEntry& find_env(const std::string& name);
 // The parameters every env accepts besides its own.
