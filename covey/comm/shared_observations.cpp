@@ -11,6 +11,7 @@
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/env/registry.h"
 
 namespace covey::comm {
 
@@ -231,5 +232,10 @@ std::unique_ptr<Env> with_shared_observations(std::unique_ptr<Env> env, const Pa
   if (params.get_choice("comm_topology") == "none") return env;
   return std::make_unique<SharedObservationEnv>(std::move(env), params);
 }
+
+namespace {
+// Outermost of the wrappers so far: neighbours receive what the agent observed.
+const EnvWrapperRegistrar registered({"shared_observations", 100, comm_params(), with_shared_observations});
+}  // namespace
 
 }  // namespace covey::comm

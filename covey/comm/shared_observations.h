@@ -1,7 +1,7 @@
-// Observation sharing over a channel, for any env: every env accepts the comm_* parameters below
-// (framework parameters, like strict_actions), and with comm_topology other than "none" the
-// registry wraps it so that each agent observes its own observation plus what it received from
-// its neighbours:
+// Observation sharing over a channel, for any env: an env wrapper in the registry
+// (covey/env/registry.h), so every env accepts the comm_* parameters below (framework parameters,
+// like strict_actions), and with comm_topology other than "none" EnvFactory::make() wraps it so
+// that each agent observes its own observation plus what it received from its neighbours:
 //   [own obs (d), slot 1 (d), ..., slot K (d), mask (K)]
 // where slot k holds what the k-th neighbour's observation became on the way (clipped, noised,
 // delayed, dropped: covey/comm/channel.h) and mask k is 1 when the slot has a neighbour. The

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "covey/comm/shared_observations.h"
 #include "covey/core/error.h"
 
 namespace covey {
@@ -29,16 +28,42 @@ EnvRegistrar::EnvRegistrar(std::vector<EnvEntry> entries) {
 
 const std::vector<EnvEntry>& env_registry() { return registered_envs(); }
 
-const std::vector<ParamDef>& framework_params() {
-  static const std::vector<ParamDef> params = [] {
-    std::vector<ParamDef> all = {
-        ParamDef::boolean("strict_actions", false, "reject Box actions outside their bounds instead of clipping them"),
-    };
-    for (auto& p : comm::comm_params()) all.push_back(std::move(p));
-    return all;
-  }();
-  return params;
+namespace {
+ParamDef strict_actions_param() {
+  return ParamDef::boolean("strict_actions", false, "reject Box actions outside their bounds instead of clipping them");
 }
+struct Wrappers {
+  std::vector<EnvWrapperEntry> entries;                // in the order make() applies them
+  std::vector<ParamDef> params{strict_actions_param()};  // framework_params(), rebuilt as wrappers arrive
+};
+Wrappers& registered_wrappers() {
+  static Wrappers wrappers;
+  return wrappers;
+}
+}  // namespace
+
+EnvWrapperRegistrar::EnvWrapperRegistrar(EnvWrapperEntry wrapper) {
+  Wrappers& w = registered_wrappers();
+  for (const EnvWrapperEntry& other : w.entries) {
+    if (other.name == wrapper.name) throw std::logic_error("env wrapper " + wrapper.name + " is registered twice");
+  }
+  for (const ParamDef& p : wrapper.params) {
+    // w.params holds strict_actions and every earlier wrapper's parameters.
+    if (std::any_of(w.params.begin(), w.params.end(), [&](const ParamDef& q) { return q.name == p.name; })) {
+      throw std::logic_error("env wrapper " + wrapper.name + " registers parameter " + p.name + " again");
+    }
+  }
+  const auto at = std::upper_bound(w.entries.begin(), w.entries.end(), wrapper, [](const auto& a, const auto& b) {
+    return a.order != b.order ? a.order < b.order : a.name < b.name;
+  });
+  w.entries.insert(at, std::move(wrapper));
+  w.params = {strict_actions_param()};
+  for (const EnvWrapperEntry& e : w.entries) w.params.insert(w.params.end(), e.params.begin(), e.params.end());
+}
+
+const std::vector<EnvWrapperEntry>& env_wrappers() { return registered_wrappers().entries; }
+
+const std::vector<ParamDef>& framework_params() { return registered_wrappers().params; }
 
 const EnvEntry& find_env(const std::string& name) {
   const auto& all = env_registry();
@@ -63,6 +88,10 @@ EnvFactory::EnvFactory(const std::string& name, const std::map<std::string, std:
   spec_ = make()->spec();
 }
 
-std::unique_ptr<Env> EnvFactory::make() const { return comm::with_shared_observations(entry_->make(params_), params_); }
+std::unique_ptr<Env> EnvFactory::make() const {
+  std::unique_ptr<Env> env = entry_->make(params_);
+  for (const EnvWrapperEntry& wrapper : env_wrappers()) env = wrapper.wrap(std::move(env), params_);
+  return env;
+}
 
 }  // namespace covey

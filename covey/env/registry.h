@@ -1,10 +1,11 @@
-// The env registry: every env by name ("mpe/simple_spread"), with its typed parameters.
+// The env registry: every env by name ("mpe/simple_spread"), with its typed parameters, and the
+// env wrappers every env can be made with.
 //
 // An EnvFactory resolves and validates parameters once (InputError for an unknown env, listing the
 // valid names, or a bad parameter) and then makes any number of identical envs. Every env also
 // accepts the framework parameters: strict_actions (reject out-of-bounds Box actions instead of
-// clipping them), which the tools read from the factory, and the comm_* parameters of
-// covey/comm/shared_observations.h, which share observations over a noisy, delayed, lossy channel.
+// clipping them), which the tools read from the factory, and the parameters of every registered
+// wrapper (observation sharing over a channel registers its comm_* parameters this way).
 #pragma once
 
 #include <functional>
@@ -38,13 +39,35 @@ class EnvRegistrar {
 // All registered envs, sorted by name.
 const std::vector<EnvEntry>& env_registry();
 const EnvEntry& find_env(const std::string& name);
-// The parameters every env accepts besides its own.
+
+// A layer EnvFactory::make() may put around any env: its parameters, which every env accepts,
+// and `wrap`, which returns the env wrapped as they ask, or the env itself when they ask for
+// nothing (InputError, naming the parameter, when they do not fit the env). Wrappers apply in
+// increasing `order`, innermost first: what changes one agent's own senses or actions comes
+// before what agents exchange, so that a neighbour receives what the agent sensed.
+struct EnvWrapperEntry {
+  std::string name;  // "shared_observations"
+  int order = 0;
+  std::vector<ParamDef> params;
+  std::function<std::unique_ptr<Env>(std::unique_ptr<Env>, const ParamValues&)> wrap;
+};
+
+// Registers a wrapper, as EnvRegistrar an env (a static object in the wrapper's own file). A name
+// or a parameter registered twice is a std::logic_error while the program starts.
+class EnvWrapperRegistrar {
+ public:
+  explicit EnvWrapperRegistrar(EnvWrapperEntry wrapper);
+};
+
+// Every registered wrapper, in the order make() applies them.
+const std::vector<EnvWrapperEntry>& env_wrappers();
+// The parameters every env accepts besides its own: strict_actions, then each wrapper's.
 const std::vector<ParamDef>& framework_params();
 
 class EnvFactory {
  public:
   EnvFactory(const std::string& name, const std::map<std::string, std::string>& params);
-  // The env, wrapped for observation sharing when the comm_* parameters ask for it.
+  // The env, inside every wrapper its parameters ask for.
   std::unique_ptr<Env> make() const;
   const EnvSpec& spec() const { return spec_; }
   const ParamValues& params() const { return params_; }

@@ -29,5 +29,24 @@ TEST(EnvRegistry, ANameRegisteredTwiceIsAProgrammingError) {
   EXPECT_EQ(env_registry().size(), 13u);
 }
 
+// What `covey envs` lists for every env besides its own parameters: strict_actions, then the
+// parameters of each registered wrapper (observation sharing's comm_*), none lost or repeated.
+TEST(EnvRegistry, FrameworkParametersAreStrictActionsThenEveryWrappers) {
+  std::vector<std::string> wrappers;
+  for (const EnvWrapperEntry& w : env_wrappers()) wrappers.push_back(w.name);
+  EXPECT_EQ(wrappers, std::vector<std::string>{"shared_observations"});
+  std::vector<std::string> names;
+  for (const ParamDef& p : framework_params()) names.push_back(p.name);
+  const std::vector<std::string> expected = {
+      "strict_actions", "comm_topology", "comm_adjacency", "comm_hops",  "comm_range", "comm_slots",    "comm_noise",
+      "comm_noise_scale", "comm_epsilon", "comm_clip",     "comm_delay", "comm_drop",  "comm_drop_fill",
+  };
+  EXPECT_EQ(names, expected);
+  EXPECT_THROW(EnvWrapperRegistrar({"shared_observations", 0, {}, nullptr}), std::logic_error);
+  EXPECT_THROW(EnvWrapperRegistrar({"another", 0, {ParamDef::boolean("comm_drop", false, "again")}, nullptr}),
+               std::logic_error);
+  EXPECT_EQ(framework_params().size(), expected.size());
+}
+
 }  // namespace
 }  // namespace covey
