@@ -10,6 +10,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every target compiles as position-independent code: the layers are shared libraries, and one
+# precompiled LibTorch header then serves every learning target.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(COVEY_WERROR "Treat warnings as errors" OFF)
 option(COVEY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -41,36 +44,72 @@ if(COVEY_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()
 
-# The simulation library: core, comm, env, envs. Never links LibTorch, so it builds fast.
-file(GLOB_RECURSE COVEY_SIM_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/covey/core/*.cpp
-  ${PROJECT_SOURCE_DIR}/covey/comm/*.cpp
-  ${PROJECT_SOURCE_DIR}/covey/env/*.cpp
-  ${PROJECT_SOURCE_DIR}/covey/envs/*.cpp)
-add_library(covey_sim STATIC ${COVEY_SIM_SOURCES})
-target_include_directories(covey_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(covey_sim PUBLIC nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
-# Env families register themselves from static objects that nothing references, which a plain
-# static link would drop: every target links the simulation library whole.
-set(COVEY_SIM_WHOLE "$<LINK_LIBRARY:WHOLE_ARCHIVE,covey_sim>")
+# One shared library per layer, each linked with --no-undefined to exactly the layers it uses, so a
+# new dependency edge fails the build (docs/architecture.md draws the graph; a test checks the
+# include directions). Read "uses":
+#   core ← env ← comm ← envs/<family>            (never LibTorch: the simulators build fast)
+#   core, comm ← nn ← rl (+ env) ← algos, eval ← train ← apps/covey
+# -fno-semantic-interposition keeps calls inside a library direct, as in a static build.
+add_compile_options(-fno-semantic-interposition)
+function(covey_layer name)
+  cmake_parse_arguments(L "RECURSE" "" "DIRS;USES" ${ARGN})
+  set(sources "")
+  foreach(dir ${L_DIRS})
+    if(L_RECURSE)
+      file(GLOB_RECURSE found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
+    else()
+      file(GLOB found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
+    endif()
+    list(APPEND sources ${found})
+  endforeach()
+  add_library(${name} SHARED ${sources})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${L_USES})
+  target_link_options(${name} PRIVATE LINKER:--no-undefined)
+  # No <name>_EXPORTS macro (covey exports everything): the learning layers' compile lines are then
+  # identical, so they share one precompiled LibTorch header.
+  set_target_properties(${name} PROPERTIES DEFINE_SYMBOL "")
+endfunction()
 
-# The learning library: models, algorithms, trainer, evaluation. The only code that includes
-# LibTorch; a precompiled header keeps its heavy headers from being parsed once per file, and unity
-# batches of 8 files compile LibTorch's inline code once per batch instead of once per file (a
-# clean build of covey_sim + covey_learn took 264 CPU-seconds instead of 537). The learning tests
-# and the covey program, whose learning commands include LibTorch, are batched the same way.
+covey_layer(covey_core DIRS covey/core USES nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+covey_layer(covey_env DIRS covey/env USES covey_core)
+covey_layer(covey_comm DIRS covey/comm USES covey_env)
+# Env families register themselves from static initialisers, so nothing references them by name:
+# they are linked with --no-as-needed (Debian's GCC passes --as-needed), or the linker would drop them.
+set(COVEY_ENV_FAMILIES "")
+file(GLOB COVEY_FAMILY_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/covey/envs/*)
+foreach(dir ${COVEY_FAMILY_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(family ${dir} NAME)
+    covey_layer(covey_envs_${family} DIRS covey/envs/${family} USES covey_env covey_comm)
+    list(APPEND COVEY_ENV_FAMILIES covey_envs_${family})
+  endif()
+endforeach()
+set(CMAKE_LINK_LIBRARY_USING_covey_registering "LINKER:--push-state,--no-as-needed" "<LINK_ITEM>" "LINKER:--pop-state")
+set(CMAKE_LINK_LIBRARY_USING_covey_registering_SUPPORTED TRUE)
+add_library(covey_envs INTERFACE)
+target_link_libraries(covey_envs INTERFACE "$<LINK_LIBRARY:covey_registering,${COVEY_ENV_FAMILIES}>")
+
+# The learning layers: the only code that includes LibTorch. A precompiled header keeps its heavy
+# headers from being parsed once per file, and unity batches of 8 files compile LibTorch's inline
+# code once per batch instead of once per file (a clean build of the learning code took 264
+# CPU-seconds instead of 537). The learning tests and the covey program, whose learning commands
+# include LibTorch, are batched the same way.
 if(COVEY_WITH_TORCH)
-  file(GLOB_RECURSE COVEY_LEARN_SOURCES CONFIGURE_DEPENDS
-    ${PROJECT_SOURCE_DIR}/covey/nn/*.cpp
-    ${PROJECT_SOURCE_DIR}/covey/algos/*.cpp
-    ${PROJECT_SOURCE_DIR}/covey/train/*.cpp
-    ${PROJECT_SOURCE_DIR}/covey/eval/*.cpp)
-  add_library(covey_learn STATIC ${COVEY_LEARN_SOURCES})
-  target_link_libraries(covey_learn PUBLIC ${COVEY_SIM_WHOLE} ${TORCH_LIBRARIES} tomlplusplus::tomlplusplus)
-  target_precompile_headers(covey_learn PRIVATE <torch/torch.h>)
-  set_target_properties(covey_learn PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  # LibTorch's headers trip these warnings; they are not ours to fix.
-  target_compile_options(covey_learn PUBLIC -Wno-unused-parameter -Wno-maybe-uninitialized)
+  covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES})
+  covey_layer(covey_rl DIRS covey/rl USES covey_env covey_nn)
+  covey_layer(covey_algos RECURSE DIRS covey/algos USES covey_rl)
+  covey_layer(covey_eval DIRS covey/eval USES covey_rl)
+  covey_layer(covey_train DIRS covey/train USES covey_algos covey_eval tomlplusplus::tomlplusplus)
+  target_precompile_headers(covey_nn PRIVATE <torch/torch.h>)
+  foreach(layer covey_nn covey_rl covey_algos covey_eval covey_train)
+    if(NOT layer STREQUAL covey_nn)
+      target_precompile_headers(${layer} REUSE_FROM covey_nn)
+    endif()
+    set_target_properties(${layer} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    # LibTorch's headers trip these warnings; they are not ours to fix.
+    target_compile_options(${layer} PUBLIC -Wno-unused-parameter -Wno-maybe-uninitialized)
+  endforeach()
 endif()
 
 file(GLOB_RECURSE COVEY_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/covey/*.cpp)
@@ -78,15 +117,12 @@ if(NOT COVEY_WITH_TORCH)
   list(FILTER COVEY_APP_SOURCES EXCLUDE REGEX "apps/covey/learn/")
 endif()
 add_executable(covey ${COVEY_APP_SOURCES})
-target_link_libraries(covey PRIVATE CLI11::CLI11)
+target_link_libraries(covey PRIVATE covey_env covey_comm covey_envs CLI11::CLI11)
 target_include_directories(covey PRIVATE ${PROJECT_SOURCE_DIR})
 if(COVEY_WITH_TORCH)
-  # covey_learn brings the simulation library, whole; naming it again would link it twice.
-  target_link_libraries(covey PRIVATE covey_learn)
+  target_link_libraries(covey PRIVATE covey_train)
   target_compile_definitions(covey PRIVATE COVEY_WITH_TORCH=1)
   set_target_properties(covey PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-else()
-  target_link_libraries(covey PRIVATE ${COVEY_SIM_WHOLE})
 endif()
 
 if(COVEY_BUILD_TESTS)
@@ -96,13 +132,14 @@ if(COVEY_BUILD_TESTS)
   # Tests of the learning code are a program of their own, so the simulator tests build and run
   # without LibTorch.
   set(COVEY_LEARN_TEST_SOURCES ${COVEY_TEST_SOURCES})
-  list(FILTER COVEY_LEARN_TEST_SOURCES INCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
-  list(FILTER COVEY_TEST_SOURCES EXCLUDE REGEX "tests/(nn|algos|train|eval|learn)/")
+  list(FILTER COVEY_LEARN_TEST_SOURCES INCLUDE REGEX "tests/(nn|rl|algos|train|eval|learn)/")
+  list(FILTER COVEY_TEST_SOURCES EXCLUDE REGEX "tests/(nn|rl|algos|train|eval|learn)/")
   add_executable(covey_tests ${COVEY_TEST_SOURCES})
-  target_link_libraries(covey_tests PRIVATE ${COVEY_SIM_WHOLE} GTest::gtest GTest::gtest_main)
+  target_link_libraries(covey_tests PRIVATE covey_env covey_comm covey_envs GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first.
   add_dependencies(covey_tests covey)
   target_compile_definitions(covey_tests PRIVATE
+    COVEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     COVEY_BINARY="$<TARGET_FILE:covey>")
   include(GoogleTest)
@@ -110,7 +147,8 @@ if(COVEY_BUILD_TESTS)
   if(COVEY_WITH_TORCH AND COVEY_LEARN_TEST_SOURCES)
     add_executable(covey_learn_tests ${COVEY_LEARN_TEST_SOURCES}
       ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
-    target_link_libraries(covey_learn_tests PRIVATE covey_learn GTest::gtest GTest::gtest_main)
+    target_link_libraries(covey_learn_tests PRIVATE covey_train covey_envs GTest::gtest GTest::gtest_main)
+    # Its own header: an executable compiles as -fPIE, the libraries as -fPIC.
     target_precompile_headers(covey_learn_tests PRIVATE <torch/torch.h>)
     set_target_properties(covey_learn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     add_dependencies(covey_learn_tests covey)
@@ -126,6 +164,6 @@ if(COVEY_BUILD_BENCH)
   file(GLOB_RECURSE COVEY_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   if(COVEY_BENCH_SOURCES)
     add_executable(covey_bench ${COVEY_BENCH_SOURCES})
-    target_link_libraries(covey_bench PRIVATE ${COVEY_SIM_WHOLE} benchmark::benchmark)
+    target_link_libraries(covey_bench PRIVATE covey_env covey_envs benchmark::benchmark)
   endif()
 endif()

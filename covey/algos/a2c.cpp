@@ -16,7 +16,7 @@
 #include <cmath>
 
 #include "covey/algos/a2c.h"
-#include "covey/train/advantages.h"
+#include "covey/rl/advantages.h"
 
 namespace covey::algos {
 
@@ -74,7 +74,7 @@ class A2c final : public OnPolicyLearner {
     return names;
   }
 
-  std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) override {
+  std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
     std::map<std::string, double> stats;
     updates_ += 1;
     for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
@@ -89,7 +89,7 @@ class A2c final : public OnPolicyLearner {
     for (size_t k = 0; k < source.size(); ++k) target[k].mul_(1.0 - tau).add_(source[k] * tau);
   }
 
-  void update_group(size_t i, train::GroupRollout& r, std::map<std::string, double>& stats) {
+  void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
     const auto& p = setup_.params;
     auto& model = models_[i];
     const int64_t steps = r.steps();
@@ -99,10 +99,10 @@ class A2c final : public OnPolicyLearner {
       torch::NoGradGuard no_grad;
       auto rewards = normalized_rewards(i, r);
       // A recurrent target critic reads the online critic's stored hidden states.
-      auto next_values = train::bootstrap_values(critic_values(targets_[i], r.critic_in, r.critic_h),
+      auto next_values = rl::bootstrap_values(critic_values(targets_[i], r.critic_in, r.critic_h),
                                                  critic_values(targets_[i], r.final_critic_in, r.final_critic_h),
                                                  r.continues, r.truncated);
-      targets = train::n_step_returns(rewards, next_values, r.continues, p.get_double("gamma"), p.get_int("n_steps"));
+      targets = rl::n_step_returns(rewards, next_values, r.continues, p.get_double("gamma"), p.get_int("n_steps"));
     }
 
     // Recurrent models unroll the whole rollout from its first stored hidden states.

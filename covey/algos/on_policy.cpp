@@ -34,7 +34,7 @@ OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, bool centralised_cri
   extra_.to(setup.device);
 }
 
-torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const train::GroupRollout& rollout) {
+torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const rl::GroupRollout& rollout) {
   torch::NoGradGuard no_grad;
   if (!reward_stats_.empty()) {
     auto& stats = reward_stats_[i];
@@ -105,6 +105,19 @@ double OnPolicyLearner::clip_gradients(const std::vector<torch::Tensor>& params,
 
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask) {
   return (x * mask).sum() / mask.sum().clamp_min(1.0);
+}
+
+PolicyLoader on_policy_loader() {
+  return {"on_policy", [](const nlohmann::json&) { return true; },
+          [](const nlohmann::json& model, torch::serialize::InputArchive& archive, const EnvFactory& /*factory*/,
+             torch::Device device, const std::string& where) {
+            LoadedPolicy loaded;
+            loaded.model = nn::GroupActorCritic(nn::options_from_json(model, where));
+            loaded.model->load(archive);
+            loaded.model->to(device);
+            loaded.model->eval();
+            return loaded;
+          }};
 }
 
 }  // namespace covey::algos

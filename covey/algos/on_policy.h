@@ -20,10 +20,11 @@
 
 #include <torch/torch.h>
 
+#include "covey/algos/policy_loader.h"
 #include "covey/core/params.h"
 #include "covey/env/spec.h"
 #include "covey/nn/actor_critic.h"
-#include "covey/train/rollout.h"
+#include "covey/rl/rollout.h"
 
 namespace covey::algos {
 
@@ -43,7 +44,7 @@ class OnPolicyLearner {
 
   virtual int64_t rollout_steps() const = 0;
   virtual std::vector<std::string> stat_names() const = 0;  // per learning group: "<stat>/<group>"
-  virtual std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) = 0;
+  virtual std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) = 0;
 
   const std::vector<int>& learning_groups() const { return setup_.learning_groups; }
   nn::GroupActorCritic& model(size_t i) { return models_[i]; }  // i-th learning group
@@ -57,7 +58,7 @@ class OnPolicyLearner {
   // The rollout's rewards as the losses use them, by the `reward_norm` parameter: "none",
   // "standardise" (EPyMARL's standardise_rewards: (r - mean) / std over every reward seen) or
   // "scale" (r / std of the running discounted return per env and agent).
-  torch::Tensor normalized_rewards(size_t i, const train::GroupRollout& rollout);
+  torch::Tensor normalized_rewards(size_t i, const rl::GroupRollout& rollout);
   // Critic outputs for a [T', B, A, cin] input, as [T', B, A]; a recurrent critic reads the
   // stored hidden states h [T', B, A, hidden] (each step is then independent of the others).
   static torch::Tensor critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in,
@@ -74,6 +75,10 @@ class OnPolicyLearner {
   std::vector<nn::RunningMeanStd> reward_stats_;
   std::vector<nn::ReturnScaler> return_scalers_;
 };
+
+// Checkpoints: a policy.json "model" entry of the family is nn::options_to_json of its
+// GroupActorCritic; the loader accepts any entry (the registry asks it last).
+PolicyLoader on_policy_loader();
 
 // Mean of x over the entries where mask is 1 (mask is 0/1 float, broadcastable to x).
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask);

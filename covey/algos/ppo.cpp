@@ -7,7 +7,7 @@
 //  1. Values of every collected step and of the step after the last (critic_in[T]), and of the
 //     final observation of each truncated episode, under the critic as it is (no gradient).
 //  2. GAE(lambda) advantages; value targets (returns) = advantages + values. Termination stops
-//     the bootstrap, truncation bootstraps from the final observation (covey/train/advantages.h).
+//     the bootstrap, truncation bootstraps from the final observation (covey/rl/advantages.h).
 //  3. Advantages standardised over the active agent-steps of the batch.
 //  4. `epochs` passes over the batch in `minibatches` random minibatches of rows. Per minibatch:
 //     clipped surrogate  L_pi = -mean(min(rho * A, clip(rho, 1 - eps, 1 + eps) * A)),
@@ -21,7 +21,7 @@
 #include "covey/algos/on_policy.h"
 #include "covey/algos/ppo.h"
 #include "covey/core/error.h"
-#include "covey/train/advantages.h"
+#include "covey/rl/advantages.h"
 
 namespace covey::algos {
 
@@ -112,14 +112,14 @@ class Ppo final : public OnPolicyLearner {
     return names;
   }
 
-  std::map<std::string, double> update(std::vector<train::GroupRollout>& rollouts) override {
+  std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
     std::map<std::string, double> stats;
     for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
     return stats;
   }
 
  private:
-  void update_group(size_t i, train::GroupRollout& r, std::map<std::string, double>& stats) {
+  void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
     const auto& p = setup_.params;
     auto& model = models_[i];
     const int64_t steps = r.steps();
@@ -133,9 +133,9 @@ class Ppo final : public OnPolicyLearner {
       auto values = model->values(values_out);
       auto final_values = model->values(critic_values(model, r.final_critic_in, r.final_critic_h));
       auto rewards = normalized_rewards(i, r);
-      auto next_values = train::bootstrap_values(values, final_values, r.continues, r.truncated);
+      auto next_values = rl::bootstrap_values(values, final_values, r.continues, r.truncated);
       auto current = values.slice(0, 0, steps);
-      advantages = train::gae_advantages(rewards, current, next_values, r.continues, p.get_double("gamma"),
+      advantages = rl::gae_advantages(rewards, current, next_values, r.continues, p.get_double("gamma"),
                                          p.get_double("gae_lambda"));
       returns = advantages + current;
       old_values_out = values_out.slice(0, 0, steps);

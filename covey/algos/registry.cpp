@@ -24,8 +24,6 @@ LearnerSetup without_value_norm(LearnerSetup setup) {
 }  // namespace
 
 const std::vector<AlgorithmEntry>& algorithm_registry() {
-  using train::on_policy_training;
-  using train::TrainingSetup;
   static const std::vector<AlgorithmEntry> entries = [] {
     std::vector<AlgorithmEntry> e = {
         {"ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)", false,
@@ -61,6 +59,15 @@ const AlgorithmEntry& find_algorithm(const std::string& name) {
   const std::string near = nearest_name(name, names);
   if (!near.empty()) msg += " (did you mean '" + near + "'?)";
   throw InputError(msg + "; valid algorithms: " + list);
+}
+
+const PolicyLoader& find_policy_loader(const nlohmann::json& model, const std::string& where) {
+  // The on-policy family reads any model entry, so it is asked last.
+  static const std::vector<PolicyLoader> loaders = {networked_policy_loader(), on_policy_loader()};
+  for (const auto& l : loaders) {
+    if (l.accepts(model)) return l;
+  }
+  throw InputError(where + ": no algorithm family reads this model entry");
 }
 
 }  // namespace covey::algos

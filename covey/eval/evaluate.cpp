@@ -2,11 +2,10 @@
 
 #include "covey/core/error.h"
 
-#include <cmath>
-
 #include "covey/core/random.h"
 #include "covey/env/vector_env.h"
 #include "covey/eval/statistics.h"
+#include "covey/rl/acting.h"
 
 namespace covey::eval {
 
@@ -20,47 +19,6 @@ constexpr uint64_t kSamplingStream = 0x73616D706C65ULL;  // "sample"
 
 uint64_t sampling_seed(uint64_t seed, int64_t episode) {
   return derive_seed(derive_seed(seed, kSamplingStream), static_cast<uint64_t>(episode));
-}
-
-// Box-Muller from two uniforms of the episode's generator.
-double standard_normal(FastRandom& rng) {
-  const double u1 = 1.0 - rng.next_double();  // (0, 1]
-  const double u2 = rng.next_double();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
-// hidden: a recurrent actor's state [B, A, H], advanced in place (undefined for an MLP).
-void act_learned(VectorEnv& env, int g, nn::GroupActorCritic& model, bool stochastic, std::vector<FastRandom>& rngs,
-                 torch::Device device, torch::Tensor& hidden) {
-  torch::InferenceMode inference;
-  auto obs = train::obs_tensor(env, g, device);
-  auto mask = train::action_mask_tensor(env, g, device);
-  torch::Tensor next;
-  auto dist = model->recurrent() ? model->policy(model->actor_input(obs), mask, hidden, &next)
-                                 : model->policy(model->actor_input(obs), mask);
-  if (model->recurrent()) hidden = next;
-  if (!stochastic) {
-    train::write_actions(env, g, dist.mode());
-    return;
-  }
-  const auto& group = env.spec().groups[g];
-  const int64_t b = env.num_envs(), a = group.num_agents();
-  if (dist.discrete()) {
-    write_sampled_actions(env, g, dist.probs(), rngs);
-    return;
-  }
-  auto mean = dist.mean().to(torch::kCPU).contiguous();
-  auto std = dist.std().to(torch::kCPU).contiguous();
-  const int64_t d = group.action_size();
-  const float* m = mean.data_ptr<float>();
-  const float* s = std.data_ptr<float>();
-  float* out = env.box_actions(g);
-  for (int64_t k = 0; k < b; ++k) {
-    for (int64_t j = 0; j < a * d; ++j) {
-      const int64_t e = k * a * d + j;
-      out[e] = static_cast<float>(m[e] + s[e] * standard_normal(rngs[k]));
-    }
-  }
 }
 
 // Adds the actions about to be taken in envs whose episode is one of the first `episodes`.
@@ -81,35 +39,8 @@ void count_actions(VectorEnv& env, int64_t episodes, std::vector<std::vector<int
 
 }  // namespace
 
-void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs_in, std::vector<FastRandom>& rngs) {
-  const auto& group = env.spec().groups[g];
-  const int64_t b = env.num_envs(), a = group.num_agents();
-  auto probs = probs_in.to(torch::kCPU).to(torch::kFloat64).contiguous();
-  const int64_t n = probs.size(-1);
-  const double* p = probs.data_ptr<double>();
-  int32_t* out = env.discrete_actions(g);
-  for (int64_t k = 0; k < b; ++k) {
-    for (int64_t i = 0; i < a; ++i) {
-      const double* row = p + (k * a + i) * n;
-      const double u = rngs[k].next_double();
-      double total = 0;
-      for (int64_t c = 0; c < n; ++c) total += row[c];
-      double acc = 0;
-      int64_t pick = n - 1;
-      for (int64_t c = 0; c < n; ++c) {
-        acc += row[c];
-        if (u * total < acc && row[c] > 0) {
-          pick = c;
-          break;
-        }
-      }
-      while (pick > 0 && row[pick] == 0) --pick;  // never an illegal action from rounding
-      out[k * a + i] = static_cast<int32_t>(pick);
-    }
-  }
-}
-
-EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options) {
+EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+                    const EvalOptions& options) {
   const int64_t envs = std::max<int64_t>(1, std::min(options.num_envs, options.episodes));
   if (!options.episode_seeds.empty() && static_cast<int64_t>(options.episode_seeds.size()) != options.episodes) {
     throw InputError("evaluation: " + std::to_string(options.episode_seeds.size()) + " episode seeds for " +
@@ -123,19 +54,15 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
   result.metrics.assign(spec.metrics.size(), std::vector<double>(options.episodes, 0.0));
   std::vector<FastRandom> rngs;
   for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
-  train::EpisodeReturns returns(env);
-  std::vector<torch::Tensor> hidden(spec.groups.size());
-  for (size_t g = 0; g < spec.groups.size(); ++g) {
-    if (actors[g].model && actors[g].model->recurrent()) {
-      hidden[g] = torch::zeros({envs, spec.groups[g].num_agents(), actors[g].model->hidden_size()},
-                               torch::TensorOptions().device(options.device));
-    }
+  rl::EpisodeReturns returns(env);
+  if (actors.size() != spec.groups.size()) {
+    throw InputError("evaluation: " + std::to_string(actors.size()) + " actors for the " +
+                     std::to_string(spec.groups.size()) + " groups of " + spec.name);
   }
   std::vector<size_t> policy_metric_counts(actors.size(), 0);  // per actor: how many figures it reports
   for (size_t a = 0; a < actors.size(); ++a) {
-    if (!actors[a].stateful) continue;
-    actors[a].stateful->start(env, options.seed);
-    const auto specs = actors[a].stateful->episode_metric_specs();
+    actors[a]->start(env, options.seed);
+    const auto specs = actors[a]->episode_metric_specs();
     policy_metric_counts[a] = specs.size();
     result.policy_metric_specs.insert(result.policy_metric_specs.end(), specs.begin(), specs.end());
   }
@@ -147,17 +74,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
   }
   int64_t finished = 0;
   while (finished < options.episodes) {
-    for (size_t g = 0; g < spec.groups.size(); ++g) {
-      const auto& actor = actors[g];
-      if (actor.stateful) {
-        actor.stateful->act(env, static_cast<int>(g), options.stochastic, rngs);
-      } else if (actor.model) {
-        auto model = actor.model;
-        act_learned(env, static_cast<int>(g), model, options.stochastic, rngs, options.device, hidden[g]);
-      } else {
-        train::act_fixed(env, static_cast<int>(g), actor.fixed, rngs.data(), rngs.size());
-      }
-    }
+    for (size_t g = 0; g < spec.groups.size(); ++g) actors[g]->act(env, static_cast<int>(g), options.stochastic, rngs);
     count_actions(env, options.episodes, result.action_counts);
     env.step();
     returns.add_step(env);
@@ -168,17 +85,11 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& ac
       for (size_t a = 0; a < actors.size(); ++a) {
         if (policy_metric_counts[a] == 0) continue;
         policy_values.assign(policy_metric_counts[a], 0.0);
-        actors[a].stateful->episode_metrics(k, policy_values.data());
+        actors[a]->episode_metrics(k, policy_values.data());
         for (double v : policy_values) result.policy_metrics[m++][j] = v;
       }
     }
-    for (const auto& actor : actors) {
-      if (actor.stateful) actor.stateful->stepped(env);
-    }
-    auto restarts = 1.0 - train::episode_ended_tensor(env).to(torch::kFloat32).to(options.device).view({-1, 1, 1});
-    for (auto& h : hidden) {
-      if (h.defined()) h = h * restarts;  // a new episode starts from a zero state
-    }
+    for (const auto& actor : actors) actor->stepped(env);
     for (int64_t k = 0; k < envs; ++k) {
       if (!env.episode_ended()[k]) continue;
       const int64_t j = env.episode_number(k) - envs;  // the episode that just ended

@@ -18,47 +18,13 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <torch/torch.h>
 
 #include "covey/core/random.h"
 #include "covey/env/registry.h"
 #include "covey/env/vector_env.h"
-#include "covey/nn/actor_critic.h"
-#include "covey/train/acting.h"
+#include "covey/rl/actor.h"
 
 namespace covey::eval {
-
-// A learned policy that carries its own per-env state between steps (the networked agents'
-// LSTMs, fingerprints and channels): evaluate() calls start() once, act() before every step and
-// stepped() after it.
-class StatefulPolicy {
- public:
-  virtual ~StatefulPolicy() = default;
-  // Fresh state for `envs` envs; env k's episode number is env.episode_number(k) (its channels
-  // are seeded from it, so an episode does not depend on how many envs run).
-  virtual void start(const VectorEnv& env, uint64_t seed) = 0;
-  // Writes group g's actions for the coming step: the mode, or (stochastic) a draw from env k's
-  // generator rngs[k].
-  virtual void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) = 0;
-  // After env.step(): the state follows, restarting where an episode ended.
-  virtual void stepped(const VectorEnv& env) = 0;
-  // Figures the policy keeps per episode (none by default), reported beside the env's metrics:
-  // their names, and env k's values for the episode that has just ended (called after env.step(),
-  // before stepped()).
-  virtual std::vector<MetricDef> episode_metric_specs() const { return {}; }
-  virtual void episode_metrics(int64_t /*env*/, double* /*out*/) const {}
-};
-
-// How one spec group acts: its model, its stateful policy, or a fixed policy when both are empty.
-struct GroupActor {
-  nn::GroupActorCritic model{nullptr};
-  std::shared_ptr<StatefulPolicy> stateful;
-  train::FixedPolicy fixed = train::FixedPolicy::kRandom;
-};
-
-// Writes group g's actions drawn from probs [B, A, n] (any device), env k drawing from rngs[k]
-// (never an action of probability 0).
-void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs, std::vector<FastRandom>& rngs);
 
 struct EvalOptions {
   int64_t episodes = 1000;
@@ -70,14 +36,13 @@ struct EvalOptions {
   // reference_seeding=true).
   std::vector<uint64_t> episode_seeds;
   int threads = 1;
-  torch::Device device = torch::kCPU;
 };
 
 struct EvalResult {
   int64_t episodes = 0;
   std::vector<std::vector<double>> group_returns;  // [group][episode]
   std::vector<std::vector<double>> metrics;        // [metric][episode]
-  // What stateful policies report per episode (StatefulPolicy::episode_metrics), after the env's.
+  // What the actors report per episode (rl::Actor::episode_metrics), after the env's.
   std::vector<MetricDef> policy_metric_specs;
   std::vector<std::vector<double>> policy_metrics;  // [metric][episode]
   // Discrete groups: how often each action was taken, over every active agent-step of the counted
@@ -85,7 +50,9 @@ struct EvalResult {
   std::vector<std::vector<int64_t>> action_counts;
 };
 
-EvalResult evaluate(const EnvFactory& factory, const std::vector<GroupActor>& actors, const EvalOptions& options);
+// actors: one per spec group, in spec order (each is start()ed, so give each evaluation its own).
+EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+                    const EvalOptions& options);
 
 extern const char* const kReturnDefinition;
 

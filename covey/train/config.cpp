@@ -12,6 +12,7 @@
 #include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
+#include "covey/env/scripted_policy.h"
 
 namespace covey::train {
 
@@ -81,6 +82,13 @@ const std::vector<ParamDef>& train_params() {
 }
 
 namespace {
+
+// "learn", or the name of a scripted policy.
+std::vector<std::string> group_policy_names() {
+  std::vector<std::string> names = {"learn"};
+  for (const auto& n : scripted_policy_names()) names.push_back(n);
+  return names;
+}
 
 // select_policy = "best_validation" needs evaluations during training on seeds of their own: a
 // policy chosen on the final evaluation's seeds would be scored on the episodes that chose it.
@@ -338,7 +346,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
       }
       if (!node.is_table()) throw InputError(where + " must be a table");
       static const std::vector<ParamDef> group_defs = {
-          ParamDef::choice("policy", "learn", {"learn", "random", "noop"}, "how the group acts")};
+          ParamDef::choice("policy", "learn", group_policy_names(), "how the group acts")};
       c.group_policy[g] = resolve_params(where, group_defs, section_values(node.as_table(), where)).get_choice("policy");
     }
   }

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "covey/algos/networked/networked.h"
+#include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/train/checkpoint.h"
@@ -29,30 +29,26 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
     const std::string gw = where + ".groups." + group.name;
     group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
-    if (group.policy == "learn" && algos::is_networked_model(json_field(g, "model", gw))) {
+    if (group.policy == "learn") {
+      const nlohmann::json& model = json_field(g, "model", gw);
+      const algos::PolicyLoader& loader = algos::find_policy_loader(model, gw + ".model");
       torch::serialize::InputArchive model_archive;
       try {
         archive.read("model/" + group.name, model_archive);
-        group.stateful = algos::load_networked_policy(json_field(g, "model", gw), model_archive,
-                                                      EnvFactory(p.env_name_, p.env_params_), device, gw + ".model");
+        algos::LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
+                                                 gw + ".model");
+        group.model = loaded.model;
+        group.team = loaded.team;
       } catch (const c10::Error& e) {
         throw InputError(p.checkpoint_ + "/learner.pt: no usable network for group '" + group.name +
                          "': " + e.what_without_backtrace());
       }
-    } else if (group.policy == "learn") {
-      group.model = nn::GroupActorCritic(nn::options_from_json(json_field(g, "model", gw), gw + ".model"));
-      torch::serialize::InputArchive model_archive;
+    } else {
       try {
-        archive.read("model/" + group.name, model_archive);
-        group.model->load(model_archive);
-      } catch (const c10::Error& e) {
-        throw InputError(p.checkpoint_ + "/learner.pt: no usable network for group '" + group.name +
-                         "': " + e.what_without_backtrace());
+        group.scripted = make_scripted_policy(group.policy);
+      } catch (const InputError& e) {
+        throw InputError(gw + ".policy: " + e.what() + " (or learn)");
       }
-      group.model->to(device);
-      group.model->eval();
-    } else if (group.policy != "random" && group.policy != "noop") {
-      throw InputError(gw + ".policy '" + group.policy + "' is not one of learn|random|noop");
     }
     p.groups_.push_back(std::move(group));
   }
@@ -61,7 +57,7 @@ Policy Policy::load(const std::string& path, torch::Device device) {
 
 const Policy::Group& Policy::learned_group(size_t g) const {
   if (g >= groups_.size()) throw InputError("policy has no group " + std::to_string(g));
-  if (groups_[g].stateful) {
+  if (groups_[g].team) {
     throw InputError("group '" + groups_[g].name + "' is a networked team: it carries LSTM states and channels, "
                      "so it acts through team_actor() (or covey eval), not act()");
   }
@@ -71,11 +67,11 @@ const Policy::Group& Policy::learned_group(size_t g) const {
   return groups_[g];
 }
 
-std::unique_ptr<algos::NetworkedActor> Policy::team_actor(size_t group, int64_t envs, uint64_t seed) const {
+std::unique_ptr<rl::TeamActor> Policy::team_actor(size_t group, int64_t envs, uint64_t seed) const {
   if (!networked(group)) {
     throw InputError("policy group " + std::to_string(group) + " is not a networked team: use act()");
   }
-  return algos::make_networked_actor(groups_[group].stateful, envs, seed);
+  return groups_[group].team->team_actor(envs, seed);
 }
 
 torch::Tensor Policy::initial_hidden(size_t group, int64_t rows) const {
@@ -151,14 +147,16 @@ std::vector<float> Policy::act_box(size_t group, std::span<const float> obs) con
   return std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel());
 }
 
-std::vector<eval::GroupActor> Policy::actors() const {
-  std::vector<eval::GroupActor> out;
+std::vector<std::shared_ptr<rl::Actor>> Policy::actors() const {
+  std::vector<std::shared_ptr<rl::Actor>> out;
   for (const auto& g : groups_) {
-    eval::GroupActor a;
-    a.model = g.model;
-    a.stateful = g.stateful;
-    if (!g.model && !g.stateful) a.fixed = parse_fixed_policy(g.policy);
-    out.push_back(a);
+    if (g.team) {
+      out.push_back(g.team);
+    } else if (g.model) {
+      out.push_back(rl::model_actor(g.model, device_));
+    } else {
+      out.push_back(rl::scripted_actor(g.scripted));
+    }
   }
   return out;
 }

@@ -12,10 +12,10 @@
 // have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
 // A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
-// recurrent policy. A networked team (covey/algos/networked) carries LSTM states, fingerprints
-// and channels: act() on it throws; team_actor(group, M, seed) gives its deployment form
-// (algos::NetworkedActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts
-// through actors().
+// recurrent policy. A stateful team (a networked one, covey/algos/networked) carries LSTM states,
+// fingerprints and channels: act() on it throws; team_actor(group, M, seed) gives its deployment
+// form (rl::TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
+// actors(). Each algorithm family's loader (covey/algos/policy_loader.h) reads its own groups.
 #pragma once
 
 #include <cstdint>
@@ -26,9 +26,8 @@
 
 #include <torch/torch.h>
 
-#include "covey/algos/networked/networked.h"
-#include "covey/eval/evaluate.h"
 #include "covey/nn/actor_critic.h"
+#include "covey/rl/actor.h"
 
 namespace covey::train {
 
@@ -42,7 +41,7 @@ class Policy {
   int64_t env_steps() const { return env_steps_; }
   size_t num_groups() const { return groups_.size(); }
   const std::string& group_name(size_t g) const { return groups_[g].name; }
-  bool learned(size_t g) const { return groups_[g].model || groups_[g].stateful; }
+  bool learned(size_t g) const { return groups_[g].model || groups_[g].team; }
 
   std::vector<int64_t> act_discrete(size_t group, std::span<const float> obs,
                                     std::span<const uint8_t> action_mask = {}) const;
@@ -53,19 +52,20 @@ class Policy {
   bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }
   torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
 
-  bool networked(size_t group) const { return group < groups_.size() && groups_[group].stateful != nullptr; }
-  // A networked group's team acting on M envs; InputError for any other group.
-  std::unique_ptr<algos::NetworkedActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
+  bool networked(size_t group) const { return group < groups_.size() && groups_[group].team != nullptr; }
+  // A team group acting on M envs; InputError for any other group.
+  std::unique_ptr<rl::TeamActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
 
-  // How each group acts in an evaluation (covey eval).
-  std::vector<eval::GroupActor> actors() const;
+  // How each group acts in an evaluation (covey eval), one fresh actor per group.
+  std::vector<std::shared_ptr<rl::Actor>> actors() const;
 
  private:
   struct Group {
     std::string name;
     std::string policy;  // learn | random | noop
     nn::GroupActorCritic model{nullptr};
-    std::shared_ptr<eval::StatefulPolicy> stateful;  // a networked team (acts in evaluations only)
+    std::shared_ptr<rl::TeamPolicy> team;  // a stateful team (acts through team_actor() and actors())
+    std::shared_ptr<const ScriptedPolicy> scripted;  // a group that did not learn
   };
   const Group& learned_group(size_t g) const;
   // One env's observations of a group as a [1, agents, obs_size] view; InputError on a wrong size.

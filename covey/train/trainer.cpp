@@ -22,7 +22,7 @@
 #include "covey/core/json_fields.h"
 #include "covey/eval/evaluate.h"
 #include "covey/train/checkpoint.h"
-#include "covey/train/runner.h"
+#include "covey/rl/runner.h"
 
 namespace fs = std::filesystem;
 
@@ -164,14 +164,14 @@ class Training {
         device_(parse_device(config_.device)) {
     configure_threads(config_.train.get_int("torch_threads"));
     torch::manual_seed(config_.seed);
-    std::vector<GroupControl> control;
+    std::vector<rl::GroupControl> control;
     algos::LearnerSetup setup;
     setup.spec = spec_;
     for (size_t g = 0; g < spec_.groups.size(); ++g) {
       const std::string& policy = config_.group_policy.at(spec_.groups[g].name);
-      GroupControl c;
+      rl::GroupControl c;
       c.learns = policy == "learn";
-      if (!c.learns) c.fixed = parse_fixed_policy(policy);
+      if (!c.learns) c.scripted = make_scripted_policy(policy);
       control.push_back(c);
       if (c.learns) setup.learning_groups.push_back(static_cast<int>(g));
     }
@@ -191,7 +191,7 @@ class Training {
     setup.num_envs = config_.env.get_int("num_envs");
     learning_groups_ = setup.learning_groups;
     select_best_ = config_.train.get_choice("select_policy") == "best_validation";
-    TrainingSetup training;
+    algos::TrainingSetup training;
     training.factory = &factory_;
     training.learner = setup;
     training.control = control;
@@ -352,7 +352,7 @@ class Training {
 
   void write_row(const nlohmann::ordered_json* eval_json) {
     const int64_t steps = algorithm_->env_steps();
-    const EpisodeStats episodes = algorithm_->take_episode_stats();
+    const rl::EpisodeStats episodes = algorithm_->take_episode_stats();
     counters_.episodes += episodes.episodes;
     const double interval_seconds = counters_.train_seconds - counters_.interval_start_seconds;
     const double rate = interval_seconds > 0 ? static_cast<double>(steps - counters_.interval_start_steps) / interval_seconds : 0;
@@ -431,7 +431,7 @@ class Training {
   // The learner's policy now, greedy; validation: on the validation seeds where the config has them.
   nlohmann::ordered_json evaluate(int64_t episodes, bool validation) {
     const auto start = Clock::now();
-    const std::vector<eval::GroupActor> actors = algorithm_->actors();
+    const auto actors = algorithm_->actors();
     eval::EvalOptions o;
     o.episodes = episodes;
     const auto& t = config_.train;
@@ -444,7 +444,6 @@ class Training {
     o.seed = static_cast<uint64_t>(config_.train.get_int("eval_seed"));
     o.num_envs = config_.train.get_int("eval_num_envs");
     o.threads = static_cast<int>(config_.env.get_int("threads"));
-    o.device = device_;
     auto report = eval::eval_report(spec_, eval::evaluate(eval_factory_, actors, o), o);
     counters_.eval_seconds += std::chrono::duration<double>(Clock::now() - start).count();
     return report;
@@ -563,7 +562,7 @@ class Training {
   EnvFactory factory_, eval_factory_;
   EnvSpec spec_;
   torch::Device device_;
-  std::unique_ptr<TrainingAlgorithm> algorithm_;
+  std::unique_ptr<algos::TrainingAlgorithm> algorithm_;
   std::vector<int> learning_groups_;
   std::vector<std::string> header_, stat_names_;
   std::string run_dir_, latest_checkpoint_;

@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "covey/train/advantages.h"
+#include "covey/rl/advantages.h"
 
-namespace covey::train {
+namespace covey::rl {
 namespace {
 
 torch::Tensor t(std::vector<float> v) { return torch::tensor(v); }
@@ -67,4 +67,4 @@ TEST(Advantages, ShapesBroadcastOverEnvsAndAgents) {
 }
 
 }  // namespace
-}  // namespace covey::train
+}  // namespace covey::rl

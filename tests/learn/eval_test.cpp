@@ -7,7 +7,7 @@
 namespace covey::eval {
 namespace {
 
-std::vector<GroupActor> spread_actors(const EnvSpec& spec) {
+std::vector<std::shared_ptr<rl::Actor>> spread_actors(const EnvSpec& spec) {
   torch::manual_seed(7);
   nn::ActorCriticOptions o;
   o.num_agents = spec.groups[0].num_agents();
@@ -15,12 +15,11 @@ std::vector<GroupActor> spread_actors(const EnvSpec& spec) {
   o.state_size = spec.state_size();
   o.action_space = spec.groups[0].action_space;
   o.hidden = 16;
-  GroupActor a;
-  a.model = nn::GroupActorCritic(o);
+  nn::GroupActorCritic model(o);
   // A policy far from uniform, so greedy and stochastic actions differ.
   torch::NoGradGuard no_grad;
-  for (auto& p : a.model->actor()->parameters()) p.normal_(0, 1);
-  return {a};
+  for (auto& p : model->actor()->parameters()) p.normal_(0, 1);
+  return {rl::model_actor(model, torch::kCPU)};
 }
 
 void expect_same_episodes(const EvalResult& a, const EvalResult& b) {
@@ -64,8 +63,7 @@ TEST(Evaluate, SeedsChangeTheEpisodesAndGreedyDiffersFromSampling) {
 
 TEST(Evaluate, ReportFollowsTheDocumentedShape) {
   const EnvFactory factory("toy/bandit", {});
-  GroupActor noop;
-  noop.fixed = train::FixedPolicy::kNoop;  // always arm 0: return 0
+  const auto noop = rl::scripted_actor(make_scripted_policy("noop"));  // always arm 0: return 0
   EvalOptions o;
   o.episodes = 5;
   const auto report = eval_report(factory.spec(), evaluate(factory, {noop}, o), o);
@@ -93,12 +91,12 @@ TEST(Evaluate, RecurrentEpisodesDoNotDependOnTheNumberOfEnvs) {
   o.action_space = Space::discrete(5);
   o.hidden = 16;
   o.recurrent = true;
-  GroupActor a;
-  a.model = nn::GroupActorCritic(o);
+  nn::GroupActorCritic model(o);
   {
     torch::NoGradGuard no_grad;
-    for (auto& p : a.model->actor_parameters()) p.normal_(0, 1);
+    for (auto& p : model->actor_parameters()) p.normal_(0, 1);
   }
+  const auto a = rl::model_actor(model, torch::kCPU);
   EvalOptions options;
   options.episodes = 5;
   options.num_envs = 1;

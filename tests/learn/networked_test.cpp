@@ -14,6 +14,7 @@
 #include "covey/comm/channel.h"
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
+#include "covey/eval/evaluate.h"
 #include "covey/nn/lstm.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/train/checkpoint.h"

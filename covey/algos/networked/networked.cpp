@@ -15,7 +15,7 @@
 #include "covey/core/spaces.h"
 #include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
-#include "covey/train/acting.h"
+#include "covey/rl/acting.h"
 
 namespace covey::algos {
 
@@ -265,65 +265,10 @@ double team_epsilon_per_step(const NetworkedTeam& team) {
   return per_copy * most;
 }
 
-// Greedy (or sampled) acting in an evaluation.
-class NetworkedEvalPolicy final : public eval::StatefulPolicy {
+// The deployment form: acting on raw observations of M envs.
+class NetworkedTeamActor final : public rl::TeamActor {
  public:
-  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team)
-      : team_(std::move(team)), epsilon_per_step_(team_epsilon_per_step(*team_)) {}
-
-  void start(const VectorEnv& env, uint64_t seed) override {
-    seed_ = seed;
-    state_ = team_->initial_state(env.num_envs());
-    steps_.assign(static_cast<size_t>(env.num_envs()), 0);
-    for (int64_t k = 0; k < env.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(env.episode_number(k)));
-  }
-  void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
-    torch::InferenceMode inference;
-    step_ = team_->forward(state_, train::obs_tensor(env, group, state_.h.device()), true);
-    for (auto& s : steps_) ++s;
-    if (stochastic) {
-      eval::write_sampled_actions(env, group, step_.probs, rngs);
-      // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
-      // are the policy's probabilities either way.
-    } else {
-      train::write_actions(env, group, step_.actions);
-    }
-  }
-  void stepped(const VectorEnv& env) override {
-    torch::InferenceMode inference;
-    auto ended = train::episode_ended_tensor(env);
-    for (int64_t k = 0; k < env.num_envs(); ++k) {
-      if (env.episode_ended()[k]) steps_[k] = 0;
-    }
-    team_->advance(state_, step_, ended, [&](int64_t k) { return episode_seed(env.episode_number(k)); });
-  }
-
-  std::vector<MetricDef> episode_metric_specs() const override {
-    if (!std::isfinite(epsilon_per_step_)) return {};
-    return {{"team_epsilon_episode",
-             "largest epsilon any agent has spent this episode on what the team exchanges while acting "
-             "(messages, fingerprints: basic composition, one release per neighbour per step); the env's "
-             "comm_epsilon_episode counts the shared observations"}};
-  }
-  void episode_metrics(int64_t env, double* out) const override {
-    out[0] = epsilon_per_step_ * static_cast<double>(steps_[env]);
-  }
-
-  const std::shared_ptr<NetworkedTeam>& team() const { return team_; }
-
- private:
-  uint64_t episode_seed(int64_t episode) const { return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episode)); }
-  std::shared_ptr<NetworkedTeam> team_;
-  double epsilon_per_step_;
-  ActingState state_;
-  TeamStep step_;
-  std::vector<int64_t> steps_;  // per env: steps of its current episode
-  uint64_t seed_ = 0;
-};
-
-class TeamActor final : public NetworkedActor {
- public:
-  TeamActor(std::shared_ptr<NetworkedTeam> team, int64_t envs, uint64_t seed)
+  NetworkedTeamActor(std::shared_ptr<NetworkedTeam> team, int64_t envs, uint64_t seed)
       : team_(std::move(team)), envs_(envs), seed_(seed), episodes_(static_cast<size_t>(envs), 0) {
     if (envs < 1) throw InputError("a networked actor needs at least one env, got " + std::to_string(envs));
     state_ = team_->initial_state(envs);
@@ -375,6 +320,65 @@ class TeamActor final : public NetworkedActor {
   TeamStep step_;
   bool acted_ = false;
 };
+
+// Greedy (or sampled) acting in an evaluation.
+class NetworkedEvalPolicy final : public rl::TeamPolicy {
+ public:
+  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team)
+      : team_(std::move(team)), epsilon_per_step_(team_epsilon_per_step(*team_)) {}
+
+  void start(const VectorEnv& env, uint64_t seed) override {
+    seed_ = seed;
+    state_ = team_->initial_state(env.num_envs());
+    steps_.assign(static_cast<size_t>(env.num_envs()), 0);
+    for (int64_t k = 0; k < env.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(env.episode_number(k)));
+  }
+  void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
+    torch::InferenceMode inference;
+    step_ = team_->forward(state_, rl::obs_tensor(env, group, state_.h.device()), true);
+    for (auto& s : steps_) ++s;
+    if (stochastic) {
+      rl::write_sampled_actions(env, group, step_.probs, rngs);
+      // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
+      // are the policy's probabilities either way.
+    } else {
+      rl::write_actions(env, group, step_.actions);
+    }
+  }
+  void stepped(const VectorEnv& env) override {
+    torch::InferenceMode inference;
+    auto ended = rl::episode_ended_tensor(env);
+    for (int64_t k = 0; k < env.num_envs(); ++k) {
+      if (env.episode_ended()[k]) steps_[k] = 0;
+    }
+    team_->advance(state_, step_, ended, [&](int64_t k) { return episode_seed(env.episode_number(k)); });
+  }
+
+  std::vector<MetricDef> episode_metric_specs() const override {
+    if (!std::isfinite(epsilon_per_step_)) return {};
+    return {{"team_epsilon_episode",
+             "largest epsilon any agent has spent this episode on what the team exchanges while acting "
+             "(messages, fingerprints: basic composition, one release per neighbour per step); the env's "
+             "comm_epsilon_episode counts the shared observations"}};
+  }
+  void episode_metrics(int64_t env, double* out) const override {
+    out[0] = epsilon_per_step_ * static_cast<double>(steps_[env]);
+  }
+
+  std::unique_ptr<rl::TeamActor> team_actor(int64_t envs, uint64_t seed) const override {
+    return std::make_unique<NetworkedTeamActor>(team_, envs, seed);
+  }
+
+ private:
+  uint64_t episode_seed(int64_t episode) const { return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episode)); }
+  std::shared_ptr<NetworkedTeam> team_;
+  double epsilon_per_step_;
+  ActingState state_;
+  TeamStep step_;
+  std::vector<int64_t> steps_;  // per env: steps of its current episode
+  uint64_t seed_ = 0;
+};
+
 
 void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t) {
   a.write(name + "/defined", torch::tensor(t.defined() ? 1 : 0));
@@ -442,9 +446,9 @@ TeamStep load_step(torch::serialize::InputArchive& archive) {
   return t;
 }
 
-class NetworkedTraining final : public train::TrainingAlgorithm {
+class NetworkedTraining final : public algos::TrainingAlgorithm {
  public:
-  NetworkedTraining(NetVariant variant, const train::TrainingSetup& setup)
+  NetworkedTraining(NetVariant variant, const algos::TrainingSetup& setup)
       : variant_(variant),
         setup_(setup.learner),
         params_(setup.learner.params),
@@ -518,13 +522,9 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
     return update();
   }
 
-  train::EpisodeStats take_episode_stats() override { return tally_.take(); }
+  rl::EpisodeStats take_episode_stats() override { return tally_.take(); }
 
-  std::vector<eval::GroupActor> actors() override {
-    std::vector<eval::GroupActor> out(1);
-    out[0].stateful = std::make_shared<NetworkedEvalPolicy>(team_);
-    return out;
-  }
+  std::vector<std::shared_ptr<rl::Actor>> actors() override { return {std::make_shared<NetworkedEvalPolicy>(team_)}; }
 
   std::string non_finite_parameter() override {
     for (const auto& p : team_->model()->named_parameters()) {
@@ -639,18 +639,18 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   void collect() {
     rollout_.clear();
     const int64_t steps = params_.get_int("rollout_steps");
-    auto obs = [&] { return train::obs_tensor(env_, 0, setup_.device); };
+    auto obs = [&] { return rl::obs_tensor(env_, 0, setup_.device); };
     if (!carried_) carried_ = team_->forward(state_, obs(), false);
     for (int64_t t = 0; t < steps; ++t) {
       Step s;
       s.team = std::move(*carried_);
-      train::write_actions(env_, 0, s.team.actions);
+      rl::write_actions(env_, 0, s.team.actions);
       env_.step();
       env_steps_ += env_.num_envs();
-      s.rewards = train::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
-      auto ended = train::episode_ended_tensor(env_);
+      s.rewards = rl::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
+      auto ended = rl::episode_ended_tensor(env_);
       s.ended = ended.to(torch::kFloat32).to(setup_.device);
-      s.terminated = train::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
+      s.terminated = rl::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
       tally_.add_step(env_);
       team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
       rollout_.push_back(std::move(s));
@@ -866,7 +866,7 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
   algos::LearnerSetup setup_;
   ParamValues params_;
   VectorEnv env_;
-  train::EpisodeTally tally_;
+  rl::EpisodeTally tally_;
   int64_t env_steps_ = 0;
   std::shared_ptr<NetworkedTeam> team_;
   std::unique_ptr<torch::optim::RMSprop> optimizer_;
@@ -882,19 +882,17 @@ class NetworkedTraining final : public train::TrainingAlgorithm {
 AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
   const NetVariant v = parse_net_variant(name);
   return {name, summary, false, networked_params(reward_norm, 1.0, v),
-          [v](const train::TrainingSetup& s) -> std::unique_ptr<train::TrainingAlgorithm> {
+          [v](const algos::TrainingSetup& s) -> std::unique_ptr<algos::TrainingAlgorithm> {
             return std::make_unique<NetworkedTraining>(v, s);
           }};
 }
 
 }  // namespace
 
-bool is_networked_model(const nlohmann::json& model) { return model.is_object() && model.contains("networked"); }
+namespace {
 
-std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json& model,
-                                                            torch::serialize::InputArchive& archive,
-                                                            const EnvFactory& factory, torch::Device device,
-                                                            const std::string& where) {
+LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize::InputArchive& archive,
+                                   const EnvFactory& factory, torch::Device device, const std::string& where) {
   auto integer = [&](const char* key) { return json_integer(json_field(model, key, where), where + "." + key); };
   NetworkedModelOptions o;
   o.variant = parse_net_variant(json_string(json_field(model, "networked", where), where + ".networked"));
@@ -920,15 +918,18 @@ std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json
   net->load(archive);
   net->to(device);
   const comm::ChannelConfig channel = comm::channel_config(factory.params());
-  return std::make_shared<NetworkedEvalPolicy>(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
+  LoadedPolicy loaded;
+  loaded.team = std::make_shared<NetworkedEvalPolicy>(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
+  return loaded;
 }
 
-std::unique_ptr<NetworkedActor> make_networked_actor(const std::shared_ptr<eval::StatefulPolicy>& team,
-                                                     int64_t envs, uint64_t seed) {
-  const auto* networked = dynamic_cast<const NetworkedEvalPolicy*>(team.get());
-  if (!networked) throw InputError("not a networked team: only networked policies have a networked actor");
-  return std::make_unique<TeamActor>(networked->team(), envs, seed);
+}  // namespace
+
+PolicyLoader networked_policy_loader() {
+  return {"networked", [](const nlohmann::json& model) { return model.is_object() && model.contains("networked"); },
+          load_networked_policy};
 }
+
 
 std::vector<AlgorithmEntry> networked_algorithms() {
   return {

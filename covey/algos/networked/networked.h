@@ -46,36 +46,13 @@ namespace covey::algos {
 
 std::vector<AlgorithmEntry> networked_algorithms();
 
-// Checkpoints: whether a policy.json "model" entry is a networked team's, and the team it
-// describes, its networks read from `archive` (the checkpoint's "model/<group>"), acting on envs
-// made by `factory` (whose comm_* parameters give the graph and the channel). InputError naming
-// `where` for a bad entry.
-bool is_networked_model(const nlohmann::json& model);
-std::shared_ptr<eval::StatefulPolicy> load_networked_policy(const nlohmann::json& model,
-                                                            torch::serialize::InputArchive& archive,
-                                                            const EnvFactory& factory, torch::Device device,
-                                                            const std::string& where);
-
-// A loaded networked team acting on raw observations, M envs stepped together, with no env or
-// trainer attached (the deployment form; make_networked_actor gives one). Each step: act(obs)
-// with obs [M, agents, obs_size] (float) returns the greedy actions int64 [M, agents] (CPU); then
-// stepped(ended), ended [M] (nonzero where that step ended env k's episode), before the next
-// act(). An env whose episode ended starts afresh: zero LSTM state, uniform fingerprints, its
-// channels reseeded. Env k's e-th episode (e = 0, 1, ...) seeds its channels from (seed,
-// e * M + k), as `covey eval` over M envs with that seed does, so an actor fed an evaluation's
-// observations takes its actions. Wrong shapes or calls out of order are InputErrors.
-class NetworkedActor {
- public:
-  virtual ~NetworkedActor() = default;
-  virtual int64_t envs() const = 0;
-  virtual int64_t agents() const = 0;
-  virtual int64_t obs_size() const = 0;
-  virtual torch::Tensor act(const torch::Tensor& obs) = 0;
-  virtual void stepped(const torch::Tensor& ended) = 0;
-};
-// `team`: what load_networked_policy returned; InputError for any other policy.
-std::unique_ptr<NetworkedActor> make_networked_actor(const std::shared_ptr<eval::StatefulPolicy>& team,
-                                                     int64_t envs, uint64_t seed);
+// Checkpoints: a policy.json "model" entry with a "networked" key is a networked team's; the loader
+// reads its networks from the checkpoint's "model/<group>" archive and gives a TeamPolicy acting on
+// envs made by the factory (whose comm_* parameters give the graph and the channel). Its
+// team_actor(M, seed) is the deployment form: an env whose episode ended starts afresh (zero LSTM
+// state, uniform fingerprints, its channels reseeded), env k's e-th episode seeding its channels
+// from (seed, e * M + k), as `covey eval` over M envs with that seed does.
+PolicyLoader networked_policy_loader();
 
 // The spatial discount matrix W [A, A] with W[j, i] = alpha^|i - j| (alpha 1: the global
 // reward for everyone); r~ = r W.

@@ -1,9 +1,9 @@
-// OnPolicyRunner: collects rollouts from a VectorEnv with the learners' models and the fixed
+// OnPolicyRunner: collects rollouts from a VectorEnv with the learners' models and the scripted
 // policies of the groups that do not learn, and keeps the episode statistics.
 //
 // collect() steps the envs rollout.steps() times. Per step, each learning group acts with ONE
 // forward of its actor over every env and agent (under InferenceMode, results copied into the
-// preallocated rollout), each fixed group acts with its FixedPolicy, then the envs step.
+// preallocated rollout), each other group acts with its ScriptedPolicy, then the envs step.
 //
 // Episode statistics follow covey's return definition: an agent's return is the sum of its
 // rewards over the episode; a group's return is the mean over its agents. Completed episodes
@@ -13,27 +13,29 @@
 // next), zeroed wherever an episode starts.
 //
 // save_state()/load_state() cover everything that decides what the next collect() does besides
-// the models: the envs, the partial episode returns, the hidden states, the fixed policies'
+// the models: the envs, the partial episode returns, the hidden states, the scripted policies'
 // random generator and the step counter.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "covey/core/random.h"
+#include "covey/env/scripted_policy.h"
 #include "covey/env/vector_env.h"
 #include "covey/nn/actor_critic.h"
-#include "covey/train/acting.h"
-#include "covey/train/rollout.h"
+#include "covey/rl/acting.h"
+#include "covey/rl/rollout.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 struct GroupControl {
   bool learns = true;
-  FixedPolicy fixed = FixedPolicy::kRandom;  // when it does not learn
+  std::shared_ptr<const ScriptedPolicy> scripted;  // when it does not learn
 };
 
 struct EpisodeStats {
@@ -91,4 +93,4 @@ class OnPolicyRunner {
   std::vector<torch::Tensor> actor_h_, critic_h_;
 };
 
-}  // namespace covey::train
+}  // namespace covey::rl

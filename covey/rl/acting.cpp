@@ -1,10 +1,10 @@
-#include "covey/train/acting.h"
+#include "covey/rl/acting.h"
 
 #include <algorithm>
 
 #include "covey/core/error.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 namespace {
 
@@ -98,51 +98,4 @@ std::vector<double> EpisodeReturns::finish(int64_t k) {
   return out;
 }
 
-FixedPolicy parse_fixed_policy(const std::string& name) {
-  if (name == "random") return FixedPolicy::kRandom;
-  if (name == "noop") return FixedPolicy::kNoop;
-  throw InputError("fixed policy '" + name + "' is not one of random|noop");
-}
-
-void act_fixed(VectorEnv& env, int group, FixedPolicy policy, FastRandom* rngs, size_t num_rngs) {
-  const auto& g = env.spec().groups[group];
-  const int64_t agents = g.num_agents();
-  const int64_t rows = env.num_envs() * agents;
-  if (g.action_space.is_discrete()) {
-    int32_t* out = env.discrete_actions(group);
-    const int64_t n = g.action_space.n();
-    const uint8_t* mask = g.has_action_mask ? env.group(group).action_mask.data() : nullptr;
-    for (int64_t r = 0; r < rows; ++r) {
-      const uint8_t* legal = mask ? mask + r * n : nullptr;
-      int64_t count = n;
-      if (legal) count = std::count_if(legal, legal + n, [](uint8_t m) { return m != 0; });
-      if (count == 0) {  // an inactive slot: any action is ignored
-        out[r] = 0;
-        continue;
-      }
-      FastRandom& rng = rngs[static_cast<size_t>(r / agents) % num_rngs];
-      int64_t pick = policy == FixedPolicy::kRandom ? rng.integer_below(count) : 0;
-      int64_t action = 0;
-      for (; action < n; ++action) {
-        if (legal && !legal[action]) continue;
-        if (pick-- == 0) break;
-      }
-      out[r] = static_cast<int32_t>(action);
-    }
-    return;
-  }
-  float* out = env.box_actions(group);
-  const int64_t d = g.action_size();
-  const auto& low = g.action_space.low();
-  const auto& high = g.action_space.high();
-  for (int64_t r = 0; r < rows; ++r) {
-    FastRandom& rng = rngs[static_cast<size_t>(r / agents) % num_rngs];
-    for (int64_t i = 0; i < d; ++i) {
-      out[r * d + i] = policy == FixedPolicy::kRandom
-                           ? static_cast<float>(rng.uniform(low[i], high[i]))
-                           : std::clamp(0.0f, low[i], high[i]);
-    }
-  }
-}
-
-}  // namespace covey::train
+}  // namespace covey::rl

@@ -1,4 +1,4 @@
-// Acting on a VectorEnv: its batch buffers as tensors, actions written back, fixed policies.
+// Acting on a VectorEnv: its batch buffers as tensors, actions written back, episode returns.
 //
 // The env's buffers live on the CPU; obs_tensor() and friends wrap them without a copy
 // (torch::from_blob) and move them to `device` (a no-op on the CPU). The wrapped tensors alias the
@@ -10,10 +10,9 @@
 
 #include <torch/torch.h>
 
-#include "covey/core/random.h"
 #include "covey/env/vector_env.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 torch::Tensor obs_tensor(const VectorEnv& env, int group, torch::Device device);        // [B, A, obs]
 torch::Tensor final_obs_tensor(const VectorEnv& env, int group, torch::Device device);  // [B, A, obs]
@@ -48,12 +47,4 @@ class EpisodeReturns {
   std::vector<double> partial_;
 };
 
-// A policy that does not learn: "random" (uniform over the legal actions, or uniform in the Box)
-// or "noop" (the first legal action, or the Box point nearest 0). Env k draws from
-// rngs[k % num_rngs] (one generator for training; one per env, reseeded per episode, when
-// evaluating, so an episode's draws do not depend on how many envs run).
-enum class FixedPolicy { kRandom, kNoop };
-FixedPolicy parse_fixed_policy(const std::string& name);
-void act_fixed(VectorEnv& env, int group, FixedPolicy policy, FastRandom* rngs, size_t num_rngs);
-
-}  // namespace covey::train
+}  // namespace covey::rl

@@ -6,7 +6,8 @@
 // channels of their own.
 //
 // iterate() collects one rollout and updates once, returning the statistics named by
-// stat_names(). actors() says how each spec group acts in an evaluation (fixed groups included).
+// stat_names(). actors() says how each spec group acts in an evaluation (scripted groups included),
+// one fresh rl::Actor per group.
 // save()/load() write every tensor (networks, optimisers, acting state) into the torch archive;
 // save_state()/load_state() the JSON the runner keeps (envs, partial returns, counters).
 #pragma once
@@ -22,15 +23,15 @@
 
 #include "covey/algos/on_policy.h"
 #include "covey/env/registry.h"
-#include "covey/eval/evaluate.h"
-#include "covey/train/runner.h"
+#include "covey/rl/actor.h"
+#include "covey/rl/runner.h"
 
-namespace covey::train {
+namespace covey::algos {
 
 struct TrainingSetup {
   const EnvFactory* factory = nullptr;
-  algos::LearnerSetup learner;       // spec, learning groups, model options, algorithm params
-  std::vector<GroupControl> control;  // per spec group
+  LearnerSetup learner;              // spec, learning groups, model options, algorithm params
+  std::vector<rl::GroupControl> control;  // per spec group
   uint64_t seed = 0;
   int threads = 1;
 };
@@ -41,8 +42,8 @@ class TrainingAlgorithm {
   virtual int64_t env_steps() const = 0;
   virtual std::map<std::string, double> iterate() = 0;
   virtual std::vector<std::string> stat_names() const = 0;
-  virtual EpisodeStats take_episode_stats() = 0;
-  virtual std::vector<eval::GroupActor> actors() = 0;
+  virtual rl::EpisodeStats take_episode_stats() = 0;
+  virtual std::vector<std::shared_ptr<rl::Actor>> actors() = 0;
   // The name of the first parameter that is not finite, or "" when all are.
   virtual std::string non_finite_parameter() = 0;
   // policy.json's "model" entry for the i-th learning group.
@@ -54,7 +55,7 @@ class TrainingAlgorithm {
 };
 
 // The on-policy family: an OnPolicyLearner fed by an OnPolicyRunner.
-std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<algos::OnPolicyLearner> learner,
+std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<OnPolicyLearner> learner,
                                                       const TrainingSetup& setup);
 
-}  // namespace covey::train
+}  // namespace covey::algos

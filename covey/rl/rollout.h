@@ -25,7 +25,7 @@
 #include "covey/env/spec.h"
 #include "covey/nn/actor_critic.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 struct GroupRollout {
   GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& model, int64_t steps,
@@ -38,4 +38,4 @@ struct GroupRollout {
   torch::Tensor actor_h, critic_h, final_critic_h;
 };
 
-}  // namespace covey::train
+}  // namespace covey::rl

@@ -1,24 +1,24 @@
-// The on-policy family as a TrainingAlgorithm: OnPolicyRunner collects into GroupRollouts with
+// The on-policy family as a TrainingAlgorithm: rl::OnPolicyRunner collects into GroupRollouts with
 // the learner's models, then the learner updates once.
 #include <cmath>
 
-#include "covey/train/algorithm.h"
+#include "covey/algos/training_algorithm.h"
 
-namespace covey::train {
+namespace covey::algos {
 
 namespace {
 
 class OnPolicyTraining final : public TrainingAlgorithm {
  public:
-  OnPolicyTraining(std::unique_ptr<algos::OnPolicyLearner> learner, const TrainingSetup& setup)
-      : learner_(std::move(learner)), control_(setup.control) {
+  OnPolicyTraining(std::unique_ptr<OnPolicyLearner> learner, const TrainingSetup& setup)
+      : learner_(std::move(learner)), control_(setup.control), device_(setup.learner.device) {
     const auto& s = setup.learner;
     for (size_t i = 0; i < learner_->num_models(); ++i) {
       rollouts_.emplace_back(s.spec.groups[s.learning_groups[i]], learner_->model(i), learner_->rollout_steps(),
                              s.num_envs, s.device);
       models_.push_back(learner_->model(i));
     }
-    runner_ = std::make_unique<OnPolicyRunner>(*setup.factory, s.num_envs, setup.threads, setup.seed, control_, s.device);
+    runner_ = std::make_unique<rl::OnPolicyRunner>(*setup.factory, s.num_envs, setup.threads, setup.seed, control_, s.device);
   }
 
   int64_t env_steps() const override { return runner_->env_steps(); }
@@ -27,17 +27,13 @@ class OnPolicyTraining final : public TrainingAlgorithm {
     return learner_->update(rollouts_);
   }
   std::vector<std::string> stat_names() const override { return learner_->stat_names(); }
-  EpisodeStats take_episode_stats() override { return runner_->take_episode_stats(); }
+  rl::EpisodeStats take_episode_stats() override { return runner_->take_episode_stats(); }
 
-  std::vector<eval::GroupActor> actors() override {
-    std::vector<eval::GroupActor> out(control_.size());
+  std::vector<std::shared_ptr<rl::Actor>> actors() override {
+    std::vector<std::shared_ptr<rl::Actor>> out;
     size_t learner = 0;
-    for (size_t g = 0; g < control_.size(); ++g) {
-      if (control_[g].learns) {
-        out[g].model = learner_->model(learner++);
-      } else {
-        out[g].fixed = control_[g].fixed;
-      }
+    for (const auto& c : control_) {
+      out.push_back(c.learns ? rl::model_actor(learner_->model(learner++), device_) : rl::scripted_actor(c.scripted));
     }
     return out;
   }
@@ -60,18 +56,19 @@ class OnPolicyTraining final : public TrainingAlgorithm {
   void load_state(const nlohmann::json& state) override { runner_->load_state(state); }
 
  private:
-  std::unique_ptr<algos::OnPolicyLearner> learner_;
-  std::vector<GroupControl> control_;
-  std::vector<GroupRollout> rollouts_;
+  std::unique_ptr<OnPolicyLearner> learner_;
+  std::vector<rl::GroupControl> control_;
+  torch::Device device_;
+  std::vector<rl::GroupRollout> rollouts_;
   std::vector<nn::GroupActorCritic> models_;
-  std::unique_ptr<OnPolicyRunner> runner_;
+  std::unique_ptr<rl::OnPolicyRunner> runner_;
 };
 
 }  // namespace
 
-std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<algos::OnPolicyLearner> learner,
+std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<OnPolicyLearner> learner,
                                                       const TrainingSetup& setup) {
   return std::make_unique<OnPolicyTraining>(std::move(learner), setup);
 }
 
-}  // namespace covey::train
+}  // namespace covey::algos

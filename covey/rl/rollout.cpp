@@ -1,6 +1,6 @@
-#include "covey/train/rollout.h"
+#include "covey/rl/rollout.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 GroupRollout::GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& model, int64_t steps,
                            int64_t num_envs, torch::Device device) {
@@ -35,4 +35,4 @@ GroupRollout::GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& 
   }
 }
 
-}  // namespace covey::train
+}  // namespace covey::rl

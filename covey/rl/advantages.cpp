@@ -1,6 +1,6 @@
-#include "covey/train/advantages.h"
+#include "covey/rl/advantages.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 torch::Tensor bootstrap_values(const torch::Tensor& values_all, const torch::Tensor& final_values,
                                const torch::Tensor& continues, const torch::Tensor& truncated) {
@@ -47,4 +47,4 @@ torch::Tensor n_step_returns(const torch::Tensor& rewards, const torch::Tensor& 
   return returns;
 }
 
-}  // namespace covey::train
+}  // namespace covey::rl

@@ -1,9 +1,9 @@
-#include "covey/train/runner.h"
+#include "covey/rl/runner.h"
 
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 
-namespace covey::train {
+namespace covey::rl {
 
 OnPolicyRunner::OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
                                std::vector<GroupControl> control, torch::Device device)
@@ -68,7 +68,7 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
     size_t learner = 0;
     for (size_t g = 0; g < spec.groups.size(); ++g) {
       if (!control_[g].learns) {
-        act_fixed(env_, static_cast<int>(g), control_[g].fixed, &fixed_rng_, 1);
+        control_[g].scripted->act(env_, static_cast<int>(g), std::span<FastRandom>(&fixed_rng_, 1));
         continue;
       }
       auto& model = models[learner];
@@ -222,4 +222,4 @@ void OnPolicyRunner::load_state(const nlohmann::json& state) {
   env_steps_ = steps;
 }
 
-}  // namespace covey::train
+}  // namespace covey::rl

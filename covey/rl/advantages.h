@@ -12,7 +12,7 @@
 
 #include <torch/torch.h>
 
-namespace covey::train {
+namespace covey::rl {
 
 // next_values[t] = continues[t] * values_all[t + 1] + truncated[t] * final_values[t], where
 // values_all is [T + 1, ...] (index T: the state after the last step).
@@ -31,4 +31,4 @@ torch::Tensor gae_advantages(const torch::Tensor& rewards, const torch::Tensor& 
 torch::Tensor n_step_returns(const torch::Tensor& rewards, const torch::Tensor& next_values,
                              const torch::Tensor& continues, double gamma, int64_t n);
 
-}  // namespace covey::train
+}  // namespace covey::rl
