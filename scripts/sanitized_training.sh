@@ -92,14 +92,14 @@ step "train net_ia2c-departures"
 checked net-ia2c-departures train "$work/cacc.toml" --set algo=net_ia2c --set algo_params.rollout_steps=20 \
   --set env.eval_params.train_reward=false --set env.params.comm_topology=adjacency \
   --set 'env.params.comm_adjacency=1;0,2;1,3;2' --set env.params.collision_ends_episode=true \
-  --set env.eval_params.collision_ends_episode=false --set algo_params.share_parameters=true \
+  --set env.eval_params.collision_ends_episode=false --set model.share_parameters=true \
   --set algo_params.value_norm=true --set algo_params.normalize_advantages=true \
-  --set algo_params.update_epochs=2 --set algo_params.clip_ratio=0.2 --set algo_params.lr_decay_steps=2400 \
+  --set algo_params.epochs=2 --set algo_params.clip=0.2 \
   --run-dir "$work/net-ia2c-departures" --quiet
 step "train dial-departures"
 checked dial-departures train "$work/cacc.toml" --set algo=dial --set algo_params.rollout_steps=20 \
   --set env.eval_params.train_reward=false --set algo_params.own_action_input=false \
-  --set algo_params.share_parameters=true --run-dir "$work/dial-departures" --quiet
+  --set model.share_parameters=true --run-dir "$work/dial-departures" --quiet
 step "train consensusnet-departures"
 checked consensusnet-departures train "$work/cacc.toml" --set algo=consensusnet --set algo_params.rollout_steps=20 \
   --set env.eval_params.train_reward=false --set algo_params.same_initial_weights=true \

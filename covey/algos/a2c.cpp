@@ -20,40 +20,45 @@
 
 namespace covey::algos {
 
-std::vector<ParamDef> a2c_params(double entropy_coef, double target_update) {
-  return {
-      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "actor and critic learning rate (EPyMARL lr 5e-4)"),
-      ParamDef::real("critic_lr", 5e-4, 1e-7, 1.0, "critic learning rate (EPyMARL uses lr for both)"),
-      ParamDef::real("adam_eps", 1e-8, 1e-12, 1.0, "Adam epsilon (EPyMARL: PyTorch's default 1e-8)"),
-      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (EPyMARL default.yaml gamma 0.99)"),
-      ParamDef::integer("n_steps", 5, 1, 10000, "n of the n-step targets (EPyMARL q_nstep 5)"),
-      ParamDef::integer("rollout_steps", 25, 1, 100000,
-                        "steps collected per env before each update (EPyMARL trains on whole episodes, "
-                        "batch_size 10 from 10 parallel envs: 25 steps is one MPE episode)"),
-      ParamDef::real("entropy_coef", entropy_coef, 0.0, 10.0,
-                     "entropy bonus weight (EPyMARL: ia2c 0.001, maa2c 0.01)"),
-      ParamDef::real("target_update", target_update, 0.0, 1e9,
-                     "target critic: Polyak tau when <= 1, else hard copy every N updates (EPyMARL "
-                     "target_update_interval_or_tau: ia2c 0.01, maa2c 200)"),
-      ParamDef::real("max_grad_norm", 10.0, 0.0, 1e9, "gradient norm clip, 0 = off (EPyMARL grad_norm_clip 10)"),
-      ParamDef::choice("reward_norm", "standardise", {"none", "standardise", "scale"},
-                       "reward normalisation (EPyMARL standardise_rewards: True)"),
+const ParamTable<A2cParams>& a2c_table(bool centralised_critic) {
+  using P = A2cParams;
+  auto make = [](double entropy_coef, double target_update) {
+    return ParamTable<P>()
+        .real("lr", &P::lr, 5e-4, 1e-7, 1.0, "actor and critic learning rate (EPyMARL lr 5e-4)")
+        .real("critic_lr", &P::critic_lr, 5e-4, 1e-7, 1.0, "critic learning rate (EPyMARL uses lr for both)")
+        .real("adam_eps", &P::adam_eps, 1e-8, 1e-12, 1.0, "Adam epsilon (EPyMARL: PyTorch's default 1e-8)")
+        .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (EPyMARL default.yaml gamma 0.99)")
+        .integer("n_steps", &P::n_steps, 5, 1, 10000, "n of the n-step targets (EPyMARL q_nstep 5)")
+        .integer("rollout_steps", &P::rollout_steps, 25, 1, 100000,
+                 "steps collected per env before each update (EPyMARL trains on whole episodes, "
+                 "batch_size 10 from 10 parallel envs: 25 steps is one MPE episode)")
+        .real("entropy_coef", &P::entropy_coef, entropy_coef, 0.0, 10.0,
+              "entropy bonus weight (EPyMARL: ia2c 0.001, maa2c 0.01)")
+        .real("target_update", &P::target_update, target_update, 0.0, 1e9,
+              "target critic: Polyak tau when <= 1, else hard copy every N updates (EPyMARL "
+              "target_update_interval_or_tau: ia2c 0.01, maa2c 200)")
+        .real("max_grad_norm", &P::max_grad_norm, 10.0, 0.0, 1e9,
+              "gradient norm clip, 0 = off (EPyMARL grad_norm_clip 10)")
+        .choice("reward_norm", &P::reward_norm, "standardise", reward_norm_choices(),
+                "reward normalisation: none, standardise (running mean and std), scale (running std of the "
+                "discounted return) (EPyMARL standardise_rewards: True)");
   };
+  static const ParamTable<P> ia2c = make(0.001, 0.01), maa2c = make(0.01, 200);
+  return centralised_critic ? maa2c : ia2c;
 }
 
 namespace {
 
 class A2c final : public OnPolicyLearner {
  public:
-  explicit A2c(const LearnerSetup& setup, bool centralised) : OnPolicyLearner(setup, centralised) {
-    const auto& p = setup.params;
+  A2c(const LearnerSetup& setup, const A2cParams& p, const nn::ActorCriticOptions& model)
+      : OnPolicyLearner(setup, model, parse_reward_norm(p.reward_norm), p.gamma), p_(p) {
     for (size_t i = 0; i < models_.size(); ++i) {
       auto& m = models_[i];
       actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-          m->actor_parameters(), torch::optim::AdamOptions(p.get_double("lr")).eps(p.get_double("adam_eps"))));
+          m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-          m->critic_parameters(),
-          torch::optim::AdamOptions(p.get_double("critic_lr")).eps(p.get_double("adam_eps"))));
+          m->critic_parameters(), torch::optim::AdamOptions(p_.critic_lr).eps(p_.adam_eps)));
       // The target is a whole copy of the group's networks, of which only the critic is used.
       targets_.push_back(extra_.register_module("target/" + group_name(i), nn::GroupActorCritic(m->options())));
       targets_.back()->to(setup.device);
@@ -62,7 +67,7 @@ class A2c final : public OnPolicyLearner {
     updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
   }
 
-  int64_t rollout_steps() const override { return setup_.params.get_int("rollout_steps"); }
+  int64_t rollout_steps() const override { return p_.rollout_steps; }
 
   std::vector<std::string> stat_names() const override {
     std::vector<std::string> names;
@@ -90,7 +95,6 @@ class A2c final : public OnPolicyLearner {
   }
 
   void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
-    const auto& p = setup_.params;
     auto& model = models_[i];
     const int64_t steps = r.steps();
 
@@ -102,7 +106,7 @@ class A2c final : public OnPolicyLearner {
       auto next_values = rl::bootstrap_values(critic_values(targets_[i], r.critic_in, r.critic_h),
                                                  critic_values(targets_[i], r.final_critic_in, r.final_critic_h),
                                                  r.continues, r.truncated);
-      targets = rl::n_step_returns(rewards, next_values, r.continues, p.get_double("gamma"), p.get_int("n_steps"));
+      targets = rl::n_step_returns(rewards, next_values, r.continues, p_.gamma, p_.n_steps);
     }
 
     // Recurrent models unroll the whole rollout from its first stored hidden states.
@@ -119,7 +123,7 @@ class A2c final : public OnPolicyLearner {
     auto value_loss = masked_mean(td * td, r.active);
     critic_optimizers_[i]->zero_grad();
     value_loss.backward();
-    const double critic_norm = clip_gradients(model->critic_parameters(), p.get_double("max_grad_norm"));
+    const double critic_norm = clip_gradients(model->critic_parameters(), p_.max_grad_norm);
     critic_optimizers_[i]->step();
 
     // Actor step, with the advantages of the critic before its step.
@@ -143,11 +147,11 @@ class A2c final : public OnPolicyLearner {
     auto policy_loss = -masked_mean(advantages * log_probs, r.active);
     auto mean_entropy = masked_mean(entropy, r.active);
     actor_optimizers_[i]->zero_grad();
-    (policy_loss - p.get_double("entropy_coef") * mean_entropy).backward();
-    const double actor_norm = clip_gradients(model->actor_parameters(), p.get_double("max_grad_norm"));
+    (policy_loss - p_.entropy_coef * mean_entropy).backward();
+    const double actor_norm = clip_gradients(model->actor_parameters(), p_.max_grad_norm);
     actor_optimizers_[i]->step();
 
-    const double target_update = p.get_double("target_update");
+    const double target_update = p_.target_update;
     if (target_update <= 1.0) {
       copy_into_target(i, target_update);
     } else if (updates_.item<int64_t>() % static_cast<int64_t>(target_update) == 0) {
@@ -162,6 +166,7 @@ class A2c final : public OnPolicyLearner {
     stats["critic_grad_norm" + g] = critic_norm;
   }
 
+  const A2cParams p_;
   std::vector<nn::GroupActorCritic> targets_;
   torch::Tensor updates_;
 };
@@ -169,7 +174,9 @@ class A2c final : public OnPolicyLearner {
 }  // namespace
 
 std::unique_ptr<OnPolicyLearner> make_a2c(const LearnerSetup& setup, bool centralised_critic) {
-  return std::make_unique<A2c>(setup, centralised_critic);
+  // EPyMARL's actor-critic learners have no ValueNorm.
+  return std::make_unique<A2c>(setup, a2c_table(centralised_critic).resolve(setup.params),
+                               on_policy_model(setup.model, centralised_critic, /*value_norm=*/false));
 }
 
 }  // namespace covey::algos

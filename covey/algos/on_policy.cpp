@@ -7,28 +7,88 @@
 
 namespace covey::algos {
 
-OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, bool centralised_critic) : setup_(setup) {
+const std::vector<std::string>& reward_norm_choices() {
+  static const std::vector<std::string> names = {"none", "standardise", "scale"};
+  return names;
+}
+
+RewardNorm parse_reward_norm(const std::string& name) {
+  if (name == "standardise") return RewardNorm::kStandardise;
+  if (name == "scale") return RewardNorm::kScale;
+  if (name == "none") return RewardNorm::kNone;
+  throw InputError("reward_norm '" + name + "' is not one of none|standardise|scale");
+}
+
+const ParamTable<OnPolicyModelParams>& on_policy_model_table(bool centralised_critic) {
+  auto make = [](bool centralised) {
+    using M = OnPolicyModelParams;
+    const M d;
+    ParamTable<M> t;
+    t.integer("hidden", &M::hidden, d.hidden, 1, 65536, "units per hidden layer (MAPPO hidden_size 64)")
+        .integer("layers", &M::layers, d.layers, 0, 64, "hidden layers (MAPPO: fc1 plus layer_N 1 = 2)")
+        .choice("activation", &M::activation, d.activation, {"relu", "tanh"}, "hidden activation (MAPPO use_ReLU True)")
+        .boolean("layer_norm", &M::layer_norm, d.layer_norm,
+                 "LayerNorm on the network inputs (MAPPO use_feature_normalization True)")
+        .boolean("share_parameters", &M::share_parameters, d.share_parameters,
+                 "one network for every agent of a group instead of one per agent (MAPPO share_policy True)")
+        .boolean("agent_id", &M::agent_id, d.agent_id,
+                 "append the agent's one-hot id to the actor's input (EPyMARL obs_agent_id)");
+    if (centralised) {
+      t.boolean("critic_agent_id", &M::critic_agent_id, d.critic_agent_id,
+                "append the agent's one-hot id to the global state the critic reads");
+    }
+    t.real("init_log_std", &M::init_log_std, d.init_log_std, -20.0, 5.0,
+           "Box actions: initial log standard deviation, log(0.5)")
+        .boolean("input_norm", &M::input_norm, d.input_norm,
+                 "running mean/std normalisation of observations and state")
+        .boolean("recurrent", &M::recurrent, d.recurrent,
+                 "MLP -> GRU -> head actor and critic with hidden states carried across steps "
+                 "(MAPPO use_recurrent_policy)");
+    return t;
+  };
+  static const ParamTable<OnPolicyModelParams> local = make(false), centralised = make(true);
+  return centralised_critic ? centralised : local;
+}
+
+nn::ActorCriticOptions on_policy_model(const ParamValues& model, bool centralised_critic, bool value_norm) {
+  const OnPolicyModelParams m = on_policy_model_table(centralised_critic).resolve(model);
+  nn::ActorCriticOptions o;
+  o.hidden = m.hidden;
+  o.layers = m.layers;
+  o.activation = nn::parse_activation(m.activation);
+  o.input_layer_norm = m.layer_norm;
+  o.share_parameters = m.share_parameters;
+  o.agent_id = m.agent_id;
+  o.centralised_critic = centralised_critic;
+  o.critic_agent_id = m.critic_agent_id;
+  o.init_log_std = m.init_log_std;
+  o.input_norm = m.input_norm;
+  o.value_norm = value_norm;
+  o.recurrent = m.recurrent;
+  return o;
+}
+
+OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, const nn::ActorCriticOptions& model,
+                                 RewardNorm reward_norm, double gamma)
+    : setup_(setup) {
   for (int g : setup.learning_groups) {
     const AgentGroup& group = setup.spec.groups[g];
-    nn::ActorCriticOptions o = setup.model;
+    nn::ActorCriticOptions o = model;
     o.num_agents = group.num_agents();
     o.obs_size = group.obs_size();
     o.state_size = setup.spec.state_size();
     o.action_space = group.action_space;
-    o.centralised_critic = centralised_critic;
     models_.push_back(nn::GroupActorCritic(o));
     models_.back()->to(setup.device);
   }
-  const std::string reward_norm = setup.params.get_choice("reward_norm");
   for (size_t i = 0; i < models_.size(); ++i) {
     const int64_t agents = setup.spec.groups[setup.learning_groups[i]].num_agents();
-    if (reward_norm == "standardise") {
+    if (reward_norm == RewardNorm::kStandardise) {
       reward_stats_.push_back(extra_.register_module("reward_stats/" + group_name(i),
                                                      nn::RunningMeanStd(std::vector<int64_t>{})));
-    } else if (reward_norm == "scale") {
+    } else if (reward_norm == RewardNorm::kScale) {
       return_scalers_.push_back(extra_.register_module(
-          "return_scaler/" + group_name(i),
-          nn::ReturnScaler(std::vector<int64_t>{setup.num_envs, agents}, setup.params.get_double("gamma"))));
+          "return_scaler/" + group_name(i), nn::ReturnScaler(std::vector<int64_t>{setup.num_envs, agents}, gamma)));
     }
   }
   extra_.to(setup.device);

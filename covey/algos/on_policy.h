@@ -5,8 +5,9 @@
 // models as they are, then calls update() once; update() returns the statistics named by
 // stat_names() (losses, entropy, gradient norms), averaged over its gradient steps.
 //
-// Each algorithm is one file (ppo.cpp, a2c.cpp) holding its hyperparameters (ParamDefs with the
-// reference defaults and their sources) and its update, readable top to bottom.
+// Each algorithm is one file (ppo.cpp, a2c.cpp) holding its hyperparameters (a typed struct and
+// its ParamTable, with the reference defaults and their sources) and its update, readable top to
+// bottom. The family's networks are configured by [model] (OnPolicyModelParams, below).
 //
 // save()/load() write and read every tensor the learner owns (networks, normalisers, optimiser
 // moments, step counters) into a torch archive, so a resumed run continues the same run.
@@ -21,6 +22,7 @@
 #include <torch/torch.h>
 
 #include "covey/algos/policy_loader.h"
+#include "covey/core/param_table.h"
 #include "covey/core/params.h"
 #include "covey/env/spec.h"
 #include "covey/nn/actor_critic.h"
@@ -28,18 +30,51 @@
 
 namespace covey::algos {
 
+// What the trainer hands every algorithm family. params and model are the config's [algo_params]
+// and [model], resolved against the registry entry's ParamDefs; the family reads them into its
+// typed structs once, when it is built.
 struct LearnerSetup {
   EnvSpec spec;
-  std::vector<int> learning_groups;           // spec group indices, ascending
-  nn::ActorCriticOptions model;               // sizes and spaces are filled per group
-  ParamValues params;                         // the algorithm's own, resolved
+  std::vector<int> learning_groups;  // spec group indices, ascending
+  ParamValues params;                // [algo_params]
+  ParamValues model;                 // [model]
   torch::Device device = torch::kCPU;
   int64_t num_envs = 1;
 };
 
+// [model] for the on-policy family: nn::ActorCriticOptions less the sizes and spaces, which come
+// from each group. Defaults from MAPPO's reference code (onpolicy/config.py).
+struct OnPolicyModelParams {
+  int64_t hidden = 64;
+  int64_t layers = 2;
+  std::string activation = "relu";
+  bool layer_norm = true;
+  bool share_parameters = true;
+  bool agent_id = false;
+  bool critic_agent_id = true;
+  double init_log_std = -0.6931471805599453;  // log(0.5)
+  bool input_norm = false;
+  bool recurrent = false;
+};
+// critic_agent_id is a row only with a centralised critic: a local critic reads no state to
+// append the id to.
+const ParamTable<OnPolicyModelParams>& on_policy_model_table(bool centralised_critic);
+// The networks' options from a resolved [model] (value_norm is the algorithm's choice).
+nn::ActorCriticOptions on_policy_model(const ParamValues& model, bool centralised_critic, bool value_norm);
+
+// reward_norm, shared by PPO and A2C: "none", "standardise" (EPyMARL's standardise_rewards:
+// (r - mean) / std over every reward seen) or "scale" (r / std of the running discounted return
+// per env and agent).
+enum class RewardNorm { kNone, kStandardise, kScale };
+const std::vector<std::string>& reward_norm_choices();  // their names, for the ParamTables
+RewardNorm parse_reward_norm(const std::string& name);
+
 class OnPolicyLearner {
  public:
-  explicit OnPolicyLearner(const LearnerSetup& setup, bool centralised_critic);
+  // `model` gives every group's networks but their sizes and spaces; gamma discounts the returns
+  // that RewardNorm::kScale divides by.
+  OnPolicyLearner(const LearnerSetup& setup, const nn::ActorCriticOptions& model, RewardNorm reward_norm,
+                  double gamma);
   virtual ~OnPolicyLearner() = default;
 
   virtual int64_t rollout_steps() const = 0;
@@ -55,9 +90,7 @@ class OnPolicyLearner {
 
  protected:
   const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
-  // The rollout's rewards as the losses use them, by the `reward_norm` parameter: "none",
-  // "standardise" (EPyMARL's standardise_rewards: (r - mean) / std over every reward seen) or
-  // "scale" (r / std of the running discounted return per env and agent).
+  // The rollout's rewards as the losses use them, by the learner's RewardNorm.
   torch::Tensor normalized_rewards(size_t i, const rl::GroupRollout& rollout);
   // Critic outputs for a [T', B, A, cin] input, as [T', B, A]; a recurrent critic reads the
   // stored hidden states h [T', B, A, hidden] (each step is then independent of the others).

@@ -25,35 +25,40 @@
 
 namespace covey::algos {
 
-std::vector<ParamDef> ppo_params(int64_t default_rollout_steps) {
-  return {
-      ParamDef::real("lr", 5e-4, 1e-7, 1.0, "actor learning rate (on-policy config.py: lr 5e-4)"),
-      ParamDef::real("critic_lr", 5e-4, 1e-7, 1.0, "critic learning rate (config.py: critic_lr 5e-4)"),
-      ParamDef::real("adam_eps", 1e-5, 1e-12, 1.0, "Adam epsilon (config.py: opti_eps 1e-5)"),
-      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (config.py: gamma 0.99)"),
-      ParamDef::real("gae_lambda", 0.95, 0.0, 1.0, "GAE lambda (config.py: gae_lambda 0.95)"),
-      ParamDef::integer("rollout_steps", default_rollout_steps, 1, 100000,
-                        "steps collected per env before each update (config.py: episode_length 200; "
-                        "the MPE scripts use 25)"),
-      ParamDef::integer("epochs", 15, 1, 1000, "passes over each batch (config.py: ppo_epoch 15)"),
-      ParamDef::integer("minibatches", 1, 1, 100000, "minibatches per pass (config.py: num_mini_batch 1)"),
-      ParamDef::real("clip", 0.2, 0.0, 10.0, "surrogate and value clip range (config.py: clip_param 0.2)"),
-      ParamDef::real("entropy_coef", 0.01, 0.0, 10.0, "entropy bonus weight (config.py: entropy_coef 0.01)"),
-      ParamDef::real("value_coef", 1.0, 0.0, 100.0, "value loss weight (config.py: value_loss_coef 1)"),
-      ParamDef::real("max_grad_norm", 10.0, 0.0, 1e9, "gradient norm clip, 0 = off (config.py: max_grad_norm 10)"),
-      ParamDef::boolean("clip_value", true, "clipped value loss (config.py: use_clipped_value_loss True)"),
-      ParamDef::real("huber_delta", 10.0, 0.0, 1e9,
-                     "Huber loss delta for the value loss, 0 = squared error (config.py: huber_delta 10; "
-                     "covey's Huber is symmetric, the reference's ignores errors below -delta)"),
-      ParamDef::boolean("value_norm", true, "ValueNorm on the critic's targets (config.py: use_valuenorm True)"),
-      ParamDef::boolean("normalize_advantages", true, "standardise advantages per batch (r_mappo.py does)"),
-      ParamDef::choice("reward_norm", "none", {"none", "standardise", "scale"},
-                       "reward normalisation (the reference has none)"),
-      ParamDef::integer("chunk_length", 10, 1, 100000,
-                        "recurrent models: minibatches are sequences of this many steps, each started "
-                        "from its stored hidden state (config.py: data_chunk_length 10); rollout_steps "
-                        "must be a multiple of it"),
-  };
+const ParamTable<PpoParams>& ppo_table() {
+  using P = PpoParams;
+  static const auto table =
+      ParamTable<P>()
+          .real("lr", &P::lr, 5e-4, 1e-7, 1.0, "actor learning rate (on-policy config.py: lr 5e-4)")
+          .real("critic_lr", &P::critic_lr, 5e-4, 1e-7, 1.0, "critic learning rate (config.py: critic_lr 5e-4)")
+          .real("adam_eps", &P::adam_eps, 1e-5, 1e-12, 1.0, "Adam epsilon (config.py: opti_eps 1e-5)")
+          .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (config.py: gamma 0.99)")
+          .real("gae_lambda", &P::gae_lambda, 0.95, 0.0, 1.0, "GAE lambda (config.py: gae_lambda 0.95)")
+          .integer("rollout_steps", &P::rollout_steps, 25, 1, 100000,
+                   "steps collected per env before each update (config.py: episode_length 200; "
+                   "the MPE scripts use 25)")
+          .integer("epochs", &P::epochs, 15, 1, 1000, "passes over each batch (config.py: ppo_epoch 15)")
+          .integer("minibatches", &P::minibatches, 1, 1, 100000, "minibatches per pass (config.py: num_mini_batch 1)")
+          .real("clip", &P::clip, 0.2, 0.0, 10.0, "surrogate and value clip range (config.py: clip_param 0.2)")
+          .real("entropy_coef", &P::entropy_coef, 0.01, 0.0, 10.0, "entropy bonus weight (config.py: entropy_coef 0.01)")
+          .real("value_coef", &P::value_coef, 1.0, 0.0, 100.0, "value loss weight (config.py: value_loss_coef 1)")
+          .real("max_grad_norm", &P::max_grad_norm, 10.0, 0.0, 1e9,
+                "gradient norm clip, 0 = off (config.py: max_grad_norm 10)")
+          .boolean("clip_value", &P::clip_value, true, "clipped value loss (config.py: use_clipped_value_loss True)")
+          .real("huber_delta", &P::huber_delta, 10.0, 0.0, 1e9,
+                "Huber loss delta for the value loss, 0 = squared error (config.py: huber_delta 10; "
+                "covey's Huber is symmetric, the reference's ignores errors below -delta)")
+          .boolean("value_norm", &P::value_norm, true, "ValueNorm on the critic's targets (config.py: use_valuenorm True)")
+          .boolean("normalize_advantages", &P::normalize_advantages, true,
+                   "standardise advantages per batch (r_mappo.py does)")
+          .choice("reward_norm", &P::reward_norm, "none", reward_norm_choices(),
+                  "reward normalisation: none, standardise (running mean and std), scale (running std of the "
+                  "discounted return) (the reference has none)")
+          .integer("chunk_length", &P::chunk_length, 10, 1, 100000,
+                   "recurrent models: minibatches are sequences of this many steps, each started "
+                   "from its stored hidden state (config.py: data_chunk_length 10); rollout_steps "
+                   "must be a multiple of it");
+  return table;
 }
 
 namespace {
@@ -83,23 +88,22 @@ namespace {
 
 class Ppo final : public OnPolicyLearner {
  public:
-  explicit Ppo(const LearnerSetup& setup, bool centralised) : OnPolicyLearner(setup, centralised) {
-    const auto& p = setup.params;
-    if (setup.model.recurrent && p.get_int("rollout_steps") % p.get_int("chunk_length") != 0) {
-      throw InputError("[algo_params] rollout_steps=" + std::to_string(p.get_int("rollout_steps")) +
-                       " must be a multiple of chunk_length=" + std::to_string(p.get_int("chunk_length")) +
+  Ppo(const LearnerSetup& setup, const PpoParams& p, const nn::ActorCriticOptions& model)
+      : OnPolicyLearner(setup, model, parse_reward_norm(p.reward_norm), p.gamma), p_(p) {
+    if (model.recurrent && p_.rollout_steps % p_.chunk_length != 0) {
+      throw InputError("[algo_params] rollout_steps=" + std::to_string(p_.rollout_steps) +
+                       " must be a multiple of chunk_length=" + std::to_string(p_.chunk_length) +
                        " for a recurrent model");
     }
     for (auto& m : models_) {
       actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-          m->actor_parameters(), torch::optim::AdamOptions(p.get_double("lr")).eps(p.get_double("adam_eps"))));
+          m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-          m->critic_parameters(),
-          torch::optim::AdamOptions(p.get_double("critic_lr")).eps(p.get_double("adam_eps"))));
+          m->critic_parameters(), torch::optim::AdamOptions(p_.critic_lr).eps(p_.adam_eps)));
     }
   }
 
-  int64_t rollout_steps() const override { return setup_.params.get_int("rollout_steps"); }
+  int64_t rollout_steps() const override { return p_.rollout_steps; }
 
   std::vector<std::string> stat_names() const override {
     std::vector<std::string> names;
@@ -120,10 +124,9 @@ class Ppo final : public OnPolicyLearner {
 
  private:
   void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
-    const auto& p = setup_.params;
     auto& model = models_[i];
     const int64_t steps = r.steps();
-    const double clip = p.get_double("clip");
+    const double clip = p_.clip;
 
     // 1-3: values, advantages, returns.
     torch::Tensor old_values_out, advantages, returns;
@@ -135,11 +138,10 @@ class Ppo final : public OnPolicyLearner {
       auto rewards = normalized_rewards(i, r);
       auto next_values = rl::bootstrap_values(values, final_values, r.continues, r.truncated);
       auto current = values.slice(0, 0, steps);
-      advantages = rl::gae_advantages(rewards, current, next_values, r.continues, p.get_double("gamma"),
-                                         p.get_double("gae_lambda"));
+      advantages = rl::gae_advantages(rewards, current, next_values, r.continues, p_.gamma, p_.gae_lambda);
       returns = advantages + current;
       old_values_out = values_out.slice(0, 0, steps);
-      if (p.get_bool("normalize_advantages")) {
+      if (p_.normalize_advantages) {
         auto active = r.active.gt(0);
         auto selected = advantages.masked_select(active);
         if (selected.numel() > 1) {
@@ -151,7 +153,7 @@ class Ppo final : public OnPolicyLearner {
     // 4: epochs of minibatches: rows of (time, env, agent) for MLPs; for recurrent models, whole
     // sequences of chunk_length steps, each unrolled from its stored hidden state.
     const bool recurrent = model->recurrent();
-    const int64_t chunk = recurrent ? p.get_int("chunk_length") : 1;
+    const int64_t chunk = recurrent ? p_.chunk_length : 1;
     auto layout = [&](const torch::Tensor& x) { return recurrent ? model->as_sequences(x, chunk) : model->as_rows(x); };
     const int64_t batch_dim = recurrent ? 1 : 0;  // the dimension minibatches index
     auto actor_in = layout(r.actor_in);
@@ -170,11 +172,11 @@ class Ppo final : public OnPolicyLearner {
       critic_h0 = layout(r.critic_h.slice(0, 0, steps))[0];
     }
     const int64_t rows = actor_in.size(batch_dim);
-    const int64_t minibatches = std::min<int64_t>(p.get_int("minibatches"), rows);
+    const int64_t minibatches = std::min<int64_t>(p_.minibatches, rows);
 
     double sums[7] = {0, 0, 0, 0, 0, 0, 0};
     int64_t count = 0;
-    for (int64_t epoch = 0; epoch < p.get_int("epochs"); ++epoch) {
+    for (int64_t epoch = 0; epoch < p_.epochs; ++epoch) {
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
@@ -197,18 +199,18 @@ class Ppo final : public OnPolicyLearner {
           target = model->value_norm()->normalize(mb_ret);
         }
         const PpoLoss loss = ppo_loss(log_probs, mb_old, pick(adv), values, mb_old_v, target, mb_active,
-                                      clip, p.get_double("huber_delta"), p.get_bool("clip_value"));
+                                      clip, p_.huber_delta, p_.clip_value);
         const auto& policy_loss = loss.policy;
         const auto& value_loss = loss.value;
 
         actor_optimizers_[i]->zero_grad();
-        (policy_loss - p.get_double("entropy_coef") * entropy).backward();
-        const double actor_norm = clip_gradients(model->actor_parameters(), p.get_double("max_grad_norm"));
+        (policy_loss - p_.entropy_coef * entropy).backward();
+        const double actor_norm = clip_gradients(model->actor_parameters(), p_.max_grad_norm);
         actor_optimizers_[i]->step();
 
         critic_optimizers_[i]->zero_grad();
-        (p.get_double("value_coef") * value_loss).backward();
-        const double critic_norm = clip_gradients(model->critic_parameters(), p.get_double("max_grad_norm"));
+        (p_.value_coef * value_loss).backward();
+        const double critic_norm = clip_gradients(model->critic_parameters(), p_.max_grad_norm);
         critic_optimizers_[i]->step();
 
         torch::NoGradGuard no_grad;
@@ -228,12 +230,15 @@ class Ppo final : public OnPolicyLearner {
                             "actor_grad_norm", "critic_grad_norm"};
     for (int s = 0; s < 7; ++s) stats[std::string(names[s]) + "/" + group_name(i)] = sums[s] / count;
   }
+
+  const PpoParams p_;
 };
 
 }  // namespace
 
 std::unique_ptr<OnPolicyLearner> make_ppo(const LearnerSetup& setup, bool centralised_critic) {
-  return std::make_unique<Ppo>(setup, centralised_critic);
+  const PpoParams p = ppo_table().resolve(setup.params);
+  return std::make_unique<Ppo>(setup, p, on_policy_model(setup.model, centralised_critic, p.value_norm));
 }
 
 }  // namespace covey::algos

@@ -2,13 +2,25 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "covey/algos/on_policy.h"
 
 namespace covey::algos {
 
-std::vector<ParamDef> ppo_params(int64_t default_rollout_steps);
+// [algo_params] of IPPO and MAPPO; ppo_table() (ppo.cpp) gives every field's default and source.
+struct PpoParams {
+  double lr, critic_lr, adam_eps, gamma, gae_lambda;
+  int64_t rollout_steps, epochs, minibatches;
+  double clip, entropy_coef, value_coef, max_grad_norm;
+  bool clip_value;
+  double huber_delta;
+  bool value_norm, normalize_advantages;
+  std::string reward_norm;
+  int64_t chunk_length;
+};
+const ParamTable<PpoParams>& ppo_table();
 
 // The clipped-surrogate and value losses of one minibatch (tensors of one shape; active is the
 // 0/1 mask of agent-steps that count; values and old_values are critic outputs, targets the
@@ -23,6 +35,7 @@ struct PpoLoss {
 PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs, const torch::Tensor& advantages,
                  const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
                  const torch::Tensor& active, double clip, double huber_delta, bool clip_value);
+// IPPO (local critics) or MAPPO (centralised_critic), its PpoParams and networks read from setup.
 std::unique_ptr<OnPolicyLearner> make_ppo(const LearnerSetup& setup, bool centralised_critic);
 
 }  // namespace covey::algos

@@ -9,34 +9,25 @@
 
 namespace covey::algos {
 
-namespace {
-
-// The model follows the algorithm where the algorithm owns a choice (ValueNorm).
-LearnerSetup with_value_norm(LearnerSetup setup) {
-  setup.model.value_norm = setup.params.get_bool("value_norm");
-  return setup;
-}
-LearnerSetup without_value_norm(LearnerSetup setup) {
-  setup.model.value_norm = false;
-  return setup;
-}
-
-}  // namespace
-
 const std::vector<AlgorithmEntry>& algorithm_registry() {
   static const std::vector<AlgorithmEntry> entries = [] {
+    // An on-policy entry: its [algo_params] table, and [model] as on_policy_model_table() gives it.
+    auto on_policy = [](const char* name, const char* summary, std::vector<ParamDef> params, bool centralised,
+                        std::unique_ptr<OnPolicyLearner> (*make)(const LearnerSetup&, bool)) {
+      return AlgorithmEntry{name, summary, std::move(params), on_policy_model_table(centralised).defs(), {}, {},
+                            [make, centralised](const TrainingSetup& s) {
+                              return on_policy_training(make(s.learner, centralised), s);
+                            }};
+    };
     std::vector<AlgorithmEntry> e = {
-        {"ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)", false,
-         a2c_params(0.001, 0.01),
-         [](const TrainingSetup& s) { return on_policy_training(make_a2c(without_value_norm(s.learner), false), s); }},
-        {"ippo", "independent PPO: clipped surrogate, GAE, critics on local observations", false, ppo_params(25),
-         [](const TrainingSetup& s) { return on_policy_training(make_ppo(with_value_norm(s.learner), false), s); }},
-        {"maa2c", "advantage actor-critic with a centralised critic on the global state (EPyMARL)", true,
-         a2c_params(0.01, 200),
-         [](const TrainingSetup& s) { return on_policy_training(make_a2c(without_value_norm(s.learner), true), s); }},
-        {"mappo", "multi-agent PPO: clipped surrogate, GAE, centralised critic on the global state", true,
-         ppo_params(25),
-         [](const TrainingSetup& s) { return on_policy_training(make_ppo(with_value_norm(s.learner), true), s); }},
+        on_policy("ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)",
+                  a2c_table(false).defs(), false, make_a2c),
+        on_policy("ippo", "independent PPO: clipped surrogate, GAE, critics on local observations", ppo_table().defs(),
+                  false, make_ppo),
+        on_policy("maa2c", "advantage actor-critic with a centralised critic on the global state (EPyMARL)",
+                  a2c_table(true).defs(), true, make_a2c),
+        on_policy("mappo", "multi-agent PPO: clipped surrogate, GAE, centralised critic on the global state",
+                  ppo_table().defs(), true, make_ppo),
     };
     for (auto& n : networked_algorithms()) e.push_back(std::move(n));
     std::sort(e.begin(), e.end(), [](const AlgorithmEntry& a, const AlgorithmEntry& b) { return a.name < b.name; });

@@ -1,7 +1,13 @@
-// The algorithm registry: every name `algo = "..."` accepts, its hyperparameters (ParamDefs with
-// the reference defaults and their sources) and how to build it for a training run; and the policy
-// loaders, one per algorithm family, that turn a checkpoint's group back into an actor (so the
-// deployment Policy names no algorithm).
+// The algorithm registry: every name `algo = "..."` accepts, the config keys it reads (its
+// [algo_params] and [model] ParamDefs, generated from the family's ParamTable, with the reference
+// defaults and their sources), the keys an earlier covey named or read otherwise, and how to build
+// it for a training run; and the policy loaders, one per algorithm family, that turn a
+// checkpoint's group back into an actor (so the deployment Policy names no algorithm).
+//
+// A config key the chosen algorithm does not read is an error (covey/train/config.h), so params
+// and model_params list exactly what the algorithm's code reads. renamed and removed describe the
+// run directories an earlier covey wrote (their config.toml lists every key it resolved), so that
+// `covey train --resume` continues such a run with the values it had.
 #pragma once
 
 #include <functional>
@@ -17,11 +23,25 @@
 
 namespace covey::algos {
 
+// A key an earlier covey wrote under another name or section, both "section.key"
+// ("algo_params.update_epochs" -> "algo_params.epochs").
+struct RenamedKey {
+  std::string from, to;
+};
+
+// A key an earlier covey wrote that this one no longer has; `off` is the value (as config.toml
+// wrote it) under which it changed nothing, the only one a resumed run can continue with.
+struct RemovedKey {
+  std::string key, off;
+};
+
 struct AlgorithmEntry {
   std::string name;
   std::string summary;
-  bool centralised_critic;
-  std::vector<ParamDef> params;
+  std::vector<ParamDef> params;        // [algo_params]
+  std::vector<ParamDef> model_params;  // [model]: the network keys this family reads
+  std::vector<RenamedKey> renamed;
+  std::vector<RemovedKey> removed;
   std::function<std::unique_ptr<algos::TrainingAlgorithm>(const algos::TrainingSetup&)> make;
 };
 

@@ -1,8 +1,9 @@
 #include "covey/train/config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
-#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -20,25 +21,6 @@ const std::vector<ParamDef>& env_section_params() {
   static const std::vector<ParamDef> defs = {
       ParamDef::integer("num_envs", 128, 1, 1 << 20, "env copies stepped together while training"),
       ParamDef::integer("threads", 1, 1, 1024, "env stepping threads (the calling thread counts)"),
-  };
-  return defs;
-}
-
-const std::vector<ParamDef>& model_params() {
-  static const std::vector<ParamDef> defs = {
-      ParamDef::integer("hidden", 64, 1, 65536, "units per hidden layer (MAPPO hidden_size 64)"),
-      ParamDef::integer("layers", 2, 0, 64, "hidden layers (MAPPO: fc1 plus layer_N 1 = 2)"),
-      ParamDef::choice("activation", "relu", {"relu", "tanh"}, "hidden activation (MAPPO use_ReLU True)"),
-      ParamDef::boolean("layer_norm", true, "LayerNorm on the network inputs (MAPPO use_feature_normalization)"),
-      ParamDef::boolean("share_parameters", true, "one network per group instead of one per agent"),
-      ParamDef::boolean("agent_id", false, "append the agent's one-hot id to the actor's input"),
-      ParamDef::boolean("critic_agent_id", true,
-                        "centralised critics: append the agent's one-hot id to the global state"),
-      ParamDef::real("init_log_std", std::log(0.5), -20.0, 5.0, "Box actions: initial log standard deviation"),
-      ParamDef::boolean("input_norm", false, "running mean/std normalisation of observations and state"),
-      ParamDef::boolean("recurrent", false,
-                        "MLP -> GRU -> head actor and critic with hidden states carried across steps "
-                        "(MAPPO use_recurrent_policy)"),
   };
   return defs;
 }
@@ -261,10 +243,130 @@ void write_section(std::ostringstream& out, const std::string& header, const Par
 }
 
 
+// [algo_params] and [model] as given, by section name.
+using Sections = std::map<std::string, std::map<std::string, std::string>>;
+
+std::pair<std::string, std::string> split_key(const std::string& dotted) {
+  const auto dot = dotted.find('.');
+  return {dotted.substr(0, dot), dotted.substr(dot + 1)};
+}
+
+const std::vector<ParamDef>& section_defs(const algos::AlgorithmEntry& algo, const std::string& section) {
+  return section == "model" ? algo.model_params : algo.params;
+}
+
+bool declares(const std::vector<ParamDef>& defs, const std::string& key) {
+  return std::any_of(defs.begin(), defs.end(), [&](const ParamDef& d) { return d.name == key; });
+}
+
+std::string names_of(const std::vector<ParamDef>& defs) {
+  std::string list;
+  for (const auto& d : defs) list += (list.empty() ? "" : ", ") + d.name;
+  return list;
+}
+
+// Why `section.key` is not one of the algorithm's keys, and what to write instead: its new name,
+// the section the algorithm reads it from, the algorithms that do read it, or the nearest key.
+std::string unread_key_error(const std::string& source, const algos::AlgorithmEntry& algo, const std::string& section,
+                             const std::string& key) {
+  const std::string dotted = section + "." + key;
+  std::string hint;
+  for (const auto& r : algo.renamed) {
+    if (r.from == dotted) hint = "renamed: it is " + r.to + " now";
+  }
+  const std::string other = section == "model" ? "algo_params" : "model";
+  if (hint.empty() && declares(section_defs(algo, other), key)) hint = "it reads " + other + "." + key;
+  if (hint.empty()) {
+    std::string readers;
+    for (const auto& e : algos::algorithm_registry()) {
+      if (declares(section_defs(e, section), key)) readers += (readers.empty() ? "" : ", ") + e.name;
+    }
+    if (!readers.empty()) hint = "read by " + readers;
+  }
+  if (hint.empty()) {
+    std::vector<std::string> names;
+    for (const auto& d : section_defs(algo, section)) names.push_back(d.name);
+    const std::string near = nearest_name(key, names);
+    if (!near.empty()) hint = "did you mean '" + near + "'?";
+  }
+  std::string msg = source + ": algorithm " + algo.name + " does not read " + dotted;
+  if (!hint.empty()) msg += " (" + hint + ")";
+  const auto& defs = section_defs(algo, section);
+  return msg + "; its [" + section + "] keys: " + (defs.empty() ? std::string("none") : names_of(defs));
+}
+
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char* end_a = nullptr;
+  char* end_b = nullptr;
+  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+  return !a.empty() && !b.empty() && *end_a == '\0' && *end_b == '\0' && x == y;
+}
+
+// An earlier covey's names, made today's: a renamed key takes its new name, over what that name
+// held (the earlier covey did not read it there); a removed option goes if it was off.
+void translate_earlier_keys(const algos::AlgorithmEntry& algo, Sections& sections, RunConfig& c,
+                            const std::string& source) {
+  for (const auto& r : algo.renamed) {
+    const auto [from_section, from_key] = split_key(r.from);
+    const auto [to_section, to_key] = split_key(r.to);
+    auto& from = sections[from_section];
+    const auto it = from.find(from_key);
+    if (it == from.end()) continue;
+    auto& to = sections[to_section];
+    if (const auto old = to.find(to_key); old != to.end()) c.ignored.push_back(r.to + " = " + old->second);
+    to[to_key] = it->second;
+    from.erase(it);
+    c.renamed.push_back(r.from + " -> " + r.to);
+  }
+  for (const auto& r : algo.removed) {
+    const auto [section, key] = split_key(r.key);
+    auto& values = sections[section];
+    const auto it = values.find(key);
+    if (it == values.end()) continue;
+    if (!same_value(it->second, r.off)) {
+      throw InputError(source + ": " + r.key + " = " + it->second + ": this covey no longer has that option; a run " +
+                       "that had it off (" + r.off + ") resumes, this one cannot continue as it ran");
+    }
+    c.ignored.push_back(r.key + " = " + it->second);
+    values.erase(it);
+  }
+}
+
+// Keeps the keys of `section` the algorithm reads. Another key is an InputError (kWritten) or, in
+// a run directory, dropped into c.ignored.
+void keep_read_keys(const algos::AlgorithmEntry& algo, const std::string& section,
+                    std::map<std::string, std::string>& values, ConfigOrigin origin, RunConfig& c,
+                    const std::string& source) {
+  const auto& defs = section_defs(algo, section);
+  for (auto it = values.begin(); it != values.end();) {
+    if (declares(defs, it->first)) {
+      ++it;
+      continue;
+    }
+    if (origin == ConfigOrigin::kWritten) throw InputError(unread_key_error(source, algo, section, it->first));
+    c.ignored.push_back(section + "." + it->first + " = " + it->second);
+    it = values.erase(it);
+  }
+}
+
+std::string earlier_keys_warning(const RunConfig& c, const std::string& source) {
+  if (c.renamed.empty() && c.ignored.empty()) return "";
+  std::string w = "warning: " + source + " names keys as an earlier covey did";
+  auto list = [](const std::vector<std::string>& items) {
+    std::string out;
+    for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+    return out;
+  };
+  if (!c.renamed.empty()) w += "; renamed: " + list(c.renamed);
+  if (!c.ignored.empty()) w += "; ignored (algorithm " + c.algo + " does not read them): " + list(c.ignored);
+  return w;
+}
+
 }  // namespace
 
 RunConfig parse_run_config(const std::string& text, const std::string& source,
-                           const std::vector<std::string>& overrides) {
+                           const std::vector<std::string>& overrides, ConfigOrigin origin) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -321,10 +423,15 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
     }
   }
 
-  c.algo_params = resolve_params(source + " [algo_params] (" + c.algo + ")", algo.params,
-                                 section_values(optional_table(root, "algo_params", source), source + " [algo_params]"));
-  c.model = resolve_params(source + " [model]", model_params(),
-                           section_values(optional_table(root, "model", source), source + " [model]"));
+  Sections sections;
+  sections["algo_params"] =
+      section_values(optional_table(root, "algo_params", source), source + " [algo_params]");
+  sections["model"] = section_values(optional_table(root, "model", source), source + " [model]");
+  if (origin == ConfigOrigin::kRunDirectory) translate_earlier_keys(algo, sections, c, source);
+  for (auto& [section, values] : sections) keep_read_keys(algo, section, values, origin, c, source);
+  c.warning = earlier_keys_warning(c, source);
+  c.algo_params = resolve_params(source + " [algo_params] (" + c.algo + ")", algo.params, sections["algo_params"]);
+  c.model = resolve_params(source + " [model] (" + c.algo + ")", algo.model_params, sections["model"]);
   c.train = resolve_params(source + " [train]", train_params(),
                            section_values(optional_table(root, "train", source), source + " [train]"));
   check_validation(c.train, factory.spec(), source);
@@ -356,12 +463,27 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
   return c;
 }
 
-RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+
+std::string read_config_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot read config file " + path);
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return parse_run_config(buffer.str(), path, overrides);
+  return buffer.str();
+}
+
+}  // namespace
+
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_run_config(read_config_file(path), path, overrides);
+}
+
+RunConfig load_resolved_config(const std::string& path, const std::vector<std::string>& overrides,
+                               std::ostream* warnings) {
+  RunConfig c = parse_run_config(read_config_file(path), path, overrides, ConfigOrigin::kRunDirectory);
+  if (warnings && !c.warning.empty()) *warnings << c.warning << "\n";
+  return c;
 }
 
 std::map<std::string, std::string> RunConfig::resolved_eval_env_params() const {

@@ -49,7 +49,7 @@ RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::
   }
   const std::string path = (fs::path(run_dir) / "config.toml").string();
   if (!fs::is_regular_file(path)) throw InputError("--resume " + run_dir + ": no config.toml (not a run directory)");
-  return load_run_config(path, overrides);
+  return load_resolved_config(path, overrides);
 }
 
 namespace {
@@ -175,17 +175,7 @@ class Training {
       control.push_back(c);
       if (c.learns) setup.learning_groups.push_back(static_cast<int>(g));
     }
-    const auto& m = config_.model;
-    setup.model.hidden = m.get_int("hidden");
-    setup.model.layers = m.get_int("layers");
-    setup.model.activation = nn::parse_activation(m.get_choice("activation"));
-    setup.model.input_layer_norm = m.get_bool("layer_norm");
-    setup.model.share_parameters = m.get_bool("share_parameters");
-    setup.model.agent_id = m.get_bool("agent_id");
-    setup.model.critic_agent_id = m.get_bool("critic_agent_id");
-    setup.model.init_log_std = m.get_double("init_log_std");
-    setup.model.input_norm = m.get_bool("input_norm");
-    setup.model.recurrent = m.get_bool("recurrent");
+    setup.model = config_.model;
     setup.params = config_.algo_params;
     setup.device = device_;
     setup.num_envs = config_.env.get_int("num_envs");

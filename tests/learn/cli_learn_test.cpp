@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/cli_support.h"
+#include "tests/test_support.h"
 
 namespace covey::testing {
 namespace {
@@ -58,6 +59,7 @@ TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
   r = covey("train --resume " + run + " --set train.total_env_steps=600 --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("env steps: 600"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << "a run of this covey resumed with a warning: " << r.err;
 
   // The resumed run's checkpoint lists every env parameter, a fresh run's only those its config
   // gave: seeds of one config still evaluate together, a different N does not.
@@ -173,10 +175,58 @@ torch_threads = 1
   EXPECT_NE(r.err.find("disagrees"), std::string::npos) << r.err;
 }
 
+// A key the algorithm does not read is refused before any work, naming the key and the algorithm.
+TEST_F(LearnCli, TrainRefusesAKeyTheAlgorithmDoesNotRead) {
+  const std::string config = write("c.toml", std::string(kConfig));
+  auto r = covey("train " + config + " --set algo=dial --set model.layers=3 --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("algorithm dial does not read model.layers (read by ia2c, ippo, maa2c, mappo)"),
+            std::string::npos)
+      << r.err;
+  r = covey("train " + config + " --set algo_params.update_epochs=2 --quiet");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("algorithm mappo does not read algo_params.update_epochs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
+// Run directories written before [model] held every family's networks and before the networked
+// family's keys took the on-policy names (covey at commit 9e6747b, tests/data/legacy_runs: dial
+// with update_epochs 2, clip_ratio 0.2 and reward_norm 900; ippo, whose config.toml lists
+// model.critic_agent_id, which only a centralised critic reads). Each resumes with one warning
+// and evaluates; its policy acts as when it was trained.
+TEST_F(LearnCli, RunsWrittenBeforeTheRenamesResumeWithOneWarningAndEvaluate) {
+  struct Legacy {
+    const char* name;
+    int64_t steps, more;
+    const char* warned;
+  };
+  for (const Legacy& l : {Legacy{"dial", 40, 60, "algo_params.update_epochs -> algo_params.epochs"},
+                          Legacy{"ippo", 52, 78, "model.critic_agent_id = true"}}) {
+    const fs::path run = dir_ / l.name;
+    fs::copy(data_path(std::string("legacy_runs/") + l.name), run, fs::copy_options::recursive);
+    const auto trained = nlohmann::json::parse(slurp(run / "eval.json"));
+
+    auto r = covey("eval " + run.string() + " --episodes 2 --num-envs 2 --out " + (dir_ / "e.json").string());
+    ASSERT_EQ(r.code, 0) << l.name << ": " << r.err;
+    const auto evaluated = nlohmann::json::parse(slurp(dir_ / "e.json"));
+    EXPECT_EQ(evaluated["env_steps"], l.steps) << l.name;
+    EXPECT_EQ(evaluated["groups"], trained["groups"]) << l.name << ": the loaded policy acts otherwise";
+
+    r = covey("train --resume " + run.string() + " --set train.total_env_steps=" + std::to_string(l.more) + " --quiet");
+    ASSERT_EQ(r.code, 0) << l.name << ": " << r.err;
+    EXPECT_NE(r.out.find("env steps: " + std::to_string(l.more)), std::string::npos) << r.out;
+    size_t warnings = 0;
+    for (size_t at = r.err.find("warning:"); at != std::string::npos; at = r.err.find("warning:", at + 1)) ++warnings;
+    EXPECT_EQ(warnings, 1u) << r.err;
+    EXPECT_NE(r.err.find(l.warned), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(LearnCli, AlgosListsEveryHyperparameterWithItsSource) {
   const auto r = covey("algos");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* name : {"ippo:", "mappo:", "ia2c:", "maa2c:", "gae_lambda", "n_steps", "config.py", "EPyMARL"}) {
+  for (const char* name : {"ippo:", "mappo:", "ia2c:", "maa2c:", "dial:", "gae_lambda", "n_steps", "config.py",
+                           "EPyMARL", "[model] hidden", "num_lstm", "reward_divisor"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
 }

@@ -1,22 +1,31 @@
 // Run configurations: defaults, overrides, the resolved TOML, and every kind of bad input.
+#include <set>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
+#include "covey/algos/registry.h"
 #include "covey/core/error.h"
+#include "covey/core/files.h"
 #include "covey/train/config.h"
+#include "tests/test_support.h"
 
 namespace covey::train {
 namespace {
 
 const char* kMinimal = "algo = \"mappo\"\n[env]\nname = \"mpe/simple_spread\"\n";
 
-std::string error_of(const std::string& toml, const std::vector<std::string>& overrides = {}) {
+std::string error_of(const std::string& toml, const std::vector<std::string>& overrides = {},
+                     ConfigOrigin origin = ConfigOrigin::kWritten) {
   try {
-    parse_run_config(toml, "bad.toml", overrides);
+    parse_run_config(toml, "bad.toml", overrides, origin);
   } catch (const InputError& e) {
     return e.what();
   }
   return "(no error)";
 }
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(RunConfig, DefaultsAndOverrides) {
   const auto c = parse_run_config(kMinimal, "c.toml",
@@ -52,7 +61,7 @@ TEST(RunConfig, FixedPoliciesForGroups) {
 
 TEST(RunConfig, BadInputNamesTheFileKeyAndValue) {
   EXPECT_NE(error_of("algo = \"mappo\"\n[env]\nname = \"mpe/simple_spread\"\n[algo_params]\nlrr = 0.1\n")
-                .find("bad.toml [algo_params] (mappo): unknown parameter 'lrr' (did you mean 'lr'?)"),
+                .find("bad.toml: algorithm mappo does not read algo_params.lrr (did you mean 'lr'?)"),
             std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"train.eval_evry=5"}).find("did you mean 'eval_every'"), std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"algo_params.clip=-1"}).find("clip=-1 is out of range"), std::string::npos);
@@ -75,6 +84,118 @@ TEST(RunConfig, BadInputNamesTheFileKeyAndValue) {
   EXPECT_NE(error_of(std::string(kMinimal) + "[train]\nlog_every = [1, 2]\n").find("'log_every' must be a single value"),
             std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"name=a/b"}).find("name 'a/b'"), std::string::npos);
+}
+
+// No key is silently without effect: every key some algorithm reads, given to an algorithm that
+// does not read it, is refused, naming the key (section.key) and the algorithm.
+TEST(RunConfig, EveryAlgorithmRefusesEveryKeyItDoesNotRead) {
+  const auto& registry = algos::algorithm_registry();
+  for (const char* section : {"algo_params", "model"}) {
+    std::map<std::string, std::string> keys;  // every key of the section some algorithm reads, a valid value
+    for (const auto& e : registry) {
+      for (const auto& d : std::string(section) == "model" ? e.model_params : e.params) {
+        keys.emplace(d.name, d.type == ParamDef::Type::kText ? "\"x\"" : d.default_string());
+      }
+    }
+    for (const auto& e : registry) {
+      const auto& defs = std::string(section) == "model" ? e.model_params : e.params;
+      for (const auto& [key, value] : keys) {
+        const std::string set = std::string(section) + "." + key + "=" + value;
+        const bool reads = std::any_of(defs.begin(), defs.end(), [&](const ParamDef& d) { return d.name == key; });
+        const std::string error = error_of(kMinimal, {"algo=" + e.name, set});
+        if (reads) {
+          EXPECT_EQ(error, "(no error)") << e.name << " " << set;
+        } else {
+          EXPECT_TRUE(contains(error, "algorithm " + e.name + " does not read " + section + "." + key)) << error;
+        }
+      }
+    }
+  }
+}
+
+TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "model.layers=3"}),
+                       "algorithm dial does not read model.layers (read by ia2c, ippo, maa2c, mappo); its [model] "
+                       "keys: fc, hidden, share_parameters"));
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "algo_params.hidden=8"}),
+                       "does not read algo_params.hidden (it reads model.hidden)"));
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.hidden=8"}),
+                       "does not read algo_params.hidden (renamed: it is model.hidden now)"));
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.update_epochs=2"}),
+                       "does not read algo_params.update_epochs (renamed: it is algo_params.epochs now)"));
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=ippo", "model.critic_agent_id=false"}),
+                       "algorithm ippo does not read model.critic_agent_id (read by maa2c, mappo)"));
+  EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "model.hiden=8"}), "(did you mean 'hidden'?)"));
+}
+
+// The [model] keys each family reads, with its own defaults.
+TEST(RunConfig, EachFamilyResolvesTheModelKeysItReads) {
+  const auto mappo = parse_run_config(kMinimal, "c.toml");
+  EXPECT_EQ(mappo.model.get_int("hidden"), 64);
+  EXPECT_TRUE(mappo.model.get_bool("share_parameters"));  // MAPPO's share_policy
+  const auto dial = parse_run_config(kMinimal, "c.toml", {"algo=dial", "model.fc=32"});
+  EXPECT_EQ(dial.model.get_int("fc"), 32);
+  EXPECT_FALSE(dial.model.get_bool("share_parameters"));  // deeprl_network: a network per agent
+  EXPECT_DOUBLE_EQ(dial.algo_params.get_double("reward_divisor"), 5000);
+  const std::string resolved = dial.to_toml();
+  EXPECT_TRUE(contains(resolved, "[model]\nfc = 32\nhidden = 64\nshare_parameters = false\n")) << resolved;
+  EXPECT_FALSE(contains(resolved, "layers")) << resolved;
+  // A run directory of this covey reads back with nothing renamed or ignored.
+  for (const auto& c : {mappo, dial}) {
+    const auto again = parse_run_config(c.to_toml(), "run/config.toml", {}, ConfigOrigin::kRunDirectory);
+    EXPECT_TRUE(again.renamed.empty());
+    EXPECT_TRUE(again.ignored.empty());
+    EXPECT_EQ(again.warning, "");
+    EXPECT_EQ(again.to_toml(), c.to_toml());
+  }
+}
+
+// A run directory written before the renames (tests/data/legacy_runs/dial: update_epochs 2,
+// clip_ratio 0.2, reward_norm 900, fc and hidden 8 in [algo_params], and the on-policy family's
+// [model], which dial did not read, with hidden 64 and share_parameters true).
+TEST(RunConfig, AnEarlierCoveysRunDirectoryKeepsItsValuesUnderTheNewNames) {
+  const std::string path = covey::testing::data_path("legacy_runs/dial/config.toml");
+  const std::string text = read_file(path);
+  std::ostringstream warnings;
+  const auto c = load_resolved_config(path, {"train.total_env_steps=60"}, &warnings);
+  EXPECT_EQ(c.algo_params.get_int("epochs"), 2);
+  EXPECT_DOUBLE_EQ(c.algo_params.get_double("clip"), 0.2);
+  EXPECT_DOUBLE_EQ(c.algo_params.get_double("reward_divisor"), 900);
+  EXPECT_EQ(c.model.get_int("hidden"), 8);  // [algo_params] hidden, not the unread [model] one
+  EXPECT_EQ(c.model.get_int("fc"), 8);
+  EXPECT_FALSE(c.model.get_bool("share_parameters"));
+  EXPECT_EQ(c.train.get_int("total_env_steps"), 60);
+  const std::set<std::string> renamed(c.renamed.begin(), c.renamed.end());
+  EXPECT_EQ(renamed, (std::set<std::string>{"algo_params.update_epochs -> algo_params.epochs",
+                                            "algo_params.clip_ratio -> algo_params.clip",
+                                            "algo_params.reward_norm -> algo_params.reward_divisor",
+                                            "algo_params.fc -> model.fc", "algo_params.hidden -> model.hidden",
+                                            "algo_params.share_parameters -> model.share_parameters"}));
+  const std::set<std::string> ignored(c.ignored.begin(), c.ignored.end());
+  for (const char* k : {"model.hidden = 64", "model.share_parameters = true", "model.layers = 2",
+                        "model.critic_agent_id = true", "algo_params.lr_decay_steps = 0",
+                        "algo_params.entropy_decay_steps = 0", "algo_params.reward_scale = fixed"}) {
+    EXPECT_TRUE(ignored.count(k)) << k;
+  }
+  EXPECT_EQ(ignored.size(), 13u);  // the 10 [model] keys and the 3 removed options
+  // One warning line, naming them.
+  const std::string w = warnings.str();
+  EXPECT_EQ(std::count(w.begin(), w.end(), '\n'), 1) << w;
+  EXPECT_TRUE(contains(w, "warning: " + path)) << w;
+  EXPECT_TRUE(contains(w, "model.layers = 2")) << w;
+
+  // Written by hand, the same text is refused at its first key that dial does not read.
+  EXPECT_TRUE(contains(error_of(text), "algorithm dial does not read algo_params.clip_ratio (renamed")) << error_of(text);
+  // A removed option that was on cannot continue as it ran.
+  std::string on = text;
+  on.replace(on.find("lr_decay_steps = 0"), 18, "lr_decay_steps = 1000");
+  EXPECT_TRUE(contains(error_of(on, {}, ConfigOrigin::kRunDirectory),
+                       "algo_params.lr_decay_steps = 1000: this covey no longer has that option"))
+      << error_of(on, {}, ConfigOrigin::kRunDirectory);
+  // Type and range errors stay errors.
+  std::string bad = text;
+  bad.replace(bad.find("update_epochs = 2"), 17, "update_epochs = 0");
+  EXPECT_TRUE(contains(error_of(bad, {}, ConfigOrigin::kRunDirectory), "epochs=0 is out of range"));
 }
 
 }  // namespace

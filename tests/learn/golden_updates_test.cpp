@@ -66,7 +66,7 @@ std::string platoon(const std::string& algo, const std::string& extra_env = "", 
   return "seed = 5\nalgo = \"" + algo +
          "\"\n[env]\nname = \"cacc/catchup\"\nnum_envs = 2\nthreads = 1\n[env.params]\nn_vehicle = 4\n"
          "train_reward = true\ncomm_topology = \"chain\"\n" +
-         extra_env + "[algo_params]\nrollout_steps = 10\nhidden = 8\nfc = 8\n" + extra_algo;
+         extra_env + "[algo_params]\nrollout_steps = 10\n" + extra_algo + "[model]\nhidden = 8\nfc = 8\n";
 }
 
 std::vector<Case> cases() {
@@ -112,7 +112,7 @@ std::vector<Case> cases() {
       // The learned messages cross a noisy channel whose draws the update replays.
       {"dial_laplace_channel", platoon("dial", "comm_noise = \"laplace\"\ncomm_noise_scale = 0.5\n"), platoon_steps},
       // The PPO departures: two epochs of the clipped ratio on GAE(0.95) advantages.
-      {"net_ia2c_clipped", platoon("net_ia2c", "", "update_epochs = 2\nclip_ratio = 0.2\ngae_lambda = 0.95\n"),
+      {"net_ia2c_clipped", platoon("net_ia2c", "", "epochs = 2\nclip = 0.2\ngae_lambda = 0.95\n"),
        platoon_steps},
       // Standardised advantages: the issue moves the family onto the shared masked version on
       // purpose, so this case alone is expected to change then.

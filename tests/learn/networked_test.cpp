@@ -162,7 +162,7 @@ comm_topology = "chain"
 [env.eval_params]
 train_reward = false
 reference_seeding = true
-[algo_params]
+[model]
 hidden = 16
 fc = 16
 [train]
@@ -258,7 +258,7 @@ TEST(Networked, ConsensusOfEveryWeightAveragesTheInputLayersAndHeadsToo) { expec
 TEST(Networked, SharedParametersStayEqualAcrossAgentsWhileTheyLearn) {
   const std::string dir = temp_dir("shared");
   train_toml(kPlatoon,
-             {"algo=net_ia2c", "algo_params.share_parameters=true", "train.total_env_steps=480", "train.eval_every=0",
+             {"algo=net_ia2c", "model.share_parameters=true", "train.total_env_steps=480", "train.eval_every=0",
               "train.final_eval_episodes=0"},
              dir);
   const auto o = platoon_team(algos::NetVariant::kIa2c);
@@ -274,59 +274,6 @@ TEST(Networked, SharedParametersStayEqualAcrossAgentsWhileTheyLearn) {
   }
   EXPECT_TRUE(learned) << "no weight changed in 4 updates";
   fs::remove_all(dir);
-}
-
-TEST(Networked, TheLearningRateDecaysLinearlyToZeroOverLrDecaySteps) {
-  // Updates come every 120 env-steps: the one at 120 uses half the rate, the later ones none.
-  const std::string short_run = temp_dir("decay_short"), long_run = temp_dir("decay_long");
-  const std::vector<std::string> decay = {"algo_params.lr_decay_steps=240", "train.eval_every=0",
-                                          "train.final_eval_episodes=0"};
-  auto with_steps = [&](const std::string& steps) {
-    auto v = decay;
-    v.push_back("train.total_env_steps=" + steps);
-    return v;
-  };
-  train_toml(kPlatoon, with_steps("240"), short_run);
-  train_toml(kPlatoon, with_steps("600"), long_run);
-  const auto o = platoon_team(algos::NetVariant::kIa2c);
-  torch::manual_seed(4);
-  algos::NetworkedModel initial(o);
-  auto a = load_model(train::list_checkpoints(short_run).back(), o)->named_parameters();
-  auto b = load_model(train::list_checkpoints(long_run).back(), o)->named_parameters();
-  bool moved = false;
-  for (const auto& p : initial->named_parameters()) {
-    EXPECT_TRUE(torch::equal(a[p.key()], b[p.key()])) << p.key() << " changed after the rate reached 0";
-    moved = moved || !torch::equal(a[p.key()], p.value());
-  }
-  EXPECT_TRUE(moved) << "the first update, at half the rate, changed nothing";
-  fs::remove_all(short_run);
-  fs::remove_all(long_run);
-}
-
-TEST(Networked, TheEntropyBonusDecaysLinearlyToZeroOverEntropyDecaySteps) {
-  // Updates come every 120 env-steps. Decaying over 120 steps, even the first update has no
-  // bonus left, so the run is the one without a bonus; over 240 steps the first has half of it.
-  auto weights_after = [&](const std::vector<std::string>& sets) {
-    const std::string dir = temp_dir("entropy_decay");
-    auto v = sets;
-    for (const char* s : {"train.total_env_steps=240", "train.eval_every=0", "train.final_eval_episodes=0"}) v.push_back(s);
-    train_toml(kPlatoon, v, dir);
-    auto w = load_model(train::list_checkpoints(dir).back(), platoon_team(algos::NetVariant::kIa2c))->named_parameters();
-    fs::remove_all(dir);
-    return w;
-  };
-  auto no_bonus = weights_after({"algo_params.entropy_coef=0"});
-  auto decayed = weights_after({"algo_params.entropy_coef=0.5", "algo_params.entropy_decay_steps=120"});
-  auto halfway = weights_after({"algo_params.entropy_coef=0.5", "algo_params.entropy_decay_steps=240"});
-  auto constant = weights_after({"algo_params.entropy_coef=0.5"});
-  bool half_differs = false, constant_differs = false;
-  for (const auto& p : no_bonus) {
-    EXPECT_TRUE(torch::equal(p.value(), decayed[p.key()])) << p.key() << ": a bonus decayed to 0 still acted";
-    half_differs = half_differs || !torch::equal(p.value(), halfway[p.key()]);
-    constant_differs = constant_differs || !torch::equal(halfway[p.key()], constant[p.key()]);
-  }
-  EXPECT_TRUE(half_differs) << "half the bonus changed nothing";
-  EXPECT_TRUE(constant_differs) << "the decay changed nothing";
 }
 
 class NetworkedResume : public ::testing::TestWithParam<std::vector<std::string>> {};
@@ -367,16 +314,14 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
                                            // An explicit graph: vehicle 0 hears 3 and 1, 1 hears 0, 2 hears 1 and 3, 3 hears 2.
                                            std::vector<std::string>{"algo=neurcomm", "env.params.comm_topology=adjacency",
                                                                     "env.params.comm_adjacency=3,1;0;1,3;2"},
-                                           // Every departure option (the running reward scaler's
-                                           // statistics are checkpointed too).
+                                           // Every departure option (ValueNorm's statistics are
+                                           // checkpointed too).
                                            std::vector<std::string>{"algo=net_ia2c", "algo_params.gae_lambda=0.9",
                                                                     "algo_params.normalize_advantages=true",
                                                                     "algo_params.terminal_value=last_reward",
-                                                                    "algo_params.reward_scale=running",
                                                                     "algo_params.value_norm=true",
-                                                                    "algo_params.share_parameters=true",
-                                                                    "algo_params.lr_decay_steps=1000",
-                                                                    "algo_params.update_epochs=3", "algo_params.clip_ratio=0.2",
+                                                                    "model.share_parameters=true",
+                                                                    "algo_params.epochs=3", "algo_params.clip=0.2",
                                                                     "env.params.collision_ends_episode=true"}));
 
 // Evaluates a loaded kPlatoon team as its trainer's final evaluation did: the same 4 reference

@@ -39,88 +39,100 @@ torch::Tensor consensus_average(const torch::Tensor& weights, const torch::Tenso
   return (weights + from_neighbours) / (1.0 + mask.sum(1).reshape(agent_shape));
 }
 
+const ParamTable<NetworkedParams>& networked_table(NetVariant variant) {
+  using P = NetworkedParams;
+  auto make = [](NetVariant v) {
+    // The reference's reward_norm: 800 for ia2c, ia2c_fp and ia2c_cu, 5000 for ma2c_nc, cnet, dial.
+    const bool joint = v == NetVariant::kNeurComm || v == NetVariant::kCommNet || v == NetVariant::kDial;
+    ParamTable<P> t;
+    t.real("lr", &P::lr, 5e-4, 0.0, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)")
+        .real("rmsp_alpha", &P::rmsp_alpha, 0.99, 0.0, 1.0, "RMSProp decay (deeprl_network rmsp_alpha 0.99)")
+        .real("rmsp_epsilon", &P::rmsp_epsilon, 1e-5, 1e-12, 1.0, "RMSProp epsilon (deeprl_network rmsp_epsilon 1e-5)")
+        .real("max_grad_norm", &P::max_grad_norm, 40.0, 0.0, 1e9,
+              "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)")
+        .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (deeprl_network gamma 0.99)")
+        .real("entropy_coef", &P::entropy_coef, 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)")
+        .real("value_coef", &P::value_coef, 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)")
+        .integer("rollout_steps", &P::rollout_steps, 60, 1, 100000,
+                 "steps per env between updates (deeprl_network batch_size 60)")
+        .real("gae_lambda", &P::gae_lambda, 1.0, 0.0, 1.0,
+              "GAE lambda of the advantages; 1 = the reference's bootstrapped n-step returns (a covey "
+              "departure when lower: less variance)")
+        .choice("terminal_value", &P::terminal_value, "zero", {"zero", "last_reward"},
+                "the value after a termination: zero (the reference), or the last reward repeated forever, "
+                "r / (1 - gamma) (a covey departure: CACC's collision then costs more than driving on)")
+        .integer("epochs", &P::epochs, 1, 1, 1000,
+                 "passes over each rollout per update, each one optimiser step; 1 = the reference's single "
+                 "A2C step (a covey departure when higher: more learning per sample)")
+        .real("clip", &P::clip, 0.0, 0.0, 10.0,
+              "PPO's clip of the probability ratio to the acting policy's, 1 +- clip; 0 = no ratio, the "
+              "reference's A2C loss (a covey departure when positive: with epochs > 1 it keeps the passes "
+              "near the policy that collected the data)")
+        .boolean("same_initial_weights", &P::same_initial_weights, false,
+                 "every agent starts from agent 0's initial weights (a covey departure; the reference "
+                 "initialises each agent's network on its own, and averaging independent weights, as "
+                 "consensus does, shrinks them)")
+        .boolean("value_norm", &P::value_norm, false,
+                 "the critics regress returns standardised by MAPPO's ValueNorm (running mean and variance) "
+                 "and their outputs are mapped back; a covey departure: CACC's returns reach hundreds")
+        .boolean("normalize_advantages", &P::normalize_advantages, false,
+                 "standardise each update's advantages (a covey departure; the reference does not)")
+        .real("reward_divisor", &P::reward_divisor, joint ? 5000 : 800, 1e-9, 1e12,
+              "rewards are divided by this (deeprl_network's reward_norm: 800 for ia2c/ia2c_fp/ia2c_cu, "
+              "5000 for ma2c_nc/cnet/dial)")
+        .real("spatial_discount", &P::spatial_discount, 1.0, 0.0, 1.0,
+              "alpha of the spatially discounted reward; 1 = every agent learns the global reward "
+              "(deeprl_network coop_gamma: -1, i.e. global, on catch-up; slow-down ia2c 0.8, ia2c_fp 0.9, "
+              "ia2c_cu 0.8, the others -1)")
+        .choice("critic_channel", &P::critic_channel, "comm", {"comm", "clean"},
+                "neighbours' actions reach the critics over the env's channel, or clean");
+    if (v == NetVariant::kDial) {
+      t.boolean("own_action_input", &P::own_action_input, true,
+                "the one-hot of the agent's own previous greedy action joins its LSTM's input "
+                "(deeprl_network ma2c_dial); false leaves it out (a covey departure: the greedy "
+                "action no longer feeds itself back; on slow-down the chosen policies then mixed "
+                "actions where with it they kept to action 3)");
+    }
+    if (v == NetVariant::kConsensus) {
+      t.choice("consensus_channel", &P::consensus_channel, "comm", {"comm", "clean"},
+               "consensus weights cross the env's channel (its noise, delay and loss), or clean")
+          .choice("consensus_scope", &P::consensus_scope, "lstm", {"lstm", "all"},
+                  "the weights averaged after each update: the LSTM's (deeprl_network ia2c_cu), or "
+                  "every weight, input layers and heads too (a covey departure: the agents' networks "
+                  "then pool what each learns from its own vehicle)")
+          .integer("consensus_rounds", &P::consensus_rounds, 1, 1, 1000,
+                   "averaging rounds after each update, each one exchange over the channel (the "
+                   "reference: 1; more bring every agent closer to the team's mean)");
+    }
+    return t;
+  };
+  static const std::vector<ParamTable<P>> tables = [&] {
+    std::vector<ParamTable<P>> out;
+    for (NetVariant v : {NetVariant::kIa2c, NetVariant::kFingerprint, NetVariant::kConsensus, NetVariant::kNeurComm,
+                         NetVariant::kCommNet, NetVariant::kDial}) {
+      if (static_cast<size_t>(v) != out.size()) throw std::logic_error("networked_table: NetVariant out of order");
+      out.push_back(make(v));
+    }
+    return out;
+  }();
+  return tables.at(static_cast<size_t>(variant));
+}
+
+const ParamTable<NetworkedModelParams>& networked_model_table() {
+  using M = NetworkedModelParams;
+  static const auto table =
+      ParamTable<M>()
+          .integer("fc", &M::fc, 64, 1, 4096, "units of the input layers (deeprl_network num_fc 64)")
+          .integer("hidden", &M::hidden, 64, 1, 4096, "LSTM units (deeprl_network num_lstm 64)")
+          .boolean("share_parameters", &M::share_parameters, false,
+                   "every agent uses the same weights (agent 0's initial ones; the gradient is the agents' "
+                   "mean); a covey departure: each network learns from every vehicle's data");
+  return table;
+}
+
 namespace {
 
 constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
-
-std::vector<ParamDef> networked_params(double reward_norm, double alpha, NetVariant variant) {
-  std::vector<ParamDef> p = {
-      ParamDef::real("lr", 5e-4, 0.0, 1.0, "RMSProp learning rate, constant (deeprl_network lr_init 5e-4)"),
-      ParamDef::integer("lr_decay_steps", 0, 0, int64_t{1} << 50,
-                        "> 0: the learning rate falls linearly from lr to 0 over this many env-steps; 0 = "
-                        "constant (the reference; a covey departure when set: late updates stop undoing what "
-                        "was learned)"),
-      ParamDef::real("rmsp_alpha", 0.99, 0.0, 1.0, "RMSProp decay (deeprl_network rmsp_alpha 0.99)"),
-      ParamDef::real("rmsp_epsilon", 1e-5, 1e-12, 1.0, "RMSProp epsilon (deeprl_network rmsp_epsilon 1e-5)"),
-      ParamDef::real("max_grad_norm", 40.0, 0.0, 1e9, "global gradient norm clip, 0 = off (deeprl_network max_grad_norm 40)"),
-      ParamDef::real("gamma", 0.99, 0.0, 1.0, "discount (deeprl_network gamma 0.99)"),
-      ParamDef::real("entropy_coef", 0.05, 0.0, 10.0, "entropy bonus weight (deeprl_network entropy_coef 0.05)"),
-      ParamDef::integer("entropy_decay_steps", 0, 0, int64_t{1} << 50,
-                        "> 0: the entropy bonus falls linearly from entropy_coef to 0 over this many env-steps; 0 = "
-                        "constant (the reference; a covey departure when set, meant to sharpen the sampled policy "
-                        "toward the greedy one evaluation runs: in docs/networked.md's trials it did not)"),
-      ParamDef::real("value_coef", 0.5, 0.0, 100.0, "value loss weight (deeprl_network value_coef 0.5)"),
-      ParamDef::integer("rollout_steps", 60, 1, 100000, "steps per env between updates (deeprl_network batch_size 60)"),
-      ParamDef::real("gae_lambda", 1.0, 0.0, 1.0,
-                     "GAE lambda of the advantages; 1 = the reference's bootstrapped n-step returns (a covey "
-                     "departure when lower: less variance)"),
-      ParamDef::choice("terminal_value", "zero", {"zero", "last_reward"},
-                       "the value after a termination: zero (the reference), or the last reward repeated forever, "
-                       "r / (1 - gamma) (a covey departure: CACC's collision then costs more than driving on)"),
-      ParamDef::integer("update_epochs", 1, 1, 1000,
-                        "passes over each rollout per update, each one optimiser step; 1 = the reference's single "
-                        "A2C step (a covey departure when higher: more learning per sample)"),
-      ParamDef::real("clip_ratio", 0.0, 0.0, 10.0,
-                     "PPO's clip of the probability ratio to the acting policy's, 1 +- clip_ratio; 0 = no ratio, "
-                     "the reference's A2C loss (a covey departure when positive: with update_epochs > 1 it keeps "
-                     "the passes near the policy that collected the data)"),
-      ParamDef::boolean("same_initial_weights", false,
-                        "every agent starts from agent 0's initial weights (a covey departure; the reference "
-                        "initialises each agent's network on its own, and averaging independent weights, as "
-                        "consensus does, shrinks them)"),
-      ParamDef::boolean("share_parameters", false,
-                        "every agent uses the same weights (agent 0's initial ones; the gradient is the agents' "
-                        "mean); a covey departure: each network learns from every vehicle's data"),
-      ParamDef::boolean("value_norm", false,
-                        "the critics regress returns standardised by MAPPO's ValueNorm (running mean and variance) "
-                        "and their outputs are mapped back; a covey departure: CACC's returns reach hundreds"),
-      ParamDef::boolean("normalize_advantages", false,
-                        "standardise each update's advantages (a covey departure; the reference does not)"),
-      ParamDef::real("reward_norm", reward_norm, 1e-9, 1e12,
-                     "rewards are divided by this (deeprl_network reward_norm: 800 for ia2c/ia2c_fp/ia2c_cu, "
-                     "5000 for ma2c_nc/cnet/dial)"),
-      ParamDef::choice("reward_scale", "fixed", {"fixed", "running"},
-                       "fixed: rewards / reward_norm (the reference); running: the spatially discounted rewards / "
-                       "the running std of their discounted return per env and agent (a covey departure)"),
-      ParamDef::real("spatial_discount", alpha, 0.0, 1.0,
-                     "alpha of the spatially discounted reward; 1 = every agent learns the global reward "
-                     "(deeprl_network coop_gamma: -1, i.e. global, on catch-up; slow-down ia2c 0.8, ia2c_fp 0.9, "
-                     "ia2c_cu 0.8, the others -1)"),
-      ParamDef::integer("fc", 64, 1, 4096, "units of the input layers (deeprl_network num_fc 64)"),
-      ParamDef::integer("hidden", 64, 1, 4096, "LSTM units (deeprl_network num_lstm 64)"),
-      ParamDef::choice("critic_channel", "comm", {"comm", "clean"},
-                       "neighbours' actions reach the critics over the env's channel, or clean"),
-  };
-  if (variant == NetVariant::kDial) {
-    p.push_back(ParamDef::boolean("own_action_input", true,
-                                  "the one-hot of the agent's own previous greedy action joins its LSTM's input "
-                                  "(deeprl_network ma2c_dial); false leaves it out (a covey departure: the greedy "
-                                  "action no longer feeds itself back; on slow-down the chosen policies then mixed "
-                                  "actions where with it they kept to action 3)"));
-  }
-  if (variant == NetVariant::kConsensus) {
-    p.push_back(ParamDef::choice("consensus_channel", "comm", {"comm", "clean"},
-                                 "consensus weights cross the env's channel (its noise, delay and loss), or clean"));
-    p.push_back(ParamDef::choice("consensus_scope", "lstm", {"lstm", "all"},
-                                 "the weights averaged after each update: the LSTM's (deeprl_network ia2c_cu), or "
-                                 "every weight, input layers and heads too (a covey departure: the agents' networks "
-                                 "then pool what each learns from its own vehicle)"));
-    p.push_back(ParamDef::integer("consensus_rounds", 1, 1, 1000,
-                                  "averaging rounds after each update, each one exchange over the channel (the "
-                                  "reference: 1; more bring every agent closer to the team's mean)"));
-  }
-  return p;
-}
 
 // The graph the agents exchange over: the env's comm topology, or CACC's chain of comm_hops when
 // the env shares no observations.
@@ -451,7 +463,8 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   NetworkedTraining(NetVariant variant, const algos::TrainingSetup& setup)
       : variant_(variant),
         setup_(setup.learner),
-        params_(setup.learner.params),
+        p_(networked_table(variant).resolve(setup.learner.params)),
+        m_(networked_model_table().resolve(setup.learner.model)),
         env_(*setup.factory, setup.learner.num_envs, setup.seed, setup.threads),
         tally_(env_) {
     const EnvSpec& spec = setup.learner.spec;
@@ -472,30 +485,24 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
     o.slots = topology.slots;
     o.obs_size = group.obs_size();
     o.actions = group.action_space.n();
-    o.fc = params_.get_int("fc");
-    o.hidden = params_.get_int("hidden");
-    if (variant == NetVariant::kDial) o.own_action_input = params_.get_bool("own_action_input");
+    o.fc = m_.fc;
+    o.hidden = m_.hidden;
+    o.own_action_input = p_.own_action_input;
     NetworkedModel model(o);
     model->to(setup_.device);
-    if (params_.get_bool("share_parameters") || params_.get_bool("same_initial_weights")) {
+    if (m_.share_parameters || p_.same_initial_weights) {
       torch::NoGradGuard no_grad;
       for (auto& p : model->parameters()) p.copy_(p.narrow(0, 0, 1).expand_as(p));
     }
     team_ = std::make_shared<NetworkedTeam>(model, topology, channel,
-                                            params_.get_choice("critic_channel") == "clean" ? clean_channel() : channel,
+                                            p_.critic_channel == "clean" ? clean_channel() : channel,
                                             setup_.device);
     optimizer_ = std::make_unique<torch::optim::RMSprop>(
-        model->parameters(), torch::optim::RMSpropOptions(params_.get_double("lr"))
-                                 .alpha(params_.get_double("rmsp_alpha"))
-                                 .eps(params_.get_double("rmsp_epsilon")));
-    discount_ = spatial_discount_matrix(agents, params_.get_double("spatial_discount")).to(setup_.device);
-    if (params_.get_bool("value_norm")) {
+        model->parameters(), torch::optim::RMSpropOptions(p_.lr).alpha(p_.rmsp_alpha).eps(p_.rmsp_epsilon));
+    discount_ = spatial_discount_matrix(agents, p_.spatial_discount).to(setup_.device);
+    if (p_.value_norm) {
       value_norm_ = nn::ValueNorm();
       value_norm_->to(setup_.device);
-    }
-    if (params_.get_choice("reward_scale") == "running") {
-      scaler_ = nn::ReturnScaler(std::vector<int64_t>{env_.num_envs(), agents}, params_.get_double("gamma"));
-      scaler_->to(setup_.device);
     }
     state_ = team_->initial_state(env_.num_envs());
     for (int64_t k = 0; k < env_.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(k));
@@ -504,7 +511,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       int64_t size = 0;
       for (const auto& p : consensus_parameters()) size += p[0].numel();
       consensus_ = std::make_unique<nn::TensorChannel>(
-          params_.get_choice("consensus_channel") == "clean" ? clean_channel() : channel, topology, 1, size, setup_.device);
+          p_.consensus_channel == "clean" ? clean_channel() : channel, topology, 1, size, setup_.device);
       consensus_->restart(0, derive_seed(setup.seed, kChannelStream, 3));
     }
   }
@@ -560,11 +567,6 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       value_norm_->save(norm);
       archive.write("value_norm", norm);
     }
-    if (scaler_) {
-      torch::serialize::OutputArchive scaler;
-      scaler_->save(scaler);
-      archive.write("reward_scaler", scaler);
-    }
     // The step acting computed ahead (its value bootstraps the last update) has drawn from the
     // channels and torch's generator already: it is part of the state.
     acting.write("carried", torch::tensor(carried_ ? 1 : 0));
@@ -592,11 +594,6 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       torch::serialize::InputArchive norm;
       archive.read("value_norm", norm);
       value_norm_->load(norm);
-    }
-    if (scaler_) {
-      torch::serialize::InputArchive scaler;
-      archive.read("reward_scaler", scaler);
-      scaler_->load(scaler);
     }
     if (state_.h.sizes() != std::vector<int64_t>{env_.num_envs(), team_->model()->options().agents,
                                                  team_->model()->options().hidden}) {
@@ -638,7 +635,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
 
   void collect() {
     rollout_.clear();
-    const int64_t steps = params_.get_int("rollout_steps");
+    const int64_t steps = p_.rollout_steps;
     auto obs = [&] { return rl::obs_tensor(env_, 0, setup_.device); };
     if (!carried_) carried_ = team_->forward(state_, obs(), false);
     for (int64_t t = 0; t < steps; ++t) {
@@ -694,16 +691,11 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       ended.push_back(s.ended);
       terminated.push_back(s.terminated);
     }
-    auto rewards = torch::matmul(torch::stack(r), discount_);
+    auto rewards = torch::matmul(torch::stack(r), discount_) / p_.reward_divisor;
     auto done = torch::stack(ended).unsqueeze(-1);  // [T, B, 1]
-    if (scaler_) {
-      for (int64_t t = 0; t < steps; ++t) rewards[t].copy_(scaler_->scale(rewards[t], done[t].expand_as(rewards[t])));
-    } else {
-      rewards = rewards / params_.get_double("reward_norm");
-    }
-    const double gamma = params_.get_double("gamma"), lambda = params_.get_double("gae_lambda");
+    const double gamma = p_.gamma, lambda = p_.gae_lambda;
     // What follows a termination: nothing, or the last reward for ever.
-    auto after_end = params_.get_choice("terminal_value") == "last_reward" && gamma < 1
+    auto after_end = p_.terminal_value == "last_reward" && gamma < 1
                          ? torch::stack(terminated) * rewards * (gamma / (1.0 - gamma))
                          : torch::zeros_like(rewards);
     // lambda = 1: A_t = R_t - V_t with R_t = r_t + gamma R_{t+1} (1 - done_t), R_T = V(s_T).
@@ -719,7 +711,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       next_value = v[t];
     }
     auto returns = advantages + v;
-    if (params_.get_bool("normalize_advantages")) {
+    if (p_.normalize_advantages) {
       advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
     }
     return {returns, advantages};
@@ -732,10 +724,9 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       probs.push_back(s.team.probs);
     }
     auto actions = torch::stack(acts).unsqueeze(-1);  // [T, B, A, 1]
-    set_learning_rate();
-    const int64_t epochs = params_.get_int("update_epochs");
-    const double clip = params_.get_double("clip_ratio");
-    torch::Tensor acting_log_prob;  // the ratio's denominator, for clip_ratio > 0
+    const int64_t epochs = p_.epochs;
+    const double clip = p_.clip;
+    torch::Tensor acting_log_prob;  // the ratio's denominator, for clip > 0
     if (clip > 0) acting_log_prob = torch::stack(probs).gather(-1, actions).squeeze(-1).log();
     torch::Tensor returns, advantages, target;  // target: what the critics regress
     std::map<std::string, double> stats;
@@ -762,12 +753,12 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       } else {
         policy_loss = -(chosen * advantages).mean(time_and_envs);
       }
-      auto value_loss = 0.5 * params_.get_double("value_coef") * (target - value).pow(2).mean(time_and_envs);
+      auto value_loss = 0.5 * p_.value_coef * (target - value).pow(2).mean(time_and_envs);
       auto mean_entropy = entropy.mean(time_and_envs);
-      auto loss = (policy_loss + value_loss - entropy_coef() * mean_entropy).sum();
+      auto loss = (policy_loss + value_loss - p_.entropy_coef * mean_entropy).sum();
       optimizer_->zero_grad();
       loss.backward();
-      if (params_.get_bool("share_parameters")) share_gradients();
+      if (m_.share_parameters) share_gradients();
       const double norm = clip_gradients();
       optimizer_->step();
       if (epoch == 0) {  // the figures at the policy that collected the rollout
@@ -780,30 +771,10 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       }
     }
     if (consensus_) {
-      for (int64_t round = 0; round < params_.get_int("consensus_rounds"); ++round) consensus_step();
+      for (int64_t round = 0; round < p_.consensus_rounds; ++round) consensus_step();
     }
     rollout_.clear();
     return stats;
-  }
-
-  // The share of a linearly decaying value left after the env-steps done so far: 1 with
-  // decay_steps 0 (no decay), falling to 0 at decay_steps.
-  double decay_left(int64_t decay_steps) const {
-    if (decay_steps <= 0) return 1.0;
-    return std::max(0.0, 1.0 - static_cast<double>(env_steps_) / static_cast<double>(decay_steps));
-  }
-
-  double entropy_coef() const {
-    return params_.get_double("entropy_coef") * decay_left(params_.get_int("entropy_decay_steps"));
-  }
-
-  // lr, or with lr_decay_steps its linear decay at the env-steps done so far.
-  void set_learning_rate() {
-    const int64_t decay = params_.get_int("lr_decay_steps");
-    if (decay <= 0) return;
-    for (auto& group : optimizer_->param_groups()) {
-      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(params_.get_double("lr") * decay_left(decay));
-    }
   }
 
   // Every agent's gradient becomes the agents' mean, so weights that start equal stay equal.
@@ -819,7 +790,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   // norm before clipping (per agent: the largest).
   double clip_gradients() {
     torch::NoGradGuard no_grad;
-    const double max_norm = params_.get_double("max_grad_norm");
+    const double max_norm = p_.max_grad_norm;
     auto params = team_->model()->parameters();
     const int64_t agents = team_->model()->options().agents;
     auto sq = torch::zeros({agents}, torch::TensorOptions().device(setup_.device));
@@ -841,7 +812,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   }
 
   std::vector<torch::Tensor> consensus_parameters() const {
-    return params_.get_choice("consensus_scope") == "all" ? team_->model()->parameters()
+    return p_.consensus_scope == "all" ? team_->model()->parameters()
                                                           : team_->model()->lstm_parameters();
   }
 
@@ -864,7 +835,8 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
 
   NetVariant variant_;
   algos::LearnerSetup setup_;
-  ParamValues params_;
+  const NetworkedParams p_;
+  const NetworkedModelParams m_;
   VectorEnv env_;
   rl::EpisodeTally tally_;
   int64_t env_steps_ = 0;
@@ -875,13 +847,41 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   std::optional<TeamStep> carried_;
   std::vector<Step> rollout_;
   std::unique_ptr<nn::TensorChannel> replay_, consensus_;
-  nn::ReturnScaler scaler_{nullptr};
   nn::ValueNorm value_norm_{nullptr};
 };
 
-AlgorithmEntry entry(const char* name, const char* summary, double reward_norm) {
+// Until this covey, a run directory's config.toml held the networks' sizes and parameter sharing
+// in [algo_params] (its [model] section, the on-policy family's, went unread), PPO's passes as
+// update_epochs and clip_ratio, and the reward divisor as reward_norm.
+const std::vector<RenamedKey>& networked_renamed_keys() {
+  static const std::vector<RenamedKey> keys = {
+      {"algo_params.update_epochs", "algo_params.epochs"},
+      {"algo_params.clip_ratio", "algo_params.clip"},
+      {"algo_params.reward_norm", "algo_params.reward_divisor"},
+      {"algo_params.fc", "model.fc"},
+      {"algo_params.hidden", "model.hidden"},
+      {"algo_params.share_parameters", "model.share_parameters"},
+  };
+  return keys;
+}
+// Options no shipped config or study used (docs/results/networked_trials.md has the trials).
+const std::vector<RemovedKey>& networked_removed_keys() {
+  static const std::vector<RemovedKey> keys = {
+      {"algo_params.lr_decay_steps", "0"},
+      {"algo_params.entropy_decay_steps", "0"},
+      {"algo_params.reward_scale", "fixed"},
+  };
+  return keys;
+}
+
+AlgorithmEntry entry(const char* name, const char* summary) {
   const NetVariant v = parse_net_variant(name);
-  return {name, summary, false, networked_params(reward_norm, 1.0, v),
+  return {name,
+          summary,
+          networked_table(v).defs(),
+          networked_model_table().defs(),
+          networked_renamed_keys(),
+          networked_removed_keys(),
           [v](const algos::TrainingSetup& s) -> std::unique_ptr<algos::TrainingAlgorithm> {
             return std::make_unique<NetworkedTraining>(v, s);
           }};
@@ -902,10 +902,7 @@ LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize
   o.actions = integer("actions");
   o.fc = integer("fc");
   o.hidden = integer("hidden");
-  // Absent in checkpoints written before the option: the reference's input.
-  if (const auto* own = json_optional_field(model, "own_action_input", where)) {
-    o.own_action_input = json_bool(*own, where + ".own_action_input");
-  }
+  o.own_action_input = json_bool(json_field(model, "own_action_input", where), where + ".own_action_input");
   const EnvSpec& spec = factory.spec();
   if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {
     throw InputError(where + ": the team (" + std::to_string(o.agents) + " agents observing " +
@@ -934,15 +931,14 @@ PolicyLoader networked_policy_loader() {
 std::vector<AlgorithmEntry> networked_algorithms() {
   return {
       entry("net_ia2c", "networked IA2C: per-agent LSTM actor-critics on neighbourhood observations, "
-                        "spatially discounted rewards, critics see neighbours' actions (deeprl_network ia2c)", 800),
-      entry("net_ia2c_fp", "networked IA2C with neighbours' policy fingerprints (deeprl_network ia2c_fp, FPrint)", 800),
+                        "spatially discounted rewards, critics see neighbours' actions (deeprl_network ia2c)"),
+      entry("net_ia2c_fp", "networked IA2C with neighbours' policy fingerprints (deeprl_network ia2c_fp, FPrint)"),
       entry("consensusnet", "per-agent LSTM actor-critics whose LSTM weights are averaged with the neighbours' "
-                            "after every update (deeprl_network ia2c_cu / ma2c_cu)", 800),
+                            "after every update (deeprl_network ia2c_cu / ma2c_cu)"),
       entry("neurcomm", "NeurComm: observations, fingerprints and neighbours' hidden states as messages "
-                        "(deeprl_network ma2c_nc)", 5000),
-      entry("commnet", "CommNet: the mean of the neighbours' hidden states added to the input (deeprl_network ma2c_ic3)",
-            5000),
-      entry("dial", "DIAL: learned messages from the neighbours' hidden states (deeprl_network ma2c_dial)", 5000),
+                        "(deeprl_network ma2c_nc)"),
+      entry("commnet", "CommNet: the mean of the neighbours' hidden states added to the input (deeprl_network ma2c_ic3)"),
+      entry("dial", "DIAL: learned messages from the neighbours' hidden states (deeprl_network ma2c_dial)"),
   };
 }
 

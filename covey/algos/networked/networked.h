@@ -12,8 +12,7 @@
 //
 // One update, every rollout_steps steps of every env (the reference's batch_size 60, one env):
 //  1. Spatially discounted rewards r~_i = sum_d alpha^d sum_{j : |i - j| = d} r_j (chain distance,
-//     whatever the topology), divided by reward_norm (or, reward_scale = "running", by the
-//     running std of their discounted return).
+//     whatever the topology), divided by reward_divisor (the reference's reward_norm).
 //  2. Advantages A = R - V with R_t = r~_t + gamma * R_{t+1} * (1 - done_t) (gae_lambda = 1), or
 //     GAE(lambda); bootstrapped after the last step with V(next observation, the neighbours'
 //     sampled next actions): the action then really taken. As in the reference, an episode's end
@@ -28,21 +27,51 @@
 //  5. consensusnet only: every agent's LSTM weights become the mean of its own and its
 //     neighbours' (as received), all agents at once (the TensorFlow version's simultaneous
 //     assigns).
-// Departure options, each off by default (docs/networked.md says when they help): update_epochs
-// repeats 3-4 (clip_ratio > 0: PPO's clipped ratio to the acting policy); value_norm makes the
-// critics regress ValueNorm-standardised returns; share_parameters gives every agent the agents'
+// Departure options, each off by default (docs/networked.md says when they help): epochs
+// repeats 3-4 (clip > 0: PPO's clipped ratio to the acting policy); value_norm makes the critics
+// regress ValueNorm-standardised returns; [model] share_parameters gives every agent the agents'
 // mean gradient from equal initial weights (same_initial_weights: equal start only);
 // consensus_scope = "all" averages every weight in 5, consensus_rounds times.
 // Evaluations over a private channel report team_epsilon_episode: the epsilon the most-heard
 // agent spent in the episode on the messages and fingerprints it sent (basic composition).
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "covey/algos/networked/model.h"
 #include "covey/algos/registry.h"
+#include "covey/core/param_table.h"
 
 namespace covey::algos {
+
+// [algo_params] of the networked family; networked_table() gives every field's default and
+// source. The last four are rows of one variant's table only (dial; consensusnet); the others'
+// fields keep the defaults given here, which the reference's networks have.
+struct NetworkedParams {
+  double lr, rmsp_alpha, rmsp_epsilon, max_grad_norm, gamma, entropy_coef, value_coef;
+  int64_t rollout_steps;
+  double gae_lambda;
+  std::string terminal_value;
+  int64_t epochs;
+  double clip;
+  bool same_initial_weights, value_norm, normalize_advantages;
+  double reward_divisor, spatial_discount;
+  std::string critic_channel;
+  bool own_action_input = true;
+  std::string consensus_channel = "comm", consensus_scope = "lstm";
+  int64_t consensus_rounds = 1;
+};
+const ParamTable<NetworkedParams>& networked_table(NetVariant variant);
+
+// [model] of the networked family: every agent's network sizes and whether they share weights.
+struct NetworkedModelParams {
+  int64_t fc, hidden;
+  bool share_parameters;
+};
+const ParamTable<NetworkedModelParams>& networked_model_table();
 
 std::vector<AlgorithmEntry> networked_algorithms();
 
