@@ -34,12 +34,6 @@ while IFS='|' read -r id scenario vehicles algo params; do
   sets="--set env.params.n_vehicle=$vehicles --set train.total_env_steps=$steps --set train.checkpoint_every=96000"
   for p in $params; do sets="$sets --set env.params.$p"; done
   if [ "$algo" = consensusnet ]; then sets="$sets --set algo_params.consensus_channel=clean"; fi
-  # A learning-rate or entropy decay spans the run's own length, not the config's 1M steps.
-  for decay in lr_decay_steps entropy_decay_steps; do
-    if grep -q "^$decay" "$root/configs/${algo}_${scenario}.toml"; then
-      sets="$sets --set algo_params.$decay=$steps"
-    fi
-  done
   sets="$sets --set algo_params.critic_channel=clean"
   # The study scores each run's last policy, its evaluations during training on the reference's
   # seeds (its table predates the configs' policy selection; docs/results/cacc_networked.md).
