@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev \
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev
 
-.PHONY: all deps configure build demo test sanitize bench check-learning clean
+.PHONY: all deps configure build demo test sanitize bench check-learning check-results clean
 
 all: build
 
@@ -66,6 +66,11 @@ bench: build
 check-learning: build
 	@status=0; ./scripts/check_learning.sh $(BUILD) || status=1; \
 	  ./scripts/check_learning_cacc.sh $(BUILD) || status=1; exit $$status
+
+# One cheap row of each committed study, re-made by its own command and compared with the table
+# (minutes; outputs kept in runs/check-results/, so a second call only re-compares).
+check-results: build
+	./scripts/check_results.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD) $(SAN_TORCH_BUILD)
