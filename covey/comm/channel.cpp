@@ -1,6 +1,7 @@
 #include "covey/comm/channel.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -121,21 +122,25 @@ void Channel::load_state(const nlohmann::json& state) {
   const int64_t t = json_integer(json_field(state, "t", "channel"), "channel.t");
   const auto& releases = json_array(json_field(state, "releases", "channel"), "channel.releases");
   const auto& links = json_array(json_field(state, "links", "channel"), "channel.links");
-  if (releases.size() != releases_.size() || links.size() != links_.size()) {
-    throw InputError("channel: expected " + std::to_string(releases_.size()) + " agents and " +
-                     std::to_string(links_.size()) + " links, got " + std::to_string(releases.size()) + " and " +
+  if (releases.size() != releases_.size()) {
+    throw InputError("channel.releases must have " + std::to_string(releases_.size()) + " counts (one per agent), got " +
+                     std::to_string(releases.size()));
+  }
+  if (links.size() != links_.size()) {
+    throw InputError("channel.links must have " + std::to_string(links_.size()) + " links, got " +
                      std::to_string(links.size()));
   }
   std::vector<Link> loaded = links_;
   for (size_t k = 0; k < links.size(); ++k) {
     const std::string at = "channel.links[" + std::to_string(k) + "]";
     const auto& l = links[k];
+    const auto& r = json_field(l, "random", at);
     std::array<uint64_t, 4> random{};
-    try {
-      random = json_field(l, "random", at).get<std::array<uint64_t, 4>>();
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(at + ".random must be 4 unsigned 64-bit integers");
+    if (!r.is_array() || r.size() != random.size() ||
+        !std::all_of(r.begin(), r.end(), [](const nlohmann::json& v) { return v.is_number_unsigned(); })) {
+      throw InputError(at + ".random must be 4 unsigned 64-bit integers, got " + r.dump());
     }
+    for (size_t i = 0; i < random.size(); ++i) random[i] = r[i].get<uint64_t>();
     const auto queue = json_numbers(json_field(l, "queue", at), at + ".queue", static_cast<long>(loaded[k].queue.size()));
     const auto sent_at = json_numbers(json_field(l, "sent_at", at), at + ".sent_at", static_cast<long>(loaded[k].sent_at.size()));
     const auto last = json_numbers(json_field(l, "last", at), at + ".last", size_);

@@ -149,7 +149,11 @@ class SharedObservationEnv final : public Env {
     channel.load_state(json_field(state, "channel", ""));
     const auto received = json_numbers(json_field(state, "received", ""), "received", static_cast<long>(received_.size()));
     const auto mask = json_numbers(json_field(state, "mask", ""), "mask", static_cast<long>(mask_.size()));
-    inner_->load_state(json_field(state, "env", ""));
+    try {
+      inner_->load_state(json_field(state, "env", ""));
+    } catch (const InputError& e) {
+      throw InputError(std::string("env: ") + e.what());  // the wrapped env's message names the field inside
+    }
     channel_ = std::move(channel);
     std::copy(received.begin(), received.end(), received_.begin());
     for (size_t k = 0; k < mask.size(); ++k) mask_[k] = mask[k] != 0;

@@ -11,7 +11,6 @@
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
-#include "covey/env/vector_env.h"
 
 namespace covey::testing {
 namespace {
@@ -256,34 +255,6 @@ TEST(CommSharedObservations, PrivateChannelsReportEpsilonPerReleaseAndPerEpisode
   EXPECT_DOUBLE_EQ(out.metrics[release], 0.5);
   // The middle vehicle's data goes to two neighbours each round: the reset's round plus 10 steps.
   EXPECT_DOUBLE_EQ(out.metrics[episode], 0.5 * 2 * 11);
-}
-
-TEST(CommSharedObservations, SteppingIsBitIdenticalForAnyThreadCountAndResumesExactly) {
-  const EnvFactory factory("cacc/slowdown", {{"n_vehicle", "4"},
-                                             {"comm_topology", "all"},
-                                             {"comm_noise", "gaussian"},
-                                             {"comm_noise_scale", "0.3"},
-                                             {"comm_delay", "2"},
-                                             {"comm_drop", "0.2"}});
-  VectorEnv one(factory, 9, 5, 1), two(factory, 9, 5, 2);
-  for (int t = 0; t < 700; ++t) {
-    for (int64_t k = 0; k < 9 * 4; ++k) one.discrete_actions(0)[k] = two.discrete_actions(0)[k] = (t + k) % 4;
-    one.step();
-    two.step();
-    ASSERT_EQ(one.group(0).obs, two.group(0).obs) << t;
-  }
-  const auto env = factory.make(), copy = factory.make();
-  EnvOutputs out(factory.spec()), out_copy(factory.spec());
-  EnvActions actions(factory.spec());
-  env->reset(4, out.slot);
-  actions.discrete[0] = {1, 2, 3, 0};
-  for (int t = 0; t < 20; ++t) env->step(actions.slot, out.slot);
-  copy->load_state(env->save_state());
-  for (int t = 0; t < 30; ++t) {
-    env->step(actions.slot, out.slot);
-    copy->step(actions.slot, out_copy.slot);
-    ASSERT_EQ(out.groups[0].obs, out_copy.groups[0].obs) << t;
-  }
 }
 
 TEST(CommSharedObservations, AnExplicitGraphFromParametersFillsTheSlotsAsListed) {

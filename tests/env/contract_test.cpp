@@ -1,10 +1,34 @@
-// The contract every registered env keeps (covey/env/env.h), checked over the whole registry.
+// The contract of covey/env/env.h and covey/env/vector_env.h, checked for every registered env
+// under a few parameter sets each, so that every env (every one added later too) passes the same
+// checks: the spec is consistent and the env writes exactly the buffers it describes, with legal
+// values; inactive slots are zero; one seed gives one episode; a state saved mid-episode and
+// loaded continues that episode exactly; a bad state is rejected and changes nothing; VectorEnv's
+// same-step auto-reset keeps the final step; and no buffer depends on the thread count. Actions
+// are random and legal, drawn from seeded generators. The registry itself must list exactly the
+// expected envs, so a family that fails to register (or that the linker drops) is caught.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "covey/core/error.h"
+#include "covey/core/random.h"
+#include "covey/env/actions.h"
 #include "covey/env/registry.h"
+#include "covey/env/vector_env.h"
+#include "tests/env/vector_env_support.h"
 
 namespace covey {
 namespace {
@@ -15,9 +39,9 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
   std::vector<std::string> names;
   for (const EnvEntry& entry : env_registry()) names.push_back(entry.name);
   const std::vector<std::string> expected = {
-      "cacc/catchup",         "cacc/slowdown",       "mpe/simple_adversary",       "mpe/simple_crypto",
-      "mpe/simple_push",      "mpe/simple_reference", "mpe/simple_speaker_listener", "mpe/simple_spread",
-      "mpe/simple_tag",       "mpe/simple_world_comm", "toy/bandit",                "toy/memory",
+      "cacc/catchup",      "cacc/slowdown",        "mpe/simple_adversary",        "mpe/simple_crypto",
+      "mpe/simple_push",   "mpe/simple_reference", "mpe/simple_speaker_listener", "mpe/simple_spread",
+      "mpe/simple_tag",    "mpe/simple_world_comm", "toy/bandit",                 "toy/memory",
       "toy/two_step",
   };
   EXPECT_EQ(names, expected);
@@ -47,6 +71,764 @@ TEST(EnvRegistry, FrameworkParametersAreStrictActionsThenEveryWrappers) {
                std::logic_error);
   EXPECT_EQ(framework_params().size(), expected.size());
 }
+
+// ---------------------------------------------------------------------------------------------
+// The cases: every env with its defaults; with continuous actions where it has that parameter;
+// sharing observations over a noisy, delayed, lossy channel where its groups have one
+// observation size; and the extra cases below.
+
+struct ContractCase {
+  std::string env;
+  std::map<std::string, std::string> params;
+  std::string label;  // part of the test's name
+};
+
+// Other sizes, and the options that change an env's shape, its rewards or how its episodes end.
+const std::vector<ContractCase> kExtraCases = {
+    {"cacc/catchup",
+     {{"n_vehicle", "3"}, {"comm_topology", "chain"}, {"comm_noise", "laplace"}, {"comm_epsilon", "2"}, {"comm_clip", "40"}},
+     "three_vehicles_private_channel"},
+    {"cacc/slowdown",
+     {{"n_vehicle", "5"},
+      {"train_reward", "true"},
+      {"collision_ends_episode", "true"},
+      {"comm_topology", "all"},
+      {"comm_noise", "gaussian"},
+      {"comm_noise_scale", "0.3"},
+      {"comm_delay", "2"},
+      {"comm_drop", "0.2"}},
+     "five_vehicles_train_reward_collisions_end_shared"},
+    {"mpe/simple_spread",
+     {{"N", "5"}, {"local_ratio", "0.2"}, {"max_cycles", "40"}, {"reference_seeding", "true"}},
+     "five_agents_reference_seeding"},
+    {"mpe/simple_spread",
+     {{"comm_topology", "adjacency"}, {"comm_adjacency", "1,2; ; 0"}, {"comm_drop", "0.5"}, {"comm_drop_fill", "zeros"}},
+     "listed_graph_lossy_channel"},
+    {"mpe/simple_tag",
+     {{"num_good", "2"}, {"num_adversaries", "2"}, {"num_obstacles", "0"}, {"continuous_actions", "true"}},
+     "two_on_two_continuous"},
+    {"mpe/simple_world_comm", {{"num_good", "3"}, {"num_forests", "0"}}, "three_good_no_forests"},
+    {"mpe/simple_adversary", {{"N", "3"}, {"max_cycles", "7"}}, "three_good_short"},
+    {"toy/bandit", {{"agents", "3"}, {"arms", "4"}, {"best_arm", "2"}}, "three_agents_four_arms"},
+};
+
+bool one_obs_size(const EnvSpec& spec) {
+  return std::all_of(spec.groups.begin(), spec.groups.end(),
+                     [&](const AgentGroup& g) { return g.obs_size() == spec.groups[0].obs_size(); });
+}
+
+std::vector<ContractCase> contract_cases() {
+  std::vector<ContractCase> cases;
+  for (const EnvEntry& entry : env_registry()) {
+    cases.push_back({entry.name, {}, "defaults"});
+    const bool continuous = std::any_of(entry.params.begin(), entry.params.end(),
+                                        [](const ParamDef& p) { return p.name == "continuous_actions"; });
+    if (continuous) cases.push_back({entry.name, {{"continuous_actions", "true"}}, "continuous"});
+    const EnvSpec spec = EnvFactory(entry.name, {}).spec();
+    if (one_obs_size(spec)) {
+      std::map<std::string, std::string> channel = {
+          {"comm_noise", "gaussian"}, {"comm_noise_scale", "0.1"}, {"comm_delay", "2"}, {"comm_drop", "0.25"}};
+      if (spec.position_dim > 0) {
+        channel["comm_topology"] = "range";
+        channel["comm_range"] = "0.8";
+      } else {
+        channel["comm_topology"] = "chain";
+      }
+      cases.push_back({entry.name, channel, "noisy_channel"});
+    }
+  }
+  cases.insert(cases.end(), kExtraCases.begin(), kExtraCases.end());
+  return cases;
+}
+
+// gtest prints a case in the names of failing tests.
+void PrintTo(const ContractCase& c, std::ostream* os) {
+  *os << c.env;
+  for (const auto& [key, value] : c.params) *os << " " << key << "=" << value;
+}
+
+std::string case_name(const ::testing::TestParamInfo<ContractCase>& info) {
+  std::string name = info.param.env + "_" + info.param.label;
+  std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+  return name;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Buffers for one env with guard elements past each array, all set to a sentinel (NaN, or 0xAB
+// for bytes) before every call: what the env left at the sentinel it did not write, and a guard
+// that changed was written past the array's end.
+
+constexpr size_t kGuard = 8;
+
+template <class T>
+struct Guarded {
+  static constexpr bool kReal = std::is_floating_point_v<T>;
+  static T sentinel() {
+    if constexpr (kReal) {
+      return std::numeric_limits<T>::quiet_NaN();
+    } else {
+      return T{0xAB};
+    }
+  }
+  static bool is_sentinel(T v) {
+    if constexpr (kReal) {
+      return std::isnan(v);
+    } else {
+      return v == T{0xAB};
+    }
+  }
+
+  explicit Guarded(size_t n = 0) : size(n), v(n + kGuard, sentinel()) {}
+  T* data() { return v.data(); }
+  const T* data() const { return v.data(); }
+  void poison() { std::fill(v.begin(), v.end(), sentinel()); }
+  bool guards_intact() const { return std::all_of(v.begin() + size, v.end(), is_sentinel); }
+  // The first element the env did not write, or -1.
+  long unwritten() const {
+    const auto it = std::find_if(v.begin(), v.begin() + size, is_sentinel);
+    return it == v.begin() + size ? -1 : static_cast<long>(it - v.begin());
+  }
+  bool untouched() const { return std::all_of(v.begin(), v.begin() + size, is_sentinel); }
+  // Elements equal to a batch's row k, bit for bit.
+  bool same_as_row(const std::vector<T>& batch, int64_t k) const {
+    return size == 0 || std::memcmp(batch.data() + k * size, v.data(), size * sizeof(T)) == 0;
+  }
+  bool operator==(const Guarded& o) const {
+    return size == o.size && std::memcmp(v.data(), o.v.data(), size * sizeof(T)) == 0;
+  }
+
+  size_t size;
+  std::vector<T> v;
+};
+
+// What one call left in an env's outputs: copyable, without the slot that points into it.
+struct Buffers {
+  struct Group {
+    Guarded<float> obs;
+    Guarded<double> reward;
+    Guarded<uint8_t> terminated, truncated, active, action_mask;
+  };
+
+  explicit Buffers(const EnvSpec& s)
+      : state(s.state_size()), metrics(s.num_metrics()), positions(s.num_agents() * s.position_dim), episode_end(1) {
+    for (const AgentGroup& g : s.groups) {
+      const auto agents = static_cast<size_t>(g.num_agents());
+      groups.push_back({Guarded<float>(agents * g.obs_size()), Guarded<double>(agents), Guarded<uint8_t>(agents),
+                        Guarded<uint8_t>(agents), Guarded<uint8_t>(agents),
+                        Guarded<uint8_t>(g.has_action_mask ? agents * g.action_space.n() : 0)});
+    }
+  }
+  void poison() {
+    for (Group& b : groups) {
+      b.obs.poison();
+      b.reward.poison();
+      b.terminated.poison();
+      b.truncated.poison();
+      b.active.poison();
+      b.action_mask.poison();
+    }
+    state.poison();
+    metrics.poison();
+    positions.poison();
+    episode_end.poison();
+  }
+  bool ended() const { return episode_end.v[0] == 1; }
+
+  std::vector<Group> groups;
+  Guarded<float> state;
+  Guarded<double> metrics;
+  Guarded<float> positions;
+  Guarded<uint8_t> episode_end;
+};
+
+// f(name, a's buffer, b's buffer, written_by_reset) for every buffer the spec has: reset() and
+// observe() write those marked, step() writes them all.
+template <class F>
+void each_buffer(const EnvSpec& spec, const Buffers& a, const Buffers& b, F&& f) {
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const std::string& n = spec.groups[g].name;
+    f(n + ".obs", a.groups[g].obs, b.groups[g].obs, true);
+    f(n + ".reward", a.groups[g].reward, b.groups[g].reward, false);
+    f(n + ".terminated", a.groups[g].terminated, b.groups[g].terminated, false);
+    f(n + ".truncated", a.groups[g].truncated, b.groups[g].truncated, false);
+    f(n + ".active", a.groups[g].active, b.groups[g].active, true);
+    if (spec.groups[g].has_action_mask) f(n + ".action_mask", a.groups[g].action_mask, b.groups[g].action_mask, true);
+  }
+  f(std::string("state"), a.state, b.state, true);
+  f(std::string("metrics"), a.metrics, b.metrics, true);
+  if (spec.position_dim > 0) f(std::string("positions"), a.positions, b.positions, true);
+  f(std::string("episode_end"), a.episode_end, b.episode_end, false);
+}
+
+// Buffers with an OutputSlot pointing into them, for one env's calls.
+struct GuardedOutputs : Buffers {
+  explicit GuardedOutputs(const EnvSpec& s) : Buffers(s), spec(s) {
+    for (size_t g = 0; g < groups.size(); ++g) {
+      Group& b = groups[g];
+      slot.groups.push_back({b.obs.data(), b.reward.data(), b.terminated.data(), b.truncated.data(), b.active.data(),
+                             s.groups[g].has_action_mask ? b.action_mask.data() : nullptr});
+    }
+    slot.state = state.data();
+    slot.metrics = metrics.data();
+    slot.positions = s.position_dim > 0 ? positions.data() : nullptr;
+    slot.episode_end = episode_end.data();
+  }
+  GuardedOutputs(const GuardedOutputs&) = delete;
+  GuardedOutputs& operator=(const GuardedOutputs&) = delete;
+
+  const EnvSpec spec;
+  OutputSlot slot;
+};
+
+// Whether a call wrote what the contract says (after reset or observe: stepped = false): every
+// element it must write, nothing past any array, and, after reset or observe, no reward, flag or
+// episode_end (so a same-step auto-reset keeps the finished step's).
+::testing::AssertionResult wrote_as_the_contract_says(const GuardedOutputs& out, bool stepped) {
+  std::string problems;
+  each_buffer(out.spec, out, out, [&](const std::string& name, const auto& b, const auto&, bool on_reset) {
+    if (!b.guards_intact()) problems += " " + name + " written past its end;";
+    if (stepped || on_reset) {
+      const long at = b.unwritten();
+      if (at >= 0) problems += " " + name + "[" + std::to_string(at) + "] not written (or NaN);";
+    } else if (!b.untouched()) {
+      problems += " " + name + " written by reset or observe;";
+    }
+  });
+  if (problems.empty()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << (stepped ? "step:" : "reset/observe:") << problems;
+}
+
+// Values the contract allows: finite numbers, 0/1 flags, a legal action for every agent, zero
+// inactive slots, and an episode end only when every active agent is terminated or truncated.
+::testing::AssertionResult legal_values(const GuardedOutputs& out, bool stepped) {
+  const EnvSpec& spec = out.spec;
+  auto finite = [](const auto& b) { return std::all_of(b.v.begin(), b.v.begin() + b.size, [](auto x) { return std::isfinite(x); }); };
+  auto binary = [](const Guarded<uint8_t>& b) { return std::all_of(b.v.begin(), b.v.begin() + b.size, [](uint8_t x) { return x <= 1; }); };
+  if (!finite(out.state)) return ::testing::AssertionFailure() << "state not finite";
+  if (!finite(out.metrics)) return ::testing::AssertionFailure() << "metrics not finite";
+  if (!finite(out.positions)) return ::testing::AssertionFailure() << "positions not finite";
+  bool all_done = true, any_active = false;
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    const GuardedOutputs::Group& b = out.groups[g];
+    if (!finite(b.obs)) return ::testing::AssertionFailure() << group.name << ".obs not finite";
+    if (!binary(b.active)) return ::testing::AssertionFailure() << group.name << ".active not 0/1";
+    if (stepped && (!finite(b.reward) || !binary(b.terminated) || !binary(b.truncated))) {
+      return ::testing::AssertionFailure() << group.name << " rewards not finite or flags not 0/1";
+    }
+    const int64_t obs = group.obs_size();
+    for (int64_t i = 0; i < group.num_agents(); ++i) {
+      if (group.has_action_mask) {
+        const int64_t n = group.action_space.n();
+        const uint8_t* mask = b.action_mask.data() + i * n;
+        if (!std::all_of(mask, mask + n, [](uint8_t x) { return x <= 1; }) || std::count(mask, mask + n, 1) == 0) {
+          return ::testing::AssertionFailure() << group.agents[i] << " has no legal action, or a mask not 0/1";
+        }
+      }
+      if (b.active.v[i]) {
+        any_active = true;
+        if (stepped) all_done = all_done && (b.terminated.v[i] || b.truncated.v[i]);
+        continue;
+      }
+      const float* o = b.obs.data() + i * obs;
+      if (std::any_of(o, o + obs, [](float x) { return x != 0.0f; })) {
+        return ::testing::AssertionFailure() << "inactive " << group.agents[i] << " has a non-zero observation";
+      }
+      if (stepped && (b.reward.v[i] != 0.0 || b.terminated.v[i] || b.truncated.v[i])) {
+        return ::testing::AssertionFailure() << "inactive " << group.agents[i] << " has a reward or a flag";
+      }
+    }
+  }
+  if (stepped && out.episode_end.v[0] > 1) return ::testing::AssertionFailure() << "episode_end not 0/1";
+  if (stepped && out.ended() && any_active && !all_done) {
+    return ::testing::AssertionFailure() << "the episode ended while an active agent was neither terminated nor truncated";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Everything two outputs hold, bit for bit (only what reset writes, if asked); the failure names
+// the first buffer that differs.
+::testing::AssertionResult same(const EnvSpec& spec, const Buffers& a, const Buffers& b, bool reset_buffers_only = false) {
+  std::string differs;
+  each_buffer(spec, a, b, [&](const std::string& name, const auto& x, const auto& y, bool on_reset) {
+    if (differs.empty() && (on_reset || !reset_buffers_only) && !(x == y)) differs = name;
+  });
+  if (differs.empty()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << differs << " differs";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random legal actions.
+
+// One env's actions for `group`: a Discrete action uniform over the legal ones (the env's last
+// mask, [agents, n], or all n), a Box action uniform within its bounds.
+void draw_actions(const AgentGroup& group, const uint8_t* mask, FastRandom& random, int32_t* discrete, float* box) {
+  const int64_t agents = group.num_agents();
+  const Space& space = group.action_space;
+  if (space.is_discrete()) {
+    const int64_t n = space.n();
+    for (int64_t i = 0; i < agents; ++i) {
+      if (!mask) {
+        discrete[i] = static_cast<int32_t>(random.integer_below(n));
+        continue;
+      }
+      const uint8_t* legal = mask + i * n;
+      int64_t pick = random.integer_below(std::max<int64_t>(1, std::count(legal, legal + n, 1)));
+      discrete[i] = 0;
+      for (int64_t a = 0; a < n; ++a) {
+        if (legal[a] && pick-- == 0) discrete[i] = static_cast<int32_t>(a);
+      }
+    }
+    return;
+  }
+  const int64_t d = space.size();
+  for (int64_t i = 0; i < agents; ++i) {
+    for (int64_t j = 0; j < d; ++j) {
+      const double low = std::max(-1e3, static_cast<double>(space.low()[j]));
+      const double high = std::min(1e3, static_cast<double>(space.high()[j]));
+      box[i * d + j] = std::clamp(static_cast<float>(random.uniform(low, high)), space.low()[j], space.high()[j]);
+    }
+  }
+}
+
+// One env made by the factory, with guarded buffers, stepped with random legal actions.
+struct Runner {
+  Runner(const EnvFactory& factory, uint64_t action_seed)
+      : env(factory.make()), out(factory.spec()), actions(factory.spec()), random(action_seed) {}
+
+  void reset(uint64_t seed) {
+    out.poison();
+    env->reset(seed, out.slot);
+  }
+  void draw() {
+    const EnvSpec& spec = out.spec;
+    for (size_t g = 0; g < spec.groups.size(); ++g) {
+      draw_actions(spec.groups[g], out.slot.groups[g].action_mask, random, actions.discrete[g].data(),
+                   actions.box[g].data());
+    }
+  }
+  // Draws actions (checked as VectorEnv checks them) and steps.
+  void step() {
+    draw();
+    check_env_actions(out.spec, actions, out.slot, /*strict=*/true);
+    out.poison();
+    env->step(actions.slot, out.slot);
+  }
+  std::string state() const { return env->save_state().dump(); }
+
+  std::unique_ptr<Env> env;
+  GuardedOutputs out;
+  EnvActions actions;
+  FastRandom random;
+};
+
+class EnvContract : public ::testing::TestWithParam<ContractCase> {
+ protected:
+  void SetUp() override { factory_ = std::make_unique<EnvFactory>(GetParam().env, GetParam().params); }
+  const EnvSpec& spec() const { return factory_->spec(); }
+  // Steps that see the first episodes end: twice the limit, for envs whose limit is short enough
+  // to test (give an env with a longer one a parameter set with a shorter limit).
+  int64_t episode_steps() const { return std::min<int64_t>(2 * spec().episode_limit + 2, 5000); }
+
+  std::unique_ptr<EnvFactory> factory_;
+};
+
+TEST_P(EnvContract, SpecIsConsistent) {
+  const EnvSpec& s = spec();
+  EXPECT_EQ(s.name, GetParam().env);
+  ASSERT_FALSE(s.groups.empty());
+  std::set<std::string> agents, groups, metrics;
+  for (const AgentGroup& g : s.groups) {
+    EXPECT_TRUE(groups.insert(g.name).second) << "group " << g.name << " twice";
+    EXPECT_FALSE(g.agents.empty()) << g.name;
+    for (const auto& a : g.agents) EXPECT_TRUE(agents.insert(a).second) << "agent " << a << " twice";
+    EXPECT_FALSE(g.obs_shape.empty()) << g.name;
+    for (int64_t d : g.obs_shape) EXPECT_GT(d, 0) << g.name << " obs_shape";
+    if (g.action_space.is_discrete()) {
+      EXPECT_GE(g.action_space.n(), 1) << g.name;
+    } else {
+      EXPECT_FALSE(g.has_action_mask) << g.name << ": action masks are for Discrete spaces";
+      EXPECT_EQ(static_cast<int64_t>(g.action_space.low().size()), g.action_space.size()) << g.name;
+      EXPECT_EQ(static_cast<int64_t>(g.action_space.high().size()), g.action_space.size()) << g.name;
+    }
+  }
+  for (int64_t d : s.state_shape) EXPECT_GT(d, 0) << "state_shape";
+  EXPECT_GE(s.episode_limit, 1);
+  EXPECT_GE(s.position_dim, 0);
+  for (const MetricDef& m : s.metrics) {
+    EXPECT_FALSE(m.name.empty());
+    EXPECT_FALSE(m.doc.empty()) << m.name;
+    EXPECT_TRUE(metrics.insert(m.name).second) << "metric " << m.name << " twice";
+  }
+  for (const ParamDef& p : find_env(s.name).params) {
+    for (const ParamDef& f : framework_params()) EXPECT_NE(p.name, f.name) << "an env parameter hides a framework one";
+  }
+  // Every env the factory makes has the factory's spec.
+  const auto made = factory_->make();
+  EXPECT_EQ(made->spec().agent_names(), s.agent_names());
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    EXPECT_EQ(made->spec().groups[g].obs_shape, s.groups[g].obs_shape);
+    EXPECT_TRUE(made->spec().groups[g].action_space == s.groups[g].action_space);
+  }
+  EXPECT_EQ(made->spec().state_shape, s.state_shape);
+  EXPECT_EQ(made->spec().num_metrics(), s.num_metrics());
+}
+
+// Every call writes exactly the buffers the contract names, with legal values; observe() writes
+// what the last reset or step wrote; every episode ends by its limit.
+TEST_P(EnvContract, WritesEveryBufferItsSpecDescribesWithLegalValues) {
+  Runner env(*factory_, 1);
+  GuardedOutputs observed(spec());
+  uint64_t seed = 100;
+  env.reset(seed);
+  bool stepped = false;
+  int64_t t = 0, episodes = 0;
+  for (int64_t step = 0; step < episode_steps(); ++step) {
+    ASSERT_TRUE(wrote_as_the_contract_says(env.out, stepped)) << "step " << step;
+    ASSERT_TRUE(legal_values(env.out, stepped)) << "step " << step;
+    observed.poison();
+    env.env->observe(observed.slot);
+    ASSERT_TRUE(wrote_as_the_contract_says(observed, false)) << "observe() at step " << step;
+    ASSERT_TRUE(same(spec(), observed, env.out, /*reset_buffers_only=*/true)) << "observe() at step " << step;
+    if (stepped && env.out.ended()) {
+      ++episodes;
+      t = 0;
+      env.reset(++seed);
+      stepped = false;
+      continue;
+    }
+    ASSERT_LT(t, spec().episode_limit) << "the episode outlived its episode_limit";
+    env.step();
+    stepped = true;
+    ++t;
+  }
+  EXPECT_GE(episodes, 1);
+}
+
+TEST_P(EnvContract, TheSameSeedGivesTheSameEpisode) {
+  Runner a(*factory_, 2), b(*factory_, 2);
+  uint64_t seed = 7;
+  a.reset(seed);
+  b.reset(seed);
+  bool stepped = false;
+  for (int64_t step = 0; step < episode_steps(); ++step) {
+    ASSERT_TRUE(same(spec(), a.out, b.out)) << "step " << step;
+    if (!stepped || step % 16 == 0 || a.out.ended()) {
+      ASSERT_EQ(a.state(), b.state()) << "step " << step;
+    }
+    if (stepped && a.out.ended()) {
+      a.reset(++seed);
+      b.reset(seed);
+      stepped = false;
+    } else {
+      a.step();
+      b.step();
+      stepped = true;
+    }
+  }
+}
+
+// `steps` steps into an episode: the first one to last that long (random actions may end one
+// sooner). False if none did.
+bool step_into_an_episode(Runner& env, int64_t steps, uint64_t seed) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    env.reset(seed + attempt);
+    bool ended = false;
+    for (int64_t t = 0; t < steps && !ended; ++t) {
+      env.step();
+      ended = env.out.ended();
+    }
+    if (!ended) return true;
+  }
+  return false;
+}
+
+// Steps to the end of the episode (or `cap` steps), recording every step's outputs.
+std::vector<Buffers> continue_episode(Runner& env, uint64_t action_seed, int64_t cap) {
+  env.random = FastRandom(action_seed);
+  std::vector<Buffers> steps;
+  for (int64_t t = 0; t < cap; ++t) {
+    env.step();
+    steps.push_back(env.out);
+    if (env.out.ended()) break;
+  }
+  return steps;
+}
+
+TEST_P(EnvContract, AStateSavedMidEpisodeContinuesTheSameEpisode) {
+  Runner a(*factory_, 3);
+  const int64_t into = std::min<int64_t>(5, spec().episode_limit - 1);
+  ASSERT_TRUE(step_into_an_episode(a, into, 30));
+  // Through text, as a replay file carries it.
+  const nlohmann::json saved = nlohmann::json::parse(a.env->save_state().dump());
+  GuardedOutputs at_save(spec());
+  a.env->observe(at_save.slot);
+  const std::vector<Buffers> expected = continue_episode(a, 4, episode_steps());
+  ASSERT_FALSE(expected.empty());
+
+  // Into a fresh env, and into the one that saved it and has moved on: neither stale buffers nor
+  // the env's own past may matter.
+  Runner fresh(*factory_, 0);
+  for (Runner* env : {&fresh, &a}) {
+    SCOPED_TRACE(env == &a ? "loaded into the env that saved it" : "loaded into a fresh env");
+    env->env->load_state(saved);
+    EXPECT_EQ(nlohmann::json::parse(env->state()), saved);
+    env->out.poison();
+    env->env->observe(env->out.slot);
+    EXPECT_TRUE(same(spec(), env->out, at_save, /*reset_buffers_only=*/true)) << "observe() after load_state";
+    const std::vector<Buffers> got = continue_episode(*env, 4, episode_steps());
+    ASSERT_EQ(got.size(), expected.size());
+    for (size_t t = 0; t < got.size(); ++t) ASSERT_TRUE(same(spec(), got[t], expected[t])) << "step " << t << " after load";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad states: every field of a saved state replaced by a value of the wrong type, every number
+// by NaN, every array one element longer and one shorter (recursing into each array's first and
+// last elements), and states that are not objects.
+
+struct Corruption {
+  std::string what;    // for messages: "NaN at entities[0].p_pos[1]"
+  std::string field;   // the innermost key on the path, which the error must name ("" for none)
+  nlohmann::json state;
+};
+
+void corrupt(const nlohmann::json& whole, const nlohmann::json::json_pointer& at, const std::string& path,
+             const std::string& field, std::vector<Corruption>& out) {
+  const nlohmann::json& v = whole.at(at);
+  auto with = [&](const std::string& what, nlohmann::json value) {
+    nlohmann::json s = whole;
+    s.at(at) = std::move(value);
+    out.push_back({what + " at " + path, field, std::move(s)});
+  };
+  if (v.is_number()) {
+    with("NaN", std::numeric_limits<double>::quiet_NaN());
+    with("a string", "x");
+  } else if (v.is_string()) {
+    with("a number", 7);
+  } else if (v.is_boolean()) {
+    with("a string", "x");
+  } else if (v.is_array()) {
+    with("a string", "x");
+    nlohmann::json longer = v;
+    longer.push_back(v.empty() ? nlohmann::json(0) : v.back());
+    with("one element more", longer);
+    if (!v.empty()) {
+      nlohmann::json shorter = v;
+      shorter.erase(shorter.size() - 1);
+      with("one element less", shorter);
+      std::set<size_t> ends = {0, v.size() - 1};
+      for (size_t k : ends) corrupt(whole, at / k, path + "[" + std::to_string(k) + "]", field, out);
+    }
+  } else if (v.is_object()) {
+    if (!path.empty()) with("a string", "x");
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      corrupt(whole, at / it.key(), path.empty() ? it.key() : path + "." + it.key(), it.key(), out);
+    }
+  }
+}
+
+std::vector<Corruption> corruptions(const nlohmann::json& good) {
+  std::vector<Corruption> out = {{"a string for the state", "", "x"},
+                                 {"a number for the state", "", 3},
+                                 {"an array for the state", "", nlohmann::json::array({good})}};
+  corrupt(good, nlohmann::json::json_pointer(), "", "", out);
+  return out;
+}
+
+// Each top-level field removed: an optional one may be, so a removal is either rejected, changing
+// nothing, or accepted. (The message need not name the field: a wrapper's state without its own
+// part reads as the wrapped env's.)
+std::vector<Corruption> removals(const nlohmann::json& good) {
+  std::vector<Corruption> out;
+  if (!good.is_object()) return out;
+  for (auto it = good.begin(); it != good.end(); ++it) {
+    nlohmann::json s = good;
+    s.erase(it.key());
+    out.push_back({"without " + it.key(), "", std::move(s)});
+  }
+  return out;
+}
+
+TEST_P(EnvContract, ABadStateIsRejectedAndLeavesTheEnvUnchanged) {
+  Runner env(*factory_, 5), untouched(*factory_, 5), elsewhere(*factory_, 6);
+  const int64_t into = std::min<int64_t>(4, spec().episode_limit - 1);
+  ASSERT_TRUE(step_into_an_episode(env, into, 50));
+  ASSERT_TRUE(step_into_an_episode(untouched, into, 50));
+  // The bad states are corruptions of another episode's state, so that a load that commits its
+  // valid part before it finds the bad one shows.
+  ASSERT_TRUE(step_into_an_episode(elsewhere, into, 70));
+  const nlohmann::json good = nlohmann::json::parse(elsewhere.state());
+  const std::string before = env.state();
+  int rejected = 0;
+  auto attempt = [&](const Corruption& c, bool must_reject) {
+    try {
+      env.env->load_state(c.state);
+    } catch (const InputError& e) {
+      ++rejected;
+      const std::string message = e.what();
+      EXPECT_NE(message.find(c.field), std::string::npos) << c.what << ": the error does not name " << c.field << ": " << message;
+      EXPECT_EQ(env.state(), before) << c.what << ": a rejected load changed the env";
+      return;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << c.what << ": threw " << e.what() << ", not an InputError";
+      return;
+    }
+    if (must_reject) ADD_FAILURE() << c.what << ": accepted";
+    env.env->load_state(nlohmann::json::parse(before));  // an optional field's removal was accepted
+  };
+  for (const Corruption& c : corruptions(good)) attempt(c, true);
+  for (const Corruption& c : removals(good)) attempt(c, false);
+  EXPECT_GT(rejected, 3);
+  // Unchanged means the next steps equal those of an env that never saw a bad state.
+  env.random = FastRandom(6);
+  untouched.random = FastRandom(6);
+  for (int t = 0; t < 3 && !(t > 0 && env.out.ended()); ++t) {
+    env.step();
+    untouched.step();
+    ASSERT_TRUE(same(spec(), env.out, untouched.out)) << "step " << t << " after the rejected loads";
+  }
+  env.env->load_state(good);
+  EXPECT_EQ(env.state(), elsewhere.state()) << "the state the corruptions came from loads";
+}
+
+// ---------------------------------------------------------------------------------------------
+// VectorEnv.
+
+// Random legal actions for every env of a batch, each from its own env's current masks.
+void draw_batch_actions(VectorEnv& venv, FastRandom& random) {
+  const EnvSpec& spec = venv.spec();
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    const AgentGroup& group = spec.groups[g];
+    const int64_t agents = group.num_agents();
+    const auto& b = venv.group(static_cast<int>(g));
+    for (int64_t k = 0; k < venv.num_envs(); ++k) {
+      const uint8_t* mask = group.has_action_mask ? b.action_mask.data() + k * agents * group.action_space.n() : nullptr;
+      int32_t* discrete = group.action_space.is_discrete() ? venv.discrete_actions(static_cast<int>(g)) + k * agents : nullptr;
+      float* box = group.action_space.is_box() ? venv.box_actions(static_cast<int>(g)) + k * agents * group.action_size() : nullptr;
+      draw_actions(group, mask, random, discrete, box);
+    }
+  }
+}
+
+// Env k of a batch against one env stepped alongside it with the same actions: at every step the
+// batch holds the finished step's rewards and flags; where the episode ended, the final_* rows
+// hold its last observations, state, active mask and metrics, episode_ended is set, and obs,
+// state, ... already hold the next episode's start from derive_seed(seed, k, episode).
+TEST_P(EnvContract, VectorEnvAutoResetKeepsTheFinalStepAndStartsTheNextEpisode) {
+  const int64_t num_envs = 3;
+  const uint64_t seed = 17;
+  VectorEnv venv(*factory_, num_envs, seed, 2);
+  std::vector<std::unique_ptr<Runner>> shadows;
+  for (int64_t k = 0; k < num_envs; ++k) {
+    shadows.push_back(std::make_unique<Runner>(*factory_, 0));
+    shadows[k]->reset(derive_seed(seed, k, 0));
+  }
+  const EnvSpec& s = spec();
+  FastRandom random(8);
+  std::vector<int64_t> ended(num_envs, 0);
+  for (int64_t step = 1; step <= episode_steps(); ++step) {
+    draw_batch_actions(venv, random);
+    venv.step();
+    for (int64_t k = 0; k < num_envs; ++k) {
+      SCOPED_TRACE("env " + std::to_string(k) + " step " + std::to_string(step));
+      Runner& shadow = *shadows[k];
+      for (size_t g = 0; g < s.groups.size(); ++g) {
+        const auto& b = venv.group(static_cast<int>(g));
+        const int64_t agents = s.groups[g].num_agents();
+        if (s.groups[g].action_space.is_discrete()) {
+          std::copy_n(b.discrete_actions.data() + k * agents, agents, shadow.actions.discrete[g].data());
+        } else {
+          const int64_t n = agents * s.groups[g].action_size();
+          std::copy_n(b.box_actions.data() + k * n, n, shadow.actions.box[g].data());
+        }
+      }
+      shadow.out.poison();
+      shadow.env->step(shadow.actions.slot, shadow.out.slot);
+      const bool end = shadow.out.ended();
+      ASSERT_EQ(venv.episode_ended()[k], end);
+      for (size_t g = 0; g < s.groups.size(); ++g) {
+        const auto& b = venv.group(static_cast<int>(g));
+        const auto& o = shadow.out.groups[g];
+        ASSERT_TRUE(o.reward.same_as_row(b.reward, k)) << "reward";
+        ASSERT_TRUE(o.terminated.same_as_row(b.terminated, k)) << "terminated";
+        ASSERT_TRUE(o.truncated.same_as_row(b.truncated, k)) << "truncated";
+        ASSERT_TRUE(o.obs.same_as_row(end ? b.final_obs : b.obs, k)) << (end ? "final_obs" : "obs");
+        if (end) {
+          ASSERT_TRUE(o.active.same_as_row(b.final_active, k)) << "final_active";
+        }
+      }
+      if (end) {
+        ASSERT_TRUE(shadow.out.state.same_as_row(venv.final_state(), k)) << "final_state";
+        ASSERT_TRUE(shadow.out.metrics.same_as_row(venv.final_metrics(), k)) << "final_metrics";
+        ++ended[k];
+        ASSERT_EQ(venv.episodes_started(k), ended[k] + 1);
+        shadow.reset(derive_seed(seed, k, ended[k]));
+      }
+      for (size_t g = 0; g < s.groups.size(); ++g) {
+        const auto& b = venv.group(static_cast<int>(g));
+        const auto& o = shadow.out.groups[g];
+        ASSERT_TRUE(o.obs.same_as_row(b.obs, k)) << "obs";
+        ASSERT_TRUE(o.active.same_as_row(b.active, k)) << "active";
+        ASSERT_TRUE(o.action_mask.same_as_row(b.action_mask, k)) << "action_mask";
+      }
+      ASSERT_TRUE(shadow.out.state.same_as_row(venv.state(), k)) << "state";
+      ASSERT_TRUE(shadow.out.metrics.same_as_row(venv.metrics(), k)) << "metrics";
+      ASSERT_TRUE(shadow.out.positions.same_as_row(venv.positions(), k)) << "positions";
+    }
+  }
+  for (int64_t k = 0; k < num_envs; ++k) EXPECT_GE(ended[k], 1) << "env " << k << ": no episode ended";
+}
+
+// The batch buffers a learner reads: inactive slots zero, in the final rows too.
+TEST_P(EnvContract, InactiveSlotsAreZeroInTheBatch) {
+  const int64_t num_envs = 4;
+  VectorEnv venv(*factory_, num_envs, 23, 1);
+  FastRandom random(9);
+  const EnvSpec& s = spec();
+  for (int64_t step = 0; step < episode_steps(); ++step) {
+    draw_batch_actions(venv, random);
+    venv.step();
+    for (size_t g = 0; g < s.groups.size(); ++g) {
+      const auto& b = venv.group(static_cast<int>(g));
+      const int64_t obs = s.groups[g].obs_size();
+      for (size_t i = 0; i < b.active.size(); ++i) {
+        const bool ended = venv.episode_ended()[i / s.groups[g].num_agents()] != 0;
+        if (!b.active[i]) {
+          ASSERT_EQ(b.reward[i], 0.0) << s.groups[g].agents[i % s.groups[g].num_agents()];
+          ASSERT_TRUE(std::all_of(b.obs.begin() + i * obs, b.obs.begin() + (i + 1) * obs, [](float x) { return x == 0; }));
+        }
+        if (ended && !b.final_active[i]) {
+          ASSERT_TRUE(std::all_of(b.final_obs.begin() + i * obs, b.final_obs.begin() + (i + 1) * obs,
+                                  [](float x) { return x == 0; }));
+        }
+      }
+    }
+  }
+}
+
+TEST_P(EnvContract, NoBufferDependsOnTheThreadCount) {
+  const int64_t num_envs = 5;
+  VectorEnv one(*factory_, num_envs, 31, 1), two(*factory_, num_envs, 31, 2), three(*factory_, num_envs, 31, 3);
+  ASSERT_TRUE(testing::same_outputs(one, two));
+  ASSERT_TRUE(testing::same_outputs(one, three));
+  FastRandom random(10);
+  int64_t ended = 0;
+  for (int64_t step = 0; step < episode_steps(); ++step) {
+    draw_batch_actions(one, random);
+    testing::copy_actions(one, two);
+    testing::copy_actions(one, three);
+    one.step();
+    two.step();
+    three.step();
+    ASSERT_TRUE(testing::same_outputs(one, two)) << "2 threads, step " << step;
+    ASSERT_TRUE(testing::same_outputs(one, three)) << "3 threads, step " << step;
+    for (uint8_t e : one.episode_ended()) ended += e;
+  }
+  EXPECT_GE(ended, num_envs) << "auto-reset must be exercised";
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredEnv, EnvContract, ::testing::ValuesIn(contract_cases()), case_name);
 
 }  // namespace
 }  // namespace covey

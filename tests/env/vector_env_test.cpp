@@ -11,9 +11,14 @@
 
 #include "covey/core/error.h"
 #include "covey/core/random.h"
+#include "tests/env/vector_env_support.h"
 
 namespace covey {
 namespace {
+
+using testing::copy_actions;
+using testing::same_bytes;
+using testing::same_outputs;
 
 // Random actions for every env: Discrete uniform, Box in [-0.5, 1.5] so that clipping happens.
 void random_actions(VectorEnv& venv, FastRandom& random) {
@@ -26,150 +31,6 @@ void random_actions(VectorEnv& venv, FastRandom& random) {
     } else {
       float* a = venv.box_actions(static_cast<int>(g));
       for (int64_t i = 0; i < count; ++i) a[i] = static_cast<float>(random.uniform(-0.5, 1.5));
-    }
-  }
-}
-
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-// Every output buffer of a VectorEnv, bit for bit (the action buffers are inputs, left out).
-::testing::AssertionResult same_outputs(const VectorEnv& x, const VectorEnv& y) {
-  for (size_t g = 0; g < x.spec().groups.size(); ++g) {
-    const auto& a = x.group(static_cast<int>(g));
-    const auto& b = y.group(static_cast<int>(g));
-    if (!same_bytes(a.obs, b.obs)) return ::testing::AssertionFailure() << "group " << g << " obs";
-    if (!same_bytes(a.final_obs, b.final_obs)) return ::testing::AssertionFailure() << "group " << g << " final_obs";
-    if (!same_bytes(a.reward, b.reward)) return ::testing::AssertionFailure() << "group " << g << " reward";
-    if (!same_bytes(a.terminated, b.terminated)) return ::testing::AssertionFailure() << "group " << g << " terminated";
-    if (!same_bytes(a.truncated, b.truncated)) return ::testing::AssertionFailure() << "group " << g << " truncated";
-    if (!same_bytes(a.active, b.active)) return ::testing::AssertionFailure() << "group " << g << " active";
-    if (!same_bytes(a.final_active, b.final_active)) return ::testing::AssertionFailure() << "group " << g << " final_active";
-    if (!same_bytes(a.action_mask, b.action_mask)) return ::testing::AssertionFailure() << "group " << g << " action_mask";
-  }
-  if (!same_bytes(x.state(), y.state())) return ::testing::AssertionFailure() << "state";
-  if (!same_bytes(x.final_state(), y.final_state())) return ::testing::AssertionFailure() << "final_state";
-  if (!same_bytes(x.metrics(), y.metrics())) return ::testing::AssertionFailure() << "metrics";
-  if (!same_bytes(x.final_metrics(), y.final_metrics())) return ::testing::AssertionFailure() << "final_metrics";
-  if (!same_bytes(x.positions(), y.positions())) return ::testing::AssertionFailure() << "positions";
-  if (!same_bytes(x.episode_ended(), y.episode_ended())) return ::testing::AssertionFailure() << "episode_ended";
-  return ::testing::AssertionSuccess();
-}
-
-// Copies one VectorEnv's action buffers into another of the same spec and size.
-void copy_actions(VectorEnv& from, VectorEnv& to) {
-  for (size_t g = 0; g < from.spec().groups.size(); ++g) {
-    const auto& group = from.group(static_cast<int>(g));
-    if (!group.discrete_actions.empty()) {
-      std::memcpy(to.discrete_actions(static_cast<int>(g)), group.discrete_actions.data(),
-                  group.discrete_actions.size() * sizeof(int32_t));
-    } else {
-      std::memcpy(to.box_actions(static_cast<int>(g)), group.box_actions.data(), group.box_actions.size() * sizeof(float));
-    }
-  }
-}
-
-struct Case {
-  const char* env;
-  std::map<std::string, std::string> params;
-  int steps = 120;
-  int64_t episodes_per_env = 4;  // at least this many end in every env, on average
-};
-
-TEST(VectorEnv, BuffersAreBitIdenticalForOneTwoAndThreeThreads) {
-  const Case cases[] = {{"mpe/simple_spread", {}},
-                        {"mpe/simple_tag", {}},
-                        {"mpe/simple_spread", {{"continuous_actions", "true"}, {"max_cycles", "13"}}},
-                        {"cacc/catchup", {{"n_vehicle", "4"}}, 700, 1}};
-  for (const auto& c : cases) {
-    const EnvFactory factory(c.env, c.params);
-    for (int64_t num_envs : {7, 64}) {
-      VectorEnv one(factory, num_envs, 42, 1), two(factory, num_envs, 42, 2), three(factory, num_envs, 42, 3);
-      ASSERT_TRUE(same_outputs(one, two));
-      ASSERT_TRUE(same_outputs(one, three));
-      FastRandom random(7);
-      int64_t ended = 0;
-      for (int step = 0; step < c.steps; ++step) {
-        random_actions(one, random);
-        copy_actions(one, two);
-        copy_actions(one, three);
-        one.step();
-        two.step();
-        three.step();
-        ASSERT_TRUE(same_outputs(one, two)) << c.env << " B=" << num_envs << " step " << step;
-        ASSERT_TRUE(same_outputs(one, three)) << c.env << " B=" << num_envs << " step " << step;
-        for (uint8_t e : one.episode_ended()) ended += e;
-      }
-      EXPECT_GE(ended, c.episodes_per_env * num_envs) << c.env << ": auto-reset must be exercised";
-    }
-  }
-}
-
-// One env stepped by hand alongside env k of a batch.
-struct Shadow {
-  Shadow(const EnvFactory& factory, uint64_t seed) : env(factory.make()), out(env->spec()) { env->reset(seed, out.slot); }
-  std::unique_ptr<Env> env;
-  EnvOutputs out;
-};
-
-TEST(VectorEnv, AutoResetKeepsTheFinalStepAndStartsTheNextEpisodeFromItsDerivedSeed) {
-  const EnvFactory factory("mpe/simple_tag", {{"max_cycles", "5"}});
-  const EnvSpec& spec = factory.spec();
-  const int64_t num_envs = 4;
-  const uint64_t seed = 11;
-  VectorEnv venv(factory, num_envs, seed, 2);
-  std::vector<std::unique_ptr<Shadow>> shadows;
-  for (int64_t k = 0; k < num_envs; ++k) shadows.push_back(std::make_unique<Shadow>(factory, derive_seed(seed, k, 0)));
-  FastRandom random(3);
-  for (int step = 1; step <= 12; ++step) {
-    random_actions(venv, random);
-    venv.step();
-    const bool end = step % 5 == 0;
-    for (int64_t k = 0; k < num_envs; ++k) {
-      Shadow& s = *shadows[k];
-      ActionSlot actions(spec.groups.size());
-      for (size_t g = 0; g < spec.groups.size(); ++g) {
-        actions[g].discrete = venv.group(static_cast<int>(g)).discrete_actions.data() + k * spec.groups[g].num_agents();
-      }
-      s.env->step(actions, s.out.slot);
-      ASSERT_EQ(venv.episode_ended()[k], end) << "step " << step << " env " << k;
-      ASSERT_EQ(s.out.episode_end, end);
-      for (size_t g = 0; g < spec.groups.size(); ++g) {
-        const auto& b = venv.group(static_cast<int>(g));
-        const int64_t agents = spec.groups[g].num_agents();
-        const int64_t obs = agents * spec.groups[g].obs_size();
-        // Rewards and flags are the finished step's, whether or not the env was reset.
-        EXPECT_EQ(std::memcmp(b.reward.data() + k * agents, s.out.groups[g].reward.data(), agents * sizeof(double)), 0);
-        EXPECT_EQ(std::memcmp(b.truncated.data() + k * agents, s.out.groups[g].truncated.data(), agents), 0);
-        EXPECT_EQ(std::memcmp(b.terminated.data() + k * agents, s.out.groups[g].terminated.data(), agents), 0);
-        const float* seen = (end ? b.final_obs.data() : b.obs.data()) + k * obs;
-        EXPECT_EQ(std::memcmp(seen, s.out.groups[g].obs.data(), obs * sizeof(float)), 0) << "step " << step;
-        if (end) {
-          EXPECT_EQ(std::memcmp(b.final_active.data() + k * agents, s.out.groups[g].active.data(), agents), 0);
-        }
-      }
-      const int64_t state = spec.state_size(), metrics = spec.num_metrics();
-      if (end) {
-        EXPECT_EQ(std::memcmp(venv.final_state().data() + k * state, s.out.state.data(), state * sizeof(float)), 0);
-        EXPECT_EQ(std::memcmp(venv.final_metrics().data() + k * metrics, s.out.metrics.data(), metrics * sizeof(double)),
-                  0);
-        // The next episode: a fresh env reset with derive_seed(seed, k, e) shows the same start.
-        const uint64_t next = derive_seed(seed, k, step / 5);
-        shadows[k] = std::make_unique<Shadow>(factory, next);
-        EXPECT_EQ(venv.episodes_started(k), step / 5 + 1);
-      }
-      Shadow& now = *shadows[k];
-      for (size_t g = 0; g < spec.groups.size(); ++g) {
-        const int64_t obs = spec.groups[g].num_agents() * spec.groups[g].obs_size();
-        EXPECT_EQ(std::memcmp(venv.group(static_cast<int>(g)).obs.data() + k * obs, now.out.groups[g].obs.data(),
-                              obs * sizeof(float)),
-                  0)
-            << "step " << step << " env " << k;
-      }
-      EXPECT_EQ(std::memcmp(venv.state().data() + k * state, now.out.state.data(), state * sizeof(float)), 0);
-      EXPECT_EQ(std::memcmp(venv.metrics().data() + k * metrics, now.out.metrics.data(), metrics * sizeof(double)), 0);
     }
   }
 }

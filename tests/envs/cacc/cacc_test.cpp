@@ -1,5 +1,6 @@
 // CACC on hand-built states: the OVM, the headway update, the reward variants, the collision
-// freeze and the done rule, episode metrics, save/load, and bad input.
+// freeze and the done rule, episode metrics, and the bad states only CACC can tell (what every env
+// must do is tests/env/contract_test.cpp's).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -168,8 +169,6 @@ TEST(CaccEnv, ResetsAreSeededAndTheStartsFollowTheScenarios) {
   EnvOutputs out(catchup.spec());
   const auto a = catchup.make(), b = catchup.make(), s = slowdown.make();
   a->reset(11, out.slot);
-  b->reset(11, out.slot);
-  EXPECT_EQ(a->save_state(), b->save_state());
   b->reset(12, out.slot);
   EXPECT_NE(a->save_state()["headway_m"], b->save_state()["headway_m"]);
   const nlohmann::json c = a->save_state();
@@ -184,25 +183,6 @@ TEST(CaccEnv, ResetsAreSeededAndTheStartsFollowTheScenarios) {
   EXPECT_EQ(d["leader_velocity_mps"][0].get<double>(), v);
   EXPECT_EQ(d["leader_velocity_mps"][299].get<double>(), 15.0);
   EXPECT_EQ(d["leader_velocity_mps"][600].get<double>(), 15.0);
-}
-
-TEST(CaccEnv, SaveAndLoadContinueTheSameEpisode) {
-  const EnvFactory factory("cacc/slowdown", {{"n_vehicle", "4"}, {"train_reward", "true"}});
-  const auto a = factory.make(), b = factory.make();
-  EnvOutputs out_a(factory.spec()), out_b(factory.spec());
-  EnvActions actions(factory.spec());
-  a->reset(5, out_a.slot);
-  actions.discrete[0] = {3, 2, 1, 3};
-  for (int t = 0; t < 37; ++t) a->step(actions.slot, out_a.slot);
-  b->load_state(a->save_state());
-  for (int t = 0; t < 100; ++t) {
-    actions.discrete[0] = {t % 4, (t / 2) % 4, 3, (t / 3) % 4};
-    a->step(actions.slot, out_a.slot);
-    b->step(actions.slot, out_b.slot);
-    ASSERT_EQ(out_a.groups[0].reward, out_b.groups[0].reward) << t;
-    ASSERT_EQ(out_a.groups[0].obs, out_b.groups[0].obs) << t;
-    ASSERT_EQ(out_a.metrics, out_b.metrics) << t;
-  }
 }
 
 TEST(CaccEnv, BadStatesAreRejectedNamingTheFieldAndLeaveTheEnvUnchanged) {
@@ -221,27 +201,19 @@ TEST(CaccEnv, BadStatesAreRejectedNamingTheFieldAndLeaveTheEnvUnchanged) {
     }
     EXPECT_EQ(env->save_state(), before) << text;
   };
+  // Wrong types, sizes and NaN are the env contract test's; these are CACC's own.
   nlohmann::json s = good;
   s.erase("headway_m");
   expect_error(s, "headway_m");
   s = good;
-  s["velocity_mps"] = {15.0};
-  expect_error(s, "velocity_mps");
-  s = good;
   s["velocity_mps"] = {15.0, -1.0};
   expect_error(s, "velocity_mps[1]");
   s = good;
-  s["leader_velocity_mps"] = {15.0, 15.0};
-  expect_error(s, "leader_velocity_mps");
+  s["leader_velocity_mps"][7] = -0.5;
+  expect_error(s, "leader_velocity_mps[7]");
   s = good;
   s["t"] = 600;
   expect_error(s, "t must be an integer in [0, 600)");
-  s = good;
-  s["collision"] = "yes";
-  expect_error(s, "collision");
-  s = good;
-  s["accel_mps2"] = {0.0, "x"};
-  expect_error(s, "accel_mps2");
 }
 
 TEST(CaccEnv, NumpySumMatchesNumpysPairwiseOrder) {

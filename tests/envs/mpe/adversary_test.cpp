@@ -87,8 +87,6 @@ TEST(SimpleAdversary, GoalSavedByName) {
   EXPECT_EQ(goals, (std::set<std::string>{"landmark_0", "landmark_1"}));
 }
 
-TEST(SimpleAdversary, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleAdversary, SaveLoadRoundTrip) { expect_round_trip(kEnv, {{"N", "3"}}); }
 TEST(SimpleAdversary, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
 
 }  // namespace

@@ -114,8 +114,6 @@ TEST(SimpleCrypto, ResetDrawsGoalThenKeyThenPositions) {
   EXPECT_EQ(world.py[4], ScriptedRandom::uniform_of(9, -1, 1));
 }
 
-TEST(SimpleCrypto, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleCrypto, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleCrypto, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
 
 TEST(SimpleCrypto, BadKeyRejected) {

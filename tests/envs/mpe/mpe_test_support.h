@@ -1,6 +1,6 @@
-// Helpers for the per-scenario MPE tests: hand-built states, random episodes, and the checks
-// every scenario must pass (determinism, an exact save/load round trip, bad state JSON rejected
-// with an error naming the field and the env left unchanged).
+// Helpers for the per-scenario MPE tests: hand-built states, and the checks of what is MPE's own
+// in a saved state (entity names, goal landmarks). What every env must do (determinism, an exact
+// save/load round trip, wrong types, sizes and NaN rejected) is tests/env/contract_test.cpp's.
 #pragma once
 
 #include <map>
@@ -9,7 +9,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "covey/core/random.h"
 #include "tests/test_support.h"
 
 namespace covey::testing::mpe {
@@ -29,24 +28,9 @@ void step_all(SingleEnv& env, int action = 0);
 // Observations equal, element by element, to the doubles cast to float32 (as numpy's astype).
 void expect_obs(const std::vector<float>& got, const std::vector<double>& expected, const std::string& what);
 
-// Random valid actions for every agent ({"agent_0": 3} or {"agent_0": [floats]}).
-nlohmann::json random_actions(const EnvSpec& spec, FastRandom& random);
-
-// What one step produced, for exact comparison.
-struct StepRecord {
-  std::map<std::string, std::vector<float>> obs;
-  std::map<std::string, double> rewards;
-  std::vector<double> metrics;
-  bool operator==(const StepRecord&) const = default;
-};
-std::vector<StepRecord> run(SingleEnv& env, const std::vector<nlohmann::json>& actions);
-
-// The shared checks, run for discrete and continuous actions.
-void expect_deterministic(const std::string& env_name, const Params& params = {});
-void expect_round_trip(const std::string& env_name, const Params& params = {});
-// Every corruption of a saved state (missing field, wrong entity name, wrong array length, NaN,
-// wrong entity count and, when has_goal, a missing or unknown goal) is an InputError naming the
-// field, and the env keeps its state.
+// A state without its entities, with an entity under a wrong name and, when has_goal, with a
+// missing or unknown goal (or one that is no landmark) is an InputError naming the field (and,
+// for a goal, the valid landmarks), and the env keeps its state.
 void expect_bad_states_rejected(const std::string& env_name, bool has_goal, const Params& params = {});
 
 }  // namespace covey::testing::mpe

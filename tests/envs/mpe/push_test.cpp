@@ -87,8 +87,6 @@ TEST(SimplePush, ContactForceIsEqualAndOpposite) {
   EXPECT_EQ(env.outputs.metrics[2], 1.0) << "one contact step";
 }
 
-TEST(SimplePush, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimplePush, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimplePush, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
 
 }  // namespace

@@ -91,5 +91,18 @@ TEST(MpeReferenceSeeding, IsOffByDefaultAndChangesTheStart) {
   EXPECT_NE(fast.env->save_state()["entities"], reference.env->save_state()["entities"]);
 }
 
+TEST(MpeReferenceSeeding, EveryScenarioStartsElsewhereForAnotherSeedUnderEitherGenerator) {
+  for (const EnvEntry& entry : env_registry()) {
+    if (entry.name.rfind("mpe/", 0) != 0) continue;
+    for (const char* reference : {"false", "true"}) {
+      SingleEnv a(entry.name, {{"reference_seeding", reference}}), b(entry.name, {{"reference_seeding", reference}});
+      a.reset(7);
+      b.reset(8);
+      EXPECT_NE(a.env->save_state()["entities"], b.env->save_state()["entities"])
+          << entry.name << " reference_seeding=" << reference;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace covey::testing

@@ -148,8 +148,6 @@ TEST(SimpleReference, ResetDrawsGoalsThenPositions) {
   EXPECT_EQ(seen, (std::set<std::string>{"landmark_0", "landmark_1", "landmark_2"}));
 }
 
-TEST(SimpleReference, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleReference, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleReference, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
 
 TEST(SimpleReference, BadGoalsRejected) {

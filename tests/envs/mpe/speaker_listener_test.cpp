@@ -88,8 +88,6 @@ TEST(SimpleSpeakerListener, ContinuousWordIsTakenRaw) {
   expect_obs(env.obs("speaker_0"), {0.65, 0.15, 0.15}, "speaker_0");
 }
 
-TEST(SimpleSpeakerListener, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleSpeakerListener, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleSpeakerListener, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
 
 }  // namespace

@@ -88,8 +88,6 @@ TEST(SimpleSpread, ContactForceIsEqualAndOpposite) {
   EXPECT_EQ(s[0]["p_pos"], nlohmann::json({0.0, 0.0}));
 }
 
-TEST(SimpleSpread, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleSpread, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleSpread, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
 
 }  // namespace

@@ -76,8 +76,6 @@ TEST(SimpleTag, BoundaryPenalty) {
   EXPECT_EQ(covey::mpe::boundary_penalty(3.0), 10.0);
 }
 
-TEST(SimpleTag, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleTag, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleTag, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
 
 }  // namespace

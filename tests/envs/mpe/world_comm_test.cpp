@@ -171,8 +171,6 @@ TEST(SimpleWorldComm, ResetDrawsLandmarksThenFoodAndForestsAgain) {
   EXPECT_EQ(world.py[10], ScriptedRandom::uniform_of(29, -0.9, 0.9)) << "forest_1";
 }
 
-TEST(SimpleWorldComm, Deterministic) { expect_deterministic(kEnv); }
-TEST(SimpleWorldComm, SaveLoadRoundTrip) { expect_round_trip(kEnv); }
 TEST(SimpleWorldComm, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
 
 }  // namespace
