@@ -12,7 +12,10 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "covey/core/spaces.h"
@@ -37,6 +40,26 @@ struct MetricDef {
   std::string name;
   std::string doc;
 };
+
+// The metric list of an env that writes its metrics through a named enum (metrics[kCollisions]):
+// each definition is given with its enumerator and lands at that index, so a name cannot drift
+// from the slot its value is written in. `count` is the enum's last, counting enumerator;
+// std::logic_error unless every index below it is given exactly once.
+template <class Enum>
+std::vector<MetricDef> metrics_by_enum(Enum count, std::initializer_list<std::pair<Enum, MetricDef>> defs) {
+  std::vector<MetricDef> metrics(static_cast<size_t>(count));
+  std::vector<bool> given(metrics.size(), false);
+  for (const auto& [index, def] : defs) {
+    const auto i = static_cast<size_t>(index);
+    if (i >= metrics.size() || given[i]) throw std::logic_error("metric " + def.name + ": enumerator out of range or repeated");
+    metrics[i] = def;
+    given[i] = true;
+  }
+  for (size_t i = 0; i < given.size(); ++i) {
+    if (!given[i]) throw std::logic_error("metric enumerator " + std::to_string(i) + " has no definition");
+  }
+  return metrics;
+}
 
 struct EnvSpec {
   std::string name;  // registry name, "mpe/simple_spread"

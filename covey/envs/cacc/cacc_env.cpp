@@ -94,13 +94,13 @@ class CaccEnv final : public Env {
     spec_.groups.push_back(std::move(g));
     spec_.state_shape = {static_cast<int64_t>(n_) * kObsSize};
     spec_.episode_limit = kEpisodeSteps;
-    spec_.metrics = {
-        {"collision", "1 if the episode ended in a collision"},
-        {"r_bar", "mean per-step global reward, evaluation variant (the reference's R_bar of one episode)"},
-        {"mean_headway_m", "mean headway of vehicles 1..n-1 over the episode's time points"},
-        {"mean_speed_mps", "mean speed of all vehicles over the episode's time points"},
-        {"mean_abs_accel_mps2", "mean |acceleration| of all vehicles over the episode's time points"},
-    };
+    spec_.metrics = metrics_by_enum(kNumMetrics, {
+        {kCollision, {"collision", "1 if the episode ended in a collision"}},
+        {kRBar, {"r_bar", "mean per-step global reward, evaluation variant (the reference's R_bar of one episode)"}},
+        {kMeanHeadway, {"mean_headway_m", "mean headway of vehicles 1..n-1 over the episode's time points"}},
+        {kMeanSpeed, {"mean_speed_mps", "mean speed of all vehicles over the episode's time points"}},
+        {kMeanAbsAccel, {"mean_abs_accel_mps2", "mean |acceleration| of all vehicles over the episode's time points"}},
+    });
     platoon_ = initial_platoon(scenario_, n_, 0.0);
     eval_reward_.assign(n_, 0.0);
     train_reward_values_.assign(n_, 0.0);

@@ -65,20 +65,22 @@ double SimpleAdversary::reward(const World& world, int agent) const {
 }
 
 std::vector<MetricDef> SimpleAdversary::metrics() const {
-  return {
-      {"good_goal_dist", "the nearest good agent's distance to the goal at the episode's last step"},
-      {"adversary_goal_dist", "the adversary's distance to the goal at the episode's last step"},
-      {"good_success", "1 if the nearest good agent ends within 0.16 (twice the landmark size) of the goal"},
-      {"adversary_success", "1 if the adversary ends within 0.16 (twice the landmark size) of the goal"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kGoodGoalDist, {"good_goal_dist", "the nearest good agent's distance to the goal at the episode's last step"}},
+      {kAdversaryGoalDist, {"adversary_goal_dist", "the adversary's distance to the goal at the episode's last step"}},
+      {kGoodSuccess,
+       {"good_success", "1 if the nearest good agent ends within 0.16 (twice the landmark size) of the goal"}},
+      {kAdversarySuccess,
+       {"adversary_success", "1 if the adversary ends within 0.16 (twice the landmark size) of the goal"}},
+  });
 }
 
 void SimpleAdversary::update_metrics(const World& world, double* metrics) const {
   const double success_radius = 2 * world.size[goal_];
-  metrics[0] = nearest_good_distance(world);
-  metrics[1] = distance(world, 0, goal_);
-  metrics[2] = metrics[0] < success_radius;
-  metrics[3] = metrics[1] < success_radius;
+  metrics[kGoodGoalDist] = nearest_good_distance(world);
+  metrics[kAdversaryGoalDist] = distance(world, 0, goal_);
+  metrics[kGoodSuccess] = metrics[kGoodGoalDist] < success_radius;
+  metrics[kAdversarySuccess] = metrics[kAdversaryGoalDist] < success_radius;
 }
 
 void SimpleAdversary::save_hidden(nlohmann::json& out) const {

@@ -30,6 +30,8 @@ namespace covey::mpe {
 
 class SimpleAdversary {
  public:
+  enum Metric { kGoodGoalDist, kAdversaryGoalDist, kGoodSuccess, kAdversarySuccess, kNumMetrics };
+
   static std::vector<ParamDef> params();
   explicit SimpleAdversary(const ParamValues& params);
   void build(World& world) const;

@@ -95,19 +95,21 @@ bool SimpleCrypto::decoded(const World& world, int agent) const {
 }
 
 std::vector<MetricDef> SimpleCrypto::metrics() const {
-  return {
-      {"bob_decoded", "1 when bob's word has its strictly largest entry at the message's index at the last step"},
-      {"eve_decoded", "1 when eve's word has its strictly largest entry at the message's index at the last step"},
-      {"bob_error", "squared distance between bob's word and the message at the last step"},
-      {"eve_error", "squared distance between eve's word and the message at the last step"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kBobDecoded,
+       {"bob_decoded", "1 when bob's word has its strictly largest entry at the message's index at the last step"}},
+      {kEveDecoded,
+       {"eve_decoded", "1 when eve's word has its strictly largest entry at the message's index at the last step"}},
+      {kBobError, {"bob_error", "squared distance between bob's word and the message at the last step"}},
+      {kEveError, {"eve_error", "squared distance between eve's word and the message at the last step"}},
+  });
 }
 
 void SimpleCrypto::update_metrics(const World& world, double* metrics) const {
-  metrics[0] = decoded(world, kBob);
-  metrics[1] = decoded(world, kEve);
-  metrics[2] = squared_error(world, kBob);
-  metrics[3] = squared_error(world, kEve);
+  metrics[kBobDecoded] = decoded(world, kBob);
+  metrics[kEveDecoded] = decoded(world, kEve);
+  metrics[kBobError] = squared_error(world, kBob);
+  metrics[kEveError] = squared_error(world, kEve);
 }
 
 void SimpleCrypto::save_hidden(nlohmann::json& out) const {

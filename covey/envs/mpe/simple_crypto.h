@@ -27,6 +27,8 @@ namespace covey::mpe {
 
 class SimpleCrypto {
  public:
+  enum Metric { kBobDecoded, kEveDecoded, kBobError, kEveError, kNumMetrics };
+
   static std::vector<ParamDef> params() { return {}; }
   explicit SimpleCrypto(const ParamValues&) {}
   void build(World& world) const;

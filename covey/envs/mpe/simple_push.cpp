@@ -70,17 +70,17 @@ double SimplePush::reward(const World& world, int agent) const {
 }
 
 std::vector<MetricDef> SimplePush::metrics() const {
-  return {
-      {"agent_goal_dist", "the good agent's distance to the goal at the episode's last step"},
-      {"adversary_goal_dist", "the adversary's distance to the goal at the episode's last step"},
-      {"contact_steps", "steps on which the adversary and the good agent touch (distance below 0.1)"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kAgentGoalDist, {"agent_goal_dist", "the good agent's distance to the goal at the episode's last step"}},
+      {kAdversaryGoalDist, {"adversary_goal_dist", "the adversary's distance to the goal at the episode's last step"}},
+      {kContactSteps, {"contact_steps", "steps on which the adversary and the good agent touch (distance below 0.1)"}},
+  });
 }
 
 void SimplePush::update_metrics(const World& world, double* metrics) const {
-  metrics[0] = distance(world, 1, goal_);
-  metrics[1] = distance(world, 0, goal_);
-  metrics[2] += is_collision(world, 0, 1);
+  metrics[kAgentGoalDist] = distance(world, 1, goal_);
+  metrics[kAdversaryGoalDist] = distance(world, 0, goal_);
+  metrics[kContactSteps] += is_collision(world, 0, 1);
 }
 
 void SimplePush::save_hidden(nlohmann::json& out) const {

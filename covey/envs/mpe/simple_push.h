@@ -29,6 +29,8 @@ namespace covey::mpe {
 
 class SimplePush {
  public:
+  enum Metric { kAgentGoalDist, kAdversaryGoalDist, kContactSteps, kNumMetrics };
+
   static std::vector<ParamDef> params() { return {}; }
   explicit SimplePush(const ParamValues&) {}
   void build(World& world) const;

@@ -67,21 +67,22 @@ double SimpleReference::global_reward(const World& world) const {
 }
 
 std::vector<MetricDef> SimpleReference::metrics() const {
-  return {
-      {"goal_dist", "mean over agents of the distance between goal_a (the other agent) and goal_b at the last step"},
-      {"goals_reached", "agents within 0.1 of the landmark they must reach at the last step"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kGoalDist,
+       {"goal_dist", "mean over agents of the distance between goal_a (the other agent) and goal_b at the last step"}},
+      {kGoalsReached, {"goals_reached", "agents within 0.1 of the landmark they must reach at the last step"}},
+  });
 }
 
 void SimpleReference::update_metrics(const World& world, double* metrics) const {
   double sum = 0;
-  metrics[1] = 0;
+  metrics[kGoalsReached] = 0;
   for (int i = 0; i < world.num_agents; ++i) {
     const double d = goal_distance(world, i);
     sum += d;
-    metrics[1] += d < 0.1;
+    metrics[kGoalsReached] += d < 0.1;
   }
-  metrics[0] = sum / world.num_agents;
+  metrics[kGoalDist] = sum / world.num_agents;
 }
 
 void SimpleReference::save_hidden(nlohmann::json& out) const {

@@ -28,6 +28,8 @@ namespace covey::mpe {
 
 class SimpleReference {
  public:
+  enum Metric { kGoalDist, kGoalsReached, kNumMetrics };
+
   static std::vector<ParamDef> params();
   explicit SimpleReference(const ParamValues& params);
   void build(World& world) const;

@@ -52,15 +52,15 @@ double SimpleSpeakerListener::reward(const World& world, int) const {
 }
 
 std::vector<MetricDef> SimpleSpeakerListener::metrics() const {
-  return {
-      {"listener_goal_dist", "the listener's distance to the goal at the episode's last step"},
-      {"success", "1 if the listener ends within 0.1 of the goal"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kListenerGoalDist, {"listener_goal_dist", "the listener's distance to the goal at the episode's last step"}},
+      {kSuccess, {"success", "1 if the listener ends within 0.1 of the goal"}},
+  });
 }
 
 void SimpleSpeakerListener::update_metrics(const World& world, double* metrics) const {
-  metrics[0] = distance(world, kListener, goal_);
-  metrics[1] = metrics[0] < kSuccessRadius;
+  metrics[kListenerGoalDist] = distance(world, kListener, goal_);
+  metrics[kSuccess] = metrics[kListenerGoalDist] < kSuccessRadius;
 }
 
 void SimpleSpeakerListener::save_hidden(nlohmann::json& out) const {

@@ -30,6 +30,8 @@ namespace covey::mpe {
 
 class SimpleSpeakerListener {
  public:
+  enum Metric { kListenerGoalDist, kSuccess, kNumMetrics };
+
   static std::vector<ParamDef> params() { return {}; }
   explicit SimpleSpeakerListener(const ParamValues&) {}
   void build(World& world) const;

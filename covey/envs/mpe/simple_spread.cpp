@@ -75,7 +75,7 @@ double SimpleSpread::rewards(const World& world, double* own, double* metrics) c
       if (is_collision(world, a, b)) {
         own[a] -= 1.0;
         own[b] -= 1.0;
-        metrics[0] += 1;
+        metrics[kCollisions] += 1;
       }
     }
   }
@@ -97,30 +97,30 @@ double SimpleSpread::rewards(const World& world, double* own, double* metrics) c
     covered += nearest < 0.1;
     dist_sum += nearest;
   }
-  metrics[1] = covered;
-  metrics[2] = dist_sum;
+  metrics[kLandmarksCovered] = covered;
+  metrics[kMinDistSum] = dist_sum;
   return global;
 }
 
 std::vector<MetricDef> SimpleSpread::metrics() const {
-  return {
-      {"collisions", "colliding agent pairs, summed over the episode's steps"},
-      {"landmarks_covered", "landmarks with an agent within 0.1 at the episode's last step"},
-      {"min_dist_sum", "sum over landmarks of the nearest agent's distance at the last step"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kCollisions, {"collisions", "colliding agent pairs, summed over the episode's steps"}},
+      {kLandmarksCovered, {"landmarks_covered", "landmarks with an agent within 0.1 at the episode's last step"}},
+      {kMinDistSum, {"min_dist_sum", "sum over landmarks of the nearest agent's distance at the last step"}},
+  });
 }
 
 void SimpleSpread::update_metrics(const World& world, double* metrics) const {
   for (int a = 0; a < world.num_agents; ++a) {
-    for (int b = a + 1; b < world.num_agents; ++b) metrics[0] += is_collision(world, a, b);
+    for (int b = a + 1; b < world.num_agents; ++b) metrics[kCollisions] += is_collision(world, a, b);
   }
-  metrics[1] = 0;
-  metrics[2] = 0;
+  metrics[kLandmarksCovered] = 0;
+  metrics[kMinDistSum] = 0;
   for (int l = world.num_agents; l < world.num_entities(); ++l) {
     double nearest = distance(world, 0, l);
     for (int a = 1; a < world.num_agents; ++a) nearest = std::min(nearest, distance(world, a, l));
-    metrics[1] += nearest < 0.1;
-    metrics[2] += nearest;
+    metrics[kLandmarksCovered] += nearest < 0.1;
+    metrics[kMinDistSum] += nearest;
   }
 }
 

@@ -21,6 +21,8 @@ namespace covey::mpe {
 
 class SimpleSpread {
  public:
+  enum Metric { kCollisions, kLandmarksCovered, kMinDistSum, kNumMetrics };
+
   static std::vector<ParamDef> params();
   explicit SimpleSpread(const ParamValues& params);
   void build(World& world) const;

@@ -93,24 +93,24 @@ double SimpleTag::rewards(const World& world, double* own, double* metrics) cons
     reward -= boundary_penalty(ax);
     reward -= boundary_penalty(ay);
     own[g] = reward;
-    metrics[1] += ax > 1.0 || ay > 1.0;
+    metrics[kOutOfBoundsSteps] += ax > 1.0 || ay > 1.0;
   }
   for (int a = 0; a < num_adversaries_; ++a) own[a] = 0.0 + 10 * count;
-  metrics[0] += count;
+  metrics[kTags] += count;
   return 0.0;
 }
 
 std::vector<MetricDef> SimpleTag::metrics() const {
-  return {
-      {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"},
-      {"out_of_bounds_steps", "good-agent steps spent with |x| or |y| above 1"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kTags, {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"}},
+      {kOutOfBoundsSteps, {"out_of_bounds_steps", "good-agent steps spent with |x| or |y| above 1"}},
+  });
 }
 
 void SimpleTag::update_metrics(const World& world, double* metrics) const {
-  metrics[0] += tags(world);
+  metrics[kTags] += tags(world);
   for (int g = num_adversaries_; g < world.num_agents; ++g) {
-    metrics[1] += std::abs(world.px[g]) > 1.0 || std::abs(world.py[g]) > 1.0;
+    metrics[kOutOfBoundsSteps] += std::abs(world.px[g]) > 1.0 || std::abs(world.py[g]) > 1.0;
   }
 }
 

@@ -22,6 +22,8 @@ namespace covey::mpe {
 
 class SimpleTag {
  public:
+  enum Metric { kTags, kOutOfBoundsSteps, kNumMetrics };
+
   static std::vector<ParamDef> params();
   explicit SimpleTag(const ParamValues& params);
   void build(World& world) const;

@@ -167,15 +167,15 @@ int SimpleWorldComm::food_contacts(const World& world) const {
 }
 
 std::vector<MetricDef> SimpleWorldComm::metrics() const {
-  return {
-      {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"},
-      {"food_eaten", "touching (good agent, food) pairs, summed over the episode's steps"},
-  };
+  return metrics_by_enum(kNumMetrics, {
+      {kTags, {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"}},
+      {kFoodEaten, {"food_eaten", "touching (good agent, food) pairs, summed over the episode's steps"}},
+  });
 }
 
 void SimpleWorldComm::update_metrics(const World& world, double* metrics) const {
-  metrics[0] += tags(world);
-  metrics[1] += food_contacts(world);
+  metrics[kTags] += tags(world);
+  metrics[kFoodEaten] += food_contacts(world);
 }
 
 }  // namespace covey::mpe

@@ -36,6 +36,8 @@ namespace covey::mpe {
 
 class SimpleWorldComm {
  public:
+  enum Metric { kTags, kFoodEaten, kNumMetrics };
+
   static std::vector<ParamDef> params();
   explicit SimpleWorldComm(const ParamValues& params);
   void build(World& world) const;
