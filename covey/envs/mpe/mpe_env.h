@@ -1,35 +1,17 @@
 // MpeEnv<Scenario>: the Env for one MPE scenario, doing what PettingZoo's SimpleEnv does.
 //
-// A Scenario (simple_spread.h, ...) supplies only the world: entities, reset draws, observation
-// and reward formulas, episode metrics and its hidden choices (goals) as JSON. MpeEnv turns
-// actions into forces, steps the world, casts observations to float32, mixes rewards with
-// local_ratio, truncates every agent at max_cycles and fills the EnvSpec: agents form groups by
-// their name prefix (adversary_0 -> "adversary"), the global state is every agent's observation
-// concatenated in agent order (as SimpleEnv.state()), and positions are agents' p_pos.
+// A Scenario (simple_spread.h, ...; its interface is MpeScenario in scenario.h) supplies only the
+// world: entities, reset draws, observation and reward formulas, episode metrics and its hidden
+// choices (goals) as JSON. MpeEnv turns actions into forces, steps the world, casts observations
+// to float32, mixes rewards with local_ratio, truncates every agent at max_cycles and fills the
+// EnvSpec: agents form groups by their name prefix (adversary_0 -> "adversary"), the global state
+// is every agent's observation concatenated in agent order (as SimpleEnv.state()), and positions
+// are agents' p_pos.
 //
 // reset(seed) draws from FastRandom(seed) by default. With reference_seeding=true it draws from
 // NumpyRandom(seed), the generator PettingZoo's reset(seed=seed) hands the scenario, so the
 // scenario's draws (in the reference's order) give the very start the reference gives for that
 // seed and episodes can be compared one for one. Either way a seed fixes the start.
-//
-// A Scenario provides:
-//   static std::vector<ParamDef> params();            its parameters besides max_cycles etc.
-//   explicit Scenario(const ParamValues&);
-//   void build(World&) const;                          adds entities, sets dim_c
-//   int obs_size(const World&, int agent) const;
-//   void reset(World&, RandomSource&);                 the reference's draws, in its order
-//   void observe(const World&, int agent, float* out) const;
-//   double local_ratio() const;                        < 0: rewards are reward() alone
-//   double global_reward(const World&) const;
-//   double reward(const World&, int agent) const;
-//   std::vector<MetricDef> metrics() const;
-//   void update_metrics(const World&, double* metrics) const;   after each step
-//   optional: double rewards(const World&, double* own, double* metrics) const;
-//                       one pass doing what global_reward (its return value), reward of every
-//                       agent (into own[agents]) and update_metrics do, bit for bit, sharing
-//                       distances; the step uses it instead of them when it exists.
-//   void save_hidden(nlohmann::json&) const;           goal choices, and
-//   void load_hidden(const nlohmann::json&, const World&);      InputError on bad input
 #pragma once
 
 #include <algorithm>
@@ -46,6 +28,7 @@
 #include "covey/core/params.h"
 #include "covey/core/random.h"
 #include "covey/env/env.h"
+#include "covey/envs/mpe/scenario.h"
 #include "covey/envs/mpe/world.h"
 
 namespace covey::mpe {
@@ -65,7 +48,7 @@ std::vector<double> load_metrics(const EnvSpec& spec, const nlohmann::json& stat
 // Index of the landmark named `name` in world.names, or InputError naming `field`.
 int landmark_index(const World& world, const std::string& name, const std::string& field);
 
-template <class Scenario>
+template <MpeScenario Scenario>
 class MpeEnv final : public Env {
  public:
   MpeEnv(const std::string& name, const ParamValues& params)

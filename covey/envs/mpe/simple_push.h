@@ -17,39 +17,103 @@
 //   contact_steps        steps on which the two agents touch (distance below 0.1).
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
+#include <algorithm>
+#include <string>
 #include <vector>
 
-#include "covey/core/params.h"
-#include "covey/core/random.h"
-#include "covey/env/spec.h"
-#include "covey/envs/mpe/world.h"
+#include "covey/envs/mpe/scenario.h"
 
 namespace covey::mpe {
 
-class SimplePush {
+class SimplePush : public ScenarioDefaults {
  public:
   enum Metric { kAgentGoalDist, kAdversaryGoalDist, kContactSteps, kNumMetrics };
 
-  static std::vector<ParamDef> params() { return {}; }
   explicit SimplePush(const ParamValues&) {}
-  void build(World& world) const;
-  int obs_size(const World& world, int agent) const;
-  void reset(World& world, RandomSource& random);
-  void observe(const World& world, int agent, float* out) const;
-  double local_ratio() const { return -1; }
-  double global_reward(const World&) const { return 0; }
-  double reward(const World& world, int agent) const;
-  std::vector<MetricDef> metrics() const;
-  void update_metrics(const World& world, double* metrics) const;
-  void save_hidden(nlohmann::json& out) const;
-  void load_hidden(const nlohmann::json& state, const World& world);
+
+  void build(World& world) const {
+    world.dim_c = 2;
+    for (int i = 0; i < kAgents; ++i) {
+      const bool adversary = i < kAdversaries;
+      const std::string name = adversary ? "adversary_" + std::to_string(i) : "agent_" + std::to_string(i - kAdversaries);
+      world.add_agent(name, kSize, /*collides=*/true, /*silent=*/true);
+    }
+    for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), kSize, false);
+  }
+
+  int obs_size(const World& world, int agent) const {
+    const int size = 2 + 2 * world.num_landmarks + 2 * (world.num_agents - 1);
+    return agent < kAdversaries ? size : size + 2 + 3 + 3 * world.num_landmarks;
+  }
+
+  void reset(World& world, RandomSource& random) {
+    set_goal(kAgents + static_cast<int>(random.integer_below(kLandmarks)));
+    place_uniformly(world, 0, world.num_entities(), 1, random);
+    std::fill(world.c.begin(), world.c.end(), 0.0);
+  }
+
+  void observe(const World& world, int agent, float* out) const {
+    put_vel(out, world, agent);
+    const bool good = agent >= kAdversaries;
+    if (good) {
+      put_rel(out, world, goal_, agent);
+      for (double channel : agent_color_) put(out, channel);
+    }
+    for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
+    if (good) {
+      for (int l = 0; l < world.num_landmarks; ++l) {
+        for (int k = 0; k < 3; ++k) put(out, landmark_color(l, k));
+      }
+    }
+    for (int o = 0; o < world.num_agents; ++o) {
+      if (o != agent) put_rel(out, world, o, agent);
+    }
+  }
+
+  double reward(const World& world, int agent) const {
+    if (agent >= kAdversaries) return -distance(world, agent, goal_);
+    double nearest = distance(world, kAdversaries, goal_);
+    for (int a = kAdversaries + 1; a < world.num_agents; ++a) nearest = std::min(nearest, distance(world, a, goal_));
+    return nearest - distance(world, goal_, agent);
+  }
+
+  static std::vector<MetricDef> metrics() {
+    return metrics_by_enum(kNumMetrics, {
+        {kAgentGoalDist, {"agent_goal_dist", "the good agent's distance to the goal at the episode's last step"}},
+        {kAdversaryGoalDist, {"adversary_goal_dist", "the adversary's distance to the goal at the episode's last step"}},
+        {kContactSteps, {"contact_steps", "steps on which the adversary and the good agent touch (distance below 0.1)"}},
+    });
+  }
+
+  void update_metrics(const World& world, double* metrics) const {
+    metrics[kAgentGoalDist] = distance(world, 1, goal_);
+    metrics[kAdversaryGoalDist] = distance(world, 0, goal_);
+    metrics[kContactSteps] += is_collision(world, 0, 1);
+  }
+
+  void save_hidden(nlohmann::json& out) const {
+    out["goal"] = "landmark_" + std::to_string(goal_ - kAgents);
+  }
+
+  void load_hidden(const nlohmann::json& state, const World& world) {
+    set_goal(load_landmark_choice(state, "goal", "goal", world));
+  }
 
  private:
+  static constexpr double kSize = 0.05;  // Entity's default size, for agents and landmarks alike
+
+  // Landmark k's colour channel: np.array([0.1, 0.1, 0.1]) with color[k + 1] += 0.8.
+  static double landmark_color(int landmark, int channel) { return channel == landmark + 1 ? 0.1 + 0.8 : 0.1; }
+
   static constexpr int kAdversaries = 1;
   static constexpr int kAgents = 2;
   static constexpr int kLandmarks = 2;
-  void set_goal(int goal);
+  void set_goal(int goal) {
+    goal_ = goal;
+    for (int k = 0; k < 3; ++k) agent_color_[k] = 0.25;
+    agent_color_[goal - kAgents + 1] += 0.5;
+  }
+
   int goal_ = kAgents;          // entity index of the goal landmark
   double agent_color_[3] = {};  // the good agent's colour, which encodes the goal
 };

@@ -18,35 +18,80 @@
 //                       simple_spread benchmark counts a landmark as covered.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
+#include <algorithm>
+#include <string>
 #include <vector>
 
-#include "covey/core/params.h"
-#include "covey/core/random.h"
-#include "covey/env/spec.h"
-#include "covey/envs/mpe/world.h"
+#include "covey/envs/mpe/scenario.h"
 
 namespace covey::mpe {
 
-class SimpleSpeakerListener {
+class SimpleSpeakerListener : public ScenarioDefaults {
  public:
   enum Metric { kListenerGoalDist, kSuccess, kNumMetrics };
 
-  static std::vector<ParamDef> params() { return {}; }
   explicit SimpleSpeakerListener(const ParamValues&) {}
-  void build(World& world) const;
-  int obs_size(const World& world, int agent) const;
-  void reset(World& world, RandomSource& random);
-  void observe(const World& world, int agent, float* out) const;
-  double local_ratio() const { return -1; }
-  double global_reward(const World&) const { return 0; }
-  double reward(const World& world, int agent) const;
-  std::vector<MetricDef> metrics() const;
-  void update_metrics(const World& world, double* metrics) const;
-  void save_hidden(nlohmann::json& out) const;
-  void load_hidden(const nlohmann::json& state, const World& world);
+
+  void build(World& world) const {
+    world.dim_c = 3;
+    world.add_agent("speaker_0", kAgentSize, false, /*silent=*/false, /*movable=*/false);
+    world.add_agent("listener_0", kAgentSize, false, /*silent=*/true, /*movable=*/true);
+    for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), kLandmarkSize, false);
+  }
+
+  int obs_size(const World& world, int agent) const {
+    return agent == kSpeaker ? 3 : 2 + 2 * world.num_landmarks + world.dim_c;
+  }
+
+  void reset(World& world, RandomSource& random) {
+    goal_ = kAgents + static_cast<int>(random.integer_below(kLandmarks));
+    place_uniformly(world, 0, world.num_entities(), 1, random);
+    std::fill(world.c.begin(), world.c.end(), 0.0);
+  }
+
+  void observe(const World& world, int agent, float* out) const {
+    if (agent == kSpeaker) {
+      for (int k = 0; k < 3; ++k) put(out, landmark_color(goal_ - kAgents, k));
+      return;
+    }
+    put_vel(out, world, agent);
+    for (int l = world.num_agents; l < world.num_entities(); ++l) put_rel(out, world, l, agent);
+    for (int k = 0; k < world.dim_c; ++k) put(out, world.c[static_cast<size_t>(kSpeaker) * world.dim_c + k]);
+  }
+
+  double reward(const World& world, int) const {
+    const double dx = world.px[kListener] - world.px[goal_];
+    const double dy = world.py[kListener] - world.py[goal_];
+    return -(dx * dx + dy * dy);
+  }
+
+  static std::vector<MetricDef> metrics() {
+    return metrics_by_enum(kNumMetrics, {
+        {kListenerGoalDist, {"listener_goal_dist", "the listener's distance to the goal at the episode's last step"}},
+        {kSuccess, {"success", "1 if the listener ends within 0.1 of the goal"}},
+    });
+  }
+
+  void update_metrics(const World& world, double* metrics) const {
+    metrics[kListenerGoalDist] = distance(world, kListener, goal_);
+    metrics[kSuccess] = metrics[kListenerGoalDist] < kSuccessRadius;
+  }
+
+  void save_hidden(nlohmann::json& out) const {
+    out["goal"] = "landmark_" + std::to_string(goal_ - kAgents);
+  }
+
+  void load_hidden(const nlohmann::json& state, const World& world) {
+    goal_ = load_landmark_choice(state, "goal", "goal", world);
+  }
 
  private:
+  static constexpr double kAgentSize = 0.075;
+  static constexpr double kLandmarkSize = 0.04;
+  // Landmark k's colour: 0.65 in channel k, 0.15 elsewhere (reset_world).
+  static double landmark_color(int landmark, int channel) { return channel == landmark ? 0.65 : 0.15; }
+
+  static constexpr double kSuccessRadius = 0.1;
   static constexpr int kSpeaker = 0;
   static constexpr int kListener = 1;
   static constexpr int kAgents = 2;

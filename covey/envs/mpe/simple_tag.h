@@ -10,42 +10,129 @@
 // (good-agent steps with |x| or |y| above 1).
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
+#include <algorithm>
+#include <cmath>
+#include <string>
 #include <vector>
 
-#include "covey/core/params.h"
-#include "covey/core/random.h"
-#include "covey/env/spec.h"
-#include "covey/envs/mpe/world.h"
+#include "covey/envs/mpe/scenario.h"
 
 namespace covey::mpe {
 
-class SimpleTag {
+// simple_tag's boundary penalty for one coordinate's |x| (also used by simple_world_comm).
+inline double boundary_penalty(double x) {
+  if (x < 0.9) return 0;
+  if (x < 1.0) return (x - 0.9) * 10;
+  return std::min(std::exp(2 * x - 2), 10.0);
+}
+
+class SimpleTag : public ScenarioDefaults {
  public:
   enum Metric { kTags, kOutOfBoundsSteps, kNumMetrics };
 
-  static std::vector<ParamDef> params();
-  explicit SimpleTag(const ParamValues& params);
-  void build(World& world) const;
-  int obs_size(const World& world, int agent) const;
-  void reset(World& world, RandomSource& random);
-  void observe(const World& world, int agent, float* out) const;
-  double local_ratio() const { return -1; }
-  double global_reward(const World&) const { return 0; }
-  double reward(const World& world, int agent) const;
-  std::vector<MetricDef> metrics() const;
-  void update_metrics(const World& world, double* metrics) const;
-  // reward of every agent and update_metrics in one pass (see mpe_env.h); returns 0 (no global).
-  double rewards(const World& world, double* own, double* metrics) const;
-  void save_hidden(nlohmann::json&) const {}
-  void load_hidden(const nlohmann::json&, const World&) {}
+  static std::vector<ParamDef> params() {
+    return {
+        ParamDef::integer("num_good", 1, 1, 64, "number of good (fleeing) agents"),
+        ParamDef::integer("num_adversaries", 3, 1, 64, "number of adversaries (chasers)"),
+        ParamDef::integer("num_obstacles", 2, 0, 64, "number of fixed obstacles"),
+    };
+  }
+
+  explicit SimpleTag(const ParamValues& params)
+      : num_good_(static_cast<int>(params.get_int("num_good"))),
+        num_adversaries_(static_cast<int>(params.get_int("num_adversaries"))),
+        num_obstacles_(static_cast<int>(params.get_int("num_obstacles"))) {}
+
+  void build(World& world) const {
+    world.dim_c = 2;
+    for (int i = 0; i < num_adversaries_; ++i) {
+      world.add_agent("adversary_" + std::to_string(i), 0.075, true, true, true, 3.0, 1.0);
+    }
+    for (int i = 0; i < num_good_; ++i) world.add_agent("agent_" + std::to_string(i), 0.05, true, true, true, 4.0, 1.3);
+    for (int i = 0; i < num_obstacles_; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.2, true);
+  }
+
+  int obs_size(const World& world, int agent) const {
+    const int other_good = num_good_ - (agent >= num_adversaries_ ? 1 : 0);
+    return 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + 2 * other_good;
+  }
+
+  void reset(World& world, RandomSource& random) {
+    place_uniformly(world, 0, world.num_agents, 1, random);
+    std::fill(world.c.begin(), world.c.end(), 0.0);
+    place_uniformly(world, world.num_agents, world.num_entities(), 0.9, random);
+  }
+
+  void observe(const World& world, int agent, float* out) const {
+    put_vel(out, world, agent);
+    put_pos(out, world, agent);
+    put_rel_range(out, world, world.num_agents, world.num_entities(), agent);
+    put_rel_range(out, world, 0, agent, agent);
+    put_rel_range(out, world, agent + 1, world.num_agents, agent);
+    for (int o = num_adversaries_; o < world.num_agents; ++o) {
+      if (o != agent) put_vel(out, world, o);
+    }
+  }
+
+  double reward(const World& world, int agent) const {
+    double reward = 0;
+    if (agent < num_adversaries_) return reward + 10 * tags(world);
+    for (int a = 0; a < num_adversaries_; ++a) {
+      if (is_collision(world, a, agent)) reward -= 10;
+    }
+    reward -= boundary_penalty(std::abs(world.px[agent]));
+    reward -= boundary_penalty(std::abs(world.py[agent]));
+    return reward;
+  }
+
+  static std::vector<MetricDef> metrics() {
+    return metrics_by_enum(kNumMetrics, {
+        {kTags, {"tags", "touching (good agent, adversary) pairs, summed over the episode's steps"}},
+        {kOutOfBoundsSteps, {"out_of_bounds_steps", "good-agent steps spent with |x| or |y| above 1"}},
+    });
+  }
+
+  void update_metrics(const World& world, double* metrics) const {
+    metrics[kTags] += tags(world);
+    for (int g = num_adversaries_; g < world.num_agents; ++g) {
+      metrics[kOutOfBoundsSteps] += std::abs(world.px[g]) > 1.0 || std::abs(world.py[g]) > 1.0;
+    }
+  }
+
+  // reward of every agent and update_metrics in one pass (see scenario.h); returns 0 (no global).
+  double rewards(const World& world, double* own, double* metrics) const {
+    // One collision test per (good agent, adversary) pair serves the good agent's penalty, every
+    // adversary's bonus and the tag metric (is_collision is symmetric).
+    int count = 0;
+    for (int g = num_adversaries_; g < world.num_agents; ++g) {
+      double reward = 0;
+      for (int a = 0; a < num_adversaries_; ++a) {
+        if (is_collision(world, a, g)) {
+          reward -= 10;
+          ++count;
+        }
+      }
+      const double ax = std::abs(world.px[g]), ay = std::abs(world.py[g]);
+      reward -= boundary_penalty(ax);
+      reward -= boundary_penalty(ay);
+      own[g] = reward;
+      metrics[kOutOfBoundsSteps] += ax > 1.0 || ay > 1.0;
+    }
+    for (int a = 0; a < num_adversaries_; ++a) own[a] = 0.0 + 10 * count;
+    metrics[kTags] += count;
+    return 0.0;
+  }
 
  private:
-  int tags(const World& world) const;
+  int tags(const World& world) const {
+    int count = 0;
+    for (int g = num_adversaries_; g < world.num_agents; ++g) {
+      for (int a = 0; a < num_adversaries_; ++a) count += is_collision(world, g, a);
+    }
+    return count;
+  }
+
   int num_good_, num_adversaries_, num_obstacles_;
 };
-
-// simple_tag's boundary penalty for one coordinate's |x| (also used by simple_world_comm).
-double boundary_penalty(double x);
 
 }  // namespace covey::mpe

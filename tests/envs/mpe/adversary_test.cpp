@@ -1,5 +1,5 @@
 // mpe/simple_adversary: spaces, observation layout and rewards on hand-built states for either
-// goal, the goal's validation, determinism, save/load and bad state files.
+// goal, and the goal's validation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,25 +13,10 @@ namespace {
 const char* kEnv = "mpe/simple_adversary";
 
 TEST(SimpleAdversary, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 2u);
-    EXPECT_EQ(spec.groups[0].name, "adversary");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"adversary_0"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 8);
-    EXPECT_EQ(spec.groups[1].name, "agent");
-    EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"agent_0", "agent_1"}));
-    EXPECT_EQ(spec.groups[1].obs_size(), 10);
-    EXPECT_EQ(spec.state_size(), 28);
-    const Space move = continuous ? Space::box(0, 1, {5}) : Space::discrete(5);
-    EXPECT_EQ(spec.groups[0].action_space, move);
-    EXPECT_EQ(spec.groups[1].action_space, move);
-    EXPECT_EQ(spec.agent_names(), (std::vector<std::string>{"adversary_0", "agent_0", "agent_1"}));
-  }
-  SingleEnv three(kEnv, {{"N", "3"}});
-  EXPECT_EQ(three.env->spec().groups[0].obs_size(), 12);
-  EXPECT_EQ(three.env->spec().groups[1].obs_size(), 14);
+  const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
+  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0", "agent_1"}, 10, d, b}});
+  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 12, d, b}, {"agent", {"agent_0", "agent_1", "agent_2"}, 14, d, b}},
+                {{"N", "3"}});
 }
 
 // landmark_1 at (0.5, 0.5): the adversary 0.75 from it, agent_0 0.25, agent_1 0.125.

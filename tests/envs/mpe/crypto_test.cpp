@@ -1,6 +1,6 @@
 // mpe/simple_crypto: spaces and groups (eve, bob, alice), observation layout (message, key,
 // alice's word), rewards with and without answers on hand-built states, the order of reset's
-// draws, determinism, save/load and bad state files (the "goal" and "key" choices included).
+// draws, and the validation of the "goal" and "key" choices.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -19,19 +19,8 @@ using covey::mpe::World;
 const char* kEnv = "mpe/simple_crypto";
 
 TEST(SimpleCrypto, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 3u);
-    const std::vector<std::pair<std::string, int64_t>> groups = {{"eve", 4}, {"bob", 8}, {"alice", 8}};
-    for (size_t g = 0; g < groups.size(); ++g) {
-      EXPECT_EQ(spec.groups[g].name, groups[g].first);
-      EXPECT_EQ(spec.groups[g].agents, (std::vector<std::string>{groups[g].first + "_0"}));
-      EXPECT_EQ(spec.groups[g].obs_size(), groups[g].second);
-      EXPECT_EQ(spec.groups[g].action_space, continuous ? Space::box(0, 1, {4}) : Space::discrete(4));
-    }
-    EXPECT_EQ(spec.state_size(), 20);
-  }
+  const Space d = Space::discrete(4), b = Space::box(0, 1, {4});
+  expect_groups(kEnv, {{"eve", {"eve_0"}, 4, d, b}, {"bob", {"bob_0"}, 8, d, b}, {"alice", {"alice_0"}, 8, d, b}});
 }
 
 nlohmann::json hand_built(const std::string& goal, const std::string& key) {

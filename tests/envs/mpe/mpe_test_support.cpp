@@ -38,6 +38,26 @@ void step_all(SingleEnv& env, int action) {
   env.step(actions);
 }
 
+void expect_groups(const std::string& env_name, const std::vector<ExpectedGroup>& groups, const Params& params) {
+  for (bool continuous : {false, true}) {
+    SCOPED_TRACE(continuous ? "continuous" : "discrete");
+    Params p = params;
+    p["continuous_actions"] = continuous ? "true" : "false";
+    SingleEnv env(env_name, p);
+    const EnvSpec& spec = env.env->spec();
+    ASSERT_EQ(spec.groups.size(), groups.size());
+    int64_t state = 0;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      EXPECT_EQ(spec.groups[g].name, groups[g].name);
+      EXPECT_EQ(spec.groups[g].agents, groups[g].agents);
+      EXPECT_EQ(spec.groups[g].obs_size(), groups[g].obs_size) << groups[g].name;
+      EXPECT_EQ(spec.groups[g].action_space, continuous ? groups[g].box : groups[g].discrete) << groups[g].name;
+      state += groups[g].obs_size * static_cast<int64_t>(groups[g].agents.size());
+    }
+    EXPECT_EQ(spec.state_size(), state);
+  }
+}
+
 void expect_obs(const std::vector<float>& got, const std::vector<double>& expected, const std::string& what) {
   ASSERT_EQ(got.size(), expected.size()) << what;
   for (size_t k = 0; k < got.size(); ++k) {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "covey/core/spaces.h"
 #include "tests/test_support.h"
 
 namespace covey::testing::mpe {
@@ -24,6 +25,18 @@ nlohmann::json state_of(const std::vector<nlohmann::json>& entities, const std::
 void load(SingleEnv& env, const nlohmann::json& state);
 // One step with every agent taking `action` (discrete: the no-op 0 unless given).
 void step_all(SingleEnv& env, int action = 0);
+
+// One group as the reference's spaces make it: its name, agents and observation size, and its
+// action space under Discrete and under Box actions.
+struct ExpectedGroup {
+  std::string name;
+  std::vector<std::string> agents;
+  int64_t obs_size;
+  Space discrete, box;
+};
+// The env's groups, in order, are these (with its defaults plus `params`), for discrete and for
+// continuous actions, and its global state is every agent's observation, concatenated.
+void expect_groups(const std::string& env_name, const std::vector<ExpectedGroup>& groups, const Params& params = {});
 
 // Observations equal, element by element, to the doubles cast to float32 (as numpy's astype).
 void expect_obs(const std::vector<float>& got, const std::vector<double>& expected, const std::string& what);

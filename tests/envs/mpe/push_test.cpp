@@ -1,5 +1,5 @@
 // mpe/simple_push: spaces, observation layout (the goal-dependent colour) and rewards on
-// hand-built states, the soft contact's symmetry, determinism, save/load and bad state files.
+// hand-built states, the soft contact's symmetry, and the goal's validation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,21 +12,8 @@ namespace {
 const char* kEnv = "mpe/simple_push";
 
 TEST(SimplePush, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 2u);
-    EXPECT_EQ(spec.groups[0].name, "adversary");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"adversary_0"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 8);
-    EXPECT_EQ(spec.groups[1].name, "agent");
-    EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"agent_0"}));
-    EXPECT_EQ(spec.groups[1].obs_size(), 19);
-    EXPECT_EQ(spec.state_size(), 27);
-    const Space move = continuous ? Space::box(0, 1, {5}) : Space::discrete(5);
-    EXPECT_EQ(spec.groups[0].action_space, move);
-    EXPECT_EQ(spec.groups[1].action_space, move);
-  }
+  const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
+  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0"}, 19, d, b}});
 }
 
 // landmark_1 at (0.5, 0.5): agent_0 0.25 from it, the adversary 0.75.

@@ -1,6 +1,6 @@
 // mpe/simple_reference: spaces, observation layout (goal colour, the other agent's word) and the
-// local/global reward mix on hand-built states, the order of reset's draws, determinism,
-// save/load and bad state files (the "goals" choice included).
+// local/global reward mix on hand-built states, the order of reset's draws, and the validation
+// of the "goals" choice.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -32,16 +32,7 @@ std::vector<double> concat(std::vector<std::vector<double>> parts) {
 }
 
 TEST(SimpleReference, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 1u);
-    EXPECT_EQ(spec.groups[0].name, "agent");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"agent_0", "agent_1"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 21);
-    EXPECT_EQ(spec.state_size(), 42);
-    EXPECT_EQ(spec.groups[0].action_space, continuous ? Space::box(0, 1, {15}) : Space::discrete(50));
-  }
+  expect_groups(kEnv, {{"agent", {"agent_0", "agent_1"}, 21, Space::discrete(50), Space::box(0, 1, {15})}});
 }
 
 // Landmarks L0 (0.5, 0.5), L1 (-0.75, -0.25), L2 (0, 1). agent_0 sees L2's colour, so agent_1

@@ -1,6 +1,5 @@
 // mpe/simple_speaker_listener: spaces, observation layout (the goal's colour, the speaker's
-// word) and the squared-distance reward on hand-built states, determinism, save/load and bad
-// state files.
+// word) and the squared-distance reward on hand-built states, and the goal's validation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,21 +13,9 @@ namespace {
 const char* kEnv = "mpe/simple_speaker_listener";
 
 TEST(SimpleSpeakerListener, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 2u);
-    EXPECT_EQ(spec.groups[0].name, "speaker");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"speaker_0"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 3);
-    EXPECT_EQ(spec.groups[1].name, "listener");
-    EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"listener_0"}));
-    EXPECT_EQ(spec.groups[1].obs_size(), 11);
-    EXPECT_EQ(spec.state_size(), 14);
-    // The speaker cannot move: one word of 3 (Discrete) or c alone (Box).
-    EXPECT_EQ(spec.groups[0].action_space, continuous ? Space::box(0, 1, {3}) : Space::discrete(3));
-    EXPECT_EQ(spec.groups[1].action_space, continuous ? Space::box(0, 1, {5}) : Space::discrete(5));
-  }
+  // The speaker cannot move: one word of 3 (Discrete) or c alone (Box).
+  expect_groups(kEnv, {{"speaker", {"speaker_0"}, 3, Space::discrete(3), Space::box(0, 1, {3})},
+                       {"listener", {"listener_0"}, 11, Space::discrete(5), Space::box(0, 1, {5})}});
 }
 
 nlohmann::json hand_built(const std::string& goal) {

@@ -1,5 +1,5 @@
 // mpe/simple_spread: spaces, observation layout and reward on hand-built states, the soft
-// contact's symmetry, determinism, save/load and bad state files.
+// contact's symmetry, the entity names a state must give, and its episode metrics.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,17 +13,9 @@ namespace {
 const char* kEnv = "mpe/simple_spread";
 
 TEST(SimpleSpread, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 1u);
-    EXPECT_EQ(spec.groups[0].name, "agent");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"agent_0", "agent_1", "agent_2"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 18);
-    EXPECT_EQ(spec.state_size(), 54);
-    EXPECT_EQ(spec.groups[0].action_space, continuous ? Space::box(0, 1, {5}) : Space::discrete(5));
-    EXPECT_EQ(spec.episode_limit, 25);
-  }
+  const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
+  expect_groups(kEnv, {{"agent", {"agent_0", "agent_1", "agent_2"}, 18, d, b}});
+  EXPECT_EQ(SingleEnv(kEnv, {}).env->spec().episode_limit, 25);
   SingleEnv five(kEnv, {{"N", "5"}});
   EXPECT_EQ(five.env->spec().groups[0].obs_size(), 30);
 }

@@ -1,5 +1,5 @@
 // mpe/simple_tag: spaces, observation layout and rewards (tags, boundary penalty) on hand-built
-// states, determinism, save/load and bad state files.
+// states, and the entity names a state must give.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,19 +13,9 @@ namespace {
 const char* kEnv = "mpe/simple_tag";
 
 TEST(SimpleTag, SpacesAsTheReference) {
-  SingleEnv env(kEnv, {});
-  const EnvSpec& spec = env.env->spec();
-  ASSERT_EQ(spec.groups.size(), 2u);
-  EXPECT_EQ(spec.groups[0].name, "adversary");
-  EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"adversary_0", "adversary_1", "adversary_2"}));
-  EXPECT_EQ(spec.groups[0].obs_size(), 16);
-  EXPECT_EQ(spec.groups[1].name, "agent");
-  EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"agent_0"}));
-  EXPECT_EQ(spec.groups[1].obs_size(), 14);
-  EXPECT_EQ(spec.state_size(), 62);
-  EXPECT_EQ(spec.groups[1].action_space, Space::discrete(5));
-  SingleEnv box(kEnv, {{"continuous_actions", "true"}});
-  EXPECT_EQ(box.env->spec().groups[0].action_space, Space::box(0, 1, {5}));
+  const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
+  expect_groups(kEnv, {{"adversary", {"adversary_0", "adversary_1", "adversary_2"}, 16, d, b},
+                       {"agent", {"agent_0"}, 14, d, b}});
   // Two good agents: each also sees the other's velocity.
   SingleEnv two(kEnv, {{"num_good", "2"}, {"num_obstacles", "1"}});
   EXPECT_EQ(two.env->spec().groups[0].obs_size(), 4 + 2 + 8 + 4);

@@ -1,6 +1,6 @@
 // mpe/simple_world_comm: spaces and groups (leader, adversaries, good agents), the forest
 // visibility rules and observation layouts on a hand-built state, rewards (tags, boundary, food),
-// the leader's word, the order of reset's draws, determinism, save/load and bad state files.
+// the leader's word, the order of reset's draws, and the entity names a state must give.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,25 +18,10 @@ using covey::mpe::World;
 const char* kEnv = "mpe/simple_world_comm";
 
 TEST(SimpleWorldComm, SpacesAsTheReference) {
-  for (bool continuous : {false, true}) {
-    SingleEnv env(kEnv, {{"continuous_actions", continuous ? "true" : "false"}});
-    const EnvSpec& spec = env.env->spec();
-    ASSERT_EQ(spec.groups.size(), 3u);
-    EXPECT_EQ(spec.groups[0].name, "leadadversary");
-    EXPECT_EQ(spec.groups[0].agents, (std::vector<std::string>{"leadadversary_0"}));
-    EXPECT_EQ(spec.groups[0].obs_size(), 34);
-    EXPECT_EQ(spec.groups[0].action_space, continuous ? Space::box(0, 1, {9}) : Space::discrete(20));
-    EXPECT_EQ(spec.groups[1].name, "adversary");
-    EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"adversary_0", "adversary_1", "adversary_2"}));
-    EXPECT_EQ(spec.groups[1].obs_size(), 34);
-    EXPECT_EQ(spec.groups[2].name, "agent");
-    EXPECT_EQ(spec.groups[2].agents, (std::vector<std::string>{"agent_0", "agent_1"}));
-    EXPECT_EQ(spec.groups[2].obs_size(), 28);
-    const Space move = continuous ? Space::box(0, 1, {5}) : Space::discrete(5);
-    EXPECT_EQ(spec.groups[1].action_space, move);
-    EXPECT_EQ(spec.groups[2].action_space, move);
-    EXPECT_EQ(spec.state_size(), 4 * 34 + 2 * 28);
-  }
+  const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
+  expect_groups(kEnv, {{"leadadversary", {"leadadversary_0"}, 34, Space::discrete(20), Space::box(0, 1, {9})},
+                       {"adversary", {"adversary_0", "adversary_1", "adversary_2"}, 34, d, b},
+                       {"agent", {"agent_0", "agent_1"}, 28, d, b}});
   // 3 good, 2 adversaries, 2 obstacles, 1 food, 1 forest: 4 landmarks, 5 agents.
   SingleEnv other(kEnv, {{"num_good", "3"}, {"num_adversaries", "2"}, {"num_obstacles", "2"}, {"num_food", "1"},
                          {"num_forests", "1"}});
