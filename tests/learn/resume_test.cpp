@@ -104,8 +104,14 @@ TEST_P(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
   const auto b = without_timing(rows(read_text(parts + "/metrics.csv")));
   ASSERT_EQ(a.size(), 11u);  // header + rows at 200, 400, ..., 2000
   EXPECT_EQ(a, b);
-  // The final evaluations agree too.
-  EXPECT_EQ(read_text(whole + "/eval.json").size(), read_text(parts + "/eval.json").size());
+  // The final evaluations agree too (their checkpoint paths name the two run directories).
+  auto eval_whole = nlohmann::json::parse(read_text(whole + "/eval.json"));
+  auto eval_parts = nlohmann::json::parse(read_text(parts + "/eval.json"));
+  EXPECT_EQ(eval_whole["checkpoint"], whole + "/checkpoints/" + train::checkpoint_name(2000));
+  EXPECT_EQ(eval_parts["checkpoint"], parts + "/checkpoints/" + train::checkpoint_name(2000));
+  eval_whole.erase("checkpoint");
+  eval_parts.erase("checkpoint");
+  EXPECT_EQ(eval_whole, eval_parts);
   fs::remove_all(whole);
   fs::remove_all(parts);
 }
