@@ -147,16 +147,19 @@ TEST(CaccEnv, AnEpisodeWithoutCollisionIsTruncatedAtSixHundredSteps) {
   env->reset(3, out.slot);
   actions.discrete[0] = {3, 3, 3, 3};  // the best constant action: it never collides on catch-up
   int steps = 0;
+  double reward_sum = 0;  // every vehicle's reward (the evaluation variant), every step
   while (!out.episode_end) {
     env->step(actions.slot, out.slot);
     ++steps;
+    for (int i = 0; i < 4; ++i) reward_sum += out.groups[0].reward[i];
   }
   EXPECT_EQ(steps, 600);
   EXPECT_EQ(out.groups[0].truncated[3], 1);
   EXPECT_EQ(out.groups[0].terminated[3], 0);
   const auto& spec = factory.spec();
   EXPECT_EQ(out.metrics[spec.metric_index("collision")], 0.0);
-  EXPECT_LT(out.metrics[spec.metric_index("r_bar")], 0.0);
+  // R_bar is the mean over the episode's steps of the global reward, the sum of the vehicles'.
+  EXPECT_NEAR(out.metrics[spec.metric_index("r_bar")], reward_sum / 600, 1e-9 * std::abs(reward_sum / 600));
   EXPECT_GT(out.metrics[spec.metric_index("mean_speed_mps")], 14.0);
   EXPECT_LT(out.metrics[spec.metric_index("mean_speed_mps")], 17.0);
   EXPECT_NEAR(out.metrics[spec.metric_index("mean_headway_m")], 20.0, 2.0);
