@@ -226,8 +226,10 @@ void expect_same_figures(const nlohmann::ordered_json& golden, const nlohmann::o
       continue;
     }
     const double g = v.get<double>(), n = now[k].get<double>();
-    EXPECT_TRUE(close(g, n)) << where << "." << k << ": golden " << std::setprecision(17) << g << ", now " << n
-                             << " (relative difference " << std::abs(g - n) / std::max(std::abs(g), 1e-300) << ")";
+    if (!close(g, n)) {
+      ADD_FAILURE() << where << "." << k << ": golden " << std::setprecision(17) << g << ", now " << n
+                    << " (relative difference " << std::abs(g - n) / std::max(std::abs(g), 1e-300) << ")";
+    }
   }
   for (const auto& [k, v] : now.items()) {
     if (!golden.contains(k)) ADD_FAILURE() << where << "." << k << " = " << v << ": not in the golden record";
