@@ -51,6 +51,10 @@ endif()
 #   core, comm ← nn ← rl (+ env) ← algos, eval ← train ← apps/covey
 # -fno-semantic-interposition keeps calls inside a library direct, as in a static build.
 add_compile_options(-fno-semantic-interposition)
+# Env families and env wrappers (comm's observation sharing) register themselves from static
+# initialisers, so nothing references them by name; Debian's GCC passes --as-needed, which would
+# drop such a library from a program. Every link therefore keeps every library it names.
+add_link_options(LINKER:--no-as-needed)
 function(covey_layer name)
   cmake_parse_arguments(L "RECURSE" "" "DIRS;USES" ${ARGN})
   set(sources "")
@@ -74,8 +78,6 @@ endfunction()
 covey_layer(covey_core DIRS covey/core USES nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 covey_layer(covey_env DIRS covey/env USES covey_core)
 covey_layer(covey_comm DIRS covey/comm USES covey_env)
-# Env families register themselves from static initialisers, so nothing references them by name:
-# they are linked with --no-as-needed (Debian's GCC passes --as-needed), or the linker would drop them.
 set(COVEY_ENV_FAMILIES "")
 file(GLOB COVEY_FAMILY_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/covey/envs/*)
 foreach(dir ${COVEY_FAMILY_DIRS})
@@ -85,10 +87,13 @@ foreach(dir ${COVEY_FAMILY_DIRS})
     list(APPEND COVEY_ENV_FAMILIES covey_envs_${family})
   endif()
 endforeach()
+# Every env family and the comm wrappers: what apps and tests link to have every env. LibTorch's
+# link flags switch --as-needed back on after its own libraries, so the families are also wrapped
+# in a --no-as-needed group of their own, wherever they land on the link line.
 set(CMAKE_LINK_LIBRARY_USING_covey_registering "LINKER:--push-state,--no-as-needed" "<LINK_ITEM>" "LINKER:--pop-state")
 set(CMAKE_LINK_LIBRARY_USING_covey_registering_SUPPORTED TRUE)
 add_library(covey_envs INTERFACE)
-target_link_libraries(covey_envs INTERFACE "$<LINK_LIBRARY:covey_registering,${COVEY_ENV_FAMILIES}>")
+target_link_libraries(covey_envs INTERFACE covey_comm "$<LINK_LIBRARY:covey_registering,${COVEY_ENV_FAMILIES}>")
 
 # The learning layers: the only code that includes LibTorch. A precompiled header keeps its heavy
 # headers from being parsed once per file, and unity batches of 8 files compile LibTorch's inline

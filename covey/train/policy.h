@@ -49,6 +49,8 @@ class Policy {
   // obs [M, agents, obs_size] -> int64 [M, agents] or float [M, agents, d] (clipped to the Box).
   torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {},
                     torch::Tensor* hidden = nullptr) const;
+  // A learned group's network (InputError for a team or a group that did not learn).
+  nn::GroupActorCritic model(size_t group) const { return learned_group(group).model; }
   bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }
   torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
 

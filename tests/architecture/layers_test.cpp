@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -52,16 +51,28 @@ struct Include {
   std::string target;  // the path inside the quotes or brackets
 };
 
+// The path inside an include line's quotes or brackets, or "" for any other line. (Parsed by
+// hand: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
+std::string included_path(const std::string& line) {
+  size_t i = line.find_first_not_of(" \t");
+  if (i == std::string::npos || line[i] != '#') return "";
+  i = line.find_first_not_of(" \t", i + 1);
+  if (i == std::string::npos || line.compare(i, 7, "include") != 0) return "";
+  i = line.find_first_of("<\"", i + 7);
+  if (i == std::string::npos) return "";
+  const size_t end = line.find_first_of(">\"", i + 1);
+  return end == std::string::npos ? "" : line.substr(i + 1, end - i - 1);
+}
+
 std::vector<Include> includes_of(const fs::path& file, const fs::path& root) {
-  static const std::regex include_re(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
   std::vector<Include> out;
   std::ifstream in(file);
   std::string text;
   int n = 0;
   while (std::getline(in, text)) {
     ++n;
-    std::smatch m;
-    if (std::regex_search(text, m, include_re)) out.push_back({fs::relative(file, root).string(), n, m[1]});
+    const std::string target = included_path(text);
+    if (!target.empty()) out.push_back({fs::relative(file, root).string(), n, target});
   }
   return out;
 }
@@ -127,6 +138,9 @@ TEST(Layers, TheGraphRejectsAnUpwardEdge) {
   EXPECT_FALSE(reachable("algos").count("train"));
   EXPECT_EQ(layer_of("covey/envs/mpe/world.h"), std::make_pair(std::string("envs"), std::string("mpe")));
   EXPECT_EQ(layer_of("nlohmann/json.hpp").first, "");
+  EXPECT_EQ(included_path("#include \"covey/nn/mlp.h\"  // why"), "covey/nn/mlp.h");
+  EXPECT_EQ(included_path("  #  include <torch/torch.h>"), "torch/torch.h");
+  EXPECT_EQ(included_path("// #include is how a file names another"), "");
 }
 
 }  // namespace

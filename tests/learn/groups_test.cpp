@@ -75,7 +75,7 @@ TEST(Groups, GroupsWithDifferentActionSpacesLearnTogether) {
     const std::pair<int64_t, int64_t> sizes[] = {{3, 3}, {11, 5}};  // (obs size, actions) per group
     for (size_t g = 0; g < 2; ++g) {
       ASSERT_TRUE(policy.learned(g)) << algo << " " << policy.group_name(g);
-      auto model = policy.actors()[g].model;
+      auto model = policy.model(g);
       ASSERT_TRUE(model) << algo << " " << policy.group_name(g);
       torch::NoGradGuard no_grad;
       const auto probs = model->policy(model->actor_input(torch::zeros({1, 1, sizes[g].first}))).probs();
@@ -91,7 +91,7 @@ TEST(Groups, BoxActionsAndIndependentNetworksPerAgent) {
     train_toml(small(algo, "mpe/simple_spread", "[env.params]\ncontinuous_actions = true"),
                {"model.share_parameters=false", "model.input_norm=true"}, dir);
     const auto policy = train::Policy::load(dir);
-    auto model = policy.actors()[0].model;
+    auto model = policy.model(0);
     ASSERT_TRUE(model) << algo;
     // One observation shown to all three agents: with one network per agent each answers with its
     // own Gaussian mean (a shared network, without agent ids, would give three equal answers).
