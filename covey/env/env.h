@@ -13,7 +13,8 @@
 //    writes everything reset writes plus rewards, terminated (the task ended: do not bootstrap),
 //    truncated (time limit: bootstrap from the observation), the episode metrics so far, and
 //    *episode_end (the episode is over: reset before stepping again).
-//  - An inactive agent slot (active == 0) has zero reward, its flags false, and its action ignored.
+//  - An inactive agent slot (active == 0) has a zero observation, zero reward, its flags false,
+//    and its action ignored. Every agent, active or not, has at least one legal action.
 //  - save_state() captures the full world as JSON, the episode metrics so far and the step count
 //    included (so a state loaded mid-episode carries on the same episode); load_state() validates
 //    and restores it (throws InputError naming the bad field and leaves the env unchanged);
@@ -23,6 +24,7 @@
 //    observations in the double precision an env computes them in, when its reference's are
 //    float64 (CACC; MPE's are float32 by definition and say no), and step_facts() names facts of
 //    the last step beyond rewards and flags (CACC: "collision", "done").
+// tests/env/contract_test.cpp checks this contract for every registered env.
 #pragma once
 
 #include <cstdint>
