@@ -28,8 +28,8 @@ struct EnvEntry {
 
 // Adds a family's envs to the registry. Each family defines one at namespace scope in its own
 // source file (`const EnvRegistrar registered({...});`), so adding a family edits no central list.
-// Nothing references these objects, so the library that holds them must be linked whole (a plain
-// static link drops them). Registering a name twice is a programming error: std::logic_error
+// Nothing references these objects, so a program must keep the family's library although it uses
+// none of its symbols (the build links every family that way: the covey_envs target). Registering a name twice is a programming error: std::logic_error
 // while the program starts.
 class EnvRegistrar {
  public:
