@@ -5,9 +5,15 @@
 #include "apps/covey/commands.h"
 #include "covey/core/blas_check.h"
 #include "covey/core/error.h"
+#ifdef COVEY_WITH_TORCH
+#include "covey/train/process_setup.h"
+#endif
 
 int main(int argc, char** argv) {
   covey::warn_if_blas_is_slow();
+#ifdef COVEY_WITH_TORCH
+  covey::train::configure_process();  // before any tensor exists
+#endif
   CLI::App app{"covey: cooperative multi-agent reinforcement learning for vehicle teams"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");

@@ -7,7 +7,21 @@
 #include <fstream>
 #include <sstream>
 
+#include "covey/train/process_setup.h"
+
 namespace covey::testing {
+
+namespace {
+
+// The test program's process-wide settings, made once before any test as the covey program makes
+// them in main: a test that trains without train_toml() still runs on one torch thread.
+[[maybe_unused]] const bool kProcessConfigured = [] {
+  train::configure_process();
+  train::set_torch_threads(1);
+  return true;
+}();
+
+}  // namespace
 
 std::string temp_dir(const std::string& label) {
   static std::atomic<int> counter{0};
@@ -22,7 +36,9 @@ train::TrainSummary train_toml(const std::string& toml, const std::vector<std::s
                                const std::string& run_dir) {
   train::TrainOptions options;
   options.run_dir = run_dir.empty() ? temp_dir("run") : run_dir;
-  auto summary = train::train(train::parse_run_config(toml, "test.toml", overrides), options);
+  const train::RunConfig config = train::parse_run_config(toml, "test.toml", overrides);
+  train::set_torch_threads(config.train.get_int("torch_threads"));  // as `covey train` does
+  auto summary = train::train(config, options);
   if (run_dir.empty()) std::filesystem::remove_all(options.run_dir);  // the summary holds what tests read
   return summary;
 }

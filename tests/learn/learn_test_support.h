@@ -15,7 +15,8 @@ namespace covey::testing {
 std::string temp_dir(const std::string& label);
 
 // Parses the TOML text and trains it (quiet) into run_dir, or into a temporary directory that is
-// removed afterwards when run_dir is empty.
+// removed afterwards when run_dir is empty. Like `covey train`, it first sets LibTorch's threads
+// to the config's train.torch_threads.
 train::TrainSummary train_toml(const std::string& toml, const std::vector<std::string>& overrides = {},
                                const std::string& run_dir = "");
 

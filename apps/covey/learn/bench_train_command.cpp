@@ -15,9 +15,9 @@
 #include <unistd.h>
 
 #include "apps/covey/commands.h"
+#include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/train/trainer.h"
 
 namespace covey::cli {
 
@@ -54,7 +54,7 @@ void run(const BenchTrainOptions& o) {
   std::filesystem::remove_all(dir);
   train::TrainOptions options;
   options.run_dir = dir.string();
-  const train::TrainSummary summary = train::train(config, options);
+  const train::TrainSummary summary = run_training(config, options);
 
   std::ifstream in((dir / "metrics.csv").string());
   std::string line;

@@ -2,7 +2,14 @@
 
 #include <cstdio>
 
+#include "covey/train/process_setup.h"
+
 namespace covey::cli {
+
+train::TrainSummary run_training(const train::RunConfig& config, const train::TrainOptions& options) {
+  train::set_torch_threads(config.train.get_int("torch_threads"));
+  return train::train(config, options);
+}
 
 void print_eval_summary(const nlohmann::ordered_json& report) {
   const long long episodes = report.value("episodes", 0LL);

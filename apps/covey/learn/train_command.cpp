@@ -10,7 +10,6 @@
 #include "apps/covey/commands.h"
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
-#include "covey/train/trainer.h"
 
 namespace covey::cli {
 
@@ -38,10 +37,10 @@ void run(const TrainCommandOptions& o) {
     options.progress = &std::cerr;
     options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
   }
-  const train::TrainSummary summary = train::train(config, options);
+  const train::TrainSummary summary = run_training(config, options);
   std::printf("run: %s\n", summary.run_dir.c_str());
   std::printf("env steps: %lld (stopped: %s), training %.1f s, evaluation %.1f s\n",
-              static_cast<long long>(summary.env_steps), summary.stop_reason.c_str(), summary.train_seconds,
+              static_cast<long long>(summary.env_steps), train::stop_reason_name(summary.stop_reason), summary.train_seconds,
               summary.eval_seconds);
   if (!summary.final_eval.is_null()) {
     if (summary.final_eval.contains("selected_by")) {

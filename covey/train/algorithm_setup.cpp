@@ -1,0 +1,66 @@
+#include "covey/train/algorithm_setup.h"
+
+#include "covey/algos/registry.h"
+#include "covey/core/error.h"
+#include "covey/env/scripted_policy.h"
+
+namespace covey::train {
+
+namespace {
+
+torch::Device parse_device(const std::string& text) {
+  try {
+    torch::Device device(text);
+    if (device.is_cuda() && !torch::cuda::is_available()) {
+      throw InputError("device '" + text + "': CUDA is not available on this machine (use device = \"cpu\")");
+    }
+    return device;
+  } catch (const c10::Error&) {
+    throw InputError("device '" + text + "' is not a torch device (\"cpu\", \"cuda\", \"cuda:1\")");
+  }
+}
+
+}  // namespace
+
+std::vector<int> learning_groups(const RunConfig& config, const EnvSpec& spec) {
+  std::vector<int> groups;
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    if (config.group_policy.at(spec.groups[g].name) == "learn") groups.push_back(static_cast<int>(g));
+  }
+  return groups;
+}
+
+std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const RunConfig& config, const EnvFactory& factory) {
+  const torch::Device device = parse_device(config.device);
+  algos::TrainingSetup training;
+  training.factory = &factory;
+  algos::LearnerSetup& learner = training.learner;
+  learner.spec = factory.spec();
+  learner.learning_groups = learning_groups(config, learner.spec);
+  for (const auto& group : learner.spec.groups) {
+    const std::string& policy = config.group_policy.at(group.name);
+    rl::GroupControl control;
+    control.learns = policy == "learn";
+    if (!control.learns) control.scripted = make_scripted_policy(policy);
+    training.control.push_back(control);
+  }
+  const auto& m = config.model;
+  learner.model.hidden = m.get_int("hidden");
+  learner.model.layers = m.get_int("layers");
+  learner.model.activation = nn::parse_activation(m.get_choice("activation"));
+  learner.model.input_layer_norm = m.get_bool("layer_norm");
+  learner.model.share_parameters = m.get_bool("share_parameters");
+  learner.model.agent_id = m.get_bool("agent_id");
+  learner.model.critic_agent_id = m.get_bool("critic_agent_id");
+  learner.model.init_log_std = m.get_double("init_log_std");
+  learner.model.input_norm = m.get_bool("input_norm");
+  learner.model.recurrent = m.get_bool("recurrent");
+  learner.params = config.algo_params;
+  learner.device = device;
+  learner.num_envs = config.env.get_int("num_envs");
+  training.seed = config.seed;
+  training.threads = static_cast<int>(config.env.get_int("threads"));
+  return algos::find_algorithm(config.algo).make(training);
+}
+
+}  // namespace covey::train
