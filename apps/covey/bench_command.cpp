@@ -18,9 +18,6 @@ namespace covey::cli {
 
 namespace {
 
-// More threads than this is a typo, not a machine.
-constexpr int kMaxThreads = 1024;
-
 struct BenchEnvOptions {
   EnvOptions env;
   int64_t num_envs = 256;
@@ -57,14 +54,11 @@ void print(const Series& series) {
 }
 
 void run(const BenchEnvOptions& options) {
-  if (options.num_envs < 1) throw InputError("--num-envs must be at least 1, got " + std::to_string(options.num_envs));
-  if (options.threads < 1 || options.threads > kMaxThreads) {
-    throw InputError("--threads must be in [1, " + std::to_string(kMaxThreads) + "], got " +
-                     std::to_string(options.threads));
-  }
-  if (options.steps < 1) throw InputError("--steps must be at least 1, got " + std::to_string(options.steps));
-  if (options.warmup < -1) throw InputError("--warmup must be at least 0, got " + std::to_string(options.warmup));
-  if (options.repeats < 1) throw InputError("--repeats must be at least 1, got " + std::to_string(options.repeats));
+  require_at_least("--num-envs", options.num_envs, 1);
+  require_threads("--threads", options.threads);
+  require_at_least("--steps", options.steps, 1);
+  if (options.warmup != -1) require_at_least("--warmup", options.warmup, 0);
+  require_at_least("--repeats", options.repeats, 1);
   const EnvFactory factory = make_factory(options.env);
   const int64_t warmup = options.warmup >= 0 ? options.warmup : std::max<int64_t>(10, options.steps / 10);
   std::printf("%s (%s): num-envs %lld, %d x %lld timed steps (+%lld warm-up), seed %llu\n", factory.spec().name.c_str(),
@@ -110,11 +104,11 @@ void run(const BenchEnvOptions& options) {
 void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "benchmarks");
   bench->require_subcommand(1);
-  auto options = std::make_shared<BenchEnvOptions>();
-  CLI::App* command = bench->add_subcommand(
-      "env",
+  const auto [command, options] = add_command<BenchEnvOptions>(
+      *bench, "env",
       "time VectorEnv::step (action validation and auto-reset included, random actions drawn before the "
-      "clock starts) and print env-steps/s and agent-steps/s");
+      "clock starts) and print env-steps/s and agent-steps/s",
+      run);
   add_env_options(command, options->env);
   command->add_option("--num-envs", options->num_envs, "env copies stepped together (B)")->capture_default_str();
   command->add_option("--threads", options->threads, "threads stepping them, the caller included; with more "
@@ -127,7 +121,6 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--seed", options->seed, "root seed of the envs and the random actions")
       ->check(non_negative_seed())->capture_default_str();
-  command->callback([options] { run(*options); });
 #ifdef COVEY_WITH_TORCH
   add_bench_train_command(*bench);
 #endif

@@ -10,16 +10,31 @@ namespace covey::cli {
 void add_env_options(CLI::App* command, EnvOptions& options, bool required) {
   auto* env = command->add_option("--env", options.env, "environment name (see `covey envs`)")->type_name("NAME");
   if (required) env->required();
-  command->add_option("--param", options.params,
-                      "environment parameter as key=value (repeatable; see `covey envs`)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+  add_param_option(command, options.params, "environment parameter as key=value (repeatable; see `covey envs`)");
 }
 
-EnvFactory make_factory(const EnvOptions& options) {
+EnvFactory make_factory(const EnvOptions& options) { return EnvFactory(options.env, parse_params(options.params)); }
+
+void add_param_option(CLI::App* command, std::vector<std::string>& params, const std::string& description) {
+  command->add_option("--param", params, description)->type_name("KEY=VALUE")->allow_extra_args(false);
+}
+
+std::map<std::string, std::string> parse_params(const std::vector<std::string>& params) {
   std::map<std::string, std::string> given;
-  for (const std::string& assignment : options.params) parse_param_assignment(assignment, given);
-  return EnvFactory(options.env, given);
+  for (const std::string& assignment : params) parse_param_assignment(assignment, given);
+  return given;
+}
+
+void require_at_least(const std::string& option, int64_t value, int64_t least) {
+  if (value < least) {
+    throw InputError(option + " must be at least " + std::to_string(least) + ", got " + std::to_string(value));
+  }
+}
+
+void require_threads(const std::string& option, int64_t threads) {
+  if (threads < 1 || threads > kMaxThreads) {
+    throw InputError(option + " must be in [1, " + std::to_string(kMaxThreads) + "], got " + std::to_string(threads));
+  }
 }
 
 CLI::Validator non_negative_seed() {

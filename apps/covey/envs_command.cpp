@@ -5,7 +5,6 @@
 // parameters, so `--param` shows the spec an env has with those values (it needs `--env`).
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -123,12 +122,10 @@ void run(const EnvsOptions& options) {
 }  // namespace
 
 void add_envs_command(CLI::App& app) {
-  auto options = std::make_shared<EnvsOptions>();
-  CLI::App* command = app.add_subcommand(
-      "envs", "list every registered env: groups, spaces, state, episode limit, metrics and parameters");
+  const auto [command, options] = add_command<EnvsOptions>(
+      app, "envs", "list every registered env: groups, spaces, state, episode limit, metrics and parameters", run);
   add_env_options(command, options->env, /*required=*/false);
   command->add_flag("--json", options->json, "print JSON instead of text");
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli

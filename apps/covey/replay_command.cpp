@@ -260,16 +260,15 @@ void run(const ReplayOptions& options) {
 }  // namespace
 
 void add_replay_command(CLI::App& app) {
-  auto options = std::make_shared<ReplayOptions>();
-  CLI::App* command = app.add_subcommand(
-      "replay",
+  const auto [command, options] = add_command<ReplayOptions>(
+      app, "replay",
       "reproduce an episode from a start state and recorded actions; prints one JSON line per step "
-      "(t, obs, rewards, terminated, truncated) with 17 significant digits");
+      "(t, obs, rewards, terminated, truncated) with 17 significant digits",
+      run);
   add_env_options(command, options->env);
   command->add_option("--state", options->state_file, "START.json: the state the episode starts from")->required();
   command->add_option("--actions", options->actions_file, "ACTIONS.json: {\"steps\":[{agent: action, ...} or [action, ...], ...]}")
       ->required();
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli

@@ -107,7 +107,7 @@ class RandomPolicy {
 };
 
 void run(const RolloutOptions& options) {
-  if (options.episodes < 1) throw InputError("--episodes must be at least 1, got " + std::to_string(options.episodes));
+  require_at_least("--episodes", options.episodes, 1);
   const EnvFactory factory = make_factory(options.env);
   const std::unique_ptr<Env> env = factory.make();
   const EnvSpec& spec = env->spec();
@@ -182,12 +182,12 @@ void run(const RolloutOptions& options) {
 }  // namespace
 
 void add_rollout_command(CLI::App& app) {
-  auto options = std::make_shared<RolloutOptions>();
-  CLI::App* command = app.add_subcommand(
-      "rollout",
+  const auto [command, options] = add_command<RolloutOptions>(
+      app, "rollout",
       "run a uniform random policy on one env; print the mean (and std) episode return per group, where a "
       "group's return is the sum over steps of the mean reward over its agents, and the mean of each "
-      "episode metric");
+      "episode metric",
+      run);
   add_env_options(command, options->env);
   command->add_option("--episodes", options->episodes, "number of episodes")->capture_default_str();
   command->add_option("--seed", options->seed, "root seed: episode e resets with derive_seed(seed, 0, e)")
@@ -200,7 +200,6 @@ void add_rollout_command(CLI::App& app) {
                       "reset episode e with the e-th seed itself: FIRST:END:STEP (END exclusive) or a comma list; "
                       "replaces --episodes");
   command->add_flag("--json", options->json, "print JSON instead of text");
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli

@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <sstream>
 
 #include <unistd.h>
 
+#include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
@@ -108,15 +108,14 @@ void run(const BenchTrainOptions& o) {
 }  // namespace
 
 void add_bench_train_command(CLI::App& bench) {
-  auto options = std::make_shared<BenchTrainOptions>();
-  CLI::App* command = bench.add_subcommand(
-      "train", "time the training loop (env-steps/s) and the training seconds until greedy evaluation reaches targets");
+  const auto [command, options] = add_command<BenchTrainOptions>(
+      bench, "train",
+      "time the training loop (env-steps/s) and the training seconds until greedy evaluation reaches targets", run);
   command->add_option("--config", options->config, "the run's TOML configuration")->required();
   command->add_option("--set", options->set, "override a config key: section.key=value (repeatable)");
   command->add_option("--targets", options->targets, "greedy-evaluation returns to time (team mean over learning groups)")
       ->delimiter(',')->capture_default_str();
   command->add_flag("--keep", options->keep, "keep the temporary run directory");
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli

@@ -14,14 +14,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <memory>
 
 #include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/core/params.h"
 #include "covey/eval/evaluate.h"
 #include "covey/eval/statistics.h"
 #include "covey/train/policy.h"
@@ -50,9 +48,9 @@ nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key
 }
 
 void run(const EvalCommandOptions& o) {
-  if (o.episodes < 1) throw InputError("--episodes must be at least 1, got " + std::to_string(o.episodes));
-  if (o.num_envs < 1) throw InputError("--num-envs must be at least 1, got " + std::to_string(o.num_envs));
-  if (o.threads < 1 || o.threads > 1024) throw InputError("--threads must be in [1, 1024], got " + std::to_string(o.threads));
+  require_at_least("--episodes", o.episodes, 1);
+  require_at_least("--num-envs", o.num_envs, 1);
+  require_threads("--threads", o.threads);
   eval::EvalOptions options;
   options.episodes = o.episodes;
   if (!o.episode_seeds.empty()) {
@@ -69,8 +67,7 @@ void run(const EvalCommandOptions& o) {
   options.num_envs = o.num_envs;
   options.threads = o.threads;
 
-  std::map<std::string, std::string> overrides;
-  for (const std::string& assignment : o.params) parse_param_assignment(assignment, overrides);
+  const std::map<std::string, std::string> overrides = parse_params(o.params);
 
   std::vector<nlohmann::ordered_json> reports;
   std::string env_key;
@@ -146,18 +143,16 @@ void run(const EvalCommandOptions& o) {
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
-  auto options = std::make_shared<EvalCommandOptions>();
-  CLI::App* command = app.add_subcommand(
-      "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json");
+  const auto [command, options] = add_command<EvalCommandOptions>(
+      app, "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json",
+      run);
   command->add_option("targets", options->targets, "run directories or checkpoint directories")->required();
   command->add_option("--episodes", options->episodes, "episodes per target")
       ->capture_default_str()
-      ->each([options](const std::string&) { options->episodes_given = true; });
-  command->add_option("--param", options->params,
-                      "env parameter overriding the trained run's, KEY=VALUE (repeatable): for evaluation-only "
-                      "settings such as train_reward=false or reference_seeding=true")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
+      ->each([given = &options->episodes_given](const std::string&) { *given = true; });
+  add_param_option(command, options->params,
+                   "env parameter overriding the trained run's, KEY=VALUE (repeatable): for evaluation-only "
+                   "settings such as train_reward=false or reference_seeding=true");
   command->add_option("--episode-seeds", options->episode_seeds,
                       "reset seeds of the episodes, FIRST:END:STEP (END exclusive) or a comma list; with an "
                       "env's reference_seeding=true these are the reference's seeds (CACC: 2000:2500:10)");
@@ -168,7 +163,6 @@ void add_eval_command(CLI::App& app) {
   command->add_option("--threads", options->threads, "env threads")->capture_default_str();
   command->add_option("--out", options->out, "where to write the report (default: TARGET/eval.json, or ./eval.json "
                                              "for several targets)");
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
+#include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
@@ -58,17 +58,16 @@ void run(const TrainCommandOptions& o) {
 }  // namespace
 
 void add_train_command(CLI::App& app) {
-  auto options = std::make_shared<TrainCommandOptions>();
-  CLI::App* command = app.add_subcommand(
-      "train",
+  const auto [command, options] = add_command<TrainCommandOptions>(
+      app, "train",
       "train agents from a TOML config; writes runs/<name>-<time>/ (config.toml, metrics.csv, checkpoints/, "
-      "eval.json)");
+      "eval.json)",
+      run);
   command->add_option("config", options->config, "the run's TOML configuration (see configs/)");
   command->add_option("--set", options->set, "override a config key: section.key=value (repeatable)");
   command->add_option("--run-dir", options->run_dir, "write the run here instead of runs/<name>-<time>/");
   command->add_option("--resume", options->resume, "continue the run in this directory from its newest checkpoint");
   command->add_flag("--quiet", options->quiet, "no progress output");
-  command->callback([options] { run(*options); });
 }
 
 }  // namespace covey::cli
