@@ -113,6 +113,7 @@ class SharedObservationEnv final : public Env {
   const EnvSpec& spec() const override { return spec_; }
 
   void reset(uint64_t seed, const OutputSlot& out) override {
+    ask_entities(out);
     inner_->reset(seed, inner_out_.slot);
     channel_.reset(seed);
     share();
@@ -120,12 +121,14 @@ class SharedObservationEnv final : public Env {
   }
 
   void step(const ActionSlot& actions, const OutputSlot& out) override {
+    ask_entities(out);
     inner_->step(actions, inner_out_.slot);
     share();
     write(out, true);
   }
 
   void observe(const OutputSlot& out) const override {
+    ask_entities(out);
     inner_->observe(inner_out_.slot);
     write(out, false);
   }
@@ -160,6 +163,19 @@ class SharedObservationEnv final : public Env {
   }
 
  private:
+  // The inner env writes entities only when our consumer reads them (the slot says so), so a
+  // wrapped env that nobody reads entities from pays nothing for them either.
+  void ask_entities(const OutputSlot& out) const {
+    for (size_t g = 0; g < out.groups.size(); ++g) {
+      auto& in = inner_out_.groups[g];
+      GroupOutputs& slot = inner_out_.slot.groups[g];
+      const bool want = out.groups[g].entities != nullptr && !in.entity_mask.empty();
+      slot.entities = want ? in.entities.data() : nullptr;
+      slot.entity_mask = want ? in.entity_mask.data() : nullptr;
+      slot.entity_kind = want ? in.entity_kind.data() : nullptr;
+    }
+  }
+
   // Gathers every agent's own observation (global order) and sends it to its neighbours.
   void share() {
     const EnvSpec& s = inner_->spec();
@@ -198,6 +214,11 @@ class SharedObservationEnv final : public Env {
         }
       }
       if (o.action_mask) std::copy(in.action_mask.begin(), in.action_mask.end(), o.action_mask);
+      if (o.entities) {
+        std::copy(in.entities.begin(), in.entities.end(), o.entities);
+        std::copy(in.entity_mask.begin(), in.entity_mask.end(), o.entity_mask);
+        std::copy(in.entity_kind.begin(), in.entity_kind.end(), o.entity_kind);
+      }
     }
     std::copy(inner_out_.state.begin(), inner_out_.state.end(), out.state);
     std::copy(inner_out_.metrics.begin(), inner_out_.metrics.end(), out.metrics);

@@ -6,9 +6,9 @@
 // where slot k holds what the k-th neighbour's observation became on the way (clipped, noised,
 // delayed, dropped: covey/comm/channel.h) and mask k is 1 when the slot has a neighbour. The
 // agent's own observation never crosses the channel, so it is never noised. Everything else
-// (rewards, flags, global state, positions, metrics) passes through unchanged: the global state a
-// centralised critic reads stays clean. With Laplace noise and a clip bound two metrics are
-// added: comm_epsilon_release (epsilon per release) and comm_epsilon_episode (the largest epsilon
+// (rewards, flags, global state, positions, metrics, the entity set) passes through unchanged:
+// the global state a centralised critic reads stays clean, and entities stay the agent's own
+// view. With Laplace noise and a clip bound two metrics are added: comm_epsilon_release (epsilon per release) and comm_epsilon_episode (the largest epsilon
 // any agent has spent this episode, under basic composition).
 //
 // All of the env's agents share one channel, in global agent order, so every group must have the

@@ -6,7 +6,7 @@ namespace covey {
 
 nlohmann::json Env::step_facts() const { return nlohmann::json::object(); }
 
-EnvOutputs::EnvOutputs(const EnvSpec& spec) {
+EnvOutputs::EnvOutputs(const EnvSpec& spec, bool entities) {
   groups.resize(spec.groups.size());
   slot.groups.resize(spec.groups.size());
   for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -21,6 +21,15 @@ EnvOutputs::EnvOutputs(const EnvSpec& spec) {
     if (group.has_action_mask) b.action_mask.assign(n * group.action_space.n(), 0);
     slot.groups[g] = {b.obs.data(), b.reward.data(), b.terminated.data(), b.truncated.data(), b.active.data(),
                       group.has_action_mask ? b.action_mask.data() : nullptr};
+    if (entities && group.has_entities()) {
+      const auto e = static_cast<size_t>(group.entities.max_entities);
+      b.entities.assign(n * e * group.entities.feature_size(), 0.0f);
+      b.entity_mask.assign(n * e, 0);
+      b.entity_kind.assign(n * e, 0);
+      slot.groups[g].entities = b.entities.data();
+      slot.groups[g].entity_mask = b.entity_mask.data();
+      slot.groups[g].entity_kind = b.entity_kind.data();
+    }
   }
   state.assign(spec.state_size(), 0.0f);
   metrics.assign(spec.num_metrics(), 0.0);

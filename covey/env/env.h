@@ -14,6 +14,9 @@
 //    truncated (time limit: bootstrap from the observation), the episode metrics so far, and
 //    *episode_end (the episode is over: reset before stepping again).
 //  - An inactive agent slot (active == 0) has zero reward, its flags false, and its action ignored.
+//  - A group with an entity set (AgentGroup::entities) has entity outputs, which reset, step and
+//    observe write wherever they are given (non-null) and skip where they are not: a consumer
+//    that does not read entities does not pay for them. An inactive agent's entities are all zero.
 //  - save_state() captures the full world as JSON, the episode metrics so far and the step count
 //    included (so a state loaded mid-episode carries on the same episode); load_state() validates
 //    and restores it (throws InputError naming the bad field and leaves the env unchanged);
@@ -42,6 +45,10 @@ struct GroupOutputs {
   uint8_t* truncated = nullptr;   // [agents]
   uint8_t* active = nullptr;      // [agents]
   uint8_t* action_mask = nullptr; // [agents, n] when the group has_action_mask, else null
+  // Only for a group with an entity set, and only when its consumer asked for them; else null.
+  float* entities = nullptr;       // [agents, E, F]
+  uint8_t* entity_mask = nullptr;  // [agents, E] 0/1
+  int32_t* entity_kind = nullptr;  // [agents, E] index into the spec's kinds (0 where masked)
 };
 
 struct OutputSlot {
@@ -76,9 +83,10 @@ class Env {
 };
 
 // Buffers for ONE env, laid out as a spec asks, with an OutputSlot pointing into them. For tools
-// and tests; VectorEnv owns batched buffers instead.
+// and tests; VectorEnv owns batched buffers instead. Entity buffers exist for the groups with an
+// entity set unless `entities` is false (then their slot pointers are null).
 struct EnvOutputs {
-  explicit EnvOutputs(const EnvSpec& spec);
+  explicit EnvOutputs(const EnvSpec& spec, bool entities = true);
   EnvOutputs(const EnvOutputs&) = delete;
   EnvOutputs& operator=(const EnvOutputs&) = delete;
 
@@ -86,6 +94,9 @@ struct EnvOutputs {
     std::vector<float> obs;
     std::vector<double> reward;
     std::vector<uint8_t> terminated, truncated, active, action_mask;
+    std::vector<float> entities;
+    std::vector<uint8_t> entity_mask;
+    std::vector<int32_t> entity_kind;
   };
   std::vector<Group> groups;
   std::vector<float> state;

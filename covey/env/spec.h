@@ -9,6 +9,12 @@
 // critics) is a float32 array of state_shape. Rewards are float64 (reference-exact; learners
 // narrow them). The metrics are the episode metrics the env reports (collisions, success, ...):
 // their value at the step an episode ends is that episode's figure.
+//
+// A group may also describe an entity set (EntitySpec): per agent up to E entities (itself, its
+// allies, opponents, landmarks, ...), each F float32 features, a kind (an index into `kinds`) and
+// a 0/1 mask. An entity's features are values the agent's flat observation already holds, so the
+// set is another view of what the agent sees, never more; what it cannot see is masked. A masked
+// entity's features and kind are 0. Groups without one (E = 0) get no entity buffers at all.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +28,16 @@
 
 namespace covey {
 
+struct EntitySpec {
+  int64_t max_entities = 0;           // E; 0: the group has no entity set
+  std::vector<std::string> features;  // F names, the feature layout ("dx", "dy", "vx", ...)
+  std::vector<std::string> kinds;     // entity kinds, indexed by the entity_kind output
+  std::string doc;                    // which entity sits in which slot, in one sentence or two
+
+  bool enabled() const { return max_entities > 0; }
+  int64_t feature_size() const { return static_cast<int64_t>(features.size()); }
+};
+
 struct AgentGroup {
   std::string name;
   std::vector<std::string> agents;
@@ -29,11 +45,13 @@ struct AgentGroup {
   Space action_space;
   // Discrete action spaces only: the env writes a [agents, n] 0/1 mask of legal actions.
   bool has_action_mask = false;
+  EntitySpec entities{};  // absent (max_entities 0) unless the env exposes an entity set
 
   int64_t num_agents() const { return static_cast<int64_t>(agents.size()); }
   int64_t obs_size() const { return shape_size(obs_shape); }
   // Elements per agent in an action buffer: 1 for Discrete, the Box size otherwise.
   int64_t action_size() const { return action_space.size(); }
+  bool has_entities() const { return entities.enabled(); }
 };
 
 struct MetricDef {

@@ -23,7 +23,7 @@ void copy_row(const std::vector<T>& from, std::vector<T>& to, int64_t row, int64
 }  // namespace
 
 VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads,
-                     SeedScheme scheme, std::vector<uint64_t> listed_seeds)
+                     SeedScheme scheme, std::vector<uint64_t> listed_seeds, bool entities)
     : spec_(factory.spec()),
       strict_actions_(factory.strict_actions()),
       scheme_(scheme),
@@ -51,6 +51,15 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
       b.discrete_actions.assign(B * agents, 0);
     } else {
       b.box_actions.assign(B * agents * group.action_size(), 0.0f);
+    }
+    if (entities && group.has_entities()) {
+      const auto e = B * agents * static_cast<size_t>(group.entities.max_entities);
+      b.entities.assign(e * group.entities.feature_size(), 0.0f);
+      b.final_entities.assign(b.entities.size(), 0.0f);
+      b.entity_mask.assign(e, 0);
+      b.final_entity_mask.assign(e, 0);
+      b.entity_kind.assign(e, 0);
+      b.final_entity_kind.assign(e, 0);
     }
   }
   state_.assign(B * spec_.state_size(), 0.0f);
@@ -84,6 +93,12 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
                         b.truncated.data() + k * agents,
                         b.active.data() + k * agents,
                         group.has_action_mask ? b.action_mask.data() + k * agents * group.action_space.n() : nullptr};
+      if (!b.entity_mask.empty()) {
+        const int64_t e = k * agents * group.entities.max_entities;
+        slot.groups[g].entities = b.entities.data() + e * group.entities.feature_size();
+        slot.groups[g].entity_mask = b.entity_mask.data() + e;
+        slot.groups[g].entity_kind = b.entity_kind.data() + e;
+      }
       if (group.action_space.is_discrete()) {
         actions[g].discrete = b.discrete_actions.data() + k * agents;
       } else {
@@ -113,6 +128,9 @@ void VectorEnv::clear_step_outputs() {
     std::fill(b.truncated.begin(), b.truncated.end(), 0);
     std::fill(b.final_obs.begin(), b.final_obs.end(), 0.0f);
     std::fill(b.final_active.begin(), b.final_active.end(), 0);
+    std::fill(b.final_entities.begin(), b.final_entities.end(), 0.0f);
+    std::fill(b.final_entity_mask.begin(), b.final_entity_mask.end(), 0);
+    std::fill(b.final_entity_kind.begin(), b.final_entity_kind.end(), 0);
   }
   std::fill(final_state_.begin(), final_state_.end(), 0.0f);
   std::fill(final_metrics_.begin(), final_metrics_.end(), 0.0);
@@ -195,6 +213,12 @@ void VectorEnv::save_final(int64_t k) {
     Group& b = groups_[g];
     copy_row(b.obs, b.final_obs, k, group.num_agents() * group.obs_size());
     copy_row(b.active, b.final_active, k, group.num_agents());
+    if (!b.entity_mask.empty()) {
+      const int64_t e = group.num_agents() * group.entities.max_entities;
+      copy_row(b.entities, b.final_entities, k, e * group.entities.feature_size());
+      copy_row(b.entity_mask, b.final_entity_mask, k, e);
+      copy_row(b.entity_kind, b.final_entity_kind, k, e);
+    }
   }
   copy_row(state_, final_state_, k, spec_.state_size());
   copy_row(metrics_, final_metrics_, k, spec_.num_metrics());

@@ -9,6 +9,11 @@
 //     final_obs [B, A, obs_size], final_active [B, A]: see auto-reset below
 //     actions the caller writes before step(): discrete_actions(g) [B, A] int32 for a Discrete
 //     group, box_actions(g) [B, A, action_size] float32 for a Box group
+//     with entities requested (the constructor's `entities`) and a group with an entity set
+//     (AgentGroup::entities, E entities of F features): entities, final_entities [B, A, E, F]
+//     float32, entity_mask, final_entity_mask [B, A, E] uint8, entity_kind, final_entity_kind
+//     [B, A, E] int32; otherwise these are empty and the envs are handed null entity pointers,
+//     so a batch nobody reads entities from steps as fast as one without them
 //   state, final_state [B, state_size] float32; metrics, final_metrics [B, num_metrics] float64;
 //   positions [B, num_agents, position_dim] float32 (global agent order; empty when the spec has
 //   none); episode_ended [B] uint8.
@@ -20,10 +25,11 @@
 // Then each env steps on the pool. step() allocates nothing.
 //
 // Same-step auto-reset: when env k's episode ends at a step, reward, terminated and truncated of
-// k keep that step's values, its final observations, final global state, final active mask and
-// final episode metrics are copied into final_obs, final_state, final_active and final_metrics,
+// k keep that step's values, its final observations, final global state, final active mask,
+// final entities and final episode metrics are copied into final_obs, final_state, final_active,
+// final_entities (with final_entity_mask and final_entity_kind) and final_metrics,
 // episode_ended[k] = 1, and k is reset at once, so obs, state, active, action_mask, positions
-// and metrics hold the next episode's start. Where episode_ended[k] == 0 the final_* rows of k
+// entities and metrics hold the next episode's start. Where episode_ended[k] == 0 the final_* rows of k
 // are stale and must not be read.
 //
 // Bootstrapping an agent's value target after a step (agents inactive before it have none):
@@ -59,6 +65,9 @@ class VectorEnv {
     std::vector<uint8_t> terminated, truncated, active, final_active, action_mask;
     std::vector<int32_t> discrete_actions;
     std::vector<float> box_actions;
+    std::vector<float> entities, final_entities;
+    std::vector<uint8_t> entity_mask, final_entity_mask;
+    std::vector<int32_t> entity_kind, final_entity_kind;
   };
 
   enum class SeedScheme { kPerEnv, kPerEpisode };
@@ -67,13 +76,17 @@ class VectorEnv {
   // >= 1 counts the calling thread.
   // Under kPerEpisode, `listed_seeds` (optional) gives episodes 0, 1, ... their reset seeds
   // directly (a reference's evaluation seeds); episodes past the list derive theirs as usual.
+  // `entities`: allocate and fill the entity buffers of the groups that have an entity set.
   VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed, int num_threads = 1,
-            SeedScheme scheme = SeedScheme::kPerEnv, std::vector<uint64_t> listed_seeds = {});
+            SeedScheme scheme = SeedScheme::kPerEnv, std::vector<uint64_t> listed_seeds = {},
+            bool entities = false);
 
   const EnvSpec& spec() const { return spec_; }
   int64_t num_envs() const { return num_envs_; }
   int num_threads() const { return pool_.num_threads(); }
   uint64_t seed() const { return seed_; }
+  // Whether group g's entity buffers are filled (requested, and the group has an entity set).
+  bool has_entities(int g) const { return !groups_[g].entity_mask.empty(); }
 
   // Restarts every env at episode 0 under a new root seed (or the current one); rewards, flags,
   // final_* and episode_ended are zeroed, so the buffers equal a newly constructed VectorEnv's.

@@ -207,6 +207,9 @@ struct Buffers {
     Guarded<float> obs;
     Guarded<double> reward;
     Guarded<uint8_t> terminated, truncated, active, action_mask;
+    Guarded<float> entities;
+    Guarded<uint8_t> entity_mask;
+    Guarded<int32_t> entity_kind;
   };
 
   explicit Buffers(const EnvSpec& s)
@@ -215,7 +218,10 @@ struct Buffers {
       const auto agents = static_cast<size_t>(g.num_agents());
       groups.push_back({Guarded<float>(agents * g.obs_size()), Guarded<double>(agents), Guarded<uint8_t>(agents),
                         Guarded<uint8_t>(agents), Guarded<uint8_t>(agents),
-                        Guarded<uint8_t>(g.has_action_mask ? agents * g.action_space.n() : 0)});
+                        Guarded<uint8_t>(g.has_action_mask ? agents * g.action_space.n() : 0),
+                        Guarded<float>(agents * g.entities.max_entities * g.entities.feature_size()),
+                        Guarded<uint8_t>(agents * g.entities.max_entities),
+                        Guarded<int32_t>(agents * g.entities.max_entities)});
     }
   }
   void poison() {
@@ -226,6 +232,9 @@ struct Buffers {
       b.truncated.poison();
       b.active.poison();
       b.action_mask.poison();
+      b.entities.poison();
+      b.entity_mask.poison();
+      b.entity_kind.poison();
     }
     state.poison();
     metrics.poison();
@@ -253,6 +262,11 @@ void each_buffer(const EnvSpec& spec, const Buffers& a, const Buffers& b, F&& f)
     f(n + ".truncated", a.groups[g].truncated, b.groups[g].truncated, false);
     f(n + ".active", a.groups[g].active, b.groups[g].active, true);
     if (spec.groups[g].has_action_mask) f(n + ".action_mask", a.groups[g].action_mask, b.groups[g].action_mask, true);
+    if (spec.groups[g].has_entities()) {
+      f(n + ".entities", a.groups[g].entities, b.groups[g].entities, true);
+      f(n + ".entity_mask", a.groups[g].entity_mask, b.groups[g].entity_mask, true);
+      f(n + ".entity_kind", a.groups[g].entity_kind, b.groups[g].entity_kind, true);
+    }
   }
   f(std::string("state"), a.state, b.state, true);
   f(std::string("metrics"), a.metrics, b.metrics, true);
@@ -267,6 +281,11 @@ struct GuardedOutputs : Buffers {
       Group& b = groups[g];
       slot.groups.push_back({b.obs.data(), b.reward.data(), b.terminated.data(), b.truncated.data(), b.active.data(),
                              s.groups[g].has_action_mask ? b.action_mask.data() : nullptr});
+      if (s.groups[g].has_entities()) {
+        slot.groups[g].entities = b.entities.data();
+        slot.groups[g].entity_mask = b.entity_mask.data();
+        slot.groups[g].entity_kind = b.entity_kind.data();
+      }
     }
     slot.state = state.data();
     slot.metrics = metrics.data();
@@ -298,6 +317,31 @@ struct GuardedOutputs : Buffers {
   return ::testing::AssertionFailure() << (stepped ? "step:" : "reset/observe:") << problems;
 }
 
+// What is wrong with the entity outputs of `envs` envs' worth of a group's agents (empty: nothing):
+// finite features, a 0/1 mask, kinds the spec names, masked entities all zero (features and
+// kind), and an inactive agent's entities all masked.
+std::string legal_entities(const AgentGroup& group, const float* features, const uint8_t* mask, const int32_t* kind,
+                           const uint8_t* active, int64_t envs) {
+  const int64_t E = group.entities.max_entities;
+  const int64_t F = group.entities.feature_size();
+  const auto kinds = static_cast<int32_t>(group.entities.kinds.size());
+  for (int64_t i = 0; i < envs * group.num_agents(); ++i) {
+    const std::string agent = group.agents[i % group.num_agents()];
+    for (int64_t e = 0; e < E; ++e) {
+      const int64_t at = i * E + e;
+      const float* f = features + at * F;
+      if (!std::all_of(f, f + F, [](float x) { return std::isfinite(x); })) return agent + " entity features not finite";
+      if (mask[at] > 1) return agent + " entity_mask not 0/1";
+      if (kind[at] < 0 || kind[at] >= kinds) return agent + " entity_kind out of range";
+      if (!mask[at] && (kind[at] != 0 || std::any_of(f, f + F, [](float x) { return x != 0.0f; }))) {
+        return agent + " masked entity " + std::to_string(e) + " is not all zero";
+      }
+      if (!active[i] && mask[at]) return "inactive " + agent + " has a visible entity";
+    }
+  }
+  return "";
+}
+
 // Values the contract allows: finite numbers, 0/1 flags, a legal action for every agent, zero
 // inactive slots, and an episode end only when every active agent is terminated or truncated.
 ::testing::AssertionResult legal_values(const GuardedOutputs& out, bool stepped) {
@@ -315,6 +359,10 @@ struct GuardedOutputs : Buffers {
     if (!binary(b.active)) return ::testing::AssertionFailure() << group.name << ".active not 0/1";
     if (stepped && (!finite(b.reward) || !binary(b.terminated) || !binary(b.truncated))) {
       return ::testing::AssertionFailure() << group.name << " rewards not finite or flags not 0/1";
+    }
+    if (group.has_entities()) {
+      const auto why = legal_entities(group, b.entities.data(), b.entity_mask.data(), b.entity_kind.data(), b.active.data(), 1);
+      if (!why.empty()) return ::testing::AssertionFailure() << why;
     }
     const int64_t obs = group.obs_size();
     for (int64_t i = 0; i < group.num_agents(); ++i) {
@@ -451,6 +499,18 @@ TEST_P(EnvContract, SpecIsConsistent) {
       EXPECT_EQ(static_cast<int64_t>(g.action_space.low().size()), g.action_space.size()) << g.name;
       EXPECT_EQ(static_cast<int64_t>(g.action_space.high().size()), g.action_space.size()) << g.name;
     }
+    const EntitySpec& e = g.entities;
+    EXPECT_GE(e.max_entities, 0) << g.name;
+    if (e.enabled()) {
+      EXPECT_GE(e.feature_size(), 1) << g.name << ": an entity set needs features";
+      EXPECT_FALSE(e.kinds.empty()) << g.name << ": an entity set needs kinds";
+      EXPECT_FALSE(e.doc.empty()) << g.name << ": an entity set documents its slots";
+      std::set<std::string> names(e.features.begin(), e.features.end()), kinds(e.kinds.begin(), e.kinds.end());
+      EXPECT_EQ(names.size(), e.features.size()) << g.name << ": a feature name twice";
+      EXPECT_EQ(kinds.size(), e.kinds.size()) << g.name << ": a kind twice";
+    } else {
+      EXPECT_TRUE(e.features.empty() && e.kinds.empty()) << g.name << ": features or kinds without entities";
+    }
   }
   for (int64_t d : s.state_shape) EXPECT_GT(d, 0) << "state_shape";
   EXPECT_GE(s.episode_limit, 1);
@@ -469,6 +529,8 @@ TEST_P(EnvContract, SpecIsConsistent) {
   for (size_t g = 0; g < s.groups.size(); ++g) {
     EXPECT_EQ(made->spec().groups[g].obs_shape, s.groups[g].obs_shape);
     EXPECT_TRUE(made->spec().groups[g].action_space == s.groups[g].action_space);
+    EXPECT_EQ(made->spec().groups[g].entities.max_entities, s.groups[g].entities.max_entities);
+    EXPECT_EQ(made->spec().groups[g].entities.features, s.groups[g].entities.features);
   }
   EXPECT_EQ(made->spec().state_shape, s.state_shape);
   EXPECT_EQ(made->spec().num_metrics(), s.num_metrics());
@@ -718,7 +780,7 @@ void draw_batch_actions(VectorEnv& venv, FastRandom& random) {
 TEST_P(EnvContract, VectorEnvAutoResetKeepsTheFinalStepAndStartsTheNextEpisode) {
   const int64_t num_envs = 3;
   const uint64_t seed = 17;
-  VectorEnv venv(*factory_, num_envs, seed, 2);
+  VectorEnv venv(*factory_, num_envs, seed, 2, VectorEnv::SeedScheme::kPerEnv, {}, /*entities=*/true);
   std::vector<std::unique_ptr<Runner>> shadows;
   for (int64_t k = 0; k < num_envs; ++k) {
     shadows.push_back(std::make_unique<Runner>(*factory_, 0));
@@ -757,6 +819,12 @@ TEST_P(EnvContract, VectorEnvAutoResetKeepsTheFinalStepAndStartsTheNextEpisode) 
         if (end) {
           ASSERT_TRUE(o.active.same_as_row(b.final_active, k)) << "final_active";
         }
+        if (s.groups[g].has_entities()) {
+          ASSERT_TRUE(venv.has_entities(static_cast<int>(g)));
+          ASSERT_TRUE(o.entities.same_as_row(end ? b.final_entities : b.entities, k)) << "entities";
+          ASSERT_TRUE(o.entity_mask.same_as_row(end ? b.final_entity_mask : b.entity_mask, k)) << "entity_mask";
+          ASSERT_TRUE(o.entity_kind.same_as_row(end ? b.final_entity_kind : b.entity_kind, k)) << "entity_kind";
+        }
       }
       if (end) {
         ASSERT_TRUE(shadow.out.state.same_as_row(venv.final_state(), k)) << "final_state";
@@ -771,6 +839,9 @@ TEST_P(EnvContract, VectorEnvAutoResetKeepsTheFinalStepAndStartsTheNextEpisode) 
         ASSERT_TRUE(o.obs.same_as_row(b.obs, k)) << "obs";
         ASSERT_TRUE(o.active.same_as_row(b.active, k)) << "active";
         ASSERT_TRUE(o.action_mask.same_as_row(b.action_mask, k)) << "action_mask";
+        ASSERT_TRUE(o.entities.same_as_row(b.entities, k)) << "entities";
+        ASSERT_TRUE(o.entity_mask.same_as_row(b.entity_mask, k)) << "entity_mask";
+        ASSERT_TRUE(o.entity_kind.same_as_row(b.entity_kind, k)) << "entity_kind";
       }
       ASSERT_TRUE(shadow.out.state.same_as_row(venv.state(), k)) << "state";
       ASSERT_TRUE(shadow.out.metrics.same_as_row(venv.metrics(), k)) << "metrics";
@@ -783,7 +854,7 @@ TEST_P(EnvContract, VectorEnvAutoResetKeepsTheFinalStepAndStartsTheNextEpisode) 
 // The batch buffers a learner reads: inactive slots zero, in the final rows too.
 TEST_P(EnvContract, InactiveSlotsAreZeroInTheBatch) {
   const int64_t num_envs = 4;
-  VectorEnv venv(*factory_, num_envs, 23, 1);
+  VectorEnv venv(*factory_, num_envs, 23, 1, VectorEnv::SeedScheme::kPerEnv, {}, /*entities=*/true);
   FastRandom random(9);
   const EnvSpec& s = spec();
   for (int64_t step = 0; step < episode_steps(); ++step) {
@@ -803,13 +874,30 @@ TEST_P(EnvContract, InactiveSlotsAreZeroInTheBatch) {
                                   [](float x) { return x == 0; }));
         }
       }
+      if (s.groups[g].has_entities()) {
+        // Inactive agents' entities (in the final rows too) are all masked, masked ones all zero.
+        const AgentGroup& group = s.groups[g];
+        ASSERT_EQ(legal_entities(group, b.entities.data(), b.entity_mask.data(), b.entity_kind.data(), b.active.data(),
+                                 num_envs),
+                  "");
+        for (int64_t k = 0; k < num_envs; ++k) {
+          if (!venv.episode_ended()[k]) continue;
+          const int64_t rows = group.num_agents() * group.entities.max_entities;
+          ASSERT_EQ(legal_entities(group, b.final_entities.data() + k * rows * group.entities.feature_size(),
+                                   b.final_entity_mask.data() + k * rows, b.final_entity_kind.data() + k * rows,
+                                   b.final_active.data() + k * group.num_agents(), 1),
+                    "");
+        }
+      }
     }
   }
 }
 
 TEST_P(EnvContract, NoBufferDependsOnTheThreadCount) {
   const int64_t num_envs = 5;
-  VectorEnv one(*factory_, num_envs, 31, 1), two(*factory_, num_envs, 31, 2), three(*factory_, num_envs, 31, 3);
+  const auto scheme = VectorEnv::SeedScheme::kPerEnv;
+  VectorEnv one(*factory_, num_envs, 31, 1, scheme, {}, true), two(*factory_, num_envs, 31, 2, scheme, {}, true),
+      three(*factory_, num_envs, 31, 3, scheme, {}, true);
   ASSERT_TRUE(testing::same_outputs(one, two));
   ASSERT_TRUE(testing::same_outputs(one, three));
   FastRandom random(10);
@@ -826,6 +914,29 @@ TEST_P(EnvContract, NoBufferDependsOnTheThreadCount) {
     for (uint8_t e : one.episode_ended()) ended += e;
   }
   EXPECT_GE(ended, num_envs) << "auto-reset must be exercised";
+}
+
+// Entities are a view a consumer asks for: without the request the batch has no entity buffers,
+// hands the envs none, and every other buffer is what it is with them.
+TEST_P(EnvContract, EntitiesAreWrittenOnlyWhenAskedForAndChangeNothingElse) {
+  const int64_t num_envs = 3;
+  const auto scheme = VectorEnv::SeedScheme::kPerEnv;
+  VectorEnv with(*factory_, num_envs, 41, 1, scheme, {}, true), without(*factory_, num_envs, 41, 1);
+  const EnvSpec& s = spec();
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    EXPECT_EQ(with.has_entities(static_cast<int>(g)), s.groups[g].has_entities());
+    EXPECT_FALSE(without.has_entities(static_cast<int>(g)));
+    const auto& b = without.group(static_cast<int>(g));
+    EXPECT_TRUE(b.entities.empty() && b.final_entities.empty() && b.entity_mask.empty() && b.entity_kind.empty());
+  }
+  FastRandom random(12);
+  for (int64_t step = 0; step < std::min<int64_t>(episode_steps(), 60); ++step) {
+    draw_batch_actions(with, random);
+    testing::copy_actions(with, without);
+    with.step();
+    without.step();
+    ASSERT_TRUE(testing::same_outputs(with, without, /*entities=*/false)) << "step " << step;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredEnv, EnvContract, ::testing::ValuesIn(contract_cases()), case_name);

@@ -19,8 +19,9 @@ inline bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
-// Every output buffer of a VectorEnv, bit for bit (the action buffers are inputs, left out).
-inline ::testing::AssertionResult same_outputs(const VectorEnv& x, const VectorEnv& y) {
+// Every output buffer of a VectorEnv, bit for bit (the action buffers are inputs, left out); the
+// entity buffers too unless `entities` is false.
+inline ::testing::AssertionResult same_outputs(const VectorEnv& x, const VectorEnv& y, bool entities = true) {
   for (size_t g = 0; g < x.spec().groups.size(); ++g) {
     const auto& a = x.group(static_cast<int>(g));
     const auto& b = y.group(static_cast<int>(g));
@@ -32,6 +33,17 @@ inline ::testing::AssertionResult same_outputs(const VectorEnv& x, const VectorE
     if (!same_bytes(a.active, b.active)) return ::testing::AssertionFailure() << "group " << g << " active";
     if (!same_bytes(a.final_active, b.final_active)) return ::testing::AssertionFailure() << "group " << g << " final_active";
     if (!same_bytes(a.action_mask, b.action_mask)) return ::testing::AssertionFailure() << "group " << g << " action_mask";
+    if (!entities) continue;
+    if (!same_bytes(a.entities, b.entities)) return ::testing::AssertionFailure() << "group " << g << " entities";
+    if (!same_bytes(a.final_entities, b.final_entities)) return ::testing::AssertionFailure() << "group " << g << " final_entities";
+    if (!same_bytes(a.entity_mask, b.entity_mask)) return ::testing::AssertionFailure() << "group " << g << " entity_mask";
+    if (!same_bytes(a.final_entity_mask, b.final_entity_mask)) {
+      return ::testing::AssertionFailure() << "group " << g << " final_entity_mask";
+    }
+    if (!same_bytes(a.entity_kind, b.entity_kind)) return ::testing::AssertionFailure() << "group " << g << " entity_kind";
+    if (!same_bytes(a.final_entity_kind, b.final_entity_kind)) {
+      return ::testing::AssertionFailure() << "group " << g << " final_entity_kind";
+    }
   }
   if (!same_bytes(x.state(), y.state())) return ::testing::AssertionFailure() << "state";
   if (!same_bytes(x.final_state(), y.final_state())) return ::testing::AssertionFailure() << "final_state";

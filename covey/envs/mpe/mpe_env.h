@@ -6,7 +6,8 @@
 // to float32, mixes rewards with local_ratio, truncates every agent at max_cycles and fills the
 // EnvSpec: agents form groups by their name prefix (adversary_0 -> "adversary"), the global state
 // is every agent's observation concatenated in agent order (as SimpleEnv.state()), and positions
-// are agents' p_pos.
+// are agents' p_pos. A scenario that defines entity_layout (scenario.h) gives each group an
+// entity set, copied from the observation just written (covey/env/entities.h).
 //
 // reset(seed) draws from FastRandom(seed) by default. With reference_seeding=true it draws from
 // NumpyRandom(seed), the generator PettingZoo's reset(seed=seed) hands the scenario, so the
@@ -27,6 +28,7 @@
 #include "covey/core/numpy_random.h"
 #include "covey/core/params.h"
 #include "covey/core/random.h"
+#include "covey/env/entities.h"
 #include "covey/env/env.h"
 #include "covey/envs/mpe/scenario.h"
 #include "covey/envs/mpe/world.h"
@@ -61,10 +63,18 @@ class MpeEnv final : public Env {
     std::vector<int> obs_sizes;
     for (int i = 0; i < world_.num_agents; ++i) obs_sizes.push_back(scenario_.obs_size(world_, i));
     spec_ = build_spec(name, world_, continuous_, max_cycles_, obs_sizes, scenario_.metrics());
-    for (const AgentGroup& g : spec_.groups) {
+    int first = 0;
+    for (AgentGroup& g : spec_.groups) {
       group_agents_.push_back(static_cast<int>(g.num_agents()));
       group_obs_size_.push_back(g.obs_size());
       group_action_size_.push_back(g.action_size());
+      if constexpr (kHasEntities) {
+        // Agents of a group share an observation layout, so its first agent's entity layout is
+        // every member's.
+        layouts_.push_back(scenario_.entity_layout(world_, first));
+        g.entities = layouts_.back().spec();
+      }
+      first += static_cast<int>(g.num_agents());
     }
     own_reward_.assign(world_.num_agents, 0.0);
     metrics_.assign(spec_.num_metrics(), 0.0);
@@ -136,6 +146,19 @@ class MpeEnv final : public Env {
       // The state is every agent's observation in agent order: the groups' blocks concatenated.
       std::memcpy(state, go.obs, group_agents_[g] * size * sizeof(float));
       state += group_agents_[g] * size;
+      if constexpr (kHasEntities) {
+        if (go.entities) {
+          layouts_[g].write_group(go, group_agents_[g], size);
+          if constexpr (kHidesEntities) {
+            const EntitySpec& e = layouts_[g].spec();
+            for (int j = 0; j < group_agents_[g]; ++j) {
+              scenario_.hide_entities(world_, i - group_agents_[g] + j, layouts_[g],
+                                      go.entities + j * e.max_entities * e.feature_size(),
+                                      go.entity_mask + j * e.max_entities, go.entity_kind + j * e.max_entities);
+            }
+          }
+        }
+      }
     }
     std::copy(metrics_.begin(), metrics_.end(), out.metrics);
     if (out.positions) {
@@ -195,6 +218,17 @@ class MpeEnv final : public Env {
   static constexpr bool kSharedRewardPass = requires(const Scenario& s, const World& w, double* p) {
     { s.rewards(w, p, p) } -> std::convertible_to<double>;
   };
+
+  // Scenarios that define entity_layout expose an entity set; those that also define
+  // hide_entities mask what an agent's observation does not show it at this step.
+  static constexpr bool kHasEntities = requires(const Scenario& s, const World& w) {
+    { s.entity_layout(w, 0) } -> std::same_as<EntityLayout>;
+  };
+  static constexpr bool kHidesEntities =
+      requires(const Scenario& s, const World& w, const EntityLayout& l, float* f, uint8_t* m, int32_t* k) {
+        s.hide_entities(w, 0, l, f, m, k);
+      };
+  std::vector<EntityLayout> layouts_;  // per group, when kHasEntities
 
   std::vector<int> group_agents_;
   std::vector<int64_t> group_obs_size_, group_action_size_;

@@ -8,7 +8,13 @@
 //   double rewards(const World&, double* own, double* metrics) const;
 // one pass doing what global_reward (its return value), reward of every agent (into
 // own[agents]) and update_metrics do, bit for bit, sharing distances; MpeEnv steps with it
-// instead of them when it exists.
+// instead of them when it exists. And it may define
+//   EntityLayout entity_layout(const World&, int agent) const;
+// agent's entity set as slices of its observation (covey/env/entities.h; all agents of a group
+// share it), plus, where visibility changes from step to step,
+//   void hide_entities(const World&, int agent, const EntityLayout&, float* features,
+//                      uint8_t* mask, int32_t* kind) const;
+// which masks (EntityLayout::hide) the entities the agent's observation does not show it now.
 #pragma once
 
 #include <concepts>
@@ -18,6 +24,7 @@
 
 #include "covey/core/params.h"
 #include "covey/core/random.h"
+#include "covey/env/entities.h"
 #include "covey/env/spec.h"
 #include "covey/envs/mpe/common.h"
 #include "covey/envs/mpe/landmark_choice.h"

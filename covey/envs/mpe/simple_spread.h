@@ -7,6 +7,9 @@
 // Metrics: collisions (colliding agent pairs, summed over steps), landmarks_covered (landmarks
 // with an agent within 0.1 at the last step), min_dist_sum (sum of landmarks' nearest-agent
 // distances at the last step), as the reference's benchmark_data.
+// Entities (2N, features x, y, vx, vy, c0, c1): self (own p_pos, p_vel), then each landmark
+// (relative p_pos), then each other agent in order (relative p_pos and its c). Velocities of
+// others are not observed and stay 0.
 #pragma once
 
 #include <algorithm>
@@ -59,6 +62,21 @@ class SimpleSpread : public ScenarioDefaults {
     const int dim_c = world.dim_c;
     put_range(out, world.c.data(), agent * dim_c);
     put_range(out, world.c.data() + (agent + 1) * dim_c, (agents - agent - 1) * dim_c);
+  }
+
+  EntityLayout entity_layout(const World& world, int) const {
+    const int agents = world.num_agents;
+    const int landmarks = world.num_landmarks;
+    EntityLayout layout(1 + landmarks + agents - 1, {"x", "y", "vx", "vy", "c0", "c1"}, {"self", "landmark", "ally"},
+                        "self (absolute position, velocity), each landmark, each other agent in order (relative "
+                        "positions; an ally's c)");
+    layout.add(0, {2, 3, 0, 1, -1, -1});
+    for (int l = 0; l < landmarks; ++l) layout.add(1, {4 + 2 * l, 5 + 2 * l, -1, -1, -1, -1});
+    const int rel = 4 + 2 * landmarks, comm = rel + 2 * (agents - 1);
+    for (int j = 0; j < agents - 1; ++j) {
+      layout.add(2, {rel + 2 * j, rel + 2 * j + 1, -1, -1, comm + 2 * j, comm + 2 * j + 1});
+    }
+    return layout;
   }
 
   double local_ratio() const { return local_ratio_; }

@@ -1,0 +1,124 @@
+// The MPE entity sets: each scenario's entities, read back from its flat observation by the
+// observation layout its page documents (docs/envs/mpe.md), so "an entity carries nothing the
+// observation does not" is checked, not claimed. Each expectation below is written from the
+// observation layout, independently of the scenario's entity_layout.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "covey/core/random.h"
+#include "tests/envs/mpe/mpe_test_support.h"
+
+namespace covey::testing::mpe {
+namespace {
+
+// One visible entity: its kind, and per feature the observation index it equals (-1: it is 0).
+struct Expected {
+  std::string kind;
+  std::vector<int> from;
+};
+
+// Agent `agent` of group `group` shows exactly `expected` (in slot order), the slots after them
+// masked and zero.
+void expect_agent(const SingleEnv& env, size_t group, int64_t agent, const std::vector<Expected>& expected,
+                  const std::string& where) {
+  const AgentGroup& g = env.env->spec().groups[group];
+  const EntitySpec& e = g.entities;
+  const auto& out = env.outputs.groups[group];
+  const int64_t E = e.max_entities, F = e.feature_size();
+  const float* obs = out.obs.data() + agent * g.obs_size();
+  const float* features = out.entities.data() + agent * E * F;
+  const uint8_t* mask = out.entity_mask.data() + agent * E;
+  const int32_t* kind = out.entity_kind.data() + agent * E;
+  ASSERT_LE(static_cast<int64_t>(expected.size()), E) << where;
+  for (int64_t s = 0; s < E; ++s) {
+    SCOPED_TRACE(where + ", " + g.agents[agent] + ", entity " + std::to_string(s));
+    if (s >= static_cast<int64_t>(expected.size())) {
+      EXPECT_EQ(mask[s], 0);
+      EXPECT_TRUE(std::all_of(features + s * F, features + (s + 1) * F, [](float x) { return x == 0.0f; }));
+      continue;
+    }
+    const Expected& x = expected[s];
+    ASSERT_EQ(static_cast<int64_t>(x.from.size()), F);
+    EXPECT_EQ(mask[s], 1);
+    ASSERT_GE(kind[s], 0);
+    ASSERT_LT(kind[s], static_cast<int32_t>(e.kinds.size()));
+    EXPECT_EQ(e.kinds[kind[s]], x.kind);
+    for (int64_t f = 0; f < F; ++f) {
+      const float want = x.from[f] >= 0 ? obs[x.from[f]] : 0.0f;
+      EXPECT_EQ(features[s * F + f], want) << "feature " << e.features[f];
+    }
+  }
+}
+
+// Steps the env with random actions from several starts and checks every agent of `group`
+// against `expected(agent)` after each reset and step.
+template <class F>
+void expect_entities_from_obs(const std::string& name, const Params& params, size_t group, F&& expected) {
+  SingleEnv env(name, params);
+  const EnvSpec& spec = env.env->spec();
+  ASSERT_TRUE(spec.groups[group].has_entities()) << name << " group " << group;
+  FastRandom random(5);
+  for (uint64_t seed = 0; seed < 3; ++seed) {
+    env.reset(seed);
+    for (int t = 0; t <= 8; ++t) {
+      for (int64_t j = 0; j < spec.groups[group].num_agents(); ++j) {
+        expect_agent(env, group, j, expected(j), "seed " + std::to_string(seed) + " t " + std::to_string(t));
+      }
+      for (size_t g = 0; g < spec.groups.size(); ++g) {
+        const Space& space = spec.groups[g].action_space;
+        for (int64_t j = 0; j < spec.groups[g].num_agents(); ++j) {
+          if (space.is_discrete()) {
+            env.actions.discrete[g][j] = static_cast<int32_t>(random.integer_below(space.n()));
+          } else {
+            for (int64_t d = 0; d < space.size(); ++d) {
+              env.actions.box[g][j * space.size() + d] = static_cast<float>(random.uniform(space.low()[d], space.high()[d]));
+            }
+          }
+        }
+      }
+      env.env->step(env.actions.slot, env.outputs.slot);
+    }
+  }
+}
+
+// Observation: vel (0, 1), pos (2, 3), N landmarks relative, N-1 others relative, their c.
+std::vector<Expected> spread(int n) {
+  std::vector<Expected> e = {{"self", {2, 3, 0, 1, -1, -1}}};
+  for (int l = 0; l < n; ++l) e.push_back({"landmark", {4 + 2 * l, 5 + 2 * l, -1, -1, -1, -1}});
+  const int others = 4 + 2 * n, comm = others + 2 * (n - 1);
+  for (int j = 0; j < n - 1; ++j) {
+    e.push_back({"ally", {others + 2 * j, others + 2 * j + 1, -1, -1, comm + 2 * j, comm + 2 * j + 1}});
+  }
+  return e;
+}
+
+TEST(MpeEntities, SimpleSpreadIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_spread", {}, 0, [](int64_t) { return spread(3); });
+  expect_entities_from_obs("mpe/simple_spread", {{"N", "5"}, {"continuous_actions", "true"}}, 0,
+                           [](int64_t) { return spread(5); });
+}
+
+// Observation sharing widens the observation but passes the inner env's entities through: they
+// stay what the agent itself observes.
+TEST(MpeEntities, ObservationSharingPassesTheEntitiesThroughUnchanged) {
+  SingleEnv plain("mpe/simple_spread", {}), shared("mpe/simple_spread", {{"comm_topology", "all"}});
+  ASSERT_GT(shared.env->spec().groups[0].obs_size(), plain.env->spec().groups[0].obs_size());
+  plain.reset(4);
+  shared.reset(4);
+  for (int t = 0; t < 6; ++t) {
+    const auto& a = plain.outputs.groups[0];
+    const auto& b = shared.outputs.groups[0];
+    ASSERT_EQ(a.entities, b.entities) << "t " << t;
+    ASSERT_EQ(a.entity_mask, b.entity_mask) << "t " << t;
+    ASSERT_EQ(a.entity_kind, b.entity_kind) << "t " << t;
+    for (int j = 0; j < 3; ++j) plain.actions.discrete[0][j] = shared.actions.discrete[0][j] = (t + j) % 5;
+    plain.env->step(plain.actions.slot, plain.outputs.slot);
+    shared.env->step(shared.actions.slot, shared.outputs.slot);
+  }
+}
+
+}  // namespace
+}  // namespace covey::testing::mpe
