@@ -73,6 +73,27 @@ class SimpleAdversary : public ScenarioDefaults {
     return -nearest_good_distance(world) + adversaries;
   }
 
+  // Entities (features x, y; all rel): adversary: each landmark, then each good agent (opponent);
+  // good agent: the goal, each landmark, the adversary (opponent), each other good agent (ally).
+  EntityLayout entity_layout(const World& world, int agent) const {
+    const int landmarks = world.num_landmarks, good = world.num_agents - kAdversaries;
+    if (agent < kAdversaries) {
+      EntityLayout layout(landmarks + good, {"x", "y"}, {"landmark", "opponent"},
+                          "each landmark, then each good agent, relative positions");
+      for (int l = 0; l < landmarks; ++l) layout.add(0, {2 * l, 2 * l + 1});
+      for (int j = 0; j < good; ++j) layout.add(1, {2 * (landmarks + j), 2 * (landmarks + j) + 1});
+      return layout;
+    }
+    EntityLayout layout(1 + landmarks + world.num_agents - 1, {"x", "y"}, {"goal", "landmark", "opponent", "ally"},
+                        "the goal, each landmark, the adversary, each other good agent, relative positions");
+    layout.add(0, {0, 1});
+    for (int l = 0; l < landmarks; ++l) layout.add(1, {2 + 2 * l, 3 + 2 * l});
+    const int others = 2 + 2 * landmarks;
+    layout.add(2, {others, others + 1});
+    for (int j = 1; j < world.num_agents - 1; ++j) layout.add(3, {others + 2 * j, others + 2 * j + 1});
+    return layout;
+  }
+
   static std::vector<MetricDef> metrics() {
     return metrics_by_enum(kNumMetrics, {
         {kGoodGoalDist, {"good_goal_dist", "the nearest good agent's distance to the goal at the episode's last step"}},

@@ -73,6 +73,27 @@ class SimpleCrypto : public ScenarioDefaults {
     return adversary + good;
   }
 
+  // Entities (v0..v3): alice: the goal (its colour), the key; bob: the key, alice (her c); eve:
+  // alice (her c).
+  EntityLayout entity_layout(const World&, int agent) const {
+    const std::vector<std::string> v = {"v0", "v1", "v2", "v3"};
+    if (agent == kAlice) {
+      EntityLayout layout(2, v, {"goal", "key"}, "the goal's colour, the key");
+      layout.add(0, {0, 1, 2, 3});
+      layout.add(1, {4, 5, 6, 7});
+      return layout;
+    }
+    if (agent == kBob) {
+      EntityLayout layout(2, v, {"key", "ally"}, "the key, alice's c");
+      layout.add(0, {0, 1, 2, 3});
+      layout.add(1, {4, 5, 6, 7});
+      return layout;
+    }
+    EntityLayout layout(1, v, {"opponent"}, "alice's c");
+    layout.add(0, {0, 1, 2, 3});
+    return layout;
+  }
+
   static std::vector<MetricDef> metrics() {
     return metrics_by_enum(kNumMetrics, {
         {kBobDecoded,

@@ -77,6 +77,34 @@ class SimplePush : public ScenarioDefaults {
     return nearest - distance(world, goal_, agent);
   }
 
+  // Entities: adversary (x, y, vx, vy): self (own p_vel), each landmark, the good agent (rel);
+  // good agent (x, y, vx, vy, r, g, b): self (own p_vel, own colour), the goal (rel), each
+  // landmark (rel, colour), the adversary (rel).
+  EntityLayout entity_layout(const World& world, int agent) const {
+    const int landmarks = world.num_landmarks;
+    if (agent < kAdversaries) {
+      EntityLayout layout(1 + landmarks + 1, {"x", "y", "vx", "vy"}, {"self", "landmark", "opponent"},
+                          "self (velocity), each landmark, the good agent (relative positions)");
+      layout.add(0, {-1, -1, 0, 1});
+      for (int l = 0; l < landmarks; ++l) layout.add(1, {2 + 2 * l, 3 + 2 * l, -1, -1});
+      layout.add(2, {2 + 2 * landmarks, 3 + 2 * landmarks, -1, -1});
+      return layout;
+    }
+    EntityLayout layout(2 + landmarks + 1, {"x", "y", "vx", "vy", "r", "g", "b"},
+                        {"self", "goal", "landmark", "opponent"},
+                        "self (velocity, colour), the goal, each landmark (with its colour), the adversary "
+                        "(relative positions)");
+    layout.add(0, {-1, -1, 0, 1, 4, 5, 6});
+    layout.add(1, {2, 3, -1, -1, -1, -1, -1});
+    const int rel = 7, colours = 7 + 2 * landmarks;
+    for (int l = 0; l < landmarks; ++l) {
+      layout.add(2, {rel + 2 * l, rel + 2 * l + 1, -1, -1, colours + 3 * l, colours + 3 * l + 1, colours + 3 * l + 2});
+    }
+    const int other = colours + 3 * landmarks;
+    layout.add(3, {other, other + 1, -1, -1, -1, -1, -1});
+    return layout;
+  }
+
   static std::vector<MetricDef> metrics() {
     return metrics_by_enum(kNumMetrics, {
         {kAgentGoalDist, {"agent_goal_dist", "the good agent's distance to the goal at the episode's last step"}},

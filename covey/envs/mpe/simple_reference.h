@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "covey/core/error.h"
@@ -71,6 +72,32 @@ class SimpleReference {
   }
 
   double reward(const World& world, int agent) const { return -goal_distance(world, agent); }
+
+  // Entities (x, y, vx, vy, r, g, b, c0..c9): self (own p_vel), each landmark (rel), the goal
+  // (the colour of the landmark the other agent must reach), the other agent (its c).
+  EntityLayout entity_layout(const World& world, int) const {
+    const int landmarks = world.num_landmarks, dim_c = world.dim_c;
+    std::vector<std::string> features = {"x", "y", "vx", "vy", "r", "g", "b"};
+    for (int k = 0; k < dim_c; ++k) features.push_back("c" + std::to_string(k));
+    EntityLayout layout(1 + landmarks + 1 + world.num_agents - 1, features, {"self", "landmark", "goal", "ally"},
+                        "self (velocity), each landmark (relative position), the goal (colour of the landmark "
+                        "the other agent must reach), the other agent (its c)");
+    auto slot = [&](std::vector<std::pair<int, int>> set) {
+      std::vector<int32_t> sources(features.size(), -1);
+      for (auto [feature, index] : set) sources[feature] = index;
+      return sources;
+    };
+    layout.add(0, slot({{2, 0}, {3, 1}}));
+    for (int l = 0; l < landmarks; ++l) layout.add(1, slot({{0, 2 + 2 * l}, {1, 3 + 2 * l}}));
+    const int colour = 2 + 2 * landmarks;
+    layout.add(2, slot({{4, colour}, {5, colour + 1}, {6, colour + 2}}));
+    for (int j = 0; j < world.num_agents - 1; ++j) {
+      std::vector<std::pair<int, int>> c;
+      for (int k = 0; k < dim_c; ++k) c.push_back({7 + k, colour + 3 + j * dim_c + k});
+      layout.add(3, slot(c));
+    }
+    return layout;
+  }
 
   static std::vector<MetricDef> metrics() {
     return metrics_by_enum(kNumMetrics, {

@@ -65,6 +65,24 @@ class SimpleSpeakerListener : public ScenarioDefaults {
     return -(dx * dx + dy * dy);
   }
 
+  // Entities: speaker (r, g, b): the goal's colour; listener (x, y, vx, vy, c0, c1, c2): self
+  // (own p_vel), each landmark (rel), the speaker (its c).
+  EntityLayout entity_layout(const World& world, int agent) const {
+    if (agent == kSpeaker) {
+      EntityLayout layout(1, {"r", "g", "b"}, {"goal"}, "the goal landmark's colour");
+      layout.add(0, {0, 1, 2});
+      return layout;
+    }
+    const int landmarks = world.num_landmarks;
+    EntityLayout layout(1 + landmarks + 1, {"x", "y", "vx", "vy", "c0", "c1", "c2"}, {"self", "landmark", "ally"},
+                        "self (velocity), each landmark (relative position), the speaker (its c)");
+    layout.add(0, {-1, -1, 0, 1, -1, -1, -1});
+    for (int l = 0; l < landmarks; ++l) layout.add(1, {2 + 2 * l, 3 + 2 * l, -1, -1, -1, -1, -1});
+    const int c = 2 + 2 * landmarks;
+    layout.add(2, {-1, -1, -1, -1, c, c + 1, c + 2});
+    return layout;
+  }
+
   static std::vector<MetricDef> metrics() {
     return metrics_by_enum(kNumMetrics, {
         {kListenerGoalDist, {"listener_goal_dist", "the listener's distance to the goal at the episode's last step"}},

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "covey/core/random.h"
@@ -99,6 +100,88 @@ TEST(MpeEntities, SimpleSpreadIsItsObservationBySlot) {
   expect_entities_from_obs("mpe/simple_spread", {}, 0, [](int64_t) { return spread(3); });
   expect_entities_from_obs("mpe/simple_spread", {{"N", "5"}, {"continuous_actions", "true"}}, 0,
                            [](int64_t) { return spread(5); });
+}
+
+// Adversary obs: N landmarks rel, N good agents rel. Good obs: goal rel, N landmarks rel, the
+// adversary rel, the other N-1 good agents rel.
+TEST(MpeEntities, SimpleAdversaryIsItsObservationBySlot) {
+  for (int n : {2, 3}) {
+    const Params params = {{"N", std::to_string(n)}};
+    expect_entities_from_obs("mpe/simple_adversary", params, 0, [n](int64_t) {
+      std::vector<Expected> e;
+      for (int l = 0; l < n; ++l) e.push_back({"landmark", {2 * l, 2 * l + 1}});
+      for (int j = 0; j < n; ++j) e.push_back({"opponent", {2 * n + 2 * j, 2 * n + 2 * j + 1}});
+      return e;
+    });
+    expect_entities_from_obs("mpe/simple_adversary", params, 1, [n](int64_t) {
+      std::vector<Expected> e = {{"goal", {0, 1}}};
+      for (int l = 0; l < n; ++l) e.push_back({"landmark", {2 + 2 * l, 3 + 2 * l}});
+      e.push_back({"opponent", {2 + 2 * n, 3 + 2 * n}});
+      for (int j = 0; j < n - 1; ++j) e.push_back({"ally", {4 + 2 * n + 2 * j, 5 + 2 * n + 2 * j}});
+      return e;
+    });
+  }
+}
+
+// Adversary obs (8): vel, 2 landmarks rel, the good agent rel. Good obs (19): vel, goal rel, own
+// colour (3), 2 landmarks rel, their colours (3 each), the adversary rel.
+TEST(MpeEntities, SimplePushIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_push", {}, 0, [](int64_t) {
+    return std::vector<Expected>{{"self", {-1, -1, 0, 1}},
+                                 {"landmark", {2, 3, -1, -1}},
+                                 {"landmark", {4, 5, -1, -1}},
+                                 {"opponent", {6, 7, -1, -1}}};
+  });
+  expect_entities_from_obs("mpe/simple_push", {{"continuous_actions", "true"}}, 1, [](int64_t) {
+    return std::vector<Expected>{{"self", {-1, -1, 0, 1, 4, 5, 6}},
+                                 {"goal", {2, 3, -1, -1, -1, -1, -1}},
+                                 {"landmark", {7, 8, -1, -1, 11, 12, 13}},
+                                 {"landmark", {9, 10, -1, -1, 14, 15, 16}},
+                                 {"opponent", {17, 18, -1, -1, -1, -1, -1}}};
+  });
+}
+
+// Obs (21): vel, 3 landmarks rel, the goal colour (3), the other agent's c (10).
+TEST(MpeEntities, SimpleReferenceIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_reference", {}, 0, [](int64_t) {
+    auto with = [](std::vector<std::pair<int, int>> set) {
+      std::vector<int> from(17, -1);
+      for (auto [f, i] : set) from[f] = i;
+      return from;
+    };
+    std::vector<Expected> e = {{"self", with({{2, 0}, {3, 1}})}};
+    for (int l = 0; l < 3; ++l) e.push_back({"landmark", with({{0, 2 + 2 * l}, {1, 3 + 2 * l}})});
+    e.push_back({"goal", with({{4, 8}, {5, 9}, {6, 10}})});
+    std::vector<std::pair<int, int>> c;
+    for (int k = 0; k < 10; ++k) c.push_back({7 + k, 11 + k});
+    e.push_back({"ally", with(c)});
+    return e;
+  });
+}
+
+// Speaker obs (3): the goal colour. Listener obs (11): vel, 3 landmarks rel, the speaker's c.
+TEST(MpeEntities, SimpleSpeakerListenerIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_speaker_listener", {}, 0,
+                           [](int64_t) { return std::vector<Expected>{{"goal", {0, 1, 2}}}; });
+  expect_entities_from_obs("mpe/simple_speaker_listener", {}, 1, [](int64_t) {
+    return std::vector<Expected>{{"self", {-1, -1, 0, 1, -1, -1, -1}},
+                                 {"landmark", {2, 3, -1, -1, -1, -1, -1}},
+                                 {"landmark", {4, 5, -1, -1, -1, -1, -1}},
+                                 {"landmark", {6, 7, -1, -1, -1, -1, -1}},
+                                 {"ally", {-1, -1, -1, -1, 8, 9, 10}}};
+  });
+}
+
+// Groups eve, bob, alice. Alice obs: goal colour (4), key (4); bob: key, alice's c; eve: alice's c.
+TEST(MpeEntities, SimpleCryptoIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_crypto", {}, 0,
+                           [](int64_t) { return std::vector<Expected>{{"opponent", {0, 1, 2, 3}}}; });
+  expect_entities_from_obs("mpe/simple_crypto", {}, 1, [](int64_t) {
+    return std::vector<Expected>{{"key", {0, 1, 2, 3}}, {"ally", {4, 5, 6, 7}}};
+  });
+  expect_entities_from_obs("mpe/simple_crypto", {}, 2, [](int64_t) {
+    return std::vector<Expected>{{"goal", {0, 1, 2, 3}}, {"key", {4, 5, 6, 7}}};
+  });
 }
 
 // Observation sharing widens the observation but passes the inner env's entities through: they
