@@ -74,6 +74,32 @@ class SimpleTag : public ScenarioDefaults {
     }
   }
 
+  // Entities (x, y, vx, vy): self (own p_pos, p_vel), each obstacle (rel), every other agent in
+  // order (rel; a good agent's velocity too, the only ones observed), an ally if on its side.
+  EntityLayout entity_layout(const World& world, int agent) const {
+    const int landmarks = world.num_landmarks, agents = world.num_agents;
+    EntityLayout layout(1 + landmarks + agents - 1, {"x", "y", "vx", "vy"}, {"self", "landmark", "ally", "opponent"},
+                        "self (absolute position, velocity), each obstacle, every other agent in order (relative "
+                        "positions; good agents' velocities)");
+    layout.add(0, {2, 3, 0, 1});
+    for (int l = 0; l < landmarks; ++l) layout.add(1, {4 + 2 * l, 5 + 2 * l, -1, -1});
+    const int rel = 4 + 2 * landmarks, vel = rel + 2 * (agents - 1);
+    const bool adversary = agent < num_adversaries_;
+    for (int o = 0, index = 0, good = 0; o < agents; ++o) {
+      if (o == agent) continue;
+      const bool other_adversary = o < num_adversaries_;
+      const int kind = other_adversary == adversary ? 2 : 3;
+      if (other_adversary) {
+        layout.add(kind, {rel + 2 * index, rel + 2 * index + 1, -1, -1});
+      } else {
+        layout.add(kind, {rel + 2 * index, rel + 2 * index + 1, vel + 2 * good, vel + 2 * good + 1});
+        ++good;
+      }
+      ++index;
+    }
+    return layout;
+  }
+
   double reward(const World& world, int agent) const {
     double reward = 0;
     if (agent < num_adversaries_) return reward + 10 * tags(world);

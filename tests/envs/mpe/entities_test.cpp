@@ -184,6 +184,38 @@ TEST(MpeEntities, SimpleCryptoIsItsObservationBySlot) {
   });
 }
 
+// Obs: vel, pos, obstacles rel, other agents rel (global order), other good agents' velocities.
+std::vector<Expected> tag(int adversaries, int good, int obstacles, bool adversary) {
+  const int agents = adversaries + good;
+  std::vector<Expected> e = {{"self", {2, 3, 0, 1}}};
+  for (int l = 0; l < obstacles; ++l) e.push_back({"landmark", {4 + 2 * l, 5 + 2 * l, -1, -1}});
+  const int rel = 4 + 2 * obstacles, vel = rel + 2 * (agents - 1);
+  // The first agent of the group is the one observing: adversary_0, or agent_0.
+  const int self = adversary ? 0 : adversaries;
+  int index = 0, v = 0;
+  for (int o = 0; o < agents; ++o) {
+    if (o == self) continue;
+    const bool other_adversary = o < adversaries;
+    const std::string kind = other_adversary == adversary ? "ally" : "opponent";
+    if (other_adversary) {
+      e.push_back({kind, {rel + 2 * index, rel + 2 * index + 1, -1, -1}});
+    } else {
+      e.push_back({kind, {rel + 2 * index, rel + 2 * index + 1, vel + 2 * v, vel + 2 * v + 1}});
+      ++v;
+    }
+    ++index;
+  }
+  return e;
+}
+
+TEST(MpeEntities, SimpleTagIsItsObservationBySlot) {
+  expect_entities_from_obs("mpe/simple_tag", {}, 0, [](int64_t) { return tag(3, 1, 2, true); });
+  expect_entities_from_obs("mpe/simple_tag", {}, 1, [](int64_t) { return tag(3, 1, 2, false); });
+  const Params two = {{"num_good", "2"}, {"num_adversaries", "2"}, {"num_obstacles", "1"}};
+  expect_entities_from_obs("mpe/simple_tag", two, 0, [](int64_t) { return tag(2, 2, 1, true); });
+  expect_entities_from_obs("mpe/simple_tag", two, 1, [](int64_t) { return tag(2, 2, 1, false); });
+}
+
 // Observation sharing widens the observation but passes the inner env's entities through: they
 // stay what the agent itself observes.
 TEST(MpeEntities, ObservationSharingPassesTheEntitiesThroughUnchanged) {
