@@ -132,6 +132,62 @@ class SimpleWorldComm : public ScenarioDefaults {
     }
   }
 
+  // Entities (x, y, vx, vy, inside, c0..c3): self (own p_pos, p_vel; the leader's own c), each
+  // obstacle, food and forest (rel; a forest's `inside` is the agent's in_forest flag for it),
+  // every other agent in order (rel; good agents' velocities; the leader's c for an adversary).
+  // hide_entities masks the agents the observation hides.
+  EntityLayout entity_layout(const World& world, int agent) const {
+    const int landmarks = world.num_landmarks, agents = world.num_agents, dim_c = world.dim_c;
+    const bool adversary = agent < num_adversaries_;
+    const int rel = 4 + 2 * landmarks, others_end = rel + 2 * (agents - 1);
+    const int forests = adversary ? others_end + 2 * num_good_ : others_end;
+    const int good_vel = adversary ? others_end : forests + num_forests_;
+    const int leader_c = forests + num_forests_;
+    std::vector<std::string> features = {"x", "y", "vx", "vy", "inside"};
+    for (int k = 0; k < dim_c; ++k) features.push_back("c" + std::to_string(k));
+    EntityLayout layout(1 + landmarks + agents - 1, features, {"self", "landmark", "food", "forest", "ally", "opponent"},
+                        "self (absolute position, velocity; the leader's own c), each obstacle, food and forest "
+                        "(relative positions; whether the agent is inside the forest), every other agent in order "
+                        "(relative positions, good agents' velocities, the leader's c), masked where hidden");
+    auto slot = [&](int x, int vx, int inside, int c) {
+      std::vector<int32_t> sources(features.size(), -1);
+      if (x >= 0) sources[0] = x, sources[1] = x + 1;
+      if (vx >= 0) sources[2] = vx, sources[3] = vx + 1;
+      sources[4] = inside;
+      for (int k = 0; c >= 0 && k < dim_c; ++k) sources[5 + k] = c + k;
+      return sources;
+    };
+    layout.add(0, slot(2, 0, -1, agent == kLeader ? leader_c : -1));
+    for (int l = 0; l < landmarks; ++l) {
+      const int entity = agents + l;
+      const bool forest = entity >= first_forest_;
+      const int kind = forest ? 3 : entity >= first_food_ ? 2 : 1;
+      layout.add(kind, slot(rel + 2 * l, -1, forest ? forests + (entity - first_forest_) : -1, -1));
+    }
+    for (int o = 0, index = 0, good = 0; o < agents; ++o) {
+      if (o == agent) continue;
+      const bool other_adversary = o < num_adversaries_;
+      const int kind = other_adversary == adversary ? 4 : 5;
+      const int vel = other_adversary ? -1 : good_vel + 2 * good++;
+      layout.add(kind, slot(rel + 2 * index++, vel, -1, adversary && o == kLeader ? leader_c : -1));
+    }
+    return layout;
+  }
+
+  // The agents observe() reads as [0, 0] are masked.
+  void hide_entities(const World& world, int agent, const EntityLayout& layout, float* features, uint8_t* mask,
+                     int32_t* kind) const {
+    if (agent == kLeader) return;
+    const uint32_t own = forest_mask(world, agent);
+    for (int o = 0, index = 0; o < world.num_agents; ++o) {
+      if (o == agent) continue;
+      const uint32_t other = forest_mask(world, o);
+      const bool visible = (own & other) != 0 || (own == 0 && other == 0);
+      if (!visible) layout.hide(features, mask, kind, 1 + world.num_landmarks + index);
+      ++index;
+    }
+  }
+
   double reward(const World& world, int agent) const {
     return agent < num_adversaries_ ? adversary_reward(world, agent) : good_reward(world, agent);
   }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -15,7 +16,8 @@
 namespace covey::testing::mpe {
 namespace {
 
-// One visible entity: its kind, and per feature the observation index it equals (-1: it is 0).
+// One visible entity: its kind, and per feature the observation index it equals (-1: it is 0);
+// kind "hidden": a masked slot.
 struct Expected {
   std::string kind;
   std::vector<int> from;
@@ -42,6 +44,12 @@ void expect_agent(const SingleEnv& env, size_t group, int64_t agent, const std::
       continue;
     }
     const Expected& x = expected[s];
+    if (x.kind == "hidden") {
+      EXPECT_EQ(mask[s], 0);
+      EXPECT_EQ(kind[s], 0);
+      EXPECT_TRUE(std::all_of(features + s * F, features + (s + 1) * F, [](float v) { return v == 0.0f; }));
+      continue;
+    }
     ASSERT_EQ(static_cast<int64_t>(x.from.size()), F);
     EXPECT_EQ(mask[s], 1);
     ASSERT_GE(kind[s], 0);
@@ -66,7 +74,13 @@ void expect_entities_from_obs(const std::string& name, const Params& params, siz
     env.reset(seed);
     for (int t = 0; t <= 8; ++t) {
       for (int64_t j = 0; j < spec.groups[group].num_agents(); ++j) {
-        expect_agent(env, group, j, expected(j), "seed " + std::to_string(seed) + " t " + std::to_string(t));
+        const float* obs = env.outputs.groups[group].obs.data() + j * spec.groups[group].obs_size();
+        const auto where = "seed " + std::to_string(seed) + " t " + std::to_string(t);
+        if constexpr (std::is_invocable_v<F, int64_t, const float*>) {
+          expect_agent(env, group, j, expected(j, obs), where);
+        } else {
+          expect_agent(env, group, j, expected(j), where);
+        }
       }
       for (size_t g = 0; g < spec.groups.size(); ++g) {
         const Space& space = spec.groups[g].action_space;
@@ -214,6 +228,58 @@ TEST(MpeEntities, SimpleTagIsItsObservationBySlot) {
   const Params two = {{"num_good", "2"}, {"num_adversaries", "2"}, {"num_obstacles", "1"}};
   expect_entities_from_obs("mpe/simple_tag", two, 0, [](int64_t) { return tag(2, 2, 1, true); });
   expect_entities_from_obs("mpe/simple_tag", two, 1, [](int64_t) { return tag(2, 2, 1, false); });
+}
+
+// Obs, adversaries: vel, pos, landmarks rel (obstacles, food, forests), other agents rel, good
+// agents' velocities, in_forest flags, the leader's c (4); good agents: vel, pos, landmarks rel,
+// other agents rel, in_forest flags, other good agents' velocities. A hidden agent reads [0, 0]
+// (for the leader nothing is hidden).
+std::vector<Expected> world_comm(int adversaries, int good, int obstacles, int food, int forests, int self,
+                                 const float* obs) {
+  const int agents = adversaries + good, landmarks = obstacles + food + forests;
+  const bool adversary = self < adversaries;
+  const int rel = 4 + 2 * landmarks, others_end = rel + 2 * (agents - 1);
+  const int flags = adversary ? others_end + 2 * good : others_end;
+  const int good_vel = adversary ? others_end : flags + forests;
+  const int leader_c = flags + forests;
+  auto with = [](int x, int vx, int inside, int c) {
+    std::vector<int> from(9, -1);
+    if (x >= 0) from[0] = x, from[1] = x + 1;
+    if (vx >= 0) from[2] = vx, from[3] = vx + 1;
+    from[4] = inside;
+    for (int k = 0; c >= 0 && k < 4; ++k) from[5 + k] = c + k;
+    return from;
+  };
+  std::vector<Expected> e = {{"self", with(2, 0, -1, self == 0 ? leader_c : -1)}};
+  for (int l = 0; l < landmarks; ++l) {
+    const std::string kind = l < obstacles ? "landmark" : l < obstacles + food ? "food" : "forest";
+    e.push_back({kind, with(rel + 2 * l, -1, kind == "forest" ? flags + l - obstacles - food : -1, -1)});
+  }
+  int index = 0, v = 0;
+  for (int o = 0; o < agents; ++o) {
+    if (o == self) continue;
+    const bool other_adversary = o < adversaries;
+    const int x = rel + 2 * index++;
+    const int vx = other_adversary ? -1 : good_vel + 2 * v++;
+    const bool hidden = self != 0 && obs[x] == 0.0f && obs[x + 1] == 0.0f;
+    if (hidden) {
+      e.push_back({"hidden", {}});
+    } else {
+      e.push_back({other_adversary == adversary ? "ally" : "opponent", with(x, vx, -1, adversary && o == 0 ? leader_c : -1)});
+    }
+  }
+  return e;
+}
+
+TEST(MpeEntities, SimpleWorldCommIsItsObservationBySlotWithHiddenAgentsMasked) {
+  for (int64_t group = 0; group < 3; ++group) {
+    const int self = group == 0 ? 0 : group == 1 ? 1 : 4;
+    expect_entities_from_obs("mpe/simple_world_comm", {}, group, [self](int64_t j, const float* obs) {
+      return world_comm(4, 2, 1, 2, 2, self + static_cast<int>(j), obs);
+    });
+  }
+  expect_entities_from_obs("mpe/simple_world_comm", {{"num_good", "3"}, {"num_forests", "0"}}, 2,
+                           [](int64_t j, const float* obs) { return world_comm(4, 3, 1, 2, 0, 4 + static_cast<int>(j), obs); });
 }
 
 // Observation sharing widens the observation but passes the inner env's entities through: they
