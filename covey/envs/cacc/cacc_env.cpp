@@ -8,6 +8,8 @@
 // vehicle's 5-tuple in order. Each vehicle's reward is its own r_i: the evaluation variant, or
 // with train_reward=true the training variant with the close-headway term (the reference trains
 // on that and evaluates on the other). Spatial discounting over the chain is the learner's.
+// Entity set: one entity, the vehicle itself, whose features are its 5-tuple: a vehicle observes
+// no other vehicle, so there is nothing else to show (observation sharing passes it through).
 //
 // Episodes: 600 steps of 0.1 s. After a collision the state stays frozen and every step pays
 // -1000 per vehicle until t is a multiple of 60, where the episode ends terminated (the reference's
@@ -35,6 +37,7 @@
 #include "covey/core/json_fields.h"
 #include "covey/core/numpy_random.h"
 #include "covey/core/random.h"
+#include "covey/env/entities.h"
 #include "covey/env/registry.h"
 #include "covey/envs/cacc/platoon.h"
 
@@ -91,6 +94,7 @@ class CaccEnv final : public Env {
     for (int i = 0; i < n_; ++i) g.agents.push_back("vehicle_" + std::to_string(i));
     g.obs_shape = {kObsSize};
     g.action_space = Space::discrete(kNumActions);
+    g.entities = entities_.spec();
     spec_.groups.push_back(std::move(g));
     spec_.state_shape = {static_cast<int64_t>(n_) * kObsSize};
     spec_.episode_limit = kEpisodeSteps;
@@ -147,6 +151,7 @@ class CaccEnv final : public Env {
       }
       g.active[i] = 1;
     }
+    if (g.entities) entities_.write_group(g, n_, kObsSize);
     out.metrics[kCollision] = platoon_.collision ? 1.0 : 0.0;
     out.metrics[kRBar] = stats_.steps ? stats_.eval_reward / static_cast<double>(stats_.steps) : 0.0;
     const double points = static_cast<double>(stats_.points);
@@ -223,11 +228,19 @@ class CaccEnv final : public Env {
   }
 
  private:
+  static EntityLayout self_entity() {
+    EntityLayout layout(1, {"speed", "lead_speed_gap", "headway_speed_gap", "headway", "accel"}, {"self"},
+                        "the vehicle itself: its observation tuple");
+    layout.add(0, {0, 1, 2, 3, 4});
+    return layout;
+  }
+
   Scenario scenario_;
   int n_;
   bool train_reward_;
   bool reference_seeding_;
   bool collision_ends_episode_;
+  EntityLayout entities_ = self_entity();
   EnvSpec spec_;
   Platoon platoon_;
   EpisodeStats stats_;

@@ -219,6 +219,34 @@ TEST(CaccEnv, BadStatesAreRejectedNamingTheFieldAndLeaveTheEnvUnchanged) {
   expect_error(s, "t must be an integer in [0, 600)");
 }
 
+// A vehicle observes only itself, so its entity set is one "self" entity holding exactly its
+// observation tuple, for every vehicle, at every step, in both scenarios.
+TEST(CaccEnv, TheEntitySetIsTheVehicleItselfAsItsObservationShowsIt) {
+  for (const char* name : {"cacc/catchup", "cacc/slowdown"}) {
+    const EnvFactory factory(name, {{"n_vehicle", "4"}});
+    const AgentGroup& group = factory.spec().groups[0];
+    ASSERT_EQ(group.entities.max_entities, 1);
+    ASSERT_EQ(group.entities.feature_size(), cacc::kObsSize);
+    ASSERT_EQ(group.entities.kinds, std::vector<std::string>{"self"});
+    const auto env = factory.make();
+    EnvOutputs out(factory.spec());
+    EnvActions actions(factory.spec());
+    env->reset(3, out.slot);
+    for (int t = 0; t < 80; ++t) {
+      const auto& g = out.groups[0];
+      for (int i = 0; i < 4; ++i) {
+        for (int k = 0; k < cacc::kObsSize; ++k) {
+          ASSERT_EQ(g.entities[i * cacc::kObsSize + k], g.obs[i * cacc::kObsSize + k]) << name << " t " << t;
+        }
+        ASSERT_EQ(g.entity_mask[i], 1);
+        ASSERT_EQ(g.entity_kind[i], 0);
+      }
+      for (int i = 0; i < 4; ++i) actions.discrete[0][i] = (t + i) % 4;
+      env->step(actions.slot, out.slot);
+    }
+  }
+}
+
 TEST(CaccEnv, NumpySumMatchesNumpysPairwiseOrder) {
   // Eight values whose sum depends on the order: numpy adds them as ((a0+a1)+(a2+a3))+((a4+a5)+(a6+a7)).
   const double x[8] = {1e16, 1.0, -1e16, 1.0, 1.0, 1.0, 1.0, 1.0};
