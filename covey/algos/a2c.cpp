@@ -17,6 +17,7 @@
 
 #include "covey/algos/a2c.h"
 #include "covey/rl/advantages.h"
+#include "covey/rl/losses.h"
 
 namespace covey::algos {
 
@@ -120,10 +121,10 @@ class A2c final : public OnPolicyLearner {
                                                   seq(r.continues)).reshape(tba)
                             : critic_values(model, r.critic_in.slice(0, 0, steps));
     auto td = targets - values;
-    auto value_loss = masked_mean(td * td, r.active);
+    auto value_loss = rl::masked_mean(td * td, r.active);
     critic_optimizers_[i]->zero_grad();
     value_loss.backward();
-    const double critic_norm = clip_gradients(model->critic_parameters(), p_.max_grad_norm);
+    const double critic_norm = rl::clip_grad_norm(model->critic_parameters(), p_.max_grad_norm);
     critic_optimizers_[i]->step();
 
     // Actor step, with the advantages of the critic before its step.
@@ -144,11 +145,11 @@ class A2c final : public OnPolicyLearner {
       log_probs = dist.log_prob(flat_actions).reshape(tba);
       entropy = dist.entropy().reshape(tba);
     }
-    auto policy_loss = -masked_mean(advantages * log_probs, r.active);
-    auto mean_entropy = masked_mean(entropy, r.active);
+    auto policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
+    auto mean_entropy = rl::masked_mean(entropy, r.active);
     actor_optimizers_[i]->zero_grad();
     (policy_loss - p_.entropy_coef * mean_entropy).backward();
-    const double actor_norm = clip_gradients(model->actor_parameters(), p_.max_grad_norm);
+    const double actor_norm = rl::clip_grad_norm(model->actor_parameters(), p_.max_grad_norm);
     actor_optimizers_[i]->step();
 
     const double target_update = p_.target_update;

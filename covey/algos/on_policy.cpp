@@ -154,19 +154,6 @@ void OnPolicyLearner::load(torch::serialize::InputArchive& archive) {
   extra_.load(extra);
 }
 
-double OnPolicyLearner::clip_gradients(const std::vector<torch::Tensor>& params, double max_norm) {
-  if (max_norm > 0) return torch::nn::utils::clip_grad_norm_(params, max_norm);
-  double sum = 0;
-  for (const auto& p : params) {
-    if (p.grad().defined()) sum += p.grad().pow(2).sum().item<double>();
-  }
-  return std::sqrt(sum);
-}
-
-torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask) {
-  return (x * mask).sum() / mask.sum().clamp_min(1.0);
-}
-
 PolicyLoader on_policy_loader() {
   return {"on_policy", [](const nlohmann::json&) { return true; },
           [](const nlohmann::json& model, torch::serialize::InputArchive& archive, const EnvFactory& /*factory*/,

@@ -96,8 +96,6 @@ class OnPolicyLearner {
   // stored hidden states h [T', B, A, hidden] (each step is then independent of the others).
   static torch::Tensor critic_values(nn::GroupActorCritic& model, const torch::Tensor& critic_in,
                                      const torch::Tensor& h = {});
-  // Clips the gradient norm of `params` to max_norm (0: no clipping) and returns the norm before.
-  static double clip_gradients(const std::vector<torch::Tensor>& params, double max_norm);
 
   LearnerSetup setup_;
   std::vector<nn::GroupActorCritic> models_;
@@ -112,8 +110,5 @@ class OnPolicyLearner {
 // Checkpoints: a policy.json "model" entry of the family is nn::options_to_json of its
 // GroupActorCritic; the loader accepts any entry (the registry asks it last).
 PolicyLoader on_policy_loader();
-
-// Mean of x over the entries where mask is 1 (mask is 0/1 float, broadcastable to x).
-torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask);
 
 }  // namespace covey::algos

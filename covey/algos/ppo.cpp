@@ -22,6 +22,7 @@
 #include "covey/algos/ppo.h"
 #include "covey/core/error.h"
 #include "covey/rl/advantages.h"
+#include "covey/rl/losses.h"
 
 namespace covey::algos {
 
@@ -61,27 +62,12 @@ const ParamTable<PpoParams>& ppo_table() {
   return table;
 }
 
-namespace {
-
-torch::Tensor huber_or_square(const torch::Tensor& error, double delta) {
-  if (delta <= 0) return 0.5 * error * error;
-  const auto abs = error.abs();
-  return torch::where(abs <= delta, 0.5 * error * error, delta * (abs - 0.5 * delta));
-}
-
-}  // namespace
-
 PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs, const torch::Tensor& advantages,
                  const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
                  const torch::Tensor& active, double clip, double huber_delta, bool clip_value) {
-  auto ratio = torch::exp(log_probs - old_log_probs);
-  auto surrogate = torch::min(ratio * advantages, torch::clamp(ratio, 1.0 - clip, 1.0 + clip) * advantages);
-  auto value_rows = huber_or_square(targets - values, huber_delta);
-  if (clip_value) {
-    auto clipped = old_values + (values - old_values).clamp(-clip, clip);
-    value_rows = torch::max(value_rows, huber_or_square(targets - clipped, huber_delta));
-  }
-  return {-masked_mean(surrogate, active), masked_mean(value_rows, active)};
+  auto surrogate = rl::clipped_surrogate(log_probs, old_log_probs, advantages, clip);
+  auto value_rows = rl::value_error(values, old_values, targets, clip_value ? clip : 0.0, huber_delta);
+  return {-rl::masked_mean(surrogate, active), rl::masked_mean(value_rows, active)};
 }
 
 namespace {
@@ -141,13 +127,7 @@ class Ppo final : public OnPolicyLearner {
       advantages = rl::gae_advantages(rewards, current, next_values, r.continues, p_.gamma, p_.gae_lambda);
       returns = advantages + current;
       old_values_out = values_out.slice(0, 0, steps);
-      if (p_.normalize_advantages) {
-        auto active = r.active.gt(0);
-        auto selected = advantages.masked_select(active);
-        if (selected.numel() > 1) {
-          advantages = (advantages - selected.mean()) / (selected.std() + 1e-5);
-        }
-      }
+      if (p_.normalize_advantages) advantages = rl::standardize_advantages(advantages, r.active);
     }
 
     // 4: epochs of minibatches: rows of (time, env, agent) for MLPs; for recurrent models, whole
@@ -189,7 +169,7 @@ class Ppo final : public OnPolicyLearner {
         auto mb_active = pick(active);
         auto log_probs = dist.log_prob(pick(actions));
         auto mb_old = pick(old_log_probs);
-        auto entropy = masked_mean(dist.entropy(), mb_active);
+        auto entropy = rl::masked_mean(dist.entropy(), mb_active);
 
         auto mb_old_v = pick(old_v);
         auto mb_ret = pick(ret);
@@ -205,12 +185,12 @@ class Ppo final : public OnPolicyLearner {
 
         actor_optimizers_[i]->zero_grad();
         (policy_loss - p_.entropy_coef * entropy).backward();
-        const double actor_norm = clip_gradients(model->actor_parameters(), p_.max_grad_norm);
+        const double actor_norm = rl::clip_grad_norm(model->actor_parameters(), p_.max_grad_norm);
         actor_optimizers_[i]->step();
 
         critic_optimizers_[i]->zero_grad();
         (p_.value_coef * value_loss).backward();
-        const double critic_norm = clip_gradients(model->critic_parameters(), p_.max_grad_norm);
+        const double critic_norm = rl::clip_grad_norm(model->critic_parameters(), p_.max_grad_norm);
         critic_optimizers_[i]->step();
 
         torch::NoGradGuard no_grad;
@@ -219,8 +199,8 @@ class Ppo final : public OnPolicyLearner {
         sums[0] += policy_loss.item<double>();
         sums[1] += value_loss.item<double>();
         sums[2] += entropy.item<double>();
-        sums[3] += masked_mean((ratio - 1.0) - log_ratio, mb_active).item<double>();  // KL estimate k3
-        sums[4] += masked_mean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mb_active).item<double>();
+        sums[3] += rl::masked_mean((ratio - 1.0) - log_ratio, mb_active).item<double>();  // KL estimate k3
+        sums[4] += rl::masked_mean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mb_active).item<double>();
         sums[5] += actor_norm;
         sums[6] += critic_norm;
         ++count;

@@ -16,6 +16,8 @@
 #include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/rl/acting.h"
+#include "covey/rl/advantages.h"
+#include "covey/rl/losses.h"
 
 namespace covey::algos {
 
@@ -684,7 +686,6 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   // Returns and advantages [T, B, A] of the rollout, given its critics' outputs (no gradient).
   std::pair<torch::Tensor, torch::Tensor> returns_and_advantages(const torch::Tensor& critic) {
     torch::NoGradGuard no_grad;
-    const int64_t steps = static_cast<int64_t>(rollout_.size());
     std::vector<torch::Tensor> r, ended, terminated;
     for (const Step& s : rollout_) {
       r.push_back(s.rewards);
@@ -700,16 +701,10 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
                          : torch::zeros_like(rewards);
     // lambda = 1: A_t = R_t - V_t with R_t = r_t + gamma R_{t+1} (1 - done_t), R_T = V(s_T).
     const auto v = as_value(critic);
-    auto advantages = torch::empty_like(rewards);
-    auto next_value = as_value(carried_->value);
-    auto next_advantage = torch::zeros_like(next_value);
-    for (int64_t t = steps - 1; t >= 0; --t) {
-      const auto continues = 1.0 - done[t];
-      const auto delta = rewards[t] + after_end[t] + gamma * next_value * continues - v[t];
-      next_advantage = delta + gamma * lambda * continues * next_advantage;
-      advantages[t].copy_(next_advantage);
-      next_value = v[t];
-    }
+    const auto continues = 1.0 - done;
+    auto next_values = rl::bootstrap_values(torch::cat({v, as_value(carried_->value).unsqueeze(0)}),
+                                            torch::zeros_like(v), continues, torch::zeros_like(continues));
+    auto advantages = rl::gae_advantages(rewards + after_end, v, next_values, continues, gamma, lambda);
     auto returns = advantages + v;
     if (p_.normalize_advantages) {
       advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
@@ -745,21 +740,19 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       auto entropy = -(log_probs.exp() * log_probs).sum(-1);
       // Means over time and envs, per agent; the team's loss sums the agents'.
       const std::vector<int64_t> time_and_envs = {0, 1};
-      torch::Tensor policy_loss;
-      if (clip > 0) {
-        auto ratio = (chosen - acting_log_prob).exp();
-        policy_loss = -torch::min(ratio * advantages, ratio.clamp(1.0 - clip, 1.0 + clip) * advantages)
-                           .mean(time_and_envs);
-      } else {
-        policy_loss = -(chosen * advantages).mean(time_and_envs);
-      }
+      auto policy_loss = clip > 0 ? -rl::clipped_surrogate(chosen, acting_log_prob, advantages, clip).mean(time_and_envs)
+                                  : -(chosen * advantages).mean(time_and_envs);
       auto value_loss = 0.5 * p_.value_coef * (target - value).pow(2).mean(time_and_envs);
       auto mean_entropy = entropy.mean(time_and_envs);
       auto loss = (policy_loss + value_loss - p_.entropy_coef * mean_entropy).sum();
       optimizer_->zero_grad();
       loss.backward();
       if (m_.share_parameters) share_gradients();
-      const double norm = clip_gradients();
+      // net_ia2c and net_ia2c_fp clip per agent (the reference's one optimiser per agent), the
+      // joint policies over the team.
+      const bool per_agent = variant_ == NetVariant::kIa2c || variant_ == NetVariant::kFingerprint;
+      const double norm = rl::clip_stacked_grad_norm(team_->model()->parameters(), team_->model()->options().agents,
+                                                     p_.max_grad_norm, per_agent);
       optimizer_->step();
       if (epoch == 0) {  // the figures at the policy that collected the rollout
         std::string g("/");  // appended, not "/" + group(): GCC 12's stringop-overflow false positive
@@ -783,32 +776,6 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
     for (auto& p : team_->model()->parameters()) {
       if (p.grad().defined()) p.grad().copy_(p.grad().mean(0, true).expand_as(p));
     }
-  }
-
-  // Clips the gradient's global norm to max_grad_norm: per agent (every parameter's leading
-  // dimension is the agent) for net_ia2c and net_ia2c_fp, over the team otherwise. Returns the
-  // norm before clipping (per agent: the largest).
-  double clip_gradients() {
-    torch::NoGradGuard no_grad;
-    const double max_norm = p_.max_grad_norm;
-    auto params = team_->model()->parameters();
-    const int64_t agents = team_->model()->options().agents;
-    auto sq = torch::zeros({agents}, torch::TensorOptions().device(setup_.device));
-    for (const auto& p : params) {
-      if (p.grad().defined()) sq += p.grad().reshape({agents, -1}).pow(2).sum(1);
-    }
-    const bool per_agent = variant_ == NetVariant::kIa2c || variant_ == NetVariant::kFingerprint;
-    auto norms = per_agent ? sq.sqrt() : sq.sum().sqrt().expand({agents});
-    if (max_norm > 0) {
-      auto scale = (max_norm / (norms + 1e-6)).clamp_max(1.0);
-      for (auto& p : params) {
-        if (!p.grad().defined()) continue;
-        std::vector<int64_t> shape(p.dim(), 1);
-        shape[0] = agents;
-        p.grad().mul_(scale.reshape(shape));
-      }
-    }
-    return norms.max().item<double>();
   }
 
   std::vector<torch::Tensor> consensus_parameters() const {
