@@ -78,7 +78,8 @@ const ParamTable<NetworkedParams>& networked_table(NetVariant variant) {
                  "the critics regress returns standardised by MAPPO's ValueNorm (running mean and variance) "
                  "and their outputs are mapped back; a covey departure: CACC's returns reach hundreds")
         .boolean("normalize_advantages", &P::normalize_advantages, false,
-                 "standardise each update's advantages (a covey departure; the reference does not)")
+                 "standardise each update's advantages over its agent-steps, (A - mean) / (std + 1e-5), as "
+                 "the on-policy family does (a covey departure; the reference does not)")
         .real("reward_divisor", &P::reward_divisor, joint ? 5000 : 800, 1e-9, 1e12,
               "rewards are divided by this (deeprl_network's reward_norm: 800 for ia2c/ia2c_fp/ia2c_cu, "
               "5000 for ma2c_nc/cnet/dial)")
@@ -706,9 +707,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
                                             torch::zeros_like(v), continues, torch::zeros_like(continues));
     auto advantages = rl::gae_advantages(rewards + after_end, v, next_values, continues, gamma, lambda);
     auto returns = advantages + v;
-    if (p_.normalize_advantages) {
-      advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
-    }
+    if (p_.normalize_advantages) advantages = rl::standardize_advantages(advantages);
     return {returns, advantages};
   }
 
