@@ -16,7 +16,8 @@
 # Runs live in runs/check-learning/<algo>_<scenario>-seed<S>/; a finished run (eval.json) is only
 # re-reported, an interrupted one resumes. A config that selects its policy by validation
 # (select_policy = "best_validation") is judged by the chosen policy; the last one is shown beside.
-# Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."] scripts/check_learning_cacc.sh BUILD_DIR
+# Usage: [JOBS=N] [SEEDS="0 1 2"] [ALGOS="..."] [SCENARIOS="catchup slowdown"] scripts/check_learning_cacc.sh BUILD_DIR
+# (a subset trains and reports only its runs; the thresholds then count the others as missing)
 set -uo pipefail
 
 build=${1:?usage: scripts/check_learning_cacc.sh BUILD_DIR}
@@ -25,7 +26,7 @@ root=runs/check-learning
 jobs=${JOBS:-$(nproc)}
 seeds=(${SEEDS:-0 1 2})
 algos=(${ALGOS:-net_ia2c net_ia2c_fp consensusnet neurcomm commnet dial})
-scenarios=(catchup slowdown)
+scenarios=(${SCENARIOS:-catchup slowdown})
 mkdir -p "$root"
 
 # A finished run counts while its config is unchanged: config.sha256 records the config it trained
