@@ -20,6 +20,34 @@ Topology chain_topology(int agents, int hops) {
   return t;
 }
 
+std::vector<int> hop_distances(const Topology& t) {
+  const size_t n = static_cast<size_t>(t.agents);
+  std::vector<std::vector<int>> linked(n);
+  for (int i = 0; i < t.agents; ++i) {
+    for (int k = 0; k < t.slots; ++k) {
+      const int j = t.sender(i, k);
+      if (j < 0) continue;
+      linked[static_cast<size_t>(i)].push_back(j);
+      linked[static_cast<size_t>(j)].push_back(i);
+    }
+  }
+  std::vector<int> d(n * n, kUnreachable), queue;
+  for (size_t from = 0; from < n; ++from) {
+    int* row = &d[from * n];
+    row[from] = 0;
+    queue.assign(1, static_cast<int>(from));
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int at = queue[q];
+      for (int next : linked[static_cast<size_t>(at)]) {
+        if (row[next] != kUnreachable) continue;
+        row[next] = row[at] + 1;
+        queue.push_back(next);
+      }
+    }
+  }
+  return d;
+}
+
 Topology all_to_all_topology(int agents) {
   Topology t{agents, agents - 1, std::vector<int32_t>(static_cast<size_t>(agents) * (agents - 1), -1)};
   for (int i = 0; i < agents; ++i) {

@@ -9,6 +9,7 @@
 //   parse_adjacency(text, n)  the lists written as text: receivers in order separated by ';', each
 //                             the comma-separated agents it hears ("1; 0,2; 1" is a chain of 3;
 //                             an empty entry hears no one)
+//   hop_distances(t)          the fewest hops between every two agents, an edge either way
 //   range_limited_senders()   recomputed each step from positions: the K nearest agents within
 //                             `range` (Euclidean), nearest first, ties by index
 #pragma once
@@ -35,6 +36,11 @@ Topology adjacency_topology(const std::vector<std::vector<int>>& neighbours);
 // InputError, naming `field` and the text, if it is not `agents` lists of integers or a list
 // breaks adjacency_topology's rules.
 Topology parse_adjacency(const std::string& text, int agents, const std::string& field);
+
+// d[i * agents + j]: the fewest edges on a path between i and j, each edge "i hears j" taken in
+// both directions (what one agent hears, it could tell); kUnreachable where no path joins them.
+inline constexpr int kUnreachable = -1;
+std::vector<int> hop_distances(const Topology& t);
 
 // positions: [agents, dim]; writes senders [agents, slots]. `scratch` is reused between calls, so
 // a step allocates nothing once it has grown.

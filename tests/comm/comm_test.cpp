@@ -55,6 +55,30 @@ TEST(CommTopology, AdjacencyTextListsEachReceiversNeighboursInSlotOrder) {
   EXPECT_NE(error_of("3; 0; 1").find("not an agent index"), std::string::npos) << error_of("3; 0; 1");
 }
 
+TEST(CommTopology, HopDistancesAreTheShortestPathsOnTheGraphEitherWay) {
+  // A chain of 4 with one hop: |i - j|; with two hops a vehicle reaches two ahead in one.
+  const auto chain = comm::hop_distances(comm::chain_topology(4, 1));
+  EXPECT_EQ(chain, (std::vector<int>{0, 1, 2, 3, 1, 0, 1, 2, 2, 1, 0, 1, 3, 2, 1, 0}));
+  const auto wide = comm::hop_distances(comm::chain_topology(5, 2));
+  EXPECT_EQ(wide[0 * 5 + 2], 1);
+  EXPECT_EQ(wide[0 * 5 + 3], 2);
+  EXPECT_EQ(wide[0 * 5 + 4], 2);
+  // A 2x3 grid, 0 1 2 / 3 4 5: corner to corner is 3 hops, not the index difference 5.
+  const auto grid = comm::hop_distances(
+      comm::parse_adjacency("1,3; 0,2,4; 1,5; 0,4; 1,3,5; 2,4", 6, "comm_adjacency"));
+  EXPECT_EQ(grid[0 * 6 + 5], 3);
+  EXPECT_EQ(grid[2 * 6 + 3], 3);
+  EXPECT_EQ(grid[1 * 6 + 3], 2);
+  // A star whose leaves hear the hub only, the hub no one: edges count both ways.
+  const auto star = comm::hop_distances(comm::parse_adjacency("; 0; 0; 0", 4, "comm_adjacency"));
+  EXPECT_EQ(star[0 * 4 + 3], 1);
+  EXPECT_EQ(star[1 * 4 + 2], 2);
+  // Two agents no path joins.
+  const auto apart = comm::hop_distances(comm::parse_adjacency("1; 0; ", 3, "comm_adjacency"));
+  EXPECT_EQ(apart[0 * 3 + 2], comm::kUnreachable);
+  EXPECT_EQ(apart[2 * 3 + 2], 0);
+}
+
 TEST(CommTopology, RangeLimitedNeighboursAreTheNearestWithinRange) {
   const float positions[] = {0, 0, 0.3f, 0, -0.1f, 0, 5, 5};
   std::vector<int32_t> senders(4 * 2);

@@ -124,16 +124,45 @@ TEST(StackedLstm, EachCopyFollowsTheReferenceGateOrder) {
   }
 }
 
-TEST(Networked, SpatialDiscountWeighsNeighboursByAlphaToTheirChainDistance) {
+TEST(Networked, SpatialDiscountWeighsNeighboursByAlphaToTheirHopDistance) {
   // Rewards of a 4-vehicle chain; alpha 0.5: vehicle 1 gets r1 + 0.5 (r0 + r2) + 0.25 r3.
+  const auto chain = comm::chain_topology(4, 1);
   auto r = torch::tensor({1.0f, 10.0f, 100.0f, 1000.0f}).reshape({1, 4});
-  auto discounted = torch::matmul(r, algos::spatial_discount_matrix(4, 0.5));
+  auto discounted = torch::matmul(r, algos::spatial_discount_matrix(chain, 0.5));
   EXPECT_FLOAT_EQ(discounted[0][0].item<float>(), 1 + 5 + 25 + 125);
   EXPECT_FLOAT_EQ(discounted[0][1].item<float>(), 10 + 0.5f * 101 + 250);
   EXPECT_FLOAT_EQ(discounted[0][3].item<float>(), 1000 + 50 + 2.5f + 0.125f);
   // alpha 1: everyone learns the global reward; alpha 0: its own.
-  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(4, 1.0)), torch::full({1, 4}, 1111.0f)));
-  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(4, 0.0)), r));
+  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(chain, 1.0)), torch::full({1, 4}, 1111.0f)));
+  EXPECT_TRUE(torch::allclose(torch::matmul(r, algos::spatial_discount_matrix(chain, 0.0)), r));
+}
+
+TEST(Networked, OnAChainTheSpatialDiscountIsAlphaToTheIndexDistanceBitForBit) {
+  // The matrix the family used before it measured hops on the graph: alpha^|i - j|.
+  for (double alpha : {0.5, 0.8, 0.9}) {
+    auto old = torch::empty({8, 8});
+    for (int64_t j = 0; j < 8; ++j) {
+      for (int64_t i = 0; i < 8; ++i) old[j][i] = std::pow(alpha, static_cast<double>(std::llabs(i - j)));
+    }
+    EXPECT_TRUE(torch::equal(algos::spatial_discount_matrix(comm::chain_topology(8, 1), alpha), old)) << alpha;
+  }
+}
+
+TEST(Networked, OnAGridOrStarTheSpatialDiscountCountsHopsNotIndices) {
+  // A 2x3 grid 0 1 2 / 3 4 5 and alpha 0.5: agent 0 is one hop from 1 and 3, two from 2 and 4,
+  // three from 5 (index distance 5).
+  const auto grid = comm::parse_adjacency("1,3; 0,2,4; 1,5; 0,4; 1,3,5; 2,4", 6, "comm_adjacency");
+  auto w = algos::spatial_discount_matrix(grid, 0.5);
+  const std::vector<float> from_agent_0 = {1, 0.5f, 0.25f, 0.5f, 0.25f, 0.125f};
+  for (int64_t i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(w[0][i].item<float>(), from_agent_0[i]) << i;
+  // A star around agent 0: every leaf is two hops from every other.
+  auto star = algos::spatial_discount_matrix(comm::parse_adjacency("1,2,3; 0; 0; 0", 4, "comm_adjacency"), 0.5);
+  EXPECT_FLOAT_EQ(star[1][3].item<float>(), 0.25f);
+  EXPECT_FLOAT_EQ(star[0][3].item<float>(), 0.5f);
+  // Agents no path joins share nothing, except the global reward of alpha 1.
+  const auto apart = comm::parse_adjacency("1; 0; ", 3, "comm_adjacency");
+  EXPECT_FLOAT_EQ(algos::spatial_discount_matrix(apart, 0.5)[0][2].item<float>(), 0.0f);
+  EXPECT_FLOAT_EQ(algos::spatial_discount_matrix(apart, 1.0)[0][2].item<float>(), 1.0f);
 }
 
 TEST(Networked, ConsensusAveragesEachAgentWithItsNeighboursAtOnce) {
@@ -487,6 +516,16 @@ TEST(Networked, SetupsThatDoNotFitAreInputErrorsNamingTheProblem) {
     ADD_FAILURE() << "simple_tag's two groups were accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("one learning group"), std::string::npos) << e.what();
+  }
+  try {  // one group, but of Box actions
+    train_toml("algo = \"net_ia2c\"\n[env]\nname = \"mpe/simple_spread\"\nparams = { continuous_actions = true }\n"
+               "[train]\ntotal_env_steps = 100\n");
+    ADD_FAILURE() << "Box actions were accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("of Discrete agents"), std::string::npos) << what;
+    EXPECT_NE(what.find("mpe/simple_spread"), std::string::npos) << what;
+    EXPECT_NE(what.find("Box("), std::string::npos) << what;
   }
   EXPECT_NE(message({"env.params.comm_topology=range"}).find("comm_topology"), std::string::npos);
   EXPECT_NE(message({"env.eval_params.n_vehicle=8"}).find("eval_params"), std::string::npos);

@@ -3,35 +3,26 @@
 //
 // Each agent has its own LSTM actor-critic (covey/algos/networked/model.h), all agents' copies
 // stacked so that a step of the whole team is a few batched matmuls. The graph is the env's
-// communication topology (comm_topology chain or all; with none, the chain of comm_hops); what
+// communication topology (comm_topology chain, all or adjacency; with none, the chain of
+// comm_hops; range, which changes every step, is refused); what
 // agents exchange besides their observations (the env's channel shares those) crosses a
 // TensorChannel with the env's comm_* configuration: fingerprints and learned messages as the
 // actors read them, neighbours' current actions as the critics read them (clean with
 // critic_channel = "clean") and, for ConsensusNet, the LSTM weights (clean with
 // consensus_channel = "clean").
 //
-// One update, every rollout_steps steps of every env (the reference's batch_size 60, one env):
-//  1. Spatially discounted rewards r~_i = sum_d alpha^d sum_{j : |i - j| = d} r_j (chain distance,
-//     whatever the topology), divided by reward_divisor (the reference's reward_norm).
-//  2. Advantages A = R - V with R_t = r~_t + gamma * R_{t+1} * (1 - done_t) (gae_lambda = 1), or
-//     GAE(lambda); bootstrapped after the last step with V(next observation, the neighbours'
-//     sampled next actions): the action then really taken. As in the reference, an episode's end
-//     stops the return, the 600-step limit included; after a termination the value is zero, or
-//     (terminal_value = "last_reward") the last reward repeated for ever, r / (1 - gamma).
-//  3. The LSTMs unroll the rollout again from the states acting started from, replaying the
-//     channel's recorded randomness, so learned messages get their gradients through it.
-//  4. Loss per agent -mean(log pi(a) A) + 0.5 value_coef mean((R - V)^2) - entropy_coef mean(H),
-//     A = R - V, summed over agents; one RMSProp step with the global gradient norm clipped to
-//     max_grad_norm, per agent for net_ia2c / net_ia2c_fp (the reference's one optimiser per
-//     agent), over the whole team for the others (its joint MA2C policies).
-//  5. consensusnet only: every agent's LSTM weights become the mean of its own and its
-//     neighbours' (as received), all agents at once (the TensorFlow version's simultaneous
-//     assigns).
+// The family is two parts: the team (team.h: acting, channels, the evaluation and deployment
+// forms, checkpoints and the policy loader) and its learner (learner.cpp: collection and the
+// update, its steps listed in the order the code runs them, on the shared estimators of
+// covey/rl). The graph may be any fixed topology: the spatial discount counts hops on it.
+// It supports envs with one learning group of Discrete agents (as CACC's); any other spec is an
+// InputError at setup naming the env and what it has.
+//
 // Departure options, each off by default (docs/networked.md says when they help): epochs
 // repeats 3-4 (clip > 0: PPO's clipped ratio to the acting policy); value_norm makes the critics
 // regress ValueNorm-standardised returns; [model] share_parameters gives every agent the agents'
 // mean gradient from equal initial weights (same_initial_weights: equal start only);
-// consensus_scope = "all" averages every weight in 5, consensus_rounds times.
+// consensus_scope = "all" averages every weight after each update, consensus_rounds times.
 // Evaluations over a private channel report team_epsilon_episode: the epsilon the most-heard
 // agent spent in the episode on the messages and fingerprints it sent (basic composition).
 #pragma once
@@ -43,6 +34,7 @@
 
 #include "covey/algos/networked/model.h"
 #include "covey/algos/registry.h"
+#include "covey/comm/topology.h"
 #include "covey/core/param_table.h"
 
 namespace covey::algos {
@@ -83,9 +75,10 @@ std::vector<AlgorithmEntry> networked_algorithms();
 // from (seed, e * M + k), as `covey eval` over M envs with that seed does.
 PolicyLoader networked_policy_loader();
 
-// The spatial discount matrix W [A, A] with W[j, i] = alpha^|i - j| (alpha 1: the global
-// reward for everyone); r~ = r W.
-torch::Tensor spatial_discount_matrix(int64_t agents, double alpha);
+// The spatial discount matrix W [A, A] with W[j, i] = alpha^d(i, j), d the hop distance on the
+// graph (comm::hop_distances; on a chain |i - j|), 0 between agents no path joins (alpha 1: the
+// global reward for everyone, joined or not); r~ = r W.
+torch::Tensor spatial_discount_matrix(const comm::Topology& graph, double alpha);
 
 // The consensus step on stacked weights [A, ...]: w_i <- (w_i + sum_k received[i, k]) /
 // (1 + neighbours of i), received [A, K, ...] with slot_mask [A, K] (1 where slot k has a sender).

@@ -1,30 +1,64 @@
-#include "covey/algos/networked/networked.h"
-
-#include <algorithm>
+// The networked family's learner: NetworkedTraining collects rollouts with a NetworkedTeam
+// (team.h) and updates its networks, as the algorithms of deeprl_network (Chu et al., ICLR 2020)
+// do. Hyperparameters: networked_table() below, each with its source; networked.h has the family.
+//
+// One update, every rollout_steps steps of every env (the reference's batch_size 60, one env):
+//  1. The LSTMs unroll the rollout again with gradients from the states acting started from,
+//     replaying the channel's recorded randomness, so learned messages get their gradients
+//     through it (unroll()).
+//  2. (first pass) Spatially discounted rewards r~_i = sum_j alpha^d(i,j) r_j, d the hop distance
+//     on the team's graph (spatial_discount_matrix), divided by reward_divisor (the reference's
+//     reward_norm).
+//  3. (first pass) GAE(lambda) advantages on the shared estimator (covey/rl/advantages.h):
+//     lambda = 1 gives the reference's A = R - V with R_t = r~_t + gamma R_{t+1} (1 - done_t),
+//     bootstrapped after the last step with V(next observation, the neighbours' sampled next
+//     actions): the action then really taken. As in the reference, an episode's end stops the
+//     return, the 600-step limit included; after a termination the value is zero, or
+//     (terminal_value = "last_reward") the last reward repeated for ever, r / (1 - gamma).
+//     Returns R = A + V. normalize_advantages: A standardised over the batch
+//     (rl::standardize_advantages); value_norm: the critics regress ValueNorm-standardised R.
+//  4. Loss per agent -mean(log pi(a) A) (clip > 0: PPO's clipped surrogate on the acting policy's
+//     ratio, rl::clipped_surrogate) + 0.5 value_coef mean((R - V)^2) - entropy_coef mean(H), means
+//     over time and envs, summed over agents.
+//  5. One RMSProp step: share_parameters first makes every agent's gradient the agents' mean;
+//     the gradient norm is clipped to max_grad_norm (rl::clip_stacked_grad_norm) per agent for
+//     net_ia2c / net_ia2c_fp (the reference's one optimiser per agent), over the whole team for
+//     the others (their joint MA2C policies). Steps 1, 4 and 5 repeat `epochs` times.
+//  6. consensusnet only: every agent's LSTM weights (consensus_scope = "all": every weight) become
+//     the mean of its own and its neighbours' as received over the channel, all agents at once
+//     (the TensorFlow version's simultaneous assigns), consensus_rounds times.
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <utility>
 
-#include "covey/algos/networked/model.h"
+#include "covey/algos/networked/networked.h"
+#include "covey/algos/networked/team.h"
 #include "covey/comm/channel.h"
 #include "covey/comm/shared_observations.h"
 #include "covey/comm/topology.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
-#include "covey/core/spaces.h"
 #include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/rl/acting.h"
 #include "covey/rl/advantages.h"
 #include "covey/rl/losses.h"
+#include "covey/rl/runner.h"
 
 namespace covey::algos {
 
-torch::Tensor spatial_discount_matrix(int64_t agents, double alpha) {
+torch::Tensor spatial_discount_matrix(const comm::Topology& graph, double alpha) {
+  const int64_t agents = graph.agents;
+  const std::vector<int> hops = comm::hop_distances(graph);
   auto w = torch::empty({agents, agents});
   for (int64_t j = 0; j < agents; ++j) {
-    for (int64_t i = 0; i < agents; ++i) w[j][i] = std::pow(alpha, static_cast<double>(std::llabs(i - j)));
+    for (int64_t i = 0; i < agents; ++i) {
+      const int d = hops[static_cast<size_t>(j * agents + i)];
+      // No path: nothing reaches i from j, except with alpha 1, the global reward.
+      const double distance = d == comm::kUnreachable ? std::numeric_limits<double>::infinity() : d;
+      w[j][i] = std::pow(alpha, distance);
+    }
   }
   return w;
 }
@@ -135,332 +169,6 @@ const ParamTable<NetworkedModelParams>& networked_model_table() {
 
 namespace {
 
-constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
-
-// The graph the agents exchange over: the env's comm topology, or CACC's chain of comm_hops when
-// the env shares no observations.
-comm::Topology make_topology(const ParamValues& env, int agents) {
-  if (env.get_choice("comm_topology") == "range") {
-    throw InputError("networked algorithms need a fixed graph: comm_topology must be none, chain, all or adjacency, "
-                     "not range");
-  }
-  return comm::fixed_topology(env, agents);
-}
-
-comm::ChannelConfig clean_channel() { return comm::ChannelConfig{}; }
-
-// Acting state of a team over B envs.
-struct ActingState {
-  torch::Tensor h, c, h_msg;   // [B, A, H]; h_msg: the last hidden state, before episode resets
-  torch::Tensor fingerprint;   // [B, A, n_a]: the policy of the previous step (uniform at a start)
-  torch::Tensor start;         // [B, 1, 1]: 1 where the coming step starts an episode
-  std::unique_ptr<nn::TensorChannel> messages, fingerprints, actions;
-};
-
-// One forward of the team at the current observation, and what it needs to be replayed.
-struct TeamStep {
-  // The state it started from (the first step of a rollout replays from here).
-  torch::Tensor h0, c0, h_msg0, start;
-  std::optional<nn::ChannelState> messages0;
-  torch::Tensor obs, fp_received, own_fp, actions_received, probs, actions, value, h, c;
-  nn::ChannelDraw message_draw;
-};
-
-class NetworkedTeam {
- public:
-  NetworkedTeam(NetworkedModel model, comm::Topology topology, comm::ChannelConfig channel,
-                comm::ChannelConfig critic_channel, torch::Device device)
-      : model_(std::move(model)),
-        topology_(std::move(topology)),
-        channel_(channel),
-        critic_channel_(critic_channel),
-        device_(device) {}
-
-  NetworkedModel& model() { return model_; }
-  const NetworkedModel& model() const { return model_; }
-  const comm::Topology& topology() const { return topology_; }
-  const comm::ChannelConfig& channel() const { return channel_; }
-
-  ActingState initial_state(int64_t envs) const {
-    const auto& o = model_->options();
-    auto f = torch::TensorOptions().device(device_);
-    ActingState s;
-    s.h = torch::zeros({envs, o.agents, o.hidden}, f);
-    s.c = torch::zeros_like(s.h);
-    s.h_msg = torch::zeros_like(s.h);
-    s.fingerprint = torch::full({envs, o.agents, o.actions}, 1.0 / static_cast<double>(o.actions), f);
-    s.start = torch::ones({envs, 1, 1}, f);
-    s.messages = std::make_unique<nn::TensorChannel>(channel_, topology_, envs, model_->message_size(), device_);
-    s.fingerprints = std::make_unique<nn::TensorChannel>(channel_, topology_, envs, o.actions, device_);
-    s.actions = std::make_unique<nn::TensorChannel>(critic_channel_, topology_, envs, o.actions, device_);
-    return s;
-  }
-
-  void restart_channels(ActingState& s, int64_t env, uint64_t episode_seed) const {
-    s.messages->restart(env, derive_seed(episode_seed, kChannelStream, 0));
-    s.fingerprints->restart(env, derive_seed(episode_seed, kChannelStream, 1));
-    s.actions->restart(env, derive_seed(episode_seed, kChannelStream, 2));
-  }
-
-  // greedy: argmax; else sampled with torch's generator (training).
-  TeamStep forward(ActingState& s, const torch::Tensor& obs, bool greedy) {
-    torch::NoGradGuard no_grad;
-    TeamStep t;
-    t.h0 = s.h;
-    t.c0 = s.c;
-    t.h_msg0 = s.h_msg;
-    t.start = s.start;
-    t.obs = obs.clone();
-    auto& m = model_;
-    if (m->uses_fingerprints()) t.fp_received = s.fingerprints->transmit(s.fingerprint, s.fingerprints->draw());
-    if (m->uses_own_fingerprint()) t.own_fp = s.fingerprint;
-    torch::Tensor messages;
-    if (m->uses_messages()) {
-      t.messages0 = s.messages->state();
-      t.message_draw = s.messages->draw();
-      messages = s.messages->transmit(m->message(s.h_msg), t.message_draw);
-    }
-    const auto keep = 1.0 - s.start;
-    std::tie(t.h, t.c) = m->core(t.obs, t.fp_received, t.own_fp, messages, s.messages->slot_mask(), s.h * keep,
-                                 s.c * keep);
-    t.probs = torch::softmax(m->logits(t.h), -1);
-    const auto& o = m->options();
-    t.actions = greedy ? t.probs.argmax(-1)
-                       : torch::multinomial(t.probs.reshape({-1, o.actions}), 1).reshape({t.probs.size(0), o.agents});
-    auto one_hot = torch::one_hot(t.actions, o.actions).to(torch::kFloat32);
-    t.actions_received = s.actions->transmit(one_hot, s.actions->draw());
-    t.value = m->value(t.h, t.actions_received);
-    return t;
-  }
-
-  // After the env stepped with t.actions: ended [B] (uint8, CPU), episode_seed(k) the seed of env
-  // k's next episode.
-  template <typename SeedOf>
-  void advance(ActingState& s, const TeamStep& t, const torch::Tensor& ended, SeedOf episode_seed) const {
-    auto e = ended.to(torch::kFloat32).to(device_).view({-1, 1, 1});
-    s.h = t.h;
-    s.c = t.c;
-    s.h_msg = t.h;
-    const double uniform = 1.0 / static_cast<double>(model_->options().actions);
-    s.fingerprint = t.probs * (1.0 - e) + uniform * e;
-    s.start = e;
-    const uint8_t* flags = ended.data_ptr<uint8_t>();
-    for (int64_t k = 0; k < ended.size(0); ++k) {
-      if (flags[k]) restart_channels(s, k, episode_seed(k));
-    }
-  }
-
- private:
-  NetworkedModel model_;
-  comm::Topology topology_;
-  comm::ChannelConfig channel_, critic_channel_;
-  torch::Device device_;
-};
-
-// Epsilon the most-heard agent spends per step on what a team exchanges while acting (its
-// messages and fingerprints, each copy to each neighbour one release); infinite when the channel
-// is not private, 0 when the team exchanges nothing.
-double team_epsilon_per_step(const NetworkedTeam& team) {
-  const auto& model = team.model();
-  const comm::Topology& t = team.topology();
-  std::vector<int> heard_by(static_cast<size_t>(t.agents), 0);
-  for (int32_t sender : t.senders) {
-    if (sender >= 0) ++heard_by[sender];
-  }
-  const int most = t.agents ? *std::max_element(heard_by.begin(), heard_by.end()) : 0;
-  if (!std::isfinite(comm::Channel(team.channel(), t.agents, 1).epsilon_per_release())) {
-    return std::numeric_limits<double>::infinity();
-  }
-  double per_copy = 0;
-  auto add = [&](int64_t size) {
-    per_copy += comm::Channel(team.channel(), t.agents, static_cast<int>(size)).epsilon_per_release();
-  };
-  if (model->uses_messages()) add(model->message_size());
-  if (model->uses_fingerprints()) add(model->options().actions);
-  return per_copy * most;
-}
-
-// The deployment form: acting on raw observations of M envs.
-class NetworkedTeamActor final : public rl::TeamActor {
- public:
-  NetworkedTeamActor(std::shared_ptr<NetworkedTeam> team, int64_t envs, uint64_t seed)
-      : team_(std::move(team)), envs_(envs), seed_(seed), episodes_(static_cast<size_t>(envs), 0) {
-    if (envs < 1) throw InputError("a networked actor needs at least one env, got " + std::to_string(envs));
-    state_ = team_->initial_state(envs);
-    for (int64_t k = 0; k < envs; ++k) team_->restart_channels(state_, k, episode_seed(k));
-  }
-
-  int64_t envs() const override { return envs_; }
-  int64_t agents() const override { return team_->model()->options().agents; }
-  int64_t obs_size() const override { return team_->model()->options().obs_size; }
-
-  torch::Tensor act(const torch::Tensor& obs) override {
-    if (acted_) throw InputError("networked actor: act() twice without stepped() between");
-    if (!obs.defined() || obs.sizes() != std::vector<int64_t>{envs_, agents(), obs_size()}) {
-      throw InputError("networked actor: observations must have shape " +
-                       shape_to_string({envs_, agents(), obs_size()}) + ", got " +
-                       (obs.defined() ? shape_text(obs) : std::string("none")));
-    }
-    torch::InferenceMode inference;
-    step_ = team_->forward(state_, obs.to(state_.h.device(), torch::kFloat32), true);
-    acted_ = true;
-    return step_.actions.to(torch::kCPU, torch::kInt64);
-  }
-
-  void stepped(const torch::Tensor& ended) override {
-    if (!acted_) throw InputError("networked actor: stepped() before act()");
-    if (!ended.defined() || ended.dim() != 1 || ended.size(0) != envs_) {
-      throw InputError("networked actor: ended must have shape " + shape_to_string({envs_}) + ", got " +
-                       (ended.defined() ? shape_text(ended) : std::string("none")));
-    }
-    torch::InferenceMode inference;
-    auto flags = (ended.to(torch::kCPU) != 0).to(torch::kUInt8).contiguous();
-    const uint8_t* f = flags.data_ptr<uint8_t>();
-    for (int64_t k = 0; k < envs_; ++k) episodes_[k] += f[k];
-    team_->advance(state_, step_, flags, [&](int64_t k) { return episode_seed(k); });
-    acted_ = false;
-  }
-
- private:
-  static std::string shape_text(const torch::Tensor& t) { return shape_to_string(t.sizes().vec()); }
-  uint64_t episode_seed(int64_t k) const {
-    return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episodes_[k] * envs_ + k));
-  }
-
-  std::shared_ptr<NetworkedTeam> team_;
-  int64_t envs_;
-  uint64_t seed_;
-  std::vector<int64_t> episodes_;
-  ActingState state_;
-  TeamStep step_;
-  bool acted_ = false;
-};
-
-// Greedy (or sampled) acting in an evaluation.
-class NetworkedEvalPolicy final : public rl::TeamPolicy {
- public:
-  explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team)
-      : team_(std::move(team)), epsilon_per_step_(team_epsilon_per_step(*team_)) {}
-
-  void start(const VectorEnv& env, uint64_t seed) override {
-    seed_ = seed;
-    state_ = team_->initial_state(env.num_envs());
-    steps_.assign(static_cast<size_t>(env.num_envs()), 0);
-    for (int64_t k = 0; k < env.num_envs(); ++k) team_->restart_channels(state_, k, episode_seed(env.episode_number(k)));
-  }
-  void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
-    torch::InferenceMode inference;
-    step_ = team_->forward(state_, rl::obs_tensor(env, group, state_.h.device()), true);
-    for (auto& s : steps_) ++s;
-    if (stochastic) {
-      rl::write_sampled_actions(env, group, step_.probs, rngs);
-      // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
-      // are the policy's probabilities either way.
-    } else {
-      rl::write_actions(env, group, step_.actions);
-    }
-  }
-  void stepped(const VectorEnv& env) override {
-    torch::InferenceMode inference;
-    auto ended = rl::episode_ended_tensor(env);
-    for (int64_t k = 0; k < env.num_envs(); ++k) {
-      if (env.episode_ended()[k]) steps_[k] = 0;
-    }
-    team_->advance(state_, step_, ended, [&](int64_t k) { return episode_seed(env.episode_number(k)); });
-  }
-
-  std::vector<MetricDef> episode_metric_specs() const override {
-    if (!std::isfinite(epsilon_per_step_)) return {};
-    return {{"team_epsilon_episode",
-             "largest epsilon any agent has spent this episode on what the team exchanges while acting "
-             "(messages, fingerprints: basic composition, one release per neighbour per step); the env's "
-             "comm_epsilon_episode counts the shared observations"}};
-  }
-  void episode_metrics(int64_t env, double* out) const override {
-    out[0] = epsilon_per_step_ * static_cast<double>(steps_[env]);
-  }
-
-  std::unique_ptr<rl::TeamActor> team_actor(int64_t envs, uint64_t seed) const override {
-    return std::make_unique<NetworkedTeamActor>(team_, envs, seed);
-  }
-
- private:
-  uint64_t episode_seed(int64_t episode) const { return derive_seed(seed_, kChannelStream, static_cast<uint64_t>(episode)); }
-  std::shared_ptr<NetworkedTeam> team_;
-  double epsilon_per_step_;
-  ActingState state_;
-  TeamStep step_;
-  std::vector<int64_t> steps_;  // per env: steps of its current episode
-  uint64_t seed_ = 0;
-};
-
-
-void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t) {
-  a.write(name + "/defined", torch::tensor(t.defined() ? 1 : 0));
-  if (t.defined()) a.write(name, t);
-}
-torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& name) {
-  torch::Tensor defined;
-  a.read(name + "/defined", defined);
-  if (defined.item<int64_t>() == 0) return {};
-  torch::Tensor t;
-  a.read(name, t);
-  return t;
-}
-
-// Every tensor of a TeamStep, under "step/<name>".
-template <typename Archive, typename Visit>
-void visit_step(Archive& archive, TeamStep& t, Visit visit) {
-  visit(archive, "step/h0", t.h0);
-  visit(archive, "step/c0", t.c0);
-  visit(archive, "step/h_msg0", t.h_msg0);
-  visit(archive, "step/start", t.start);
-  visit(archive, "step/obs", t.obs);
-  visit(archive, "step/fp_received", t.fp_received);
-  visit(archive, "step/own_fp", t.own_fp);
-  visit(archive, "step/actions_received", t.actions_received);
-  visit(archive, "step/probs", t.probs);
-  visit(archive, "step/actions", t.actions);
-  visit(archive, "step/value", t.value);
-  visit(archive, "step/h", t.h);
-  visit(archive, "step/c", t.c);
-  visit(archive, "step/draw/noise", t.message_draw.noise);
-  visit(archive, "step/draw/arrived", t.message_draw.arrived);
-  visit(archive, "step/draw/kept", t.message_draw.kept);
-  visit(archive, "step/draw/restart", t.message_draw.restart);
-}
-
-void save_step(torch::serialize::OutputArchive& archive, TeamStep t) {
-  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { save_tensor(a, name, x); });
-  archive.write("step/messages0", torch::tensor(t.messages0 ? 1 : 0));
-  if (t.messages0) {
-    save_tensor(archive, "step/messages0/last", t.messages0->last);
-    archive.write("step/messages0/count", torch::tensor(static_cast<int64_t>(t.messages0->in_flight.size())));
-    for (size_t q = 0; q < t.messages0->in_flight.size(); ++q) {
-      archive.write("step/messages0/in_flight/" + std::to_string(q), t.messages0->in_flight[q]);
-    }
-  }
-}
-
-TeamStep load_step(torch::serialize::InputArchive& archive) {
-  TeamStep t;
-  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { x = load_tensor(a, name); });
-  torch::Tensor has, count;
-  archive.read("step/messages0", has);
-  if (has.item<int64_t>()) {
-    nn::ChannelState m;
-    m.last = load_tensor(archive, "step/messages0/last");
-    archive.read("step/messages0/count", count);
-    for (int64_t q = 0; q < count.item<int64_t>(); ++q) {
-      torch::Tensor x;
-      archive.read("step/messages0/in_flight/" + std::to_string(q), x);
-      m.in_flight.push_back(x);
-    }
-    t.messages0 = m;
-  }
-  return t;
-}
-
 class NetworkedTraining final : public algos::TrainingAlgorithm {
  public:
   NetworkedTraining(NetVariant variant, const algos::TrainingSetup& setup)
@@ -473,9 +181,10 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
     const EnvSpec& spec = setup.learner.spec;
     if (spec.groups.size() != 1 || setup.learner.learning_groups.size() != 1 ||
         !spec.groups[0].action_space.is_discrete()) {
-      throw InputError(std::string("algo ") + net_variant_name(variant) + ": networked algorithms need an env with one " +
-                       "learning group of Discrete agents (such as cacc/catchup); " + spec.name + " has " +
-                       std::to_string(spec.groups.size()) + " group(s)");
+      std::string has = std::to_string(spec.groups.size()) + " group(s)";
+      if (spec.groups.size() == 1) has += " whose actions are " + spec.groups[0].action_space.to_string();
+      throw InputError(std::string("algo ") + net_variant_name(variant) + ": networked algorithms support an env with " +
+                       "one learning group of Discrete agents (such as cacc/catchup); env " + spec.name + " has " + has);
     }
     const auto& group = spec.groups[0];
     const int agents = static_cast<int>(group.num_agents());
@@ -502,7 +211,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
                                             setup_.device);
     optimizer_ = std::make_unique<torch::optim::RMSprop>(
         model->parameters(), torch::optim::RMSpropOptions(p_.lr).alpha(p_.rmsp_alpha).eps(p_.rmsp_epsilon));
-    discount_ = spatial_discount_matrix(agents, p_.spatial_discount).to(setup_.device);
+    discount_ = spatial_discount_matrix(team_->topology(), p_.spatial_discount).to(setup_.device);
     if (p_.value_norm) {
       value_norm_ = nn::ValueNorm();
       value_norm_->to(setup_.device);
@@ -534,7 +243,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
 
   rl::EpisodeStats take_episode_stats() override { return tally_.take(); }
 
-  std::vector<std::shared_ptr<rl::Actor>> actors() override { return {std::make_shared<NetworkedEvalPolicy>(team_)}; }
+  std::vector<std::shared_ptr<rl::Actor>> actors() override { return {team_policy(team_)}; }
 
   std::string non_finite_parameter() override {
     for (const auto& p : team_->model()->named_parameters()) {
@@ -854,45 +563,6 @@ AlgorithmEntry entry(const char* name, const char* summary) {
 }
 
 }  // namespace
-
-namespace {
-
-LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize::InputArchive& archive,
-                                   const EnvFactory& factory, torch::Device device, const std::string& where) {
-  auto integer = [&](const char* key) { return json_integer(json_field(model, key, where), where + "." + key); };
-  NetworkedModelOptions o;
-  o.variant = parse_net_variant(json_string(json_field(model, "networked", where), where + ".networked"));
-  o.agents = integer("agents");
-  o.slots = integer("slots");
-  o.obs_size = integer("obs_size");
-  o.actions = integer("actions");
-  o.fc = integer("fc");
-  o.hidden = integer("hidden");
-  o.own_action_input = json_bool(json_field(model, "own_action_input", where), where + ".own_action_input");
-  const EnvSpec& spec = factory.spec();
-  if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {
-    throw InputError(where + ": the team (" + std::to_string(o.agents) + " agents observing " +
-                     std::to_string(o.obs_size) + " values) does not fit env " + spec.name);
-  }
-  comm::Topology topology = make_topology(factory.params(), static_cast<int>(o.agents));
-  if (topology.slots != o.slots) throw InputError(where + ": the env's graph has " + std::to_string(topology.slots) +
-                                                  " neighbour slots, the team " + std::to_string(o.slots));
-  NetworkedModel net(o);
-  net->load(archive);
-  net->to(device);
-  const comm::ChannelConfig channel = comm::channel_config(factory.params());
-  LoadedPolicy loaded;
-  loaded.team = std::make_shared<NetworkedEvalPolicy>(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
-  return loaded;
-}
-
-}  // namespace
-
-PolicyLoader networked_policy_loader() {
-  return {"networked", [](const nlohmann::json& model) { return model.is_object() && model.contains("networked"); },
-          load_networked_policy};
-}
-
 
 std::vector<AlgorithmEntry> networked_algorithms() {
   return {
