@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <stdexcept>
 
 #include "covey/algos/a2c.h"
 #include "covey/algos/networked/networked.h"
@@ -14,7 +15,7 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     // An on-policy entry: its [algo_params] table, and [model] as on_policy_model_table() gives it.
     auto on_policy = [](const char* name, const char* summary, std::vector<ParamDef> params, bool centralised,
                         std::unique_ptr<OnPolicyLearner> (*make)(const LearnerSetup&, bool)) {
-      return AlgorithmEntry{name, summary, std::move(params), on_policy_model_table(centralised).defs(), {}, {},
+      return AlgorithmEntry{{name, summary, std::move(params), on_policy_model_table(centralised).defs(), {}, {}},
                             [make, centralised](const TrainingSetup& s) {
                               return on_policy_training(make(s.learner, centralised), s);
                             }};
@@ -40,17 +41,17 @@ const AlgorithmEntry& find_algorithm(const std::string& name) {
   const auto& entries = algorithm_registry();
   auto it = std::find_if(entries.begin(), entries.end(), [&](const AlgorithmEntry& e) { return e.name == name; });
   if (it != entries.end()) return *it;
-  std::vector<std::string> names;
-  std::string list;
-  for (const auto& e : entries) {
-    names.push_back(e.name);
-    list += (list.empty() ? "" : ", ") + e.name;
-  }
-  std::string msg = "unknown algorithm '" + name + "'";
-  const std::string near = nearest_name(name, names);
-  if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-  throw InputError(msg + "; valid algorithms: " + list);
+  config::find_algorithm_schema(name);  // the InputError naming the valid ones
+  throw std::logic_error("algorithm '" + name + "' has a config schema but no entry");
 }
+
+namespace {
+
+const config::AlgorithmSchemaRegistrar registered([] {
+  return std::vector<config::AlgorithmSchema>(algorithm_registry().begin(), algorithm_registry().end());
+});
+
+}  // namespace
 
 const PolicyLoader& find_policy_loader(const nlohmann::json& model, const std::string& where) {
   // The on-policy family reads any model entry, so it is asked last.

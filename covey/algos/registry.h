@@ -4,8 +4,9 @@
 // it for a training run; and the policy loaders, one per algorithm family, that turn a
 // checkpoint's group back into an actor (so the deployment Policy names no algorithm).
 //
-// A config key the chosen algorithm does not read is an error (covey/train/config.h), so params
-// and model_params list exactly what the algorithm's code reads. renamed and removed describe the
+// A config key the chosen algorithm does not read is an error (covey/config/run_config.h), so params
+// and model_params list exactly what the algorithm's code reads. Every entry's schema is
+// registered with the config layer when this library loads, so configs validate against it. renamed and removed describe the
 // run directories an earlier covey wrote (their config.toml lists every key it resolved), so that
 // `covey train --resume` continues such a run with the values it had.
 #pragma once
@@ -19,29 +20,14 @@
 
 #include "covey/algos/policy_loader.h"
 #include "covey/algos/training_algorithm.h"
+#include "covey/config/algorithm_schema.h"
 #include "covey/core/params.h"
 
 namespace covey::algos {
 
-// A key an earlier covey wrote under another name or section, both "section.key"
-// ("algo_params.update_epochs" -> "algo_params.epochs").
-struct RenamedKey {
-  std::string from, to;
-};
-
-// A key an earlier covey wrote that this one no longer has; `off` is the value (as config.toml
-// wrote it) under which it changed nothing, the only one a resumed run can continue with.
-struct RemovedKey {
-  std::string key, off;
-};
-
-struct AlgorithmEntry {
-  std::string name;
-  std::string summary;
-  std::vector<ParamDef> params;        // [algo_params]
-  std::vector<ParamDef> model_params;  // [model]: the network keys this family reads
-  std::vector<RenamedKey> renamed;
-  std::vector<RemovedKey> removed;
+// The config schema (config::AlgorithmSchema: name, summary, the keys it reads, renamed and
+// removed keys) and how to build the algorithm for a training run.
+struct AlgorithmEntry : config::AlgorithmSchema {
   std::function<std::unique_ptr<algos::TrainingAlgorithm>(const algos::TrainingSetup&)> make;
 };
 

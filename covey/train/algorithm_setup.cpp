@@ -22,7 +22,7 @@ torch::Device parse_device(const std::string& text) {
 
 }  // namespace
 
-std::vector<int> learning_groups(const RunConfig& config, const EnvSpec& spec) {
+std::vector<int> learning_groups(const config::RunConfig& config, const EnvSpec& spec) {
   std::vector<int> groups;
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     if (config.group_policy.at(spec.groups[g].name) == "learn") groups.push_back(static_cast<int>(g));
@@ -30,7 +30,7 @@ std::vector<int> learning_groups(const RunConfig& config, const EnvSpec& spec) {
   return groups;
 }
 
-std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const RunConfig& config, const EnvFactory& factory) {
+std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const config::RunConfig& config, const EnvFactory& factory) {
   const torch::Device device = parse_device(config.device);
   algos::TrainingSetup training;
   training.factory = &factory;

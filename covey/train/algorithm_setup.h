@@ -13,12 +13,12 @@
 
 #include "covey/algos/training_algorithm.h"
 #include "covey/env/registry.h"
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 
 namespace covey::train {
 
-std::vector<int> learning_groups(const RunConfig& config, const EnvSpec& spec);
+std::vector<int> learning_groups(const config::RunConfig& config, const EnvSpec& spec);
 
-std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const RunConfig& config, const EnvFactory& factory);
+std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const config::RunConfig& config, const EnvFactory& factory);
 
 }  // namespace covey::train

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace covey::train {
 
-Checkpointer::Checkpointer(std::string run_dir, const RunConfig& config, const EnvSpec& spec,
+Checkpointer::Checkpointer(std::string run_dir, const config::RunConfig& config, const EnvSpec& spec,
                            algos::TrainingAlgorithm& algorithm)
     : run_dir_(std::move(run_dir)),
       config_(config),

@@ -16,7 +16,7 @@
 
 #include "covey/algos/training_algorithm.h"
 #include "covey/env/spec.h"
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "covey/train/loop_state.h"
 
 namespace covey::train {
@@ -24,7 +24,7 @@ namespace covey::train {
 class Checkpointer {
  public:
   // The algorithm and the config must outlive the checkpointer.
-  Checkpointer(std::string run_dir, const RunConfig& config, const EnvSpec& spec,
+  Checkpointer(std::string run_dir, const config::RunConfig& config, const EnvSpec& spec,
                algos::TrainingAlgorithm& algorithm);
 
   // checkpoints/<env-steps>/, which becomes latest(); then all but the newest
@@ -46,7 +46,7 @@ class Checkpointer {
   nlohmann::json manifest() const;  // policy.json
 
   std::string run_dir_;
-  const RunConfig& config_;
+  const config::RunConfig& config_;
   EnvSpec spec_;
   algos::TrainingAlgorithm& algorithm_;
   int64_t keep_;

@@ -6,7 +6,7 @@
 
 namespace covey::train {
 
-Evaluator::Evaluator(const RunConfig& config, const EnvSpec& spec, std::vector<int> learning_groups)
+Evaluator::Evaluator(const config::RunConfig& config, const EnvSpec& spec, std::vector<int> learning_groups)
     : factory_(config.env_name, config.resolved_eval_env_params()),
       spec_(spec),
       learning_groups_(std::move(learning_groups)),

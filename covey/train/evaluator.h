@@ -17,7 +17,7 @@
 
 #include "covey/algos/training_algorithm.h"
 #include "covey/env/registry.h"
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "covey/train/loop_state.h"
 
 namespace covey::train {
@@ -28,7 +28,7 @@ class Evaluator {
 
   // spec: the training env's (the report names its groups and metrics); learning_groups: spec
   // indices, what team_return() averages over.
-  Evaluator(const RunConfig& config, const EnvSpec& spec, std::vector<int> learning_groups);
+  Evaluator(const config::RunConfig& config, const EnvSpec& spec, std::vector<int> learning_groups);
 
   nlohmann::ordered_json evaluate(algos::TrainingAlgorithm& algorithm, int64_t episodes, When when,
                                   LoopState& state) const;

@@ -2,7 +2,7 @@
 
 namespace covey::train {
 
-PolicySelector::PolicySelector(const RunConfig& config)
+PolicySelector::PolicySelector(const config::RunConfig& config)
     : selects_(config.train.get_choice("select_policy") == "best_validation"),
       metric_(config.train.get_text("select_metric")),
       goal_(config.train.get_choice("select_goal")),

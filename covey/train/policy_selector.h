@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "covey/train/evaluator.h"
 #include "covey/train/loop_state.h"
 
@@ -22,7 +22,7 @@ namespace covey::train {
 
 class PolicySelector {
  public:
-  explicit PolicySelector(const RunConfig& config);
+  explicit PolicySelector(const config::RunConfig& config);
 
   bool selects() const { return selects_; }  // select_policy = "best_validation"
   // A policy has been chosen (none is before the first evaluation).

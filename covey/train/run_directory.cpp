@@ -24,7 +24,7 @@ std::string utc_stamp() {
 
 }  // namespace
 
-RunDirectory RunDirectory::create(const std::string& dir, const std::string& runs_root, const RunConfig& config) {
+RunDirectory RunDirectory::create(const std::string& dir, const std::string& runs_root, const config::RunConfig& config) {
   std::string path = dir;
   if (path.empty()) {
     const std::string base = (fs::path(runs_root) / (config.name + "-" + utc_stamp())).string();
@@ -46,7 +46,7 @@ void RunDirectory::write_report(const std::string& name, const nlohmann::ordered
   write_file_atomically(file(name), report.dump(2) + "\n");
 }
 
-RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::string>& overrides) {
+config::RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) {
     if (o.rfind("train.", 0) != 0) {
       throw InputError("--set " + o + ": a resumed run may change [train] keys only (train.<key>=value)");
@@ -54,7 +54,7 @@ RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::
   }
   const std::string path = (fs::path(run_dir) / "config.toml").string();
   if (!fs::is_regular_file(path)) throw InputError("--resume " + run_dir + ": no config.toml (not a run directory)");
-  return load_resolved_config(path, overrides);
+  return config::load_resolved_config(path, overrides);
 }
 
 }  // namespace covey::train

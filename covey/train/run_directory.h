@@ -16,13 +16,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 
 namespace covey::train {
 
 class RunDirectory {
  public:
-  static RunDirectory create(const std::string& dir, const std::string& runs_root, const RunConfig& config);
+  static RunDirectory create(const std::string& dir, const std::string& runs_root, const config::RunConfig& config);
   static RunDirectory open(const std::string& dir) { return RunDirectory(dir); }
 
   const std::string& path() const { return path_; }
@@ -38,6 +38,6 @@ class RunDirectory {
 // Reads a run directory's config.toml for resuming it, applying overrides of [train] keys only
 // (the budget, logging, evaluation and stopping); other keys are InputErrors. One an earlier
 // covey wrote resumes with its renamed keys mapped and one warning on stderr (load_resolved_config).
-RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::string>& overrides);
+config::RunConfig load_resume_config(const std::string& run_dir, const std::vector<std::string>& overrides);
 
 }  // namespace covey::train

@@ -47,7 +47,7 @@ nlohmann::ordered_json final_evaluation(algos::TrainingAlgorithm& algorithm, int
 
 }  // namespace
 
-TrainSummary train(RunConfig config, const TrainOptions& options) {
+TrainSummary train(config::RunConfig config, const TrainOptions& options) {
   const auto& t = config.train;
   const int64_t total = t.get_int("total_env_steps"), log_every = t.get_int("log_every");
   const int64_t eval_every = t.get_int("eval_every"), checkpoint_every = t.get_int("checkpoint_every");

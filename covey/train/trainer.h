@@ -29,7 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "covey/train/divergence.h"
 #include "covey/train/run_directory.h"
 
@@ -58,6 +58,6 @@ struct TrainSummary {
   nlohmann::ordered_json final_eval;  // eval.json's content (null when final_eval_episodes = 0)
 };
 
-TrainSummary train(RunConfig config, const TrainOptions& options);
+TrainSummary train(config::RunConfig config, const TrainOptions& options);
 
 }  // namespace covey::train

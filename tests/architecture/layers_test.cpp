@@ -21,12 +21,13 @@ const std::map<std::string, std::vector<std::string>>& direct_uses() {
       {"core", {}},
       {"env", {"core"}},
       {"comm", {"env", "core"}},
+      {"config", {"env", "core"}},
       {"envs", {"env", "comm"}},  // each family also uses itself, and no other family
       {"nn", {"core", "comm"}},
       {"rl", {"env", "nn"}},
-      {"algos", {"rl"}},
+      {"algos", {"rl", "config"}},
       {"eval", {"rl"}},
-      {"train", {"algos", "eval"}},
+      {"train", {"algos", "eval", "config"}},
   };
   return uses;
 }

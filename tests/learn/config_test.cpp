@@ -7,10 +7,10 @@
 #include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "tests/test_support.h"
 
-namespace covey::train {
+namespace covey::config {
 namespace {
 
 const char* kMinimal = "algo = \"mappo\"\n[env]\nname = \"mpe/simple_spread\"\n";
@@ -199,4 +199,4 @@ TEST(RunConfig, AnEarlierCoveysRunDirectoryKeepsItsValuesUnderTheNewNames) {
 }
 
 }  // namespace
-}  // namespace covey::train
+}  // namespace covey::config

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 
-namespace covey::train {
+namespace covey::config {
 namespace {
 
 TEST(ShippedConfigs, EveryConfigParsesAndMatchesItsName) {
@@ -25,4 +25,4 @@ TEST(ShippedConfigs, EveryConfigParsesAndMatchesItsName) {
 }
 
 }  // namespace
-}  // namespace covey::train
+}  // namespace covey::config

@@ -36,7 +36,7 @@ train::TrainSummary train_toml(const std::string& toml, const std::vector<std::s
                                const std::string& run_dir) {
   train::TrainOptions options;
   options.run_dir = run_dir.empty() ? temp_dir("run") : run_dir;
-  const train::RunConfig config = train::parse_run_config(toml, "test.toml", overrides);
+  const config::RunConfig config = config::parse_run_config(toml, "test.toml", overrides);
   train::set_torch_threads(config.train.get_int("torch_threads"));  // as `covey train` does
   auto summary = train::train(config, options);
   if (run_dir.empty()) std::filesystem::remove_all(options.run_dir);  // the summary holds what tests read

@@ -10,7 +10,7 @@
 
 #include "covey/core/error.h"
 #include "covey/train/checkpoint.h"
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 #include "covey/train/policy.h"
 #include "tests/learn/learn_test_support.h"
 
@@ -159,7 +159,7 @@ TEST(PolicySelection, AResumedRunChoosesAsAnUninterruptedOne) {
 TEST(PolicySelection, NeedsHeldOutValidationSeeds) {
   auto message = [](const std::vector<std::string>& overrides) {
     try {
-      train::parse_run_config(kSelecting, "select.toml", overrides);
+      config::parse_run_config(kSelecting, "select.toml", overrides);
     } catch (const InputError& e) {
       return std::string(e.what());
     }

@@ -48,7 +48,7 @@ void run(const BenchTrainOptions& o) {
   std::snprintf(stop, sizeof stop, "train.stop_at_return=%.17g", last_target);
   set.push_back(stop);
   set.insert(set.end(), o.set.begin(), o.set.end());  // the user's overrides win
-  const train::RunConfig config = train::load_run_config(o.config, set);
+  const config::RunConfig config = config::load_run_config(o.config, set);
   const auto dir = std::filesystem::temp_directory_path() /
                    ("covey-bench-train-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);

@@ -6,7 +6,7 @@
 
 namespace covey::cli {
 
-train::TrainSummary run_training(const train::RunConfig& config, const train::TrainOptions& options) {
+train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options) {
   train::set_torch_threads(config.train.get_int("torch_threads"));
   return train::train(config, options);
 }

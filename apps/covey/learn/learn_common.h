@@ -10,7 +10,7 @@ namespace covey::cli {
 
 // train::train() with LibTorch's threads set to the run's train.torch_threads first: a
 // process-wide setting, so the program makes it, not the library.
-train::TrainSummary run_training(const train::RunConfig& config, const train::TrainOptions& options);
+train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options);
 
 // One line per group ("agent: return -10.21 +- 0.12 (95% CI [-10.33, -10.09]) over 1000 episodes")
 // and per metric.

@@ -28,7 +28,7 @@ void run(const TrainCommandOptions& o) {
     throw InputError("give either CONFIG (a new run) or --resume RUN_DIR (continue one), not both or neither");
   }
   if (!o.resume.empty() && !o.run_dir.empty()) throw InputError("--run-dir cannot be combined with --resume");
-  train::RunConfig config = o.resume.empty() ? train::load_run_config(o.config, o.set)
+  config::RunConfig config = o.resume.empty() ? config::load_run_config(o.config, o.set)
                                              : train::load_resume_config(o.resume, o.set);
   train::TrainOptions options;
   options.run_dir = o.resume.empty() ? o.run_dir : o.resume;

@@ -528,8 +528,8 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
 // Until this covey, a run directory's config.toml held the networks' sizes and parameter sharing
 // in [algo_params] (its [model] section, the on-policy family's, went unread), PPO's passes as
 // update_epochs and clip_ratio, and the reward divisor as reward_norm.
-const std::vector<RenamedKey>& networked_renamed_keys() {
-  static const std::vector<RenamedKey> keys = {
+const std::vector<config::RenamedKey>& networked_renamed_keys() {
+  static const std::vector<config::RenamedKey> keys = {
       {"algo_params.update_epochs", "algo_params.epochs"},
       {"algo_params.clip_ratio", "algo_params.clip"},
       {"algo_params.reward_norm", "algo_params.reward_divisor"},
@@ -540,8 +540,8 @@ const std::vector<RenamedKey>& networked_renamed_keys() {
   return keys;
 }
 // Options no shipped config or study used (docs/results/networked_trials.md has the trials).
-const std::vector<RemovedKey>& networked_removed_keys() {
-  static const std::vector<RemovedKey> keys = {
+const std::vector<config::RemovedKey>& networked_removed_keys() {
+  static const std::vector<config::RemovedKey> keys = {
       {"algo_params.lr_decay_steps", "0"},
       {"algo_params.entropy_decay_steps", "0"},
       {"algo_params.reward_scale", "fixed"},
@@ -551,12 +551,8 @@ const std::vector<RemovedKey>& networked_removed_keys() {
 
 AlgorithmEntry entry(const char* name, const char* summary) {
   const NetVariant v = parse_net_variant(name);
-  return {name,
-          summary,
-          networked_table(v).defs(),
-          networked_model_table().defs(),
-          networked_renamed_keys(),
-          networked_removed_keys(),
+  return {{name, summary, networked_table(v).defs(), networked_model_table().defs(), networked_renamed_keys(),
+           networked_removed_keys()},
           [v](const algos::TrainingSetup& s) -> std::unique_ptr<algos::TrainingAlgorithm> {
             return std::make_unique<NetworkedTraining>(v, s);
           }};

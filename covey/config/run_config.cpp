@@ -1,4 +1,4 @@
-#include "covey/train/config.h"
+#include "covey/config/run_config.h"
 
 #include <algorithm>
 #include <charconv>
@@ -10,12 +10,12 @@
 
 #include <toml++/toml.h>
 
-#include "covey/algos/registry.h"
+#include "covey/config/algorithm_schema.h"
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
 #include "covey/env/scripted_policy.h"
 
-namespace covey::train {
+namespace covey::config {
 
 const std::vector<ParamDef>& env_section_params() {
   static const std::vector<ParamDef> defs = {
@@ -251,7 +251,7 @@ std::pair<std::string, std::string> split_key(const std::string& dotted) {
   return {dotted.substr(0, dot), dotted.substr(dot + 1)};
 }
 
-const std::vector<ParamDef>& section_defs(const algos::AlgorithmEntry& algo, const std::string& section) {
+const std::vector<ParamDef>& section_defs(const AlgorithmSchema& algo, const std::string& section) {
   return section == "model" ? algo.model_params : algo.params;
 }
 
@@ -267,7 +267,7 @@ std::string names_of(const std::vector<ParamDef>& defs) {
 
 // Why `section.key` is not one of the algorithm's keys, and what to write instead: its new name,
 // the section the algorithm reads it from, the algorithms that do read it, or the nearest key.
-std::string unread_key_error(const std::string& source, const algos::AlgorithmEntry& algo, const std::string& section,
+std::string unread_key_error(const std::string& source, const AlgorithmSchema& algo, const std::string& section,
                              const std::string& key) {
   const std::string dotted = section + "." + key;
   std::string hint;
@@ -278,7 +278,7 @@ std::string unread_key_error(const std::string& source, const algos::AlgorithmEn
   if (hint.empty() && declares(section_defs(algo, other), key)) hint = "it reads " + other + "." + key;
   if (hint.empty()) {
     std::string readers;
-    for (const auto& e : algos::algorithm_registry()) {
+    for (const auto& e : algorithm_schemas()) {
       if (declares(section_defs(e, section), key)) readers += (readers.empty() ? "" : ", ") + e.name;
     }
     if (!readers.empty()) hint = "read by " + readers;
@@ -305,7 +305,7 @@ bool same_value(const std::string& a, const std::string& b) {
 
 // An earlier covey's names, made today's: a renamed key takes its new name, over what that name
 // held (the earlier covey did not read it there); a removed option goes if it was off.
-void translate_earlier_keys(const algos::AlgorithmEntry& algo, Sections& sections, RunConfig& c,
+void translate_earlier_keys(const AlgorithmSchema& algo, Sections& sections, RunConfig& c,
                             const std::string& source) {
   for (const auto& r : algo.renamed) {
     const auto [from_section, from_key] = split_key(r.from);
@@ -335,7 +335,7 @@ void translate_earlier_keys(const algos::AlgorithmEntry& algo, Sections& section
 
 // Keeps the keys of `section` the algorithm reads. Another key is an InputError (kWritten) or, in
 // a run directory, dropped into c.ignored.
-void keep_read_keys(const algos::AlgorithmEntry& algo, const std::string& section,
+void keep_read_keys(const AlgorithmSchema& algo, const std::string& section,
                     std::map<std::string, std::string>& values, ConfigOrigin origin, RunConfig& c,
                     const std::string& source) {
   const auto& defs = section_defs(algo, section);
@@ -390,7 +390,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
     c.seed = static_cast<uint64_t>(seed->as_integer()->get());
   }
   c.algo = string_key(root, "algo", "", source, true);
-  const auto& algo = algos::find_algorithm(c.algo);
+  const auto& algo = find_algorithm_schema(c.algo);
   c.device = string_key(root, "device", "cpu", source, false);
 
   const toml::table* env = optional_table(root, "env", source);
@@ -521,4 +521,4 @@ std::string RunConfig::to_toml() const {
   return out.str();
 }
 
-}  // namespace covey::train
+}  // namespace covey::config

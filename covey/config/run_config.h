@@ -15,9 +15,10 @@
 //
 // Every section is checked against its declared keys: an unknown key is an InputError naming the
 // file, the section and the nearest valid key; a bad value names the key, the value and the range.
-// [algo_params] and [model] hold exactly the keys the chosen algorithm reads (its registry entry,
-// covey/algos/registry.h): any other key, even one another algorithm reads, is an InputError
-// naming the key (section.key) and the algorithm, so no key is silently without effect.
+// [algo_params] and [model] hold exactly the keys the chosen algorithm reads (its schema,
+// covey/config/algorithm_schema.h, which covey/algos registers for every algorithm): any other
+// key, even one another algorithm reads, is an InputError naming the key (section.key) and the
+// algorithm, so no key is silently without effect. Nothing here needs LibTorch.
 // Overrides are "section.key=value" (or "key=value" at the top); the value is read as TOML when it
 // parses as such, else as a plain string (so --set env.name=mpe/simple_tag needs no quotes).
 //
@@ -36,7 +37,7 @@
 
 #include "covey/core/params.h"
 
-namespace covey::train {
+namespace covey::config {
 
 struct RunConfig {
   std::string name;
@@ -84,4 +85,4 @@ RunConfig load_run_config(const std::string& path, const std::vector<std::string
 RunConfig load_resolved_config(const std::string& path, const std::vector<std::string>& overrides = {},
                                std::ostream* warnings = &std::cerr);
 
-}  // namespace covey::train
+}  // namespace covey::config
