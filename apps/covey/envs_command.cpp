@@ -47,11 +47,19 @@ nlohmann::ordered_json env_json(const EnvEntry& entry, const EnvSpec& spec) {
   nlohmann::ordered_json out = {{"name", entry.name}, {"summary", entry.summary}};
   out["groups"] = nlohmann::ordered_json::array();
   for (const auto& g : spec.groups) {
-    out["groups"].push_back({{"name", g.name},
-                             {"agents", g.agents},
-                             {"obs_shape", g.obs_shape},
-                             {"action_space", space_json(g.action_space)},
-                             {"has_action_mask", g.has_action_mask}});
+    nlohmann::ordered_json group = {{"name", g.name},
+                                    {"agents", g.agents},
+                                    {"obs_shape", g.obs_shape},
+                                    {"action_space", space_json(g.action_space)},
+                                    {"has_action_mask", g.has_action_mask}};
+    // Only a group with an entity set has the key (docs/architecture.md, Entity sets).
+    if (g.has_entities()) {
+      group["entities"] = {{"max_entities", g.entities.max_entities},
+                           {"features", g.entities.features},
+                           {"kinds", g.entities.kinds},
+                           {"doc", g.entities.doc}};
+    }
+    out["groups"].push_back(std::move(group));
   }
   out["state_shape"] = spec.state_shape;
   out["episode_limit"] = spec.episode_limit;
@@ -81,6 +89,13 @@ void print_env(const EnvEntry& entry, const EnvSpec& spec) {
                 static_cast<long long>(g.num_agents()), shape_to_string(g.obs_shape).c_str(),
                 g.action_space.to_string().c_str(), g.has_action_mask ? " (with legal-action mask)" : "",
                 agents.c_str());
+    if (g.has_entities()) {
+      std::string features, kinds;
+      for (const auto& f : g.entities.features) features += (features.empty() ? "" : " ") + f;
+      for (const auto& k : g.entities.kinds) kinds += (kinds.empty() ? "" : " ") + k;
+      std::printf("      entities: up to %lld per agent, features %s; kinds %s\n",
+                  static_cast<long long>(g.entities.max_entities), features.c_str(), kinds.c_str());
+    }
   }
   std::printf("  state %s, episode limit %lld steps\n", shape_to_string(spec.state_shape).c_str(),
               static_cast<long long>(spec.episode_limit));

@@ -15,6 +15,33 @@ torch::Tensor wrap(const std::vector<T>& data, std::vector<int64_t> shape, torch
 
 }  // namespace
 
+namespace {
+
+EntityTensors wrap_entities(const VectorEnv& env, int group, torch::Device device, bool final) {
+  const auto& g = env.spec().groups[group];
+  if (!env.has_entities(group)) {
+    throw InputError("group " + g.name + " of " + env.spec().name +
+                     (g.has_entities() ? " has an entity set, but this batch of envs was made without entities"
+                                       : " has no entity set"));
+  }
+  const auto& buffers = env.group(group);
+  const int64_t b = env.num_envs(), a = g.num_agents(), e = g.entities.max_entities;
+  return {wrap(final ? buffers.final_entities : buffers.entities, {b, a, e, g.entities.feature_size()}, torch::kFloat32)
+              .to(device),
+          wrap(final ? buffers.final_entity_mask : buffers.entity_mask, {b, a, e}, torch::kUInt8).to(device),
+          wrap(final ? buffers.final_entity_kind : buffers.entity_kind, {b, a, e}, torch::kInt32).to(device)};
+}
+
+}  // namespace
+
+EntityTensors entity_tensors(const VectorEnv& env, int group, torch::Device device) {
+  return wrap_entities(env, group, device, false);
+}
+
+EntityTensors final_entity_tensors(const VectorEnv& env, int group, torch::Device device) {
+  return wrap_entities(env, group, device, true);
+}
+
 torch::Tensor obs_tensor(const VectorEnv& env, int group, torch::Device device) {
   const auto& g = env.spec().groups[group];
   return wrap(env.group(group).obs, {env.num_envs(), g.num_agents(), g.obs_size()}, torch::kFloat32).to(device);

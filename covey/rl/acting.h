@@ -25,6 +25,15 @@ torch::Tensor reward_tensor(const VectorEnv& env, int group);                   
 torch::Tensor terminated_tensor(const VectorEnv& env, int group);                       // [B, A] uint8 (CPU)
 torch::Tensor episode_ended_tensor(const VectorEnv& env);                               // [B] uint8 (CPU)
 
+// A group's entity set (covey/env/spec.h, EntitySpec), for a VectorEnv made with entities
+// requested: features [B, A, E, F] float32, mask [B, A, E] uint8, kind [B, A, E] int32.
+// InputError naming the group when its entity buffers are not filled.
+struct EntityTensors {
+  torch::Tensor features, mask, kind;
+};
+EntityTensors entity_tensors(const VectorEnv& env, int group, torch::Device device);
+EntityTensors final_entity_tensors(const VectorEnv& env, int group, torch::Device device);
+
 // Writes a group's actions (int64 [B, A] for Discrete, float [B, A, d] for Box, any device) into
 // the env's action buffer.
 void write_actions(VectorEnv& env, int group, const torch::Tensor& actions);

@@ -1,6 +1,7 @@
 #include "covey/rl/actor.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "covey/rl/acting.h"
 
@@ -19,18 +20,18 @@ class ModelActor final : public Actor {
  public:
   ModelActor(nn::GroupActorCritic model, torch::Device device) : model_(std::move(model)), device_(device) {}
 
-  // A recurrent state is sized by the first act(), which names the group.
-  void start(const VectorEnv& /*env*/, uint64_t /*seed*/) override { hidden_ = torch::Tensor(); }
+  void start(const VectorEnv& env, uint64_t /*seed*/) override {
+    hidden_ = model_->recurrent() ? torch::zeros({env.num_envs(), model_->options().num_agents, model_->hidden_size()},
+                                                 torch::TensorOptions().device(device_))
+                                  : torch::Tensor();
+  }
 
   void act(VectorEnv& env, int g, bool stochastic, std::vector<FastRandom>& rngs) override {
     torch::InferenceMode inference;
     auto obs = obs_tensor(env, g, device_);
     auto mask = action_mask_tensor(env, g, device_);
     torch::Tensor next;
-    if (model_->recurrent() && !hidden_.defined()) {
-      hidden_ = torch::zeros({env.num_envs(), env.spec().groups[g].num_agents(), model_->hidden_size()},
-                             torch::TensorOptions().device(device_));
-    }
+    if (model_->recurrent() && !hidden_.defined()) throw std::logic_error("model actor: act() before start()");
     auto dist = model_->recurrent() ? model_->policy(model_->actor_input(obs), mask, hidden_, &next)
                                     : model_->policy(model_->actor_input(obs), mask);
     if (model_->recurrent()) hidden_ = next;

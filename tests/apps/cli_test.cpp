@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "covey/core/json_fields.h"
+#include "covey/env/registry.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
 
@@ -83,6 +84,26 @@ TEST_F(CliTest, EnvsListsSimpleSpreadWithItsParameters) {
                            "strict_actions", "Discrete(5)", "collisions"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
   }
+}
+
+TEST_F(CliTest, EnvsJsonDescribesAGroupsEntitySetAndOnlyWhereItHasOne) {
+  const Result r = covey("envs --env mpe/simple_spread --param N=4 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  const auto& group = json.at("envs")[0].at("groups")[0];
+  const EntitySpec want = EnvFactory("mpe/simple_spread", {{"N", "4"}}).spec().groups[0].entities;
+  ASSERT_TRUE(want.enabled());
+  ASSERT_TRUE(group.contains("entities")) << group.dump();
+  EXPECT_EQ(group["entities"].at("max_entities"), want.max_entities);
+  EXPECT_EQ(group["entities"].at("features").get<std::vector<std::string>>(), want.features);
+  EXPECT_EQ(group["entities"].at("kinds").get<std::vector<std::string>>(), want.kinds);
+  EXPECT_EQ(group["entities"].at("doc"), want.doc);
+  const Result toy = covey("envs --env toy/two_step --json");
+  ASSERT_EQ(toy.code, 0) << toy.err;
+  EXPECT_FALSE(nlohmann::json::parse(toy.out).at("envs")[0].at("groups")[0].contains("entities")) << toy.out;
+  const Result text = covey("envs --env mpe/simple_spread --param N=4");
+  EXPECT_NE(text.out.find("entities: up to " + std::to_string(want.max_entities) + " per agent"), std::string::npos)
+      << text.out;
 }
 
 TEST_F(CliTest, EnvsJsonDescribesSpacesAndParameters) {

@@ -265,14 +265,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
     optimizer_->save(optimizer);
     archive.write("model/" + group(), model);
     archive.write("optimizer/" + group(), optimizer);
-    save_tensor(acting, "h", state_.h);
-    save_tensor(acting, "c", state_.c);
-    save_tensor(acting, "h_msg", state_.h_msg);
-    save_tensor(acting, "fingerprint", state_.fingerprint);
-    save_tensor(acting, "start", state_.start);
-    state_.messages->save(acting, "messages");
-    state_.fingerprints->save(acting, "fingerprints");
-    state_.actions->save(acting, "actions");
+    save_acting_state(acting, state_);
     if (consensus_) consensus_->save(acting, "consensus");
     if (value_norm_) {
       torch::serialize::OutputArchive norm;
@@ -293,14 +286,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
     archive.read("acting", acting);
     team_->model()->load(model);
     optimizer_->load(optimizer);
-    state_.h = load_tensor(acting, "h").to(setup_.device);
-    state_.c = load_tensor(acting, "c").to(setup_.device);
-    state_.h_msg = load_tensor(acting, "h_msg").to(setup_.device);
-    state_.fingerprint = load_tensor(acting, "fingerprint").to(setup_.device);
-    state_.start = load_tensor(acting, "start").to(setup_.device);
-    state_.messages->load(acting, "messages");
-    state_.fingerprints->load(acting, "fingerprints");
-    state_.actions->load(acting, "actions");
+    load_acting_state(acting, state_, setup_.device);
     if (consensus_) consensus_->load(acting, "consensus");
     if (value_norm_) {
       torch::serialize::InputArchive norm;

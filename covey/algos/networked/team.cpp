@@ -229,6 +229,33 @@ torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& 
   return t;
 }
 
+// Every tensor of an ActingState (its channels save themselves).
+template <typename Archive, typename State, typename Visit>
+void visit_acting_state(Archive& archive, State& s, Visit visit) {
+  visit(archive, "h", s.h);
+  visit(archive, "c", s.c);
+  visit(archive, "h_msg", s.h_msg);
+  visit(archive, "fingerprint", s.fingerprint);
+  visit(archive, "start", s.start);
+}
+
+void save_acting_state(torch::serialize::OutputArchive& archive, const ActingState& s) {
+  visit_acting_state(archive, s, [](auto& a, const std::string& name, const torch::Tensor& x) { save_tensor(a, name, x); });
+  s.messages->save(archive, "messages");
+  s.fingerprints->save(archive, "fingerprints");
+  s.actions->save(archive, "actions");
+}
+
+void load_acting_state(torch::serialize::InputArchive& archive, ActingState& s, torch::Device device) {
+  visit_acting_state(archive, s, [&](auto& a, const std::string& name, torch::Tensor& x) {
+    x = load_tensor(a, name);
+    if (x.defined()) x = x.to(device);
+  });
+  s.messages->load(archive, "messages");
+  s.fingerprints->load(archive, "fingerprints");
+  s.actions->load(archive, "actions");
+}
+
 // Every tensor of a TeamStep, under "step/<name>".
 template <typename Archive, typename Visit>
 void visit_step(Archive& archive, TeamStep& t, Visit visit) {

@@ -119,6 +119,9 @@ std::shared_ptr<rl::TeamPolicy> team_policy(std::shared_ptr<NetworkedTeam> team)
 void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t);
 torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& name);
 void save_step(torch::serialize::OutputArchive& archive, TeamStep t);
+// An ActingState's tensors and channels; load_acting_state moves the tensors to `device`.
+void save_acting_state(torch::serialize::OutputArchive& archive, const ActingState& s);
+void load_acting_state(torch::serialize::InputArchive& archive, ActingState& s, torch::Device device);
 TeamStep load_step(torch::serialize::InputArchive& archive);
 
 }  // namespace covey::algos
