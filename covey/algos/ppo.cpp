@@ -66,7 +66,7 @@ PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_pr
                  const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
                  const torch::Tensor& active, double clip, double huber_delta, bool clip_value) {
   auto surrogate = rl::clipped_surrogate(log_probs, old_log_probs, advantages, clip);
-  auto value_rows = rl::value_error(values, old_values, targets, clip_value ? clip : 0.0, huber_delta);
+  auto value_rows = rl::value_error(values, old_values, targets, clip_value ? clip : rl::kNoValueClip, huber_delta);
   return {-rl::masked_mean(surrogate, active), rl::masked_mean(value_rows, active)};
 }
 

@@ -29,7 +29,7 @@ torch::Tensor huber_or_square(const torch::Tensor& error, double delta) {
 torch::Tensor value_error(const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
                           double value_clip, double huber_delta) {
   auto error = huber_or_square(targets - values, huber_delta);
-  if (value_clip <= 0) return error;
+  if (value_clip < 0) return error;
   auto clipped = old_values + (values - old_values).clamp(-value_clip, value_clip);
   return torch::max(error, huber_or_square(targets - clipped, huber_delta));
 }

@@ -32,9 +32,11 @@ torch::Tensor clipped_surrogate(const torch::Tensor& log_probs, const torch::Ten
 // e^2 / 2 where |e| <= delta, delta (|e| - delta / 2) beyond; delta <= 0 gives e^2 / 2 everywhere.
 torch::Tensor huber_or_square(const torch::Tensor& error, double delta);
 
-// The value loss per entry: huber(targets - values), or with value_clip > 0 (MAPPO's
+// The value loss per entry: huber(targets - values), or with value_clip >= 0 (MAPPO's
 // use_clipped_value_loss) max(huber(targets - values), huber(targets - V_clipped)) with
-// V_clipped = old_values + clip(values - old_values, -value_clip, value_clip).
+// V_clipped = old_values + clip(values - old_values, -value_clip, value_clip); a negative
+// value_clip (kNoValueClip) leaves the values unclipped.
+inline constexpr double kNoValueClip = -1.0;
 torch::Tensor value_error(const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
                           double value_clip, double huber_delta);
 

@@ -69,7 +69,9 @@ TEST(Losses, ValueErrorTakesTheLargerOfTheClippedAndUnclippedErrors) {
   auto values = t({0.5f, 3.0f}), old_values = t({0.0f, 2.0f}), targets = t({1.0f, 2.5f});
   // Clipped values 0.2 and 2.2: max(0.125, 0.32) and max(0.125, 0.045).
   expect_near(value_error(values, old_values, targets, 0.2, 10.0), {0.32f, 0.125f});
-  expect_near(value_error(values, old_values, targets, 0.0, 10.0), {0.125f, 0.125f});
+  expect_near(value_error(values, old_values, targets, kNoValueClip, 10.0), {0.125f, 0.125f});
+  // A clip of 0 still clips, to the old values: max(0.125, 0.5) and max(0.125, 0.125).
+  expect_near(value_error(values, old_values, targets, 0.0, 10.0), {0.5f, 0.125f});
 }
 
 std::vector<torch::Tensor> with_gradients(std::vector<std::vector<float>> grads, std::vector<int64_t> shape) {
