@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `make check-learning`: the MPE learning thresholds of the on-policy and value-based families,
+# `make check-learning`: the MPE learning thresholds of the on-policy and off-policy families,
 # each on 3 seeds.
 #
 # Each check trains configs/<check>.toml with one seed into runs/check-learning/<check>-seed<S>/,
@@ -31,6 +31,8 @@ checks=(
   "vdn_simple_spread -14.0 2000000"
   "iql_simple_spread -15.0 2000000"
   "qmix_simple_speaker_listener -12.0 2000000"
+  "matd3_simple_spread -14.5 2000000"
+  "maddpg_simple_spread -15.5 2000000"
 )
 seeds=(${SEEDS:-0 1 2})
 

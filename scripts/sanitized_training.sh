@@ -64,6 +64,11 @@ TOML
 checked qmix-listener train "$work/qmix.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/qmix-listener"
 train vdn vdn_simple_spread "${replay[@]}" --set algo_params.updates_per_step=2
 checked resume-vdn train --resume "$work/vdn" --set train.total_env_steps=4500 --quiet
+# The deterministic policies: Box actions with per-agent critics, DDPG's own-observation critics,
+# MATD3 on Discrete actions (Gumbel-softmax, twin critics, a delayed actor).
+train maddpg maddpg_simple_spread "${replay[@]}" --set model.share_parameters=false
+train ddpg maddpg_simple_spread "${replay[@]}" --set algo=ddpg
+train matd3-discrete matd3_simple_spread "${replay[@]}" --set env.params.continuous_actions=false
 
 step "train ippo-cacc-comm"
 cat >"$work/cacc.toml" <<'TOML'

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "covey/algos/a2c.h"
+#include "covey/algos/maddpg.h"
 #include "covey/algos/networked/networked.h"
 #include "covey/algos/on_policy.h"
 #include "covey/algos/registry.h"
@@ -33,7 +34,7 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     };
     // A value-based entry: its [algo_params] by mixer, [model] the agent Q-network's.
     auto value_based = [](const char* name, const char* summary, Mixer mixer) {
-      return AlgorithmEntry{{name, summary, value_based_table(mixer).defs(), q_network_table().defs(), {}, {}},
+      return AlgorithmEntry{{name, summary, value_based_table(mixer).defs(), agent_network_table().defs(), {}, {}},
                             [mixer](const TrainingSetup& s) {
                               return off_policy_training(make_value_based(s.learner, mixer), s);
                             }};
@@ -44,6 +45,21 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
                             Mixer::kVdn));
     e.push_back(value_based("qmix", "QMIX: a monotonic, state-conditioned mixer of the agents' Q (EPyMARL)",
                             Mixer::kQmix));
+    // A deterministic-policy entry: its [algo_params] by variant, [model] the agent network's.
+    auto deterministic = [](const char* name, const char* summary, DeterministicVariant variant) {
+      return AlgorithmEntry{{name, summary, deterministic_pg_table(variant).defs(), agent_network_table().defs(), {}, {}},
+                            [variant](const TrainingSetup& s) {
+                              return off_policy_training(make_deterministic_pg(s.learner, variant), s);
+                            }};
+    };
+    e.push_back(deterministic("maddpg",
+                              "MADDPG: deterministic actors, critics on the state and every learning agent's action "
+                              "(Box: Gaussian exploration; Discrete: Gumbel-softmax)",
+                              DeterministicVariant::kMaddpg));
+    e.push_back(deterministic("ddpg", "DDPG per agent: deterministic actors, critics on the agent's own observation and action",
+                              DeterministicVariant::kDdpg));
+    e.push_back(deterministic("matd3", "MATD3: MADDPG with twin critics, target policy smoothing and delayed actor updates",
+                              DeterministicVariant::kMatd3));
     for (auto& n : networked_algorithms()) e.push_back(std::move(n));
     std::sort(e.begin(), e.end(), [](const AlgorithmEntry& a, const AlgorithmEntry& b) { return a.name < b.name; });
     return e;

@@ -84,8 +84,8 @@ const ParamTable<ValueBasedParams>& value_based_table(Mixer mixer) {
   return mixer == Mixer::kQmix ? qmix : plain;
 }
 
-const ParamTable<QNetworkParams>& q_network_table() {
-  using M = QNetworkParams;
+const ParamTable<AgentNetworkParams>& agent_network_table() {
+  using M = AgentNetworkParams;
   static const auto table =
       ParamTable<M>()
           .integer("hidden", &M::hidden, 64, 1, 65536, "units per hidden layer (EPyMARL hidden_dim 64)")
@@ -102,7 +102,7 @@ namespace {
 
 class ValueBased final : public OffPolicyLearner {
  public:
-  ValueBased(const LearnerSetup& setup, Mixer mixer, const ValueBasedParams& p, const QNetworkParams& m)
+  ValueBased(const LearnerSetup& setup, Mixer mixer, const ValueBasedParams& p, const AgentNetworkParams& m)
       : setup_(setup), mixer_(mixer), p_(p) {
     schedule_ = {p.buffer_size, p.batch_size, p.learning_starts, p.updates_per_step, p.checkpoint_replay};
     std::vector<torch::Tensor> params;
@@ -162,10 +162,8 @@ class ValueBased final : public OffPolicyLearner {
 
   std::map<std::string, double> update(const rl::TransitionReplay& replay) override {
     // 1. The batch.
-    const rl::ReplayBatch batch =
-        replay.sample(p_.batch_size, p_.n_step, p_.gamma,
-                      p_.time_limit_bootstrap ? rl::TransitionReplay::Truncation::kBootstrap
-                                              : rl::TransitionReplay::Truncation::kAsTermination);
+    const rl::ReplayBatch batch = replay.sample(p_.batch_size, p_.n_step, p_.gamma,
+                                                rl::TransitionReplay::truncation(p_.time_limit_bootstrap));
     // 2. Q of the stored actions; next-state values.
     std::vector<torch::Tensor> taken, next_values;
     for (size_t i = 0; i < online_.size(); ++i) {
@@ -310,7 +308,7 @@ class ValueBased final : public OffPolicyLearner {
 
 std::unique_ptr<OffPolicyLearner> make_value_based(const LearnerSetup& setup, Mixer mixer) {
   return std::make_unique<ValueBased>(setup, mixer, value_based_table(mixer).resolve(setup.params),
-                                      q_network_table().resolve(setup.model));
+                                      agent_network_table().resolve(setup.model));
 }
 
 }  // namespace covey::algos

@@ -27,9 +27,11 @@ struct ValueBasedParams {
 };
 const ParamTable<ValueBasedParams>& value_based_table(Mixer mixer);
 
-// [model]: the agent network (one per learning group), a GroupActorCritic without a critic whose
-// logits are the Q-values. Defaults from EPyMARL (src/config/default.yaml).
-struct QNetworkParams {
+// [model] of the off-policy family: the agent network (one per learning group), a GroupActorCritic
+// without a critic: a value-based learner's logits are its Q-values, a deterministic-policy
+// learner's outputs its actions (covey/algos/maddpg.h; its critics take the same hidden layers).
+// Defaults from EPyMARL (src/config/default.yaml); marlbenchmark/off-policy's are the same.
+struct AgentNetworkParams {
   int64_t hidden = 64;
   int64_t layers = 2;
   std::string activation = "relu";
@@ -37,7 +39,7 @@ struct QNetworkParams {
   bool share_parameters = true;
   bool agent_id = true;
 };
-const ParamTable<QNetworkParams>& q_network_table();
+const ParamTable<AgentNetworkParams>& agent_network_table();
 
 std::unique_ptr<OffPolicyLearner> make_value_based(const LearnerSetup& setup, Mixer mixer);
 

@@ -33,7 +33,8 @@ nlohmann::json options_to_json(const ActorCriticOptions& o) {
           {"input_norm", o.input_norm},
           {"value_norm", o.value_norm},
           {"recurrent", o.recurrent},
-          {"critic", o.critic}};
+          {"critic", o.critic},
+          {"bounded", o.bounded}};
 }
 
 ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string& where) {
@@ -60,6 +61,7 @@ ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string&
   o.value_norm = get_bool("value_norm");
   o.recurrent = json_optional_field(j, "recurrent", where) ? get_bool("recurrent") : false;
   o.critic = json_optional_field(j, "critic", where) ? get_bool("critic") : true;  // older checkpoints have one
+  o.bounded = json_optional_field(j, "bounded", where) ? get_bool("bounded") : false;
   const auto& space = json_field(j, "action_space", where);
   const std::string sw = where + ".action_space";
   const std::string type = json_string(json_field(space, "type", sw), sw + ".type");
@@ -199,7 +201,11 @@ torch::Tensor GroupActorCriticImpl::run(Mlp& body, StackedGru& gru, StackedLinea
 
 torch::Tensor GroupActorCriticImpl::actor_out(const torch::Tensor& actor_in, const torch::Tensor& h,
                                               torch::Tensor* h_out) {
-  return run(actor_, actor_gru_, actor_head_, actor_in, h, h_out);
+  auto y = run(actor_, actor_gru_, actor_head_, actor_in, h, h_out);
+  if (!options_.bounded || options_.action_space.is_discrete()) return y;
+  const auto& space = options_.action_space;
+  auto low = torch::tensor(space.low(), y.options()), high = torch::tensor(space.high(), y.options());
+  return low + (high - low) * (torch::tanh(y) + 1.0) * 0.5;
 }
 
 ActionDistribution GroupActorCriticImpl::distribution(const torch::Tensor& out, const torch::Tensor& action_mask) const {

@@ -18,6 +18,8 @@
 // learner (covey/algos/value_based.h), whose logits are its Q-values, so that greedy acting,
 // deployment and checkpoints are the same as for an actor-critic's policy.
 //
+// bounded: a Box group's actor output (its Gaussian's mean) lies inside the Box, squashed by tanh.
+//
 // recurrent: actor and critic are MLP -> GRU -> linear head (MAPPO's recurrent policy); their
 // hidden states, [M, A, hidden] each, are carried by the caller: policy() and value() take the
 // state before the step and write the state after it to *h_out. A state starts at zero and is
@@ -59,6 +61,9 @@ struct ActorCriticOptions {
   // false: no critic at all (a value-based learner's agent network, whose actor outputs are its
   // Q-values); value() and critic_parameters() then have nothing to give.
   bool critic = true;
+  // Box actions only: the actor's output passes through tanh, mapped onto the Box's bounds,
+  // low + (high - low) (tanh(y) + 1) / 2 (a deterministic policy's action: MADDPG, DDPG, MATD3).
+  bool bounded = false;
 };
 
 // The options as JSON (a checkpoint's policy.json) and back; from_json throws InputError naming

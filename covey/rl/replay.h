@@ -81,6 +81,10 @@ class TransitionReplay {
   // terminated (kAsTermination: what EPyMARL's runner stores for a time limit, so that its
   // targets are finite-horizon returns).
   enum class Truncation { kBootstrap, kAsTermination };
+  // A learner's time_limit_bootstrap hyperparameter as the Truncation it asks for.
+  static Truncation truncation(bool time_limit_bootstrap) {
+    return time_limit_bootstrap ? Truncation::kBootstrap : Truncation::kAsTermination;
+  }
   // `batch` transitions drawn uniformly with replacement; InputError when the buffer is empty.
   ReplayBatch sample(int64_t batch, int64_t n_step, double gamma, Truncation truncation = Truncation::kBootstrap) const;
   // The transitions at (slots[i], envs[i]) (int64 [N] each), with n-step returns as above.

@@ -116,8 +116,8 @@ TEST(RunConfig, EveryAlgorithmRefusesEveryKeyItDoesNotRead) {
 
 TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "model.layers=3"}),
-                       "algorithm dial does not read model.layers (read by ia2c, ippo, iql, maa2c, mappo, qmix, vdn); its [model] "
-                       "keys: fc, hidden, share_parameters"));
+                       "algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, maddpg, "
+                       "mappo, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "algo_params.hidden=8"}),
                        "does not read algo_params.hidden (it reads model.hidden)"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.hidden=8"}),

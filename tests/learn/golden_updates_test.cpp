@@ -132,6 +132,21 @@ std::vector<Case> cases() {
        spread("qmix", "[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 3\ntarget_update = 2\n"
                       "[model]\nhidden = 16\n"),
        2},
+      // The deterministic-policy learners: Box actions with Polyak targets; Discrete actions through
+      // the Gumbel-softmax with twin critics, target smoothing and a delayed actor; two learning
+      // groups with their own critics.
+      {"maddpg_spread_box",
+       spread("maddpg", "[env.params]\ncontinuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\n"
+                        "updates_per_step = 2\ntarget_update = 0.5\n[model]\nhidden = 16\n"),
+       2},
+      {"matd3_spread",
+       spread("matd3", "[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 3\n[model]\nhidden = 16\n"),
+       2},
+      {"ddpg_tag_box",
+       "seed = 3\nalgo = \"ddpg\"\n[env]\nname = \"mpe/simple_tag\"\nnum_envs = 2\nthreads = 1\n[env.params]\n"
+       "continuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 2\n"
+       "[model]\nhidden = 16\n",
+       2},
   };
 }
 

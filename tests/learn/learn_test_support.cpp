@@ -50,4 +50,8 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+double agent_return(const train::TrainSummary& summary) {
+  return summary.final_eval["groups"]["agent"]["return_mean"].get<double>();
+}
+
 }  // namespace covey::testing

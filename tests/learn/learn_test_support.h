@@ -22,4 +22,7 @@ train::TrainSummary train_toml(const std::string& toml, const std::vector<std::s
 
 std::string read_text(const std::string& path);
 
+// The final evaluation's mean return of group "agent" (the toy envs' only group).
+double agent_return(const train::TrainSummary& summary);
+
 }  // namespace covey::testing

@@ -130,7 +130,10 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"maa2c", "rollout_steps = 25\n", {"model.recurrent=true"}},
                       // Off-policy: the replay buffer, the target networks and the update debt.
                       ResumeCase{"qmix", kReplayParams, {}},
-                      ResumeCase{"iql", kReplayParams, {"algo_params.n_step=3"}}));
+                      ResumeCase{"iql", kReplayParams, {"algo_params.n_step=3"}},
+                      // Deterministic policies: Box actions; Discrete ones with a delayed actor.
+                      ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
+                      ResumeCase{"matd3", kReplayParams, {}}));
 
 // A run that goes non-finite later keeps the checkpoints it wrote while it was sound and names the
 // newest. To get there, a sound run's config is edited before resuming it, so that from the

@@ -20,8 +20,6 @@ std::string matrix_config(const std::string& algo, const std::string& env, const
          "checkpoint_every = 10000000\nfinal_eval_episodes = 100\ntorch_threads = 1\n";
 }
 
-double agent_return(const train::TrainSummary& s) { return s.final_eval["groups"]["agent"]["return_mean"].get<double>(); }
-
 class ValueBasedSolves : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ValueBasedSolves, MonotonicMatrixGame) {

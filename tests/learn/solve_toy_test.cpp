@@ -16,27 +16,25 @@ std::string config(const std::string& algo, const std::string& env, const std::s
          "final_eval_episodes = 100\ntorch_threads = 1\n";
 }
 
-double eval_return(const train::TrainSummary& s) { return s.final_eval["groups"]["agent"]["return_mean"].get<double>(); }
-
 TEST_P(SolvesToy, DiscreteBandit) {
   const auto s = train_toml(config(GetParam(), "toy/bandit", "[env.params]\nagents = 2"),
                             {"algo_params.rollout_steps=4", "train.total_env_steps=8000", "algo_params.lr=0.003",
                              "algo_params.critic_lr=0.003"});
-  EXPECT_DOUBLE_EQ(eval_return(s), 1.0) << s.final_eval.dump();
+  EXPECT_DOUBLE_EQ(agent_return(s), 1.0) << s.final_eval.dump();
 }
 
 TEST_P(SolvesToy, BoxBandit) {
   const auto s = train_toml(config(GetParam(), "toy/bandit", "[env.params]\ncontinuous_actions = true"),
                             {"algo_params.rollout_steps=4", "train.total_env_steps=20000", "algo_params.lr=0.003",
                              "algo_params.critic_lr=0.003"});
-  EXPECT_GT(eval_return(s), -0.01) << s.final_eval.dump();  // |a - 0.5| < 0.1
+  EXPECT_GT(agent_return(s), -0.01) << s.final_eval.dump();  // |a - 0.5| < 0.1
 }
 
 TEST_P(SolvesToy, TwoStepMatrixGame) {
   const auto s = train_toml(config(GetParam(), "toy/two_step", ""),
                             {"algo_params.rollout_steps=4", "train.total_env_steps=30000", "algo_params.lr=0.003",
                              "algo_params.critic_lr=0.003"});
-  EXPECT_DOUBLE_EQ(eval_return(s), 8.0) << s.final_eval.dump();
+  EXPECT_DOUBLE_EQ(agent_return(s), 8.0) << s.final_eval.dump();
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, SolvesToy, ::testing::Values("ippo", "mappo", "ia2c", "maa2c"));

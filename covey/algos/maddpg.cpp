@@ -1,0 +1,407 @@
+// Deterministic-policy actor-critics for agent teams on replay: MADDPG (Lowe et al. 2017), DDPG
+// (Lillicrap et al. 2016) and MATD3 (Ackermann et al. 2019, TD3's fixes of Fujimoto et al. 2018).
+// Defaults follow marlbenchmark/off-policy (the MADDPG and MATD3 of one code base,
+// offpolicy/config.py); the Discrete-action rules follow EPyMARL's MADDPG (maddpg_controller.py,
+// maddpg_learner.py). Where covey departs, the ParamDef or docs/off_policy.md says so.
+//
+// Networks, per learning group: an actor (a GroupActorCritic without a critic; Box outputs
+// squashed onto the Box by tanh, Discrete outputs are logits) and a critic (nn::QCritic, two
+// heads for MATD3), each with a target copy. Agent i's critic input is
+//   MADDPG, MATD3: the context (the global state, or with critic_input = "observations" every
+//                  learning agent's observation) and every learning agent's action
+//   DDPG:          agent i's own observation and own action
+// with agent i's one-hot appended when one network serves the group (agent_id). Actions enter
+// as sent to the env (Box) or one-hot (Discrete). Scripted groups are part of the environment
+// to the critics: their actions are not inputs (they cannot be known at a target's next state).
+//
+// Acting (explore): Box, the actor's action plus Gaussian noise of exploration_std half-ranges,
+// clipped to the Box; Discrete, a Gumbel-softmax draw (a sample of softmax(logits)). Evaluation
+// and deployment act deterministically: the actor's action, or the argmax of its logits.
+//
+// One update, top to bottom:
+//  1. batch_size transitions drawn uniformly from the replay, with n-step returns and discounts
+//     (0 after a termination; a truncated episode bootstraps from its final observation unless
+//     time_limit_bootstrap = false).
+//  2. Target actions at the next observations from the target actors: Box, the action (MATD3:
+//     plus clipped Gaussian noise, target policy smoothing); Discrete, the argmax one-hot (MATD3:
+//     a Gumbel-softmax draw).
+//  3. Per group, per agent: y = G + d * min_k Q'_k(x', a') (one head but for MATD3), and the critic
+//     loss sum_k mean over active agents of (Q_k(x, a) - y)^2; one Adam step on the critic, its
+//     gradient norm clipped to max_grad_norm.
+//  4. Every policy_delay-th update (MADDPG, DDPG: every update), per group: each agent's action is
+//     replaced by its actor's (Box: the action itself; Discrete: a straight-through Gumbel-softmax
+//     draw), the others' kept as sampled (Lowe et al., Algorithm 1), and the actor loss is
+//     -mean over active agents of Q_1 (plus logit_reg * mean(logits^2) on Discrete groups); one
+//     Adam step on the actor, clipped the same way.
+//  5. Target networks: on those updates a Polyak average with tau = target_update (at most 1);
+//     with target_update above 1, a hard copy every target_update updates.
+#include "covey/algos/maddpg.h"
+
+#include "covey/algos/value_based.h"
+#include "covey/core/error.h"
+#include "covey/nn/q_critic.h"
+#include "covey/rl/acting.h"
+#include "covey/rl/deterministic_policy.h"
+#include "covey/rl/losses.h"
+#include "covey/rl/q_learning.h"
+
+namespace covey::algos {
+
+const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVariant variant) {
+  auto make = [](DeterministicVariant v) {
+    using P = DeterministicPgParams;
+    ParamTable<P> t;
+    t.real("actor_lr", &P::actor_lr, 5e-4, 1e-7, 1.0, "actor Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
+        .real("critic_lr", &P::critic_lr, 5e-4, 1e-7, 1.0, "critic Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
+        .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (marlbenchmark gamma 0.99)")
+        .real("max_grad_norm", &P::max_grad_norm, 10.0, 0.0, 1e9,
+              "gradient norm clip of each network, 0 = off (marlbenchmark max_grad_norm 10)")
+        .integer("buffer_size", &P::buffer_size, 125000, 1, 100000000,
+                 "replay capacity in transitions (marlbenchmark buffer_size 5000 episodes: 125000 transitions of "
+                 "MPE's 25-step episodes)")
+        .integer("batch_size", &P::batch_size, 800, 1, 1000000,
+                 "transitions per update (marlbenchmark batch_size 32 episodes: 800 transitions on MPE)")
+        .integer("learning_starts", &P::learning_starts, 800, 1, 100000000,
+                 "transitions stored before the first update (one batch; marlbenchmark first plays 5 episodes "
+                 "of uniform random actions, covey explores with the initial actor from the start)")
+        .integer("n_step", &P::n_step, 1, 1, 1000, "n-step returns (MADDPG and TD3: 1-step targets)")
+        .real("updates_per_step", &P::updates_per_step, 1.0, 1e-6, 1000.0,
+              "gradient updates per vector step of all envs")
+        .real("target_update", &P::target_update, 0.005, 1e-6, 1e9,
+              "at most 1: Polyak tau per actor update (marlbenchmark tau 0.005); above 1: hard target copy every "
+              "this many updates (EPyMARL's MADDPG: 200)")
+        .real("exploration_std", &P::exploration_std, 0.1, 0.0, 10.0,
+              "Box groups: Gaussian exploration noise in half-ranges of the Box (marlbenchmark act_noise_std 0.1 "
+              "on actions in [-1, 1])")
+        .real("logit_reg", &P::logit_reg, 1e-3, 0.0, 10.0,
+              "Discrete groups: weight of mean(logits^2) in the actor loss (EPyMARL's MADDPG reg 1e-3)");
+    if (v != DeterministicVariant::kDdpg) {
+      t.choice("critic_input", &P::critic_input, "state", {"state", "observations"},
+               "what each centralised critic sees besides the actions: the env's global state, or every learning "
+               "agent's observation (Lowe et al.: all observations; on MPE the state is them)");
+    }
+    if (v == DeterministicVariant::kMatd3) {
+      t.integer("policy_delay", &P::policy_delay, 2, 1, 1000,
+                "critic updates per actor and target update (TD3 policy_freq 2; marlbenchmark actor_update_interval 2)")
+          .real("target_noise", &P::target_noise, 0.2, 0.0, 10.0,
+                "target policy smoothing noise std on Box groups, in half-ranges (TD3 policy_noise 0.2)")
+          .real("target_noise_clip", &P::target_noise_clip, 0.5, 0.0, 10.0,
+                "the smoothing noise's clip, in half-ranges (TD3 noise_clip 0.5)");
+    }
+    t.boolean("time_limit_bootstrap", &P::time_limit_bootstrap, true,
+              "a target at a time limit bootstraps from the final observation; false values it as a termination")
+        .boolean("checkpoint_replay", &P::checkpoint_replay, true,
+                 "checkpoints hold the replay buffer (exact resume); false keeps them small");
+    return t;
+  };
+  static const ParamTable<DeterministicPgParams> maddpg = make(DeterministicVariant::kMaddpg),
+                                                 ddpg = make(DeterministicVariant::kDdpg),
+                                                 matd3 = make(DeterministicVariant::kMatd3);
+  switch (variant) {
+    case DeterministicVariant::kDdpg: return ddpg;
+    case DeterministicVariant::kMatd3: return matd3;
+    case DeterministicVariant::kMaddpg: break;
+  }
+  return maddpg;
+}
+
+namespace {
+
+std::string variant_name(DeterministicVariant v) {
+  return v == DeterministicVariant::kDdpg ? "ddpg" : v == DeterministicVariant::kMatd3 ? "matd3" : "maddpg";
+}
+
+class DeterministicPg final : public OffPolicyLearner {
+ public:
+  DeterministicPg(const LearnerSetup& setup, DeterministicVariant variant, const DeterministicPgParams& p,
+                  const AgentNetworkParams& m)
+      : setup_(setup), variant_(variant), p_(p), agent_id_(m.agent_id) {
+    schedule_ = {p.buffer_size, p.batch_size, p.learning_starts, p.updates_per_step, p.checkpoint_replay};
+    const EnvSpec& spec = setup.spec;
+    const bool central = variant != DeterministicVariant::kDdpg;
+    if (central && p.critic_input == "state" && spec.state_size() == 0) {
+      throw InputError(variant_name(variant) + ": " + spec.name +
+                       " has no global state; set algo_params.critic_input = \"observations\"");
+    }
+    int64_t context = central && p.critic_input == "state" ? spec.state_size() : 0, joint_actions = 0;
+    for (int g : setup.learning_groups) {
+      const AgentGroup& group = spec.groups[g];
+      if (group.has_action_mask) {
+        throw InputError(variant_name(variant) + " does not take action masks yet, and group " + group.name + " of " +
+                         spec.name + " has one");
+      }
+      if (central && p.critic_input == "observations") context += group.num_agents() * group.obs_size();
+      joint_actions += group.num_agents() * action_width(group);
+    }
+    for (int g : setup.learning_groups) {
+      const AgentGroup& group = spec.groups[g];
+      nn::ActorCriticOptions o;
+      set_network_body(m, o);
+      o = for_group(o, spec, group);
+      o.value_norm = false;
+      o.critic = false;
+      o.bounded = true;
+      nn::QCriticOptions q;
+      q.num_agents = group.num_agents();
+      q.in = (central ? context + joint_actions : group.obs_size() + action_width(group)) +
+             (agent_id_ ? group.num_agents() : 0);
+      q.hidden = m.hidden;
+      q.layers = m.layers;
+      q.activation = nn::parse_activation(m.activation);
+      q.input_layer_norm = m.layer_norm;
+      q.share_parameters = m.share_parameters;
+      q.heads = variant == DeterministicVariant::kMatd3 ? 2 : 1;
+      Networks n;
+      n.actor = nn::GroupActorCritic(o);
+      n.actor_target = nn::GroupActorCritic(o);
+      n.critic = nn::QCritic(q);
+      n.critic_target = nn::QCritic(q);
+      n.actor->to(setup.device);
+      n.actor_target->to(setup.device);
+      n.critic->to(setup.device);
+      n.critic_target->to(setup.device);
+      rl::soft_update(*n.actor_target, *n.actor, 1.0);
+      rl::soft_update(*n.critic_target, *n.critic, 1.0);
+      n.actor_optimizer = std::make_unique<torch::optim::Adam>(n.actor->parameters(), torch::optim::AdamOptions(p.actor_lr));
+      n.critic_optimizer =
+          std::make_unique<torch::optim::Adam>(n.critic->parameters(), torch::optim::AdamOptions(p.critic_lr));
+      if (!group.action_space.is_discrete()) {
+        n.box = rl::box_bounds(group.action_space, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
+      }
+      nets_.push_back(std::move(n));
+    }
+    updates_ = torch::zeros({1}, torch::kInt64);
+  }
+
+  const ReplaySchedule& schedule() const override { return schedule_; }
+  std::vector<std::string> stat_names() const override {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      for (const char* s : {"critic_loss", "actor_loss", "q_taken", "target", "critic_grad_norm", "actor_grad_norm"}) {
+        names.push_back(std::string(s) + "/" + group_name(i));
+      }
+    }
+    return names;
+  }
+  size_t num_models() const override { return nets_.size(); }
+  nn::GroupActorCritic& model(size_t i) override { return nets_[i].actor; }
+
+  std::vector<torch::Tensor> explore(VectorEnv& env, int64_t /*env_steps*/) override {
+    std::vector<torch::Tensor> out;
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      const int g = setup_.learning_groups[i];
+      torch::InferenceMode inference;
+      auto& actor = nets_[i].actor;
+      auto y = actor->actor_output(actor->actor_input(rl::obs_tensor(env, g, setup_.device)));
+      auto actions = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0).argmax(-1)
+                                 : rl::gaussian_exploration(y, nets_[i].box, p_.exploration_std);
+      rl::write_actions(env, g, actions);
+      out.push_back(actions);
+    }
+    return out;
+  }
+
+  std::map<std::string, double> update(const rl::TransitionReplay& replay) override {
+    // 1. The batch, and its actions as the critics read them.
+    const rl::ReplayBatch batch = replay.sample(p_.batch_size, p_.n_step, p_.gamma,
+                                                rl::TransitionReplay::truncation(p_.time_limit_bootstrap));
+    std::vector<torch::Tensor> taken, obs, next_obs;
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      taken.push_back(encode(i, batch.groups[i].actions));
+      obs.push_back(batch.groups[i].obs);
+      next_obs.push_back(batch.groups[i].next_obs);
+    }
+    // 2. Target actions at the next observations.
+    std::vector<torch::Tensor> next_actions;
+    {
+      torch::NoGradGuard no_grad;
+      for (size_t i = 0; i < nets_.size(); ++i) {
+        auto& target = nets_[i].actor_target;
+        auto y = target->actor_output(target->actor_input(next_obs[i]));
+        const bool smooth = variant_ == DeterministicVariant::kMatd3;
+        if (discrete(i)) {
+          next_actions.push_back(smooth ? rl::gumbel_softmax_hard(y, 1.0) : rl::greedy_one_hot(y));
+        } else {
+          next_actions.push_back(smooth ? rl::smoothed_target_actions(y, nets_[i].box, p_.target_noise,
+                                                                      p_.target_noise_clip)
+                                        : y);
+        }
+      }
+    }
+    std::map<std::string, double> stats;
+    // 3. The critics.
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      const auto& b = batch.groups[i];
+      Networks& n = nets_[i];
+      torch::Tensor y;
+      {
+        torch::NoGradGuard no_grad;
+        auto next_q = n.critic_target->forward(critic_input(i, next_obs, batch.next_state, next_actions));
+        y = rl::td_targets(b.returns, b.discounts, std::get<0>(next_q.min(-1)));
+      }
+      auto q = n.critic->forward(critic_input(i, obs, batch.state, taken));
+      auto loss = torch::zeros({}, q.options());
+      for (int64_t k = 0; k < q.size(-1); ++k) {
+        auto error = q.select(-1, k) - y;
+        loss = loss + rl::masked_mean(error * error, b.active);
+      }
+      n.critic_optimizer->zero_grad();
+      loss.backward();
+      const std::string g = "/" + group_name(i);
+      stats["critic_grad_norm" + g] = rl::clip_grad_norm(n.critic->parameters(), p_.max_grad_norm);
+      n.critic_optimizer->step();
+      stats["critic_loss" + g] = loss.item<double>();
+      stats["q_taken" + g] = rl::masked_mean(q.select(-1, 0).detach(), b.active).item<double>();
+      stats["target" + g] = rl::masked_mean(y, b.active).item<double>();
+    }
+    const int64_t updates = updates_.item<int64_t>() + 1;
+    updates_.fill_(updates);
+    const bool actor_step = updates % p_.policy_delay == 0;
+    // 4. The actors, each agent's own action replaced by its actor's.
+    for (size_t i = 0; actor_step && i < nets_.size(); ++i) {
+      const auto& b = batch.groups[i];
+      Networks& n = nets_[i];
+      auto y = n.actor->actor_output(n.actor->actor_input(obs[i]));
+      auto own = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0) : y;
+      auto q = n.critic->forward(critic_input(i, obs, batch.state, taken, own)).select(-1, 0);
+      auto loss = -rl::masked_mean(q, b.active);
+      if (discrete(i) && p_.logit_reg > 0) loss = loss + p_.logit_reg * (y * y).mean();
+      n.actor_optimizer->zero_grad();
+      loss.backward();
+      n.last_actor_grad_norm = rl::clip_grad_norm(n.actor->parameters(), p_.max_grad_norm);
+      n.actor_optimizer->step();
+      n.last_actor_loss = loss.item<double>();
+    }
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      // A delayed actor reports its latest update's figures.
+      stats["actor_loss/" + group_name(i)] = nets_[i].last_actor_loss;
+      stats["actor_grad_norm/" + group_name(i)] = nets_[i].last_actor_grad_norm;
+    }
+    // 5. Target networks.
+    const bool polyak = p_.target_update <= 1.0;
+    if ((polyak && actor_step) || (!polyak && updates % static_cast<int64_t>(p_.target_update) == 0)) {
+      const double tau = polyak ? p_.target_update : 1.0;
+      for (auto& n : nets_) {
+        rl::soft_update(*n.actor_target, *n.actor, tau);
+        rl::soft_update(*n.critic_target, *n.critic, tau);
+      }
+    }
+    return stats;
+  }
+
+  void save(torch::serialize::OutputArchive& archive) override {
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      Networks& n = nets_[i];
+      const std::string g = "/" + group_name(i);
+      auto write = [&](const std::string& key, auto& saveable) {
+        torch::serialize::OutputArchive a;
+        saveable.save(a);
+        archive.write(key + g, a);
+      };
+      write("model", *n.actor);  // the acting network, where evaluation and policy loading read it
+      write("actor_target", *n.actor_target);
+      write("critic", *n.critic);
+      write("critic_target", *n.critic_target);
+      write("actor_optimizer", *n.actor_optimizer);
+      write("critic_optimizer", *n.critic_optimizer);
+      archive.write("last_actor_stats" + g, torch::tensor({n.last_actor_loss, n.last_actor_grad_norm}, torch::kFloat64));
+    }
+    archive.write("updates", updates_);
+  }
+
+  void load(torch::serialize::InputArchive& archive) override {
+    for (size_t i = 0; i < nets_.size(); ++i) {
+      Networks& n = nets_[i];
+      const std::string g = "/" + group_name(i);
+      auto read = [&](const std::string& key, auto& loadable) {
+        torch::serialize::InputArchive a;
+        archive.read(key + g, a);
+        loadable.load(a);
+      };
+      read("model", *n.actor);
+      read("actor_target", *n.actor_target);
+      read("critic", *n.critic);
+      read("critic_target", *n.critic_target);
+      read("actor_optimizer", *n.actor_optimizer);
+      read("critic_optimizer", *n.critic_optimizer);
+      torch::Tensor last;
+      archive.read("last_actor_stats" + g, last);
+      n.last_actor_loss = last[0].item<double>();
+      n.last_actor_grad_norm = last[1].item<double>();
+    }
+    torch::Tensor updates;
+    archive.read("updates", updates);
+    updates_ = updates.to(torch::kInt64).reshape({1}).clone();
+  }
+
+ private:
+  struct Networks {
+    nn::GroupActorCritic actor{nullptr}, actor_target{nullptr};
+    nn::QCritic critic{nullptr}, critic_target{nullptr};
+    std::unique_ptr<torch::optim::Adam> actor_optimizer, critic_optimizer;
+    rl::BoxBounds box;  // Box groups only
+    double last_actor_loss = 0, last_actor_grad_norm = 0;
+  };
+
+  static int64_t action_width(const AgentGroup& group) {
+    return group.action_space.is_discrete() ? group.action_space.n() : group.action_size();
+  }
+  const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
+  bool discrete(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].action_space.is_discrete(); }
+
+  // Stored actions as critic inputs, [N, A, width]: one-hot (Discrete) or as sent (Box).
+  torch::Tensor encode(size_t i, const torch::Tensor& actions) const {
+    if (!discrete(i)) return actions;
+    const int64_t n = setup_.spec.groups[setup_.learning_groups[i]].action_space.n();
+    return torch::one_hot(actions, n).to(torch::kFloat32);
+  }
+
+  // Group i's critic inputs [N, A_i, in] (the layout in this file's header). actions: every
+  // group's, [N, A_h, width_h]; own, when given: group i's actors' actions [N, A_i, width_i],
+  // each agent's row with its own action replaced by it (and the others' kept).
+  torch::Tensor critic_input(size_t i, const std::vector<torch::Tensor>& obs, const torch::Tensor& state,
+                             const std::vector<torch::Tensor>& actions, const torch::Tensor& own = {}) const {
+    const int64_t n = obs[i].size(0), a = obs[i].size(1);
+    std::vector<torch::Tensor> parts;
+    if (variant_ == DeterministicVariant::kDdpg) {
+      parts = {obs[i], own.defined() ? own : actions[i]};
+    } else {
+      torch::Tensor context;
+      if (p_.critic_input == "state") {
+        context = state;
+      } else {
+        std::vector<torch::Tensor> all;
+        for (const auto& o : obs) all.push_back(o.reshape({n, -1}));
+        context = torch::cat(all, -1);
+      }
+      parts.push_back(context.unsqueeze(1).expand({n, a, context.size(1)}));
+      for (size_t h = 0; h < actions.size(); ++h) {
+        if (h == i && own.defined()) {
+          auto eye = torch::eye(a, own.options()).view({1, a, a, 1});
+          parts.push_back((actions[i].unsqueeze(1) * (1.0 - eye) + own.unsqueeze(1) * eye).reshape({n, a, -1}));
+        } else {
+          parts.push_back(actions[h].reshape({n, 1, -1}).expand({n, a, actions[h].size(1) * actions[h].size(2)}));
+        }
+      }
+    }
+    if (agent_id_) parts.push_back(torch::eye(a, obs[i].options()).unsqueeze(0).expand({n, a, a}));
+    return torch::cat(parts, -1);
+  }
+
+  LearnerSetup setup_;
+  DeterministicVariant variant_;
+  DeterministicPgParams p_;
+  bool agent_id_;
+  ReplaySchedule schedule_;
+  std::vector<Networks> nets_;
+  torch::Tensor updates_;  // gradient updates made: the policy delay and hard target copies count them
+};
+
+}  // namespace
+
+std::unique_ptr<OffPolicyLearner> make_deterministic_pg(const LearnerSetup& setup, DeterministicVariant variant) {
+  return std::make_unique<DeterministicPg>(setup, variant, deterministic_pg_table(variant).resolve(setup.params),
+                                           agent_network_table().resolve(setup.model));
+}
+
+}  // namespace covey::algos
