@@ -11,7 +11,8 @@
 //                  learning agent's observation) and every learning agent's action
 //   DDPG:          agent i's own observation and own action
 // with agent i's one-hot appended when one network serves the group (agent_id). Actions enter
-// as sent to the env (Box) or one-hot (Discrete). Scripted groups are part of the environment
+// as sent to the env (Box) or one-hot (Discrete). Each group has its own variant and
+// hyperparameters in a mixed team (covey/algos/maddpg.h); the replay's keys are the team's. Scripted groups are part of the environment
 // to the critics: their actions are not inputs (they cannot be known at a target's next state).
 //
 // Acting (explore): Box, the actor's action plus Gaussian noise of exploration_std half-ranges,
@@ -105,6 +106,19 @@ const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVar
   return maddpg;
 }
 
+DeterministicVariant parse_deterministic_variant(const std::string& name) {
+  if (name == "maddpg") return DeterministicVariant::kMaddpg;
+  if (name == "ddpg") return DeterministicVariant::kDdpg;
+  if (name == "matd3") return DeterministicVariant::kMatd3;
+  throw InputError("'" + name + "' is not a deterministic-policy algorithm (maddpg, ddpg, matd3)");
+}
+
+const std::vector<std::string>& deterministic_pg_team_keys() {
+  static const std::vector<std::string> keys = {"gamma",    "buffer_size",      "batch_size",           "learning_starts",
+                                                "n_step",   "updates_per_step", "time_limit_bootstrap", "checkpoint_replay"};
+  return keys;
+}
+
 namespace {
 
 std::string variant_name(DeterministicVariant v) {
@@ -115,26 +129,44 @@ class DeterministicPg final : public OffPolicyLearner {
  public:
   DeterministicPg(const LearnerSetup& setup, DeterministicVariant variant, const DeterministicPgParams& p,
                   const AgentNetworkParams& m)
-      : setup_(setup), variant_(variant), p_(p), agent_id_(m.agent_id) {
+      : setup_(setup), p_(p), agent_id_(m.agent_id) {
     schedule_ = {p.buffer_size, p.batch_size, p.learning_starts, p.updates_per_step, p.checkpoint_replay};
     const EnvSpec& spec = setup.spec;
-    const bool central = variant != DeterministicVariant::kDdpg;
-    if (central && p.critic_input == "state" && spec.state_size() == 0) {
-      throw InputError(variant_name(variant) + ": " + spec.name +
-                       " has no global state; set algo_params.critic_input = \"observations\"");
+    // Each group's variant and hyperparameters; the replay's keys are the team's.
+    std::vector<DeterministicVariant> variants;
+    std::vector<DeterministicPgParams> params;
+    for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
+      const bool own = i < setup.group_algos.size();
+      variants.push_back(own ? parse_deterministic_variant(setup.group_algos[i]) : variant);
+      params.push_back(own ? deterministic_pg_table(variants.back()).resolve(setup.group_params[i]) : p);
+      const ParamValues& values = own ? setup.group_params[i] : setup.params;
+      for (const auto& key : deterministic_pg_team_keys()) {
+        if (values.text(key) != setup.params.text(key)) {
+          throw InputError("[groups." + spec.groups[setup.learning_groups[i]].name + ".algo_params] " + key + " = " +
+                           values.text(key) + ": the team shares one replay, so " + key +
+                           " is the run's [algo_params] value (" + setup.params.text(key) + ")");
+        }
+      }
     }
-    int64_t context = central && p.critic_input == "state" ? spec.state_size() : 0, joint_actions = 0;
+    int64_t joint_actions = 0, all_obs = 0;
     for (int g : setup.learning_groups) {
       const AgentGroup& group = spec.groups[g];
+      joint_actions += group.num_agents() * action_width(group);
+      all_obs += group.num_agents() * group.obs_size();
+    }
+    for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
+      const AgentGroup& group = spec.groups[setup.learning_groups[i]];
+      const DeterministicVariant v = variants[i];
+      const bool central = v != DeterministicVariant::kDdpg;
       if (group.has_action_mask) {
-        throw InputError(variant_name(variant) + " does not take action masks yet, and group " + group.name + " of " +
+        throw InputError(variant_name(v) + " does not take action masks yet, and group " + group.name + " of " +
                          spec.name + " has one");
       }
-      if (central && p.critic_input == "observations") context += group.num_agents() * group.obs_size();
-      joint_actions += group.num_agents() * action_width(group);
-    }
-    for (int g : setup.learning_groups) {
-      const AgentGroup& group = spec.groups[g];
+      if (central && params[i].critic_input == "state" && spec.state_size() == 0) {
+        throw InputError(variant_name(v) + ": " + spec.name +
+                         " has no global state; set algo_params.critic_input = \"observations\"");
+      }
+      const int64_t context = params[i].critic_input == "state" ? spec.state_size() : all_obs;
       nn::ActorCriticOptions o;
       set_network_body(m, o);
       o = for_group(o, spec, group);
@@ -150,8 +182,10 @@ class DeterministicPg final : public OffPolicyLearner {
       q.activation = nn::parse_activation(m.activation);
       q.input_layer_norm = m.layer_norm;
       q.share_parameters = m.share_parameters;
-      q.heads = variant == DeterministicVariant::kMatd3 ? 2 : 1;
+      q.heads = v == DeterministicVariant::kMatd3 ? 2 : 1;
       Networks n;
+      n.variant = v;
+      n.p = params[i];
       n.actor = nn::GroupActorCritic(o);
       n.actor_target = nn::GroupActorCritic(o);
       n.critic = nn::QCritic(q);
@@ -162,9 +196,10 @@ class DeterministicPg final : public OffPolicyLearner {
       n.critic_target->to(setup.device);
       rl::soft_update(*n.actor_target, *n.actor, 1.0);
       rl::soft_update(*n.critic_target, *n.critic, 1.0);
-      n.actor_optimizer = std::make_unique<torch::optim::Adam>(n.actor->parameters(), torch::optim::AdamOptions(p.actor_lr));
+      n.actor_optimizer =
+          std::make_unique<torch::optim::Adam>(n.actor->parameters(), torch::optim::AdamOptions(n.p.actor_lr));
       n.critic_optimizer =
-          std::make_unique<torch::optim::Adam>(n.critic->parameters(), torch::optim::AdamOptions(p.critic_lr));
+          std::make_unique<torch::optim::Adam>(n.critic->parameters(), torch::optim::AdamOptions(n.p.critic_lr));
       if (!group.action_space.is_discrete()) {
         n.box = rl::box_bounds(group.action_space, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
       }
@@ -194,7 +229,7 @@ class DeterministicPg final : public OffPolicyLearner {
       auto& actor = nets_[i].actor;
       auto y = actor->actor_output(actor->actor_input(rl::obs_tensor(env, g, setup_.device)));
       auto actions = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0).argmax(-1)
-                                 : rl::gaussian_exploration(y, nets_[i].box, p_.exploration_std);
+                                 : rl::gaussian_exploration(y, nets_[i].box, nets_[i].p.exploration_std);
       rl::write_actions(env, g, actions);
       out.push_back(actions);
     }
@@ -218,12 +253,12 @@ class DeterministicPg final : public OffPolicyLearner {
       for (size_t i = 0; i < nets_.size(); ++i) {
         auto& target = nets_[i].actor_target;
         auto y = target->actor_output(target->actor_input(next_obs[i]));
-        const bool smooth = variant_ == DeterministicVariant::kMatd3;
+        const bool smooth = nets_[i].variant == DeterministicVariant::kMatd3;
         if (discrete(i)) {
           next_actions.push_back(smooth ? rl::gumbel_softmax_hard(y, 1.0) : rl::greedy_one_hot(y));
         } else {
-          next_actions.push_back(smooth ? rl::smoothed_target_actions(y, nets_[i].box, p_.target_noise,
-                                                                      p_.target_noise_clip)
+          next_actions.push_back(smooth ? rl::smoothed_target_actions(y, nets_[i].box, nets_[i].p.target_noise,
+                                                                      nets_[i].p.target_noise_clip)
                                         : y);
         }
       }
@@ -248,7 +283,7 @@ class DeterministicPg final : public OffPolicyLearner {
       n.critic_optimizer->zero_grad();
       loss.backward();
       const std::string g = "/" + group_name(i);
-      stats["critic_grad_norm" + g] = rl::clip_grad_norm(n.critic->parameters(), p_.max_grad_norm);
+      stats["critic_grad_norm" + g] = rl::clip_grad_norm(n.critic->parameters(), n.p.max_grad_norm);
       n.critic_optimizer->step();
       stats["critic_loss" + g] = loss.item<double>();
       stats["q_taken" + g] = rl::masked_mean(q.select(-1, 0).detach(), b.active).item<double>();
@@ -256,19 +291,19 @@ class DeterministicPg final : public OffPolicyLearner {
     }
     const int64_t updates = updates_.item<int64_t>() + 1;
     updates_.fill_(updates);
-    const bool actor_step = updates % p_.policy_delay == 0;
     // 4. The actors, each agent's own action replaced by its actor's.
-    for (size_t i = 0; actor_step && i < nets_.size(); ++i) {
+    for (size_t i = 0; i < nets_.size(); ++i) {
       const auto& b = batch.groups[i];
       Networks& n = nets_[i];
+      if (updates % n.p.policy_delay != 0) continue;
       auto y = n.actor->actor_output(n.actor->actor_input(obs[i]));
       auto own = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0) : y;
       auto q = n.critic->forward(critic_input(i, obs, batch.state, taken, own)).select(-1, 0);
       auto loss = -rl::masked_mean(q, b.active);
-      if (discrete(i) && p_.logit_reg > 0) loss = loss + p_.logit_reg * (y * y).mean();
+      if (discrete(i) && n.p.logit_reg > 0) loss = loss + n.p.logit_reg * (y * y).mean();
       n.actor_optimizer->zero_grad();
       loss.backward();
-      n.last_actor_grad_norm = rl::clip_grad_norm(n.actor->parameters(), p_.max_grad_norm);
+      n.last_actor_grad_norm = rl::clip_grad_norm(n.actor->parameters(), n.p.max_grad_norm);
       n.actor_optimizer->step();
       n.last_actor_loss = loss.item<double>();
     }
@@ -278,10 +313,11 @@ class DeterministicPg final : public OffPolicyLearner {
       stats["actor_grad_norm/" + group_name(i)] = nets_[i].last_actor_grad_norm;
     }
     // 5. Target networks.
-    const bool polyak = p_.target_update <= 1.0;
-    if ((polyak && actor_step) || (!polyak && updates % static_cast<int64_t>(p_.target_update) == 0)) {
-      const double tau = polyak ? p_.target_update : 1.0;
-      for (auto& n : nets_) {
+    for (auto& n : nets_) {
+      const bool polyak = n.p.target_update <= 1.0;
+      const bool actor_step = updates % n.p.policy_delay == 0;
+      if ((polyak && actor_step) || (!polyak && updates % static_cast<int64_t>(n.p.target_update) == 0)) {
+        const double tau = polyak ? n.p.target_update : 1.0;
         rl::soft_update(*n.actor_target, *n.actor, tau);
         rl::soft_update(*n.critic_target, *n.critic, tau);
       }
@@ -339,7 +375,9 @@ class DeterministicPg final : public OffPolicyLearner {
     nn::GroupActorCritic actor{nullptr}, actor_target{nullptr};
     nn::QCritic critic{nullptr}, critic_target{nullptr};
     std::unique_ptr<torch::optim::Adam> actor_optimizer, critic_optimizer;
-    rl::BoxBounds box;  // Box groups only
+    DeterministicVariant variant;
+    DeterministicPgParams p;  // the group's own [algo_params]
+    rl::BoxBounds box;        // Box groups only
     double last_actor_loss = 0, last_actor_grad_norm = 0;
   };
 
@@ -363,11 +401,11 @@ class DeterministicPg final : public OffPolicyLearner {
                              const std::vector<torch::Tensor>& actions, const torch::Tensor& own = {}) const {
     const int64_t n = obs[i].size(0), a = obs[i].size(1);
     std::vector<torch::Tensor> parts;
-    if (variant_ == DeterministicVariant::kDdpg) {
+    if (nets_[i].variant == DeterministicVariant::kDdpg) {
       parts = {obs[i], own.defined() ? own : actions[i]};
     } else {
       torch::Tensor context;
-      if (p_.critic_input == "state") {
+      if (nets_[i].p.critic_input == "state") {
         context = state;
       } else {
         std::vector<torch::Tensor> all;
@@ -389,8 +427,7 @@ class DeterministicPg final : public OffPolicyLearner {
   }
 
   LearnerSetup setup_;
-  DeterministicVariant variant_;
-  DeterministicPgParams p_;
+  DeterministicPgParams p_;  // the run's [algo_params]: the replay's keys are read from it
   bool agent_id_;
   ReplaySchedule schedule_;
   std::vector<Networks> nets_;

@@ -30,6 +30,13 @@ struct DeterministicPgParams {
   bool time_limit_bootstrap, checkpoint_replay;
 };
 const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVariant variant);
+DeterministicVariant parse_deterministic_variant(const std::string& name);  // "maddpg" | "ddpg" | "matd3"
+
+// Mixed teams: each learning group learns with its own variant and [algo_params]
+// (LearnerSetup::group_algos and group_params: MADDPG pursuers beside a DDPG prey). The keys of the
+// one replay the team shares (team_keys()) are the run's, and a group that sets them otherwise is
+// an InputError.
+const std::vector<std::string>& deterministic_pg_team_keys();
 
 // [model] is the agent network's (value_based.h, agent_network_table()): the actor, and each
 // critic with the same hidden layers.

@@ -38,6 +38,11 @@ struct LearnerSetup {
   std::vector<int> learning_groups;  // spec group indices, ascending
   ParamValues params;                // [algo_params]
   ParamValues model;                 // [model]
+  // Per learning group (learning_groups' order): the algorithm it learns with and its
+  // [algo_params] (the run's algo and params unless [groups.<g>] names others; only a per-group
+  // family, covey/config/algorithm_schema.h, gets others).
+  std::vector<std::string> group_algos;
+  std::vector<ParamValues> group_params;
   torch::Device device = torch::kCPU;
   int64_t num_envs = 1;
 };

@@ -17,7 +17,8 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     // An on-policy entry: its [algo_params] table, and [model] as on_policy_model_table() gives it.
     auto on_policy = [](const char* name, const char* summary, std::vector<ParamDef> params, bool centralised,
                         std::unique_ptr<OnPolicyLearner> (*make)(const LearnerSetup&, bool)) {
-      return AlgorithmEntry{{name, summary, std::move(params), on_policy_model_table(centralised).defs(), {}, {}},
+      return AlgorithmEntry{{name, summary, "on-policy", false, std::move(params), on_policy_model_table(centralised).defs(),
+                             {}, {}},
                             [make, centralised](const TrainingSetup& s) {
                               return on_policy_training(make(s.learner, centralised), s);
                             }};
@@ -34,7 +35,8 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     };
     // A value-based entry: its [algo_params] by mixer, [model] the agent Q-network's.
     auto value_based = [](const char* name, const char* summary, Mixer mixer) {
-      return AlgorithmEntry{{name, summary, value_based_table(mixer).defs(), agent_network_table().defs(), {}, {}},
+      return AlgorithmEntry{{name, summary, "value-based", false, value_based_table(mixer).defs(),
+                             agent_network_table().defs(), {}, {}},
                             [mixer](const TrainingSetup& s) {
                               return off_policy_training(make_value_based(s.learner, mixer), s);
                             }};
@@ -47,7 +49,8 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
                             Mixer::kQmix));
     // A deterministic-policy entry: its [algo_params] by variant, [model] the agent network's.
     auto deterministic = [](const char* name, const char* summary, DeterministicVariant variant) {
-      return AlgorithmEntry{{name, summary, deterministic_pg_table(variant).defs(), agent_network_table().defs(), {}, {}},
+      return AlgorithmEntry{{name, summary, "deterministic-policy", true, deterministic_pg_table(variant).defs(),
+                             agent_network_table().defs(), {}, {}},
                             [variant](const TrainingSetup& s) {
                               return off_policy_training(make_deterministic_pg(s.learner, variant), s);
                             }};

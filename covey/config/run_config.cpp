@@ -437,6 +437,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
   check_validation(c.train, factory.spec(), source);
 
   for (const auto& g : factory.spec().groups) c.group_policy[g.name] = "learn";
+  std::map<std::string, std::pair<std::string, std::map<std::string, std::string>>> group_algo_sections;
   if (const toml::table* groups = optional_table(root, "groups", source)) {
     std::vector<std::string> names;
     for (const auto& g : factory.spec().groups) names.push_back(g.name);
@@ -452,10 +453,58 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
         throw InputError(msg + "; its groups: " + list);
       }
       if (!node.is_table()) throw InputError(where + " must be a table");
+      toml::table group = *node.as_table();
+      std::map<std::string, std::string> own_params;
+      bool has_params = false;
+      if (const toml::node* params = group.get("algo_params")) {
+        if (!params->is_table()) throw InputError(where + ": 'algo_params' must be a table ([groups." + g + ".algo_params])");
+        own_params = section_values(params->as_table(), source + " [groups." + g + ".algo_params]");
+        has_params = true;
+        group.erase("algo_params");
+      }
       const std::vector<ParamDef> group_defs = {
-          ParamDef::choice("policy", "learn", group_policy_names(c.env_name, g), "how the group acts")};
-      c.group_policy[g] = resolve_params(where, group_defs, section_values(node.as_table(), where)).get_choice("policy");
+          ParamDef::choice("policy", "learn", group_policy_names(c.env_name, g), "how the group acts"),
+          ParamDef::text("algo", "", "the algorithm the group learns with (default: the run's algo)")};
+      const ParamValues values = resolve_params(where, group_defs, section_values(&group, where));
+      c.group_policy[g] = values.get_choice("policy");
+      const std::string group_algo = values.get_text("algo");
+      if (c.group_policy[g] != "learn" && (has_params || !group_algo.empty())) {
+        throw InputError(where + ": policy = \"" + c.group_policy[g] + "\" does not learn, so it takes no algo or algo_params");
+      }
+      if (has_params || !group_algo.empty()) group_algo_sections[g] = {group_algo.empty() ? c.algo : group_algo, own_params};
     }
+  }
+  for (const auto& [g, entry] : group_algo_sections) {
+    const auto& [name, own] = entry;
+    const std::string where = source + " [groups." + g + "]";
+    const AlgorithmSchema& group_algo = find_algorithm_schema(name);
+    if (group_algo.family != algo.family) {
+      const bool on_off = group_algo.family == "on-policy" || algo.family == "on-policy";
+      throw InputError(where + ": algo " + name + " (" + group_algo.family + ") beside the run's algo " + c.algo + " (" +
+                       algo.family + "): " +
+                       (on_off ? "an on-policy learner trains on the rollout just collected and an off-policy one on "
+                                 "its replay, so one run cannot serve both; train them in separate runs"
+                               : "a run's groups learn with algorithms of one family"));
+    }
+    if (!algo.per_group) {
+      throw InputError(where + ": the " + algo.family + " family trains every group with the run's algo and " +
+                       "[algo_params]; per-group algorithms and hyperparameters are for the deterministic-policy family " +
+                       "(maddpg, ddpg, matd3)");
+    }
+    // The run's [algo_params] keys the group's algorithm reads, then the group's own.
+    std::map<std::string, std::string> merged;
+    for (const auto& [k, v] : sections["algo_params"]) {
+      if (declares(group_algo.params, k)) merged[k] = v;
+    }
+    for (const auto& [k, v] : own) {
+      if (!declares(group_algo.params, k)) {
+        throw InputError(unread_key_error(source + " [groups." + g + ".algo_params]", group_algo, "algo_params", k));
+      }
+      merged[k] = v;
+    }
+    c.group_algo[g] = name;
+    c.group_algo_params[g] =
+        resolve_params(source + " [groups." + g + ".algo_params] (" + name + ")", group_algo.params, merged);
   }
   bool any_learns = false;
   for (const auto& [g, policy] : c.group_policy) any_learns |= policy == "learn";
@@ -517,7 +566,13 @@ std::string RunConfig::to_toml() const {
   write_section(out, "algo_params", algo_params);
   write_section(out, "model", model);
   write_section(out, "train", train);
-  for (const auto& [g, policy] : group_policy) out << "\n[groups." << g << "]\npolicy = " << quoted(policy) << "\n";
+  for (const auto& [g, policy] : group_policy) {
+    out << "\n[groups." << g << "]\npolicy = " << quoted(policy) << "\n";
+    if (const auto it = group_algo.find(g); it != group_algo.end()) {
+      out << "algo = " << quoted(it->second) << "\n";
+      write_section(out, "groups." + g + ".algo_params", group_algo_params.at(g));
+    }
+  }
   return out.str();
 }
 

@@ -11,7 +11,8 @@
 //   [algo_params] the algorithm's hyperparameters (`covey algos` lists them with defaults)
 //   [model]      network sizes and parameter sharing, the keys the algorithm's family reads
 //   [train]      budget, logging, evaluation, checkpoints, stopping
-//   [groups.<group>] policy = "learn" | "random" | "noop" (default: every group learns)
+//   [groups.<group>] policy = "learn" | "random" | "noop" | "scripted:<name>" (default: learn),
+//                algo (another algorithm of the run's family) and [groups.<group>.algo_params]
 //
 // Every section is checked against its declared keys: an unknown key is an InputError naming the
 // file, the section and the nearest valid key; a bad value names the key, the value and the range.
@@ -55,6 +56,11 @@ struct RunConfig {
   ParamValues model;
   ParamValues train;
   std::map<std::string, std::string> group_policy;  // group -> learn | random | noop, every group
+  // Learning groups with [groups.<g>] algo or [groups.<g>.algo_params]: the algorithm they learn
+  // with and its hyperparameters (the run's [algo_params] keys that algorithm reads, then the
+  // group's own). Only a per_group family takes them (covey/config/algorithm_schema.h).
+  std::map<std::string, std::string> group_algo;
+  std::map<std::string, ParamValues> group_algo_params;
 
   // kRunDirectory only: what an earlier covey wrote that this one reads otherwise. renamed holds
   // "old -> new" ("algo_params.update_epochs -> algo_params.epochs"), ignored the dropped keys

@@ -46,6 +46,12 @@ std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const config::RunConfig
   }
   learner.model = config.model;
   learner.params = config.algo_params;
+  for (int g : learner.learning_groups) {
+    const std::string& name = learner.spec.groups[g].name;
+    const auto algo = config.group_algo.find(name);
+    learner.group_algos.push_back(algo == config.group_algo.end() ? config.algo : algo->second);
+    learner.group_params.push_back(algo == config.group_algo.end() ? config.algo_params : config.group_algo_params.at(name));
+  }
   learner.device = device;
   learner.num_envs = config.env.get_int("num_envs");
   training.seed = config.seed;

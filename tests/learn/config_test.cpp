@@ -220,5 +220,36 @@ TEST(RunConfig, AScriptedPolicyIsAChoiceOnlyForItsEnvAndGroup) {
   EXPECT_THROW(make_scripted_policy("scripted:nothing"), InputError);
 }
 
+// Mixed teams: a group of the deterministic-policy family may learn with another of its algorithms
+// and hyperparameters of its own, on top of the run's [algo_params] keys its algorithm reads; the
+// resolved TOML keeps them. Other mixes are refused, saying why.
+TEST(RunConfig, AGroupMayLearnWithAnotherAlgorithmOfTheRunsFamily) {
+  const std::string tag = "algo = \"maddpg\"\n[env]\nname = \"mpe/simple_tag\"\n[algo_params]\ncritic_input = "
+                          "\"observations\"\nupdates_per_step = 0.5\n";
+  const auto c = parse_run_config(tag + "[groups.agent]\nalgo = \"ddpg\"\n[groups.agent.algo_params]\nactor_lr = 0.002\n",
+                                  "mixed.toml");
+  EXPECT_EQ(c.group_algo.at("agent"), "ddpg");
+  EXPECT_FALSE(c.group_algo.count("adversary"));
+  const ParamValues& prey = c.group_algo_params.at("agent");
+  EXPECT_DOUBLE_EQ(prey.get_double("actor_lr"), 0.002);
+  EXPECT_DOUBLE_EQ(prey.get_double("updates_per_step"), 0.5);  // the run's key, which ddpg reads
+  EXPECT_DOUBLE_EQ(prey.get_double("critic_lr"), 5e-4);        // ddpg's default
+  const auto again = parse_run_config(c.to_toml(), "resolved.toml", {}, ConfigOrigin::kRunDirectory);
+  EXPECT_EQ(again.to_toml(), c.to_toml());
+  EXPECT_DOUBLE_EQ(again.group_algo_params.at("agent").get_double("actor_lr"), 0.002);
+
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=mappo"}),
+                       "bad.toml [groups.agent]: algo mappo (on-policy) beside the run's algo maddpg "
+                       "(deterministic-policy): an on-policy learner trains on the rollout just collected"));
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=qmix"}), "a run's groups learn with algorithms of one family"));
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=ddpg", "groups.agent.algo_params.critic_input=state"}),
+                       "bad.toml [groups.agent.algo_params]: algorithm ddpg does not read algo_params.critic_input"));
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=dddpg"}), "unknown algorithm 'dddpg' (did you mean 'ddpg'?)"));
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.policy=random", "groups.agent.algo=ddpg"}),
+                       "policy = \"random\" does not learn, so it takes no algo or algo_params"));
+  EXPECT_TRUE(contains(error_of("algo = \"ippo\"\n[env]\nname = \"mpe/simple_tag\"\n", {"groups.agent.algo_params.lr=0.1"}),
+                       "the on-policy family trains every group with the run's algo and [algo_params]"));
+}
+
 }  // namespace
 }  // namespace covey::config

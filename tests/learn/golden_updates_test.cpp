@@ -147,6 +147,12 @@ std::vector<Case> cases() {
        "continuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 2\n"
        "[model]\nhidden = 16\n",
        2},
+      // A mixed team: MADDPG pursuers whose critics see the DDPG prey's actions.
+      {"maddpg_tag_mixed",
+       "seed = 3\nalgo = \"maddpg\"\n[env]\nname = \"mpe/simple_tag\"\nnum_envs = 2\nthreads = 1\n[env.params]\n"
+       "continuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 2\n"
+       "[model]\nhidden = 16\n[groups.agent]\nalgo = \"ddpg\"\n[groups.agent.algo_params]\nactor_lr = 0.001\n",
+       2},
   };
 }
 

@@ -133,7 +133,11 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"iql", kReplayParams, {"algo_params.n_step=3"}},
                       // Deterministic policies: Box actions; Discrete ones with a delayed actor.
                       ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
-                      ResumeCase{"matd3", kReplayParams, {}}));
+                      ResumeCase{"matd3", kReplayParams, {}},
+                      // A mixed team: MADDPG pursuers beside a DDPG prey with its own learning rate.
+                      ResumeCase{"maddpg", kReplayParams,
+                                 {"env.name=mpe/simple_tag", "env.params.continuous_actions=true",
+                                  "groups.agent.algo=ddpg", "groups.agent.algo_params.actor_lr=0.001"}}));
 
 // A run that goes non-finite later keeps the checkpoints it wrote while it was sound and names the
 // newest. To get there, a sound run's config is edited before resuming it, so that from the

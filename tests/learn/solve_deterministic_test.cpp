@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "covey/core/error.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -85,6 +86,21 @@ TEST(DeterministicSolves, Matd3DelaysItsActorUpdates) {
   const auto maddpg = actor_losses("maddpg");
   ASSERT_GE(maddpg.size(), 6u);
   for (size_t k = 1; k < maddpg.size(); ++k) EXPECT_NE(maddpg[k], maddpg[k - 1]) << k;
+}
+
+// One replay serves a mixed team, so a group may not set the keys it is sampled with.
+TEST(DeterministicSolves, AMixedTeamSharesTheReplaysKeys) {
+  const std::string tag = "algo = \"maddpg\"\n[env]\nname = \"mpe/simple_tag\"\n[env.params]\ncontinuous_actions = true\n"
+                          "[groups.agent]\nalgo = \"ddpg\"\n[groups.agent.algo_params]\nbatch_size = 64\n"
+                          "[train]\ntotal_env_steps = 100\nfinal_eval_episodes = 0\n";
+  try {
+    train_toml(tag);
+    FAIL() << "a group's own batch_size was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("[groups.agent.algo_params] batch_size = 64: the team shares one replay"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

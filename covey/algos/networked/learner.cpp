@@ -538,7 +538,7 @@ const std::vector<config::RemovedKey>& networked_removed_keys() {
 
 AlgorithmEntry entry(const char* name, const char* summary) {
   const NetVariant v = parse_net_variant(name);
-  return {{name, summary, networked_table(v).defs(), networked_model_table().defs(), networked_renamed_keys(),
+  return {{name, summary, "networked", false, networked_table(v).defs(), networked_model_table().defs(), networked_renamed_keys(),
            networked_removed_keys()},
           [v](const algos::TrainingSetup& s) -> std::unique_ptr<algos::TrainingAlgorithm> {
             return std::make_unique<NetworkedTraining>(v, s);
