@@ -32,6 +32,7 @@ checks=(
   "iql_simple_spread -15.0 2000000"
   "qmix_simple_speaker_listener -12.0 2000000"
   "matd3_simple_spread -14.5 2000000"
+  "masac_simple_spread -14.5 2000000"
   "maddpg_simple_spread -15.5 2000000"
 )
 seeds=(${SEEDS:-0 1 2})

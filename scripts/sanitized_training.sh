@@ -65,10 +65,12 @@ checked qmix-listener train "$work/qmix.toml" "${short[@]}" "${replay[@]}" --run
 train vdn vdn_simple_spread "${replay[@]}" --set algo_params.updates_per_step=2
 checked resume-vdn train --resume "$work/vdn" --set train.total_env_steps=4500 --quiet
 # The deterministic policies: Box actions with per-agent critics, DDPG's own-observation critics,
-# MATD3 on Discrete actions (Gumbel-softmax, twin critics, a delayed actor).
+# MATD3 on Discrete actions (Gumbel-softmax, twin critics, a delayed actor), MASAC's squashed
+# Gaussians and temperature.
 train maddpg maddpg_simple_spread "${replay[@]}" --set model.share_parameters=false
 train ddpg maddpg_simple_spread "${replay[@]}" --set algo=ddpg
 train matd3-discrete matd3_simple_spread "${replay[@]}" --set env.params.continuous_actions=false
+train masac masac_simple_spread "${replay[@]}"
 
 step "train ippo-cacc-comm"
 cat >"$work/cacc.toml" <<'TOML'

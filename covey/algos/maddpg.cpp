@@ -1,23 +1,26 @@
-// Deterministic-policy actor-critics for agent teams on replay: MADDPG (Lowe et al. 2017), DDPG
-// (Lillicrap et al. 2016) and MATD3 (Ackermann et al. 2019, TD3's fixes of Fujimoto et al. 2018).
-// Defaults follow marlbenchmark/off-policy (the MADDPG and MATD3 of one code base,
+// The MADDPG family of actor-critics for agent teams on replay: MADDPG (Lowe et al. 2017), DDPG
+// (Lillicrap et al. 2016), MATD3 (Ackermann et al. 2019, TD3's fixes of Fujimoto et al. 2018) and
+// MASAC (MADDPG's critics with SAC's soft, stochastic actors, Haarnoja et al. 2018). Defaults
+// follow marlbenchmark/off-policy (the MADDPG, MATD3 and MASAC of one code base,
 // offpolicy/config.py); the Discrete-action rules follow EPyMARL's MADDPG (maddpg_controller.py,
 // maddpg_learner.py). Where covey departs, the ParamDef or docs/off_policy.md says so.
 //
 // Networks, per learning group: an actor (a GroupActorCritic without a critic; Box outputs
 // squashed onto the Box by tanh, Discrete outputs are logits) and a critic (nn::QCritic, two
-// heads for MATD3), each with a target copy. Agent i's critic input is
-//   MADDPG, MATD3: the context (the global state, or with critic_input = "observations" every
-//                  learning agent's observation) and every learning agent's action
+// heads for MATD3 and MASAC), each with a target copy. Agent i's critic input is
+//   MADDPG, MATD3, MASAC: the context (the global state, or with critic_input = "observations"
+//                  every learning agent's observation) and every learning agent's action
 //   DDPG:          agent i's own observation and own action
 // with agent i's one-hot appended when one network serves the group (agent_id). Actions enter
 // as sent to the env (Box) or one-hot (Discrete). Each group has its own variant and
-// hyperparameters in a mixed team (covey/algos/maddpg.h); the replay's keys are the team's. Scripted groups are part of the environment
-// to the critics: their actions are not inputs (they cannot be known at a target's next state).
+// hyperparameters in a mixed team (covey/algos/maddpg.h); the replay's keys are the team's.
+// Scripted groups are part of the environment to the critics: their actions are not inputs
+// (they cannot be known at a target's next state).
 //
 // Acting (explore): Box, the actor's action plus Gaussian noise of exploration_std half-ranges,
-// clipped to the Box; Discrete, a Gumbel-softmax draw (a sample of softmax(logits)). Evaluation
-// and deployment act deterministically: the actor's action, or the argmax of its logits.
+// clipped to the Box (MASAC: a draw of its squashed Gaussian); Discrete, a Gumbel-softmax draw (a
+// sample of softmax(logits)). Evaluation and deployment act deterministically: the actor's
+// action (MASAC: the squashed mean), or the argmax of its logits.
 //
 // One update, top to bottom:
 //  1. batch_size transitions drawn uniformly from the replay, with n-step returns and discounts
@@ -25,16 +28,21 @@
 //     time_limit_bootstrap = false).
 //  2. Target actions at the next observations from the target actors: Box, the action (MATD3:
 //     plus clipped Gaussian noise, target policy smoothing); Discrete, the argmax one-hot (MATD3:
-//     a Gumbel-softmax draw).
-//  3. Per group, per agent: y = G + d * min_k Q'_k(x', a') (one head but for MATD3), and the critic
-//     loss sum_k mean over active agents of (Q_k(x, a) - y)^2; one Adam step on the critic, its
-//     gradient norm clipped to max_grad_norm.
-//  4. Every policy_delay-th update (MADDPG, DDPG: every update), per group: each agent's action is
+//     a Gumbel-softmax draw). MASAC draws them from its current policies instead, with their
+//     log-probabilities.
+//  3. Per group, per agent: y = G + d * V', V' = min_k Q'_k(x', a') (one head but for MATD3 and
+//     MASAC; MASAC subtracts alpha log pi(a'_i | o'_i)), and the critic loss sum_k mean over active
+//     agents of (Q_k(x, a) - y)^2; one Adam step on the critic, its gradient norm clipped to
+//     max_grad_norm.
+//  4. Every policy_delay-th update (but MATD3: every update), per group: each agent's action is
 //     replaced by its actor's (Box: the action itself; Discrete: a straight-through Gumbel-softmax
-//     draw), the others' kept as sampled (Lowe et al., Algorithm 1), and the actor loss is
-//     -mean over active agents of Q_1 (plus logit_reg * mean(logits^2) on Discrete groups); one
-//     Adam step on the actor, clipped the same way.
-//  5. Target networks: on those updates a Polyak average with tau = target_update (at most 1);
+//     draw; MASAC: a reparameterised draw), the others' kept as sampled (Lowe et al., Algorithm 1),
+//     and the actor loss is -mean over active agents of Q_1 (plus logit_reg * mean(logits^2) on
+//     Discrete groups); MASAC's is mean of alpha log pi - min_k Q_k. One Adam step on the actor,
+//     clipped the same way.
+//  5. MASAC: one Adam step on log alpha, whose loss -mean log_alpha (log pi + target entropy)
+//     raises the temperature while the policy's entropy is below the target.
+//  6. Target networks: on those updates a Polyak average with tau = target_update (at most 1);
 //     with target_update above 1, a hard copy every target_update updates.
 #include "covey/algos/maddpg.h"
 
@@ -45,12 +53,13 @@
 #include "covey/rl/deterministic_policy.h"
 #include "covey/rl/losses.h"
 #include "covey/rl/q_learning.h"
+#include "covey/rl/soft_actor_critic.h"
 
 namespace covey::algos {
 
-const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVariant variant) {
-  auto make = [](DeterministicVariant v) {
-    using P = DeterministicPgParams;
+const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant) {
+  auto make = [](MaddpgVariant v) {
+    using P = MaddpgParams;
     ParamTable<P> t;
     t.real("actor_lr", &P::actor_lr, 5e-4, 1e-7, 1.0, "actor Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
         .real("critic_lr", &P::critic_lr, 5e-4, 1e-7, 1.0, "critic Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
@@ -71,17 +80,20 @@ const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVar
         .real("target_update", &P::target_update, 0.005, 1e-6, 1e9,
               "at most 1: Polyak tau per actor update (marlbenchmark tau 0.005); above 1: hard target copy every "
               "this many updates (EPyMARL's MADDPG: 200)")
-        .real("exploration_std", &P::exploration_std, 0.1, 0.0, 10.0,
-              "Box groups: Gaussian exploration noise in half-ranges of the Box (marlbenchmark act_noise_std 0.1 "
-              "on actions in [-1, 1])")
-        .real("logit_reg", &P::logit_reg, 1e-3, 0.0, 10.0,
-              "Discrete groups: weight of mean(logits^2) in the actor loss (EPyMARL's MADDPG reg 1e-3)");
-    if (v != DeterministicVariant::kDdpg) {
+        ;
+    if (v != MaddpgVariant::kMasac) {
+      t.real("exploration_std", &P::exploration_std, 0.1, 0.0, 10.0,
+             "Box groups: Gaussian exploration noise in half-ranges of the Box (marlbenchmark act_noise_std 0.1 "
+             "on actions in [-1, 1])")
+          .real("logit_reg", &P::logit_reg, 1e-3, 0.0, 10.0,
+                "Discrete groups: weight of mean(logits^2) in the actor loss (EPyMARL's MADDPG reg 1e-3)");
+    }
+    if (v != MaddpgVariant::kDdpg) {
       t.choice("critic_input", &P::critic_input, "state", {"state", "observations"},
                "what each centralised critic sees besides the actions: the env's global state, or every learning "
                "agent's observation (Lowe et al.: all observations; on MPE the state is them)");
     }
-    if (v == DeterministicVariant::kMatd3) {
+    if (v == MaddpgVariant::kMatd3) {
       t.integer("policy_delay", &P::policy_delay, 2, 1, 1000,
                 "critic updates per actor and target update (TD3 policy_freq 2; marlbenchmark actor_update_interval 2)")
           .real("target_noise", &P::target_noise, 0.2, 0.0, 10.0,
@@ -95,25 +107,28 @@ const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVar
                  "checkpoints hold the replay buffer (exact resume); false keeps them small");
     return t;
   };
-  static const ParamTable<DeterministicPgParams> maddpg = make(DeterministicVariant::kMaddpg),
-                                                 ddpg = make(DeterministicVariant::kDdpg),
-                                                 matd3 = make(DeterministicVariant::kMatd3);
+  static const ParamTable<MaddpgParams> maddpg = make(MaddpgVariant::kMaddpg),
+                                                 ddpg = make(MaddpgVariant::kDdpg),
+                                                 matd3 = make(MaddpgVariant::kMatd3),
+                                                 masac = make(MaddpgVariant::kMasac);
   switch (variant) {
-    case DeterministicVariant::kDdpg: return ddpg;
-    case DeterministicVariant::kMatd3: return matd3;
-    case DeterministicVariant::kMaddpg: break;
+    case MaddpgVariant::kDdpg: return ddpg;
+    case MaddpgVariant::kMatd3: return matd3;
+    case MaddpgVariant::kMasac: return masac;
+    case MaddpgVariant::kMaddpg: break;
   }
   return maddpg;
 }
 
-DeterministicVariant parse_deterministic_variant(const std::string& name) {
-  if (name == "maddpg") return DeterministicVariant::kMaddpg;
-  if (name == "ddpg") return DeterministicVariant::kDdpg;
-  if (name == "matd3") return DeterministicVariant::kMatd3;
-  throw InputError("'" + name + "' is not a deterministic-policy algorithm (maddpg, ddpg, matd3)");
+MaddpgVariant parse_maddpg_variant(const std::string& name) {
+  if (name == "maddpg") return MaddpgVariant::kMaddpg;
+  if (name == "ddpg") return MaddpgVariant::kDdpg;
+  if (name == "matd3") return MaddpgVariant::kMatd3;
+  if (name == "masac") return MaddpgVariant::kMasac;
+  throw InputError("'" + name + "' is not an algorithm of the MADDPG family (maddpg, ddpg, matd3, masac)");
 }
 
-const std::vector<std::string>& deterministic_pg_team_keys() {
+const std::vector<std::string>& maddpg_team_keys() {
   static const std::vector<std::string> keys = {"gamma",    "buffer_size",      "batch_size",           "learning_starts",
                                                 "n_step",   "updates_per_step", "time_limit_bootstrap", "checkpoint_replay"};
   return keys;
@@ -121,26 +136,32 @@ const std::vector<std::string>& deterministic_pg_team_keys() {
 
 namespace {
 
-std::string variant_name(DeterministicVariant v) {
-  return v == DeterministicVariant::kDdpg ? "ddpg" : v == DeterministicVariant::kMatd3 ? "matd3" : "maddpg";
+std::string variant_name(MaddpgVariant v) {
+  switch (v) {
+    case MaddpgVariant::kDdpg: return "ddpg";
+    case MaddpgVariant::kMatd3: return "matd3";
+    case MaddpgVariant::kMasac: return "masac";
+    case MaddpgVariant::kMaddpg: break;
+  }
+  return "maddpg";
 }
 
-class DeterministicPg final : public OffPolicyLearner {
+class MaddpgFamily final : public OffPolicyLearner {
  public:
-  DeterministicPg(const LearnerSetup& setup, DeterministicVariant variant, const DeterministicPgParams& p,
+  MaddpgFamily(const LearnerSetup& setup, MaddpgVariant variant, const MaddpgParams& p,
                   const AgentNetworkParams& m)
       : setup_(setup), p_(p), agent_id_(m.agent_id) {
     schedule_ = {p.buffer_size, p.batch_size, p.learning_starts, p.updates_per_step, p.checkpoint_replay};
     const EnvSpec& spec = setup.spec;
     // Each group's variant and hyperparameters; the replay's keys are the team's.
-    std::vector<DeterministicVariant> variants;
-    std::vector<DeterministicPgParams> params;
+    std::vector<MaddpgVariant> variants;
+    std::vector<MaddpgParams> params;
     for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
       const bool own = i < setup.group_algos.size();
-      variants.push_back(own ? parse_deterministic_variant(setup.group_algos[i]) : variant);
-      params.push_back(own ? deterministic_pg_table(variants.back()).resolve(setup.group_params[i]) : p);
+      variants.push_back(own ? parse_maddpg_variant(setup.group_algos[i]) : variant);
+      params.push_back(own ? maddpg_table(variants.back()).resolve(setup.group_params[i]) : p);
       const ParamValues& values = own ? setup.group_params[i] : setup.params;
-      for (const auto& key : deterministic_pg_team_keys()) {
+      for (const auto& key : maddpg_team_keys()) {
         if (values.text(key) != setup.params.text(key)) {
           throw InputError("[groups." + spec.groups[setup.learning_groups[i]].name + ".algo_params] " + key + " = " +
                            values.text(key) + ": the team shares one replay, so " + key +
@@ -156,8 +177,8 @@ class DeterministicPg final : public OffPolicyLearner {
     }
     for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
       const AgentGroup& group = spec.groups[setup.learning_groups[i]];
-      const DeterministicVariant v = variants[i];
-      const bool central = v != DeterministicVariant::kDdpg;
+      const MaddpgVariant v = variants[i];
+      const bool central = v != MaddpgVariant::kDdpg;
       if (group.has_action_mask) {
         throw InputError(variant_name(v) + " does not take action masks yet, and group " + group.name + " of " +
                          spec.name + " has one");
@@ -182,7 +203,7 @@ class DeterministicPg final : public OffPolicyLearner {
       q.activation = nn::parse_activation(m.activation);
       q.input_layer_norm = m.layer_norm;
       q.share_parameters = m.share_parameters;
-      q.heads = v == DeterministicVariant::kMatd3 ? 2 : 1;
+      q.heads = v == MaddpgVariant::kMatd3 || v == MaddpgVariant::kMasac ? 2 : 1;
       Networks n;
       n.variant = v;
       n.p = params[i];
@@ -203,6 +224,13 @@ class DeterministicPg final : public OffPolicyLearner {
       if (!group.action_space.is_discrete()) {
         n.box = rl::box_bounds(group.action_space, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
       }
+      if (v == MaddpgVariant::kMasac) {
+        // The temperature alpha = exp(log_alpha), from 1 (marlbenchmark), learned at the actor's rate.
+        n.log_alpha = torch::zeros({1}, torch::TensorOptions().device(setup.device)).requires_grad_(true);
+        n.alpha_optimizer = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{n.log_alpha},
+                                                                 torch::optim::AdamOptions(n.p.actor_lr));
+        n.entropy_target = rl::target_entropy(group.action_space.is_discrete(), action_width(group));
+      }
       nets_.push_back(std::move(n));
     }
     updates_ = torch::zeros({1}, torch::kInt64);
@@ -215,6 +243,7 @@ class DeterministicPg final : public OffPolicyLearner {
       for (const char* s : {"critic_loss", "actor_loss", "q_taken", "target", "critic_grad_norm", "actor_grad_norm"}) {
         names.push_back(std::string(s) + "/" + group_name(i));
       }
+      if (nets_[i].variant == MaddpgVariant::kMasac) names.push_back("alpha/" + group_name(i));
     }
     return names;
   }
@@ -227,9 +256,15 @@ class DeterministicPg final : public OffPolicyLearner {
       const int g = setup_.learning_groups[i];
       torch::InferenceMode inference;
       auto& actor = nets_[i].actor;
-      auto y = actor->actor_output(actor->actor_input(rl::obs_tensor(env, g, setup_.device)));
-      auto actions = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0).argmax(-1)
-                                 : rl::gaussian_exploration(y, nets_[i].box, nets_[i].p.exploration_std);
+      auto in = actor->actor_input(rl::obs_tensor(env, g, setup_.device));
+      torch::Tensor actions;
+      if (discrete(i)) {
+        actions = rl::gumbel_softmax_hard(actor->actor_output(in), 1.0).argmax(-1);
+      } else if (nets_[i].variant == MaddpgVariant::kMasac) {
+        actions = rl::tanh_gaussian_sample(actor->actor_unsquashed_output(in), actor->log_std(), nets_[i].box).action;
+      } else {
+        actions = rl::gaussian_exploration(actor->actor_output(in), nets_[i].box, nets_[i].p.exploration_std);
+      }
       rl::write_actions(env, g, actions);
       out.push_back(actions);
     }
@@ -246,14 +281,21 @@ class DeterministicPg final : public OffPolicyLearner {
       obs.push_back(batch.groups[i].obs);
       next_obs.push_back(batch.groups[i].next_obs);
     }
-    // 2. Target actions at the next observations.
-    std::vector<torch::Tensor> next_actions;
+    // 2. Target actions at the next observations (MASAC: drawn from the current policies, with
+    // their log-probabilities).
+    std::vector<torch::Tensor> next_actions, next_log_probs(nets_.size());
     {
       torch::NoGradGuard no_grad;
       for (size_t i = 0; i < nets_.size(); ++i) {
+        if (nets_[i].variant == MaddpgVariant::kMasac) {
+          const rl::PolicySample sample = policy_sample(i, next_obs[i]);
+          next_actions.push_back(sample.action);
+          next_log_probs[i] = sample.log_prob;
+          continue;
+        }
         auto& target = nets_[i].actor_target;
         auto y = target->actor_output(target->actor_input(next_obs[i]));
-        const bool smooth = nets_[i].variant == DeterministicVariant::kMatd3;
+        const bool smooth = nets_[i].variant == MaddpgVariant::kMatd3;
         if (discrete(i)) {
           next_actions.push_back(smooth ? rl::gumbel_softmax_hard(y, 1.0) : rl::greedy_one_hot(y));
         } else {
@@ -272,7 +314,9 @@ class DeterministicPg final : public OffPolicyLearner {
       {
         torch::NoGradGuard no_grad;
         auto next_q = n.critic_target->forward(critic_input(i, next_obs, batch.next_state, next_actions));
-        y = rl::td_targets(b.returns, b.discounts, std::get<0>(next_q.min(-1)));
+        auto next_value = std::get<0>(next_q.min(-1));
+        if (n.variant == MaddpgVariant::kMasac) next_value = next_value - alpha(i) * next_log_probs[i];
+        y = rl::td_targets(b.returns, b.discounts, next_value);
       }
       auto q = n.critic->forward(critic_input(i, obs, batch.state, taken));
       auto loss = torch::zeros({}, q.options());
@@ -296,23 +340,38 @@ class DeterministicPg final : public OffPolicyLearner {
       const auto& b = batch.groups[i];
       Networks& n = nets_[i];
       if (updates % n.p.policy_delay != 0) continue;
-      auto y = n.actor->actor_output(n.actor->actor_input(obs[i]));
-      auto own = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0) : y;
-      auto q = n.critic->forward(critic_input(i, obs, batch.state, taken, own)).select(-1, 0);
-      auto loss = -rl::masked_mean(q, b.active);
-      if (discrete(i) && n.p.logit_reg > 0) loss = loss + n.p.logit_reg * (y * y).mean();
+      torch::Tensor loss, log_prob;
+      if (n.variant == MaddpgVariant::kMasac) {
+        const rl::PolicySample own = policy_sample(i, obs[i]);
+        auto q = std::get<0>(n.critic->forward(critic_input(i, obs, batch.state, taken, own.action)).min(-1));
+        loss = rl::masked_mean(alpha(i) * own.log_prob - q, b.active);
+        log_prob = own.log_prob;
+      } else {
+        auto y = n.actor->actor_output(n.actor->actor_input(obs[i]));
+        auto own = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0) : y;
+        loss = -rl::masked_mean(n.critic->forward(critic_input(i, obs, batch.state, taken, own)).select(-1, 0), b.active);
+        if (discrete(i) && n.p.logit_reg > 0) loss = loss + n.p.logit_reg * (y * y).mean();
+      }
       n.actor_optimizer->zero_grad();
       loss.backward();
       n.last_actor_grad_norm = rl::clip_grad_norm(n.actor->parameters(), n.p.max_grad_norm);
       n.actor_optimizer->step();
       n.last_actor_loss = loss.item<double>();
+      // 5. MASAC's temperature, towards the target entropy.
+      if (n.variant == MaddpgVariant::kMasac) {
+        auto alpha_loss = rl::temperature_loss(n.log_alpha, log_prob, b.active, n.entropy_target);
+        n.alpha_optimizer->zero_grad();
+        alpha_loss.backward();
+        n.alpha_optimizer->step();
+        stats["alpha/" + group_name(i)] = alpha(i);
+      }
     }
     for (size_t i = 0; i < nets_.size(); ++i) {
       // A delayed actor reports its latest update's figures.
       stats["actor_loss/" + group_name(i)] = nets_[i].last_actor_loss;
       stats["actor_grad_norm/" + group_name(i)] = nets_[i].last_actor_grad_norm;
     }
-    // 5. Target networks.
+    // 6. Target networks.
     for (auto& n : nets_) {
       const bool polyak = n.p.target_update <= 1.0;
       const bool actor_step = updates % n.p.policy_delay == 0;
@@ -340,6 +399,10 @@ class DeterministicPg final : public OffPolicyLearner {
       write("critic_target", *n.critic_target);
       write("actor_optimizer", *n.actor_optimizer);
       write("critic_optimizer", *n.critic_optimizer);
+      if (n.alpha_optimizer) {
+        write("alpha_optimizer", *n.alpha_optimizer);
+        archive.write("log_alpha" + g, n.log_alpha);
+      }
       archive.write("last_actor_stats" + g, torch::tensor({n.last_actor_loss, n.last_actor_grad_norm}, torch::kFloat64));
     }
     archive.write("updates", updates_);
@@ -360,6 +423,13 @@ class DeterministicPg final : public OffPolicyLearner {
       read("critic_target", *n.critic_target);
       read("actor_optimizer", *n.actor_optimizer);
       read("critic_optimizer", *n.critic_optimizer);
+      if (n.alpha_optimizer) {
+        torch::Tensor log_alpha;
+        archive.read("log_alpha" + g, log_alpha);
+        torch::NoGradGuard no_grad;
+        n.log_alpha.copy_(log_alpha);
+        read("alpha_optimizer", *n.alpha_optimizer);
+      }
       torch::Tensor last;
       archive.read("last_actor_stats" + g, last);
       n.last_actor_loss = last[0].item<double>();
@@ -375,11 +445,25 @@ class DeterministicPg final : public OffPolicyLearner {
     nn::GroupActorCritic actor{nullptr}, actor_target{nullptr};
     nn::QCritic critic{nullptr}, critic_target{nullptr};
     std::unique_ptr<torch::optim::Adam> actor_optimizer, critic_optimizer;
-    DeterministicVariant variant;
-    DeterministicPgParams p;  // the group's own [algo_params]
+    MaddpgVariant variant;
+    MaddpgParams p;  // the group's own [algo_params]
     rl::BoxBounds box;        // Box groups only
     double last_actor_loss = 0, last_actor_grad_norm = 0;
+    torch::Tensor log_alpha;  // MASAC
+    std::unique_ptr<torch::optim::Adam> alpha_optimizer;
+    double entropy_target = 0;
   };
+
+  double alpha(size_t i) const { return nets_[i].log_alpha.exp().item<double>(); }
+
+  // A MASAC group's policy draw at obs [N, A, obs]: the squashed Gaussian on a Box, the
+  // straight-through Gumbel-softmax one-hot on Discrete actions; with its log-probability.
+  rl::PolicySample policy_sample(size_t i, const torch::Tensor& obs) {
+    auto& actor = nets_[i].actor;
+    auto in = actor->actor_input(obs);
+    if (discrete(i)) return rl::gumbel_softmax_sample(actor->actor_output(in));
+    return rl::tanh_gaussian_sample(actor->actor_unsquashed_output(in), actor->log_std(), nets_[i].box);
+  }
 
   static int64_t action_width(const AgentGroup& group) {
     return group.action_space.is_discrete() ? group.action_space.n() : group.action_size();
@@ -401,7 +485,7 @@ class DeterministicPg final : public OffPolicyLearner {
                              const std::vector<torch::Tensor>& actions, const torch::Tensor& own = {}) const {
     const int64_t n = obs[i].size(0), a = obs[i].size(1);
     std::vector<torch::Tensor> parts;
-    if (nets_[i].variant == DeterministicVariant::kDdpg) {
+    if (nets_[i].variant == MaddpgVariant::kDdpg) {
       parts = {obs[i], own.defined() ? own : actions[i]};
     } else {
       torch::Tensor context;
@@ -427,7 +511,7 @@ class DeterministicPg final : public OffPolicyLearner {
   }
 
   LearnerSetup setup_;
-  DeterministicPgParams p_;  // the run's [algo_params]: the replay's keys are read from it
+  MaddpgParams p_;  // the run's [algo_params]: the replay's keys are read from it
   bool agent_id_;
   ReplaySchedule schedule_;
   std::vector<Networks> nets_;
@@ -436,8 +520,8 @@ class DeterministicPg final : public OffPolicyLearner {
 
 }  // namespace
 
-std::unique_ptr<OffPolicyLearner> make_deterministic_pg(const LearnerSetup& setup, DeterministicVariant variant) {
-  return std::make_unique<DeterministicPg>(setup, variant, deterministic_pg_table(variant).resolve(setup.params),
+std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant) {
+  return std::make_unique<MaddpgFamily>(setup, variant, maddpg_table(variant).resolve(setup.params),
                                            agent_network_table().resolve(setup.model));
 }
 

@@ -1,4 +1,5 @@
-// Deterministic-policy actor-critics on replay (maddpg.cpp): MADDPG, DDPG and MATD3, one anatomy.
+// The MADDPG family of actor-critics on replay (maddpg.cpp): MADDPG, DDPG, MATD3 and MASAC, one
+// anatomy.
 #pragma once
 
 #include <cstdint>
@@ -14,32 +15,33 @@ namespace covey::algos {
 // MADDPG (Lowe et al. 2017): each agent's critic sees the team's context and every learning
 // agent's action; DDPG (Lillicrap et al. 2016) the same learner with a critic on the agent's own
 // observation and action; MATD3 (Ackermann et al. 2019) MADDPG with TD3's twin critics, target
-// policy smoothing and delayed actor updates (Fujimoto et al. 2018).
-enum class DeterministicVariant { kMaddpg, kDdpg, kMatd3 };
+// policy smoothing and delayed actor updates (Fujimoto et al. 2018); MASAC, MADDPG's critics
+// with SAC's stochastic actors, twin soft critics and a learned temperature (Haarnoja et al. 2018).
+enum class MaddpgVariant { kMaddpg, kDdpg, kMatd3, kMasac };
 
-// [algo_params] of the three; deterministic_pg_table() gives every field's default and source.
-struct DeterministicPgParams {
+// [algo_params] of the three; maddpg_table() gives every field's default and source.
+struct MaddpgParams {
   double actor_lr, critic_lr, gamma, max_grad_norm;
   int64_t buffer_size, batch_size, learning_starts, n_step;
   double updates_per_step, target_update;
-  double exploration_std, logit_reg;
   // Rows only some variants have keep these values in the others.
-  std::string critic_input = "state";  // MADDPG and MATD3: "state" | "observations"
+  double exploration_std = 0, logit_reg = 0;  // all but MASAC, whose stochastic actors explore
+  std::string critic_input = "state";  // all but DDPG: "state" | "observations"
   int64_t policy_delay = 1;            // MATD3
   double target_noise = 0, target_noise_clip = 0;  // MATD3
   bool time_limit_bootstrap, checkpoint_replay;
 };
-const ParamTable<DeterministicPgParams>& deterministic_pg_table(DeterministicVariant variant);
-DeterministicVariant parse_deterministic_variant(const std::string& name);  // "maddpg" | "ddpg" | "matd3"
+const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant);
+MaddpgVariant parse_maddpg_variant(const std::string& name);  // "maddpg" | "ddpg" | "matd3" | "masac"
 
 // Mixed teams: each learning group learns with its own variant and [algo_params]
 // (LearnerSetup::group_algos and group_params: MADDPG pursuers beside a DDPG prey). The keys of the
 // one replay the team shares (team_keys()) are the run's, and a group that sets them otherwise is
 // an InputError.
-const std::vector<std::string>& deterministic_pg_team_keys();
+const std::vector<std::string>& maddpg_team_keys();
 
 // [model] is the agent network's (value_based.h, agent_network_table()): the actor, and each
 // critic with the same hidden layers.
-std::unique_ptr<OffPolicyLearner> make_deterministic_pg(const LearnerSetup& setup, DeterministicVariant variant);
+std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant);
 
 }  // namespace covey::algos

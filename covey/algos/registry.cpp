@@ -47,22 +47,26 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
                             Mixer::kVdn));
     e.push_back(value_based("qmix", "QMIX: a monotonic, state-conditioned mixer of the agents' Q (EPyMARL)",
                             Mixer::kQmix));
-    // A deterministic-policy entry: its [algo_params] by variant, [model] the agent network's.
-    auto deterministic = [](const char* name, const char* summary, DeterministicVariant variant) {
-      return AlgorithmEntry{{name, summary, "deterministic-policy", true, deterministic_pg_table(variant).defs(),
+    // An entry of the MADDPG family: its [algo_params] by variant, [model] the agent network's.
+    auto deterministic = [](const char* name, const char* summary, MaddpgVariant variant) {
+      return AlgorithmEntry{{name, summary, "actor-critic on replay", true, maddpg_table(variant).defs(),
                              agent_network_table().defs(), {}, {}},
                             [variant](const TrainingSetup& s) {
-                              return off_policy_training(make_deterministic_pg(s.learner, variant), s);
+                              return off_policy_training(make_maddpg_family(s.learner, variant), s);
                             }};
     };
     e.push_back(deterministic("maddpg",
                               "MADDPG: deterministic actors, critics on the state and every learning agent's action "
                               "(Box: Gaussian exploration; Discrete: Gumbel-softmax)",
-                              DeterministicVariant::kMaddpg));
+                              MaddpgVariant::kMaddpg));
     e.push_back(deterministic("ddpg", "DDPG per agent: deterministic actors, critics on the agent's own observation and action",
-                              DeterministicVariant::kDdpg));
+                              MaddpgVariant::kDdpg));
     e.push_back(deterministic("matd3", "MATD3: MADDPG with twin critics, target policy smoothing and delayed actor updates",
-                              DeterministicVariant::kMatd3));
+                              MaddpgVariant::kMatd3));
+    e.push_back(deterministic("masac",
+                              "MASAC: MADDPG's critics with soft, stochastic actors, twin critics and a learned "
+                              "temperature (tanh-Gaussian on Box, Gumbel-softmax on Discrete)",
+                              MaddpgVariant::kMasac));
     for (auto& n : networked_algorithms()) e.push_back(std::move(n));
     std::sort(e.begin(), e.end(), [](const AlgorithmEntry& a, const AlgorithmEntry& b) { return a.name < b.name; });
     return e;

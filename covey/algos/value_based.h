@@ -28,8 +28,8 @@ struct ValueBasedParams {
 const ParamTable<ValueBasedParams>& value_based_table(Mixer mixer);
 
 // [model] of the off-policy family: the agent network (one per learning group), a GroupActorCritic
-// without a critic: a value-based learner's logits are its Q-values, a deterministic-policy
-// learner's outputs its actions (covey/algos/maddpg.h; its critics take the same hidden layers).
+// without a critic: a value-based learner's logits are its Q-values, the MADDPG family's outputs
+// are its actions (covey/algos/maddpg.h; its critics take the same hidden layers).
 // Defaults from EPyMARL (src/config/default.yaml); marlbenchmark/off-policy's are the same.
 struct AgentNetworkParams {
   int64_t hidden = 64;

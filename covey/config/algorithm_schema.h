@@ -31,10 +31,11 @@ struct RemovedKey {
 struct AlgorithmSchema {
   std::string name;
   std::string summary;
-  // The family whose learner trains it: "on-policy", "value-based", "deterministic-policy",
-  // "networked". A run's learning groups may name other algorithms ([groups.<g>] algo) only of the
-  // run's family, and only where per_group (its learner trains each group with its own algorithm
-  // and [groups.<g>.algo_params]); an on-policy group beside an off-policy one is refused.
+  // The family whose learner trains it: "on-policy", "value-based", "actor-critic on replay" (the
+  // MADDPG family), "networked". A run's learning groups may name other algorithms
+  // ([groups.<g>] algo) only of the run's family, and only where per_group (its learner trains
+  // each group with its own algorithm and [groups.<g>.algo_params]); an on-policy group beside an
+  // off-policy one is refused.
   std::string family;
   bool per_group = false;
   std::vector<ParamDef> params;        // [algo_params]

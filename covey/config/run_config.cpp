@@ -488,8 +488,8 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
     }
     if (!algo.per_group) {
       throw InputError(where + ": the " + algo.family + " family trains every group with the run's algo and " +
-                       "[algo_params]; per-group algorithms and hyperparameters are for the deterministic-policy family " +
-                       "(maddpg, ddpg, matd3)");
+                       "[algo_params]; per-group algorithms and hyperparameters are for the MADDPG family " +
+                       "(maddpg, ddpg, matd3, masac)");
     }
     // The run's [algo_params] keys the group's algorithm reads, then the group's own.
     std::map<std::string, std::string> merged;

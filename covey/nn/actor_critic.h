@@ -89,6 +89,12 @@ class GroupActorCriticImpl : public torch::nn::Module {
                              torch::Tensor* h_out = nullptr) {
     return actor_out(actor_in, h, h_out);
   }
+  // A bounded Box actor's output before the tanh (what a squashed-Gaussian policy samples around;
+  // covey/rl/soft_actor_critic.h), and its log-std [C, d]. Feed-forward networks only.
+  torch::Tensor actor_unsquashed_output(const torch::Tensor& actor_in) {
+    return run(actor_, actor_gru_, actor_head_, actor_in, {}, nullptr);
+  }
+  const torch::Tensor& log_std() const { return log_std_; }
   ActionDistribution unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
                                    const torch::Tensor& h0, const torch::Tensor& continues);
   torch::Tensor unroll_value(const torch::Tensor& critic_in, const torch::Tensor& h0, const torch::Tensor& continues);

@@ -1,4 +1,4 @@
-// QCritic: the action-value critics of the deterministic-policy learners (MADDPG, DDPG, MATD3),
+// QCritic: the action-value critics of the MADDPG family (MADDPG, DDPG, MATD3, MASAC),
 // one or two heads (TD3's twin critics are two independent networks, not two outputs of one).
 //
 // forward(x [M, A, in]) -> [M, A, heads]: row x[m, i] is agent i's critic input (what it sees

@@ -1,4 +1,4 @@
-// The pieces the deterministic-policy learners share (MADDPG, DDPG, MATD3), each a pure function
+// The pieces the MADDPG family's deterministic policies share (MADDPG, DDPG, MATD3), each a pure function
 // of its tensors. Random draws use torch's default generator, so a run's seed fixes them.
 //
 // Discrete groups act through the Gumbel-softmax (Jang et al. 2017; Maddison et al. 2017): the

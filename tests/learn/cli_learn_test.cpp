@@ -181,7 +181,7 @@ TEST_F(LearnCli, TrainRefusesAKeyTheAlgorithmDoesNotRead) {
   auto r = covey("train " + config + " --set algo=dial --set model.layers=3 --quiet");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, maddpg, "
-                       "mappo, matd3, qmix, vdn)"),
+                       "mappo, masac, matd3, qmix, vdn)"),
             std::string::npos)
       << r.err;
   r = covey("train " + config + " --set algo_params.update_epochs=2 --quiet");

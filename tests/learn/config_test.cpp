@@ -117,7 +117,7 @@ TEST(RunConfig, EveryAlgorithmRefusesEveryKeyItDoesNotRead) {
 TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "model.layers=3"}),
                        "algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, maddpg, "
-                       "mappo, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
+                       "mappo, masac, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "algo_params.hidden=8"}),
                        "does not read algo_params.hidden (it reads model.hidden)"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.hidden=8"}),
@@ -220,7 +220,7 @@ TEST(RunConfig, AScriptedPolicyIsAChoiceOnlyForItsEnvAndGroup) {
   EXPECT_THROW(make_scripted_policy("scripted:nothing"), InputError);
 }
 
-// Mixed teams: a group of the deterministic-policy family may learn with another of its algorithms
+// Mixed teams: a group of the MADDPG family may learn with another of its algorithms
 // and hyperparameters of its own, on top of the run's [algo_params] keys its algorithm reads; the
 // resolved TOML keeps them. Other mixes are refused, saying why.
 TEST(RunConfig, AGroupMayLearnWithAnotherAlgorithmOfTheRunsFamily) {
@@ -240,7 +240,7 @@ TEST(RunConfig, AGroupMayLearnWithAnotherAlgorithmOfTheRunsFamily) {
 
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=mappo"}),
                        "bad.toml [groups.agent]: algo mappo (on-policy) beside the run's algo maddpg "
-                       "(deterministic-policy): an on-policy learner trains on the rollout just collected"));
+                       "(actor-critic on replay): an on-policy learner trains on the rollout just collected"));
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=qmix"}), "a run's groups learn with algorithms of one family"));
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=ddpg", "groups.agent.algo_params.critic_input=state"}),
                        "bad.toml [groups.agent.algo_params]: algorithm ddpg does not read algo_params.critic_input"));

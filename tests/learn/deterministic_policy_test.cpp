@@ -1,12 +1,15 @@
 // The deterministic-policy pieces (covey/rl/deterministic_policy.h, covey/nn/q_critic.h, the
 // bounded actor of covey/nn/actor_critic.h) on hand-built tensors: the straight-through
 // Gumbel-softmax, exploration and TD3's target smoothing inside their bounds, twin critics.
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include "covey/nn/actor_critic.h"
 #include "covey/nn/q_critic.h"
 #include "covey/rl/deterministic_policy.h"
+#include "covey/rl/soft_actor_critic.h"
 
 namespace covey::rl {
 namespace {
@@ -115,6 +118,55 @@ TEST(DeterministicPolicy, TwinCriticHeadsAreIndependentNetworks) {
   auto same_rows = torch::randn({1, 1, 4}).expand({2, 3, 4}).contiguous();
   const auto per_agent = own->forward(same_rows);
   EXPECT_FALSE(torch::allclose(per_agent.select(1, 0), per_agent.select(1, 1)));  // different copies
+}
+
+// The squashed Gaussian's log-probability against a hand computation of one draw: the Gaussian's
+// density at u, the tanh's Jacobian and the Box's scale.
+TEST(SoftActorCritic, TanhGaussianLogProbabilityByHand) {
+  const BoxBounds box{torch::tensor({-1.0f, 0.0f}), torch::tensor({3.0f, 1.0f})};
+  const auto mean = torch::tensor({{0.3f, -0.2f}});
+  const auto log_std = torch::tensor({{-0.5f, 0.1f}});
+  torch::manual_seed(9);
+  const PolicySample s = tanh_gaussian_sample(mean, log_std, box);
+  torch::manual_seed(9);
+  const auto eps = torch::randn_like(mean);
+  double expected = 0;
+  for (int d = 0; d < 2; ++d) {
+    const double sd = std::exp(log_std[0][d].item<double>());
+    const double u = mean[0][d].item<double>() + sd * eps[0][d].item<double>();
+    const double half = d == 0 ? 2.0 : 0.5, low = d == 0 ? -1.0 : 0.0;
+    EXPECT_NEAR(s.action[0][d].item<double>(), low + half * (std::tanh(u) + 1.0), 1e-5);
+    const double z = (u - mean[0][d].item<double>()) / sd;
+    expected += -0.5 * z * z - std::log(sd) - 0.5 * std::log(2.0 * M_PI) - std::log(1.0 - std::tanh(u) * std::tanh(u) + 1e-6) -
+                std::log(half);
+  }
+  EXPECT_NEAR(s.log_prob[0].item<double>(), expected, 1e-4);
+}
+
+// A Discrete draw's log-probability is that of the one-hot action under softmax(logits).
+TEST(SoftActorCritic, GumbelSampleLogProbabilityIsTheChosenActions) {
+  const auto logits = torch::tensor({{2.0f, 0.0f, -1.0f}}).expand({50, 3}).contiguous();
+  const PolicySample s = gumbel_softmax_sample(logits);
+  const auto chosen = s.action.argmax(-1);
+  const auto log_p = torch::log_softmax(logits, -1).gather(-1, chosen.unsqueeze(-1)).squeeze(-1);
+  EXPECT_TRUE(torch::allclose(s.log_prob, log_p));
+}
+
+// The temperature rises while the policy is more certain than the target entropy, falls when less.
+TEST(SoftActorCritic, TheTemperatureMovesTowardsTheTargetEntropy) {
+  const auto active = torch::ones({4});
+  for (const double entropy : {0.2, 3.0}) {  // the target is 1.0
+    auto log_alpha = torch::zeros({1}).requires_grad_(true);
+    temperature_loss(log_alpha, torch::full({4}, -entropy), active, 1.0).backward();
+    const double step = -log_alpha.grad().item<double>();  // a gradient-descent step's direction
+    if (entropy < 1.0) {
+      EXPECT_GT(step, 0.0) << "entropy " << entropy << " below the target: alpha must grow";
+    } else {
+      EXPECT_LT(step, 0.0) << "entropy " << entropy << " above the target: alpha must shrink";
+    }
+  }
+  EXPECT_DOUBLE_EQ(target_entropy(true, 5), 0.5 * std::log(5.0));
+  EXPECT_DOUBLE_EQ(target_entropy(false, 5), -5.0);
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ std::vector<Case> cases() {
        spread("qmix", "[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 3\ntarget_update = 2\n"
                       "[model]\nhidden = 16\n"),
        2},
-      // The deterministic-policy learners: Box actions with Polyak targets; Discrete actions through
+      // The MADDPG family: Box actions with Polyak targets; Discrete actions through
       // the Gumbel-softmax with twin critics, target smoothing and a delayed actor; two learning
       // groups with their own critics.
       {"maddpg_spread_box",
@@ -146,6 +146,11 @@ std::vector<Case> cases() {
        "seed = 3\nalgo = \"ddpg\"\n[env]\nname = \"mpe/simple_tag\"\nnum_envs = 2\nthreads = 1\n[env.params]\n"
        "continuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 2\n"
        "[model]\nhidden = 16\n",
+       2},
+      // MASAC: squashed-Gaussian actors, twin soft critics, the temperature.
+      {"masac_spread_box",
+       spread("masac", "[env.params]\ncontinuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\n"
+                       "updates_per_step = 2\n[model]\nhidden = 16\n"),
        2},
       // A mixed team: MADDPG pursuers whose critics see the DDPG prey's actions.
       {"maddpg_tag_mixed",

@@ -134,6 +134,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // Deterministic policies: Box actions; Discrete ones with a delayed actor.
                       ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
                       ResumeCase{"matd3", kReplayParams, {}},
+                      ResumeCase{"masac", kReplayParams, {"env.params.continuous_actions=true"}},
                       // A mixed team: MADDPG pursuers beside a DDPG prey with its own learning rate.
                       ResumeCase{"maddpg", kReplayParams,
                                  {"env.name=mpe/simple_tag", "env.params.continuous_actions=true",

@@ -1,4 +1,4 @@
-// The deterministic-policy learners (MADDPG, DDPG, MATD3) on toy games whose optimum is known, in
+// The MADDPG family (MADDPG, DDPG, MATD3, MASAC) on toy games whose optimum is known, in
 // seconds: the continuous bandit (Box actions, best a = 0.5) and the monotonic matrix game
 // (Discrete actions through the Gumbel-softmax, optimum 5); and MATD3's delayed actor, seen in
 // the statistics it logs after every update.
@@ -37,7 +37,7 @@ TEST_P(DeterministicSolves, MonotonicMatrixGame) {
   EXPECT_DOUBLE_EQ(agent_return(s), 5.0) << s.final_eval.dump();
 }
 
-INSTANTIATE_TEST_SUITE_P(Algorithms, DeterministicSolves, ::testing::Values("maddpg", "ddpg", "matd3"));
+INSTANTIATE_TEST_SUITE_P(Algorithms, DeterministicSolves, ::testing::Values("maddpg", "ddpg", "matd3", "masac"));
 
 // A centralised critic on every learning agent's observations instead of the state.
 TEST(DeterministicSolves, MaddpgWithCriticsOnTheObservations) {
