@@ -34,6 +34,7 @@ checks=(
   "matd3_simple_spread -14.5 2000000"
   "masac_simple_spread -14.5 2000000"
   "maddpg_simple_spread -15.5 2000000"
+  "mad4pg_simple_spread -15.5 2000000"
 )
 seeds=(${SEEDS:-0 1 2})
 

@@ -71,6 +71,7 @@ train maddpg maddpg_simple_spread "${replay[@]}" --set model.share_parameters=fa
 train ddpg maddpg_simple_spread "${replay[@]}" --set algo=ddpg
 train matd3-discrete matd3_simple_spread "${replay[@]}" --set env.params.continuous_actions=false
 train masac masac_simple_spread "${replay[@]}"
+train mad4pg mad4pg_simple_spread "${replay[@]}"
 
 step "train ippo-cacc-comm"
 cat >"$work/cacc.toml" <<'TOML'

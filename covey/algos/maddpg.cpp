@@ -51,6 +51,7 @@
 #include "covey/nn/q_critic.h"
 #include "covey/rl/acting.h"
 #include "covey/rl/deterministic_policy.h"
+#include "covey/rl/distributional.h"
 #include "covey/rl/losses.h"
 #include "covey/rl/q_learning.h"
 #include "covey/rl/soft_actor_critic.h"
@@ -61,30 +62,43 @@ const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant) {
   auto make = [](MaddpgVariant v) {
     using P = MaddpgParams;
     ParamTable<P> t;
-    t.real("actor_lr", &P::actor_lr, 5e-4, 1e-7, 1.0, "actor Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
-        .real("critic_lr", &P::critic_lr, 5e-4, 1e-7, 1.0, "critic Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
-        .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (marlbenchmark gamma 0.99)")
+    // MAD4PG's defaults are Mava's (mava/systems/tf/mad4pg/system.py), the others marlbenchmark's.
+    const bool d4pg = v == MaddpgVariant::kMad4pg;
+    t.real("actor_lr", &P::actor_lr, d4pg ? 1e-4 : 5e-4, 1e-7, 1.0,
+           d4pg ? "actor Adam learning rate (Mava MAD4PG 1e-4)" : "actor Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
+        .real("critic_lr", &P::critic_lr, d4pg ? 1e-4 : 5e-4, 1e-7, 1.0,
+              d4pg ? "critic Adam learning rate (Mava MAD4PG 1e-4)"
+                   : "critic Adam learning rate (marlbenchmark/off-policy lr 5e-4)")
+        .real("gamma", &P::gamma, 0.99, 0.0, 1.0, "discount (marlbenchmark and Mava: 0.99)")
         .real("max_grad_norm", &P::max_grad_norm, 10.0, 0.0, 1e9,
               "gradient norm clip of each network, 0 = off (marlbenchmark max_grad_norm 10)")
-        .integer("buffer_size", &P::buffer_size, 125000, 1, 100000000,
-                 "replay capacity in transitions (marlbenchmark buffer_size 5000 episodes: 125000 transitions of "
-                 "MPE's 25-step episodes)")
-        .integer("batch_size", &P::batch_size, 800, 1, 1000000,
-                 "transitions per update (marlbenchmark batch_size 32 episodes: 800 transitions on MPE)")
-        .integer("learning_starts", &P::learning_starts, 800, 1, 100000000,
-                 "transitions stored before the first update (one batch; marlbenchmark first plays 5 episodes "
-                 "of uniform random actions, covey explores with the initial actor from the start)")
-        .integer("n_step", &P::n_step, 1, 1, 1000, "n-step returns (MADDPG and TD3: 1-step targets)")
+        .integer("buffer_size", &P::buffer_size, d4pg ? 1000000 : 125000, 1, 100000000,
+                 d4pg ? "replay capacity in transitions (Mava max_replay_size 1e6)"
+                      : "replay capacity in transitions (marlbenchmark buffer_size 5000 episodes: 125000 transitions "
+                        "of MPE's 25-step episodes)")
+        .integer("batch_size", &P::batch_size, d4pg ? 256 : 800, 1, 1000000,
+                 d4pg ? "transitions per update (Mava batch_size 256)"
+                      : "transitions per update (marlbenchmark batch_size 32 episodes: 800 transitions on MPE)")
+        .integer("learning_starts", &P::learning_starts, d4pg ? 1000 : 800, 1, 100000000,
+                 d4pg ? "transitions stored before the first update (Mava min_replay_size 1000)"
+                      : "transitions stored before the first update (one batch; marlbenchmark first plays 5 "
+                        "episodes of uniform random actions, covey explores with the initial actor from the start)")
+        .integer("n_step", &P::n_step, d4pg ? 5 : 1, 1, 1000,
+                 d4pg ? "n-step returns (Mava MAD4PG n_step 5)" : "n-step returns (MADDPG and TD3: 1-step targets)")
         .real("updates_per_step", &P::updates_per_step, 1.0, 1e-6, 1000.0,
-              "gradient updates per vector step of all envs")
-        .real("target_update", &P::target_update, 0.005, 1e-6, 1e9,
-              "at most 1: Polyak tau per actor update (marlbenchmark tau 0.005); above 1: hard target copy every "
-              "this many updates (EPyMARL's MADDPG: 200)")
-        ;
+              d4pg ? "gradient updates per vector step of all envs (Mava samples_per_insert 32 with batch 256: "
+                     "num_envs / 8)"
+                   : "gradient updates per vector step of all envs")
+        .real("target_update", &P::target_update, d4pg ? 100.0 : 0.005, 1e-6, 1e9,
+              d4pg ? "above 1: hard target copy every this many updates (Mava target_update_period 100); at most 1: "
+                     "Polyak tau per actor update"
+                   : "at most 1: Polyak tau per actor update (marlbenchmark tau 0.005); above 1: hard target copy "
+                     "every this many updates (EPyMARL's MADDPG: 200)");
     if (v != MaddpgVariant::kMasac) {
-      t.real("exploration_std", &P::exploration_std, 0.1, 0.0, 10.0,
-             "Box groups: Gaussian exploration noise in half-ranges of the Box (marlbenchmark act_noise_std 0.1 "
-             "on actions in [-1, 1])")
+      t.real("exploration_std", &P::exploration_std, d4pg ? 0.3 : 0.1, 0.0, 10.0,
+             d4pg ? "Box groups: Gaussian exploration noise in half-ranges of the Box (Mava sigma 0.3 on [-1, 1])"
+                  : "Box groups: Gaussian exploration noise in half-ranges of the Box (marlbenchmark act_noise_std "
+                    "0.1 on actions in [-1, 1])")
           .real("logit_reg", &P::logit_reg, 1e-3, 0.0, 10.0,
                 "Discrete groups: weight of mean(logits^2) in the actor loss (EPyMARL's MADDPG reg 1e-3)");
     }
@@ -101,6 +115,12 @@ const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant) {
           .real("target_noise_clip", &P::target_noise_clip, 0.5, 0.0, 10.0,
                 "the smoothing noise's clip, in half-ranges (TD3 noise_clip 0.5)");
     }
+    if (d4pg) {
+      t.integer("atoms", &P::atoms, 51, 2, 10000, "atoms of the categorical critic (Mava, D4PG: 51)")
+          .real("v_min", &P::v_min, -150.0, -1e9, 1e9,
+                "the lowest atom: set it per task, near the lowest discounted return (Mava's first default -150)")
+          .real("v_max", &P::v_max, 150.0, -1e9, 1e9, "the highest atom (Mava's first default 150)");
+    }
     t.boolean("time_limit_bootstrap", &P::time_limit_bootstrap, true,
               "a target at a time limit bootstraps from the final observation; false values it as a termination")
         .boolean("checkpoint_replay", &P::checkpoint_replay, true,
@@ -110,11 +130,13 @@ const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant) {
   static const ParamTable<MaddpgParams> maddpg = make(MaddpgVariant::kMaddpg),
                                                  ddpg = make(MaddpgVariant::kDdpg),
                                                  matd3 = make(MaddpgVariant::kMatd3),
-                                                 masac = make(MaddpgVariant::kMasac);
+                                                 masac = make(MaddpgVariant::kMasac),
+                                                 mad4pg = make(MaddpgVariant::kMad4pg);
   switch (variant) {
     case MaddpgVariant::kDdpg: return ddpg;
     case MaddpgVariant::kMatd3: return matd3;
     case MaddpgVariant::kMasac: return masac;
+    case MaddpgVariant::kMad4pg: return mad4pg;
     case MaddpgVariant::kMaddpg: break;
   }
   return maddpg;
@@ -125,7 +147,8 @@ MaddpgVariant parse_maddpg_variant(const std::string& name) {
   if (name == "ddpg") return MaddpgVariant::kDdpg;
   if (name == "matd3") return MaddpgVariant::kMatd3;
   if (name == "masac") return MaddpgVariant::kMasac;
-  throw InputError("'" + name + "' is not an algorithm of the MADDPG family (maddpg, ddpg, matd3, masac)");
+  if (name == "mad4pg") return MaddpgVariant::kMad4pg;
+  throw InputError("'" + name + "' is not an algorithm of the MADDPG family (maddpg, ddpg, matd3, masac, mad4pg)");
 }
 
 const std::vector<std::string>& maddpg_team_keys() {
@@ -141,6 +164,7 @@ std::string variant_name(MaddpgVariant v) {
     case MaddpgVariant::kDdpg: return "ddpg";
     case MaddpgVariant::kMatd3: return "matd3";
     case MaddpgVariant::kMasac: return "masac";
+    case MaddpgVariant::kMad4pg: return "mad4pg";
     case MaddpgVariant::kMaddpg: break;
   }
   return "maddpg";
@@ -204,6 +228,13 @@ class MaddpgFamily final : public OffPolicyLearner {
       q.input_layer_norm = m.layer_norm;
       q.share_parameters = m.share_parameters;
       q.heads = v == MaddpgVariant::kMatd3 || v == MaddpgVariant::kMasac ? 2 : 1;
+      if (v == MaddpgVariant::kMad4pg) {
+        if (!(params[i].v_min < params[i].v_max)) {
+          throw InputError("mad4pg: algo_params.v_min = " + std::to_string(params[i].v_min) + " must be below v_max = " +
+                           std::to_string(params[i].v_max));
+        }
+        q.out = params[i].atoms;
+      }
       Networks n;
       n.variant = v;
       n.p = params[i];
@@ -223,6 +254,9 @@ class MaddpgFamily final : public OffPolicyLearner {
           std::make_unique<torch::optim::Adam>(n.critic->parameters(), torch::optim::AdamOptions(n.p.critic_lr));
       if (!group.action_space.is_discrete()) {
         n.box = rl::box_bounds(group.action_space, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
+      }
+      if (v == MaddpgVariant::kMad4pg) {
+        n.support = rl::atom_support(n.p.v_min, n.p.v_max, n.p.atoms, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
       }
       if (v == MaddpgVariant::kMasac) {
         // The temperature alpha = exp(log_alpha), from 1 (marlbenchmark), learned at the actor's rate.
@@ -310,19 +344,36 @@ class MaddpgFamily final : public OffPolicyLearner {
     for (size_t i = 0; i < nets_.size(); ++i) {
       const auto& b = batch.groups[i];
       Networks& n = nets_[i];
-      torch::Tensor y;
-      {
-        torch::NoGradGuard no_grad;
-        auto next_q = n.critic_target->forward(critic_input(i, next_obs, batch.next_state, next_actions));
-        auto next_value = std::get<0>(next_q.min(-1));
-        if (n.variant == MaddpgVariant::kMasac) next_value = next_value - alpha(i) * next_log_probs[i];
-        y = rl::td_targets(b.returns, b.discounts, next_value);
-      }
-      auto q = n.critic->forward(critic_input(i, obs, batch.state, taken));
-      auto loss = torch::zeros({}, q.options());
-      for (int64_t k = 0; k < q.size(-1); ++k) {
-        auto error = q.select(-1, k) - y;
-        loss = loss + rl::masked_mean(error * error, b.active);
+      torch::Tensor loss, q_mean, target_mean;
+      if (n.variant == MaddpgVariant::kMad4pg) {
+        // The projected target distribution and the cross-entropy to it.
+        torch::Tensor target;
+        {
+          torch::NoGradGuard no_grad;
+          auto next_logits = n.critic_target->outputs(critic_input(i, next_obs, batch.next_state, next_actions)).select(2, 0);
+          target = rl::categorical_projection(torch::softmax(next_logits, -1), b.returns, b.discounts, n.p.v_min, n.p.v_max);
+        }
+        auto logits = n.critic->outputs(critic_input(i, obs, batch.state, taken)).select(2, 0);
+        loss = rl::masked_mean(-(target * torch::log_softmax(logits, -1)).sum(-1), b.active);
+        q_mean = rl::masked_mean(rl::distribution_mean(logits.detach(), n.support), b.active);
+        target_mean = rl::masked_mean((target * n.support).sum(-1), b.active);
+      } else {
+        torch::Tensor y;
+        {
+          torch::NoGradGuard no_grad;
+          auto next_q = n.critic_target->forward(critic_input(i, next_obs, batch.next_state, next_actions));
+          auto next_value = std::get<0>(next_q.min(-1));
+          if (n.variant == MaddpgVariant::kMasac) next_value = next_value - alpha(i) * next_log_probs[i];
+          y = rl::td_targets(b.returns, b.discounts, next_value);
+        }
+        auto q = n.critic->forward(critic_input(i, obs, batch.state, taken));
+        loss = torch::zeros({}, q.options());
+        for (int64_t k = 0; k < q.size(-1); ++k) {
+          auto error = q.select(-1, k) - y;
+          loss = loss + rl::masked_mean(error * error, b.active);
+        }
+        q_mean = rl::masked_mean(q.select(-1, 0).detach(), b.active);
+        target_mean = rl::masked_mean(y, b.active);
       }
       n.critic_optimizer->zero_grad();
       loss.backward();
@@ -330,8 +381,8 @@ class MaddpgFamily final : public OffPolicyLearner {
       stats["critic_grad_norm" + g] = rl::clip_grad_norm(n.critic->parameters(), n.p.max_grad_norm);
       n.critic_optimizer->step();
       stats["critic_loss" + g] = loss.item<double>();
-      stats["q_taken" + g] = rl::masked_mean(q.select(-1, 0).detach(), b.active).item<double>();
-      stats["target" + g] = rl::masked_mean(y, b.active).item<double>();
+      stats["q_taken" + g] = q_mean.item<double>();
+      stats["target" + g] = target_mean.item<double>();
     }
     const int64_t updates = updates_.item<int64_t>() + 1;
     updates_.fill_(updates);
@@ -349,7 +400,10 @@ class MaddpgFamily final : public OffPolicyLearner {
       } else {
         auto y = n.actor->actor_output(n.actor->actor_input(obs[i]));
         auto own = discrete(i) ? rl::gumbel_softmax_hard(y, 1.0) : y;
-        loss = -rl::masked_mean(n.critic->forward(critic_input(i, obs, batch.state, taken, own)).select(-1, 0), b.active);
+        auto in = critic_input(i, obs, batch.state, taken, own);
+        auto q = n.variant == MaddpgVariant::kMad4pg ? rl::distribution_mean(n.critic->outputs(in).select(2, 0), n.support)
+                                                     : n.critic->forward(in).select(-1, 0);
+        loss = -rl::masked_mean(q, b.active);
         if (discrete(i) && n.p.logit_reg > 0) loss = loss + n.p.logit_reg * (y * y).mean();
       }
       n.actor_optimizer->zero_grad();
@@ -449,6 +503,7 @@ class MaddpgFamily final : public OffPolicyLearner {
     MaddpgParams p;  // the group's own [algo_params]
     rl::BoxBounds box;        // Box groups only
     double last_actor_loss = 0, last_actor_grad_norm = 0;
+    torch::Tensor support;    // MAD4PG: the critic's atoms
     torch::Tensor log_alpha;  // MASAC
     std::unique_ptr<torch::optim::Adam> alpha_optimizer;
     double entropy_target = 0;

@@ -17,7 +17,9 @@ namespace covey::algos {
 // observation and action; MATD3 (Ackermann et al. 2019) MADDPG with TD3's twin critics, target
 // policy smoothing and delayed actor updates (Fujimoto et al. 2018); MASAC, MADDPG's critics
 // with SAC's stochastic actors, twin soft critics and a learned temperature (Haarnoja et al. 2018).
-enum class MaddpgVariant { kMaddpg, kDdpg, kMatd3, kMasac };
+// MAD4PG (Barth-Maron et al. 2018's D4PG with MADDPG's critics, as Mava builds it): a
+// categorical distributional critic on fixed atoms, trained on projected n-step targets.
+enum class MaddpgVariant { kMaddpg, kDdpg, kMatd3, kMasac, kMad4pg };
 
 // [algo_params] of the three; maddpg_table() gives every field's default and source.
 struct MaddpgParams {
@@ -29,10 +31,13 @@ struct MaddpgParams {
   std::string critic_input = "state";  // all but DDPG: "state" | "observations"
   int64_t policy_delay = 1;            // MATD3
   double target_noise = 0, target_noise_clip = 0;  // MATD3
+  int64_t atoms = 51;                               // MAD4PG
+  double v_min = -150, v_max = 150;                 // MAD4PG
   bool time_limit_bootstrap, checkpoint_replay;
 };
 const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant);
-MaddpgVariant parse_maddpg_variant(const std::string& name);  // "maddpg" | "ddpg" | "matd3" | "masac"
+// "maddpg" | "ddpg" | "matd3" | "masac" | "mad4pg"
+MaddpgVariant parse_maddpg_variant(const std::string& name);
 
 // Mixed teams: each learning group learns with its own variant and [algo_params]
 // (LearnerSetup::group_algos and group_params: MADDPG pursuers beside a DDPG prey). The keys of the

@@ -67,6 +67,9 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
                               "MASAC: MADDPG's critics with soft, stochastic actors, twin critics and a learned "
                               "temperature (tanh-Gaussian on Box, Gumbel-softmax on Discrete)",
                               MaddpgVariant::kMasac));
+    e.push_back(deterministic("mad4pg",
+                              "MAD4PG: MADDPG with a categorical distributional critic on projected n-step targets (Mava)",
+                              MaddpgVariant::kMad4pg));
     for (auto& n : networked_algorithms()) e.push_back(std::move(n));
     std::sort(e.begin(), e.end(), [](const AlgorithmEntry& a, const AlgorithmEntry& b) { return a.name < b.name; });
     return e;

@@ -10,7 +10,7 @@ QCriticImpl::QCriticImpl(const QCriticOptions& options) : options_(options) {
   m.in = options.in;
   m.hidden = options.hidden;
   m.layers = options.layers;
-  m.out = 1;
+  m.out = options.out;
   m.activation = options.activation;
   m.input_layer_norm = options.input_layer_norm;
   m.out_gain = 1.0;
@@ -24,16 +24,21 @@ QCriticImpl::QCriticImpl(const QCriticOptions& options) : options_(options) {
   }
 }
 
-torch::Tensor QCriticImpl::forward(const torch::Tensor& x) {
+torch::Tensor QCriticImpl::outputs(const torch::Tensor& x) {
   const int64_t rows = x.size(0), agents = x.size(1);
   const bool shared = options_.share_parameters;
   auto copies = shared ? x.reshape({1, rows * agents, x.size(2)}) : x.permute({1, 0, 2});
   std::vector<torch::Tensor> out;
   for (auto& head : heads_) {
-    auto y = head->forward(copies);  // [C, N, 1]
-    out.push_back(shared ? y.reshape({rows, agents}) : y.squeeze(-1).permute({1, 0}));
+    auto y = head->forward(copies);  // [C, N, out]
+    out.push_back(shared ? y.reshape({rows, agents, options_.out}) : y.permute({1, 0, 2}));
   }
-  return torch::stack(out, -1);
+  return torch::stack(out, 2);
+}
+
+torch::Tensor QCriticImpl::forward(const torch::Tensor& x) {
+  if (options_.out != 1) throw std::logic_error("QCritic::forward on a critic with several outputs per head");
+  return outputs(x).squeeze(-1);
 }
 
 }  // namespace covey::nn

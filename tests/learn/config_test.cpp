@@ -116,7 +116,7 @@ TEST(RunConfig, EveryAlgorithmRefusesEveryKeyItDoesNotRead) {
 
 TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "model.layers=3"}),
-                       "algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, maddpg, "
+                       "algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, mad4pg, maddpg, "
                        "mappo, masac, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "algo_params.hidden=8"}),
                        "does not read algo_params.hidden (it reads model.hidden)"));

@@ -9,6 +9,7 @@
 #include "covey/nn/actor_critic.h"
 #include "covey/nn/q_critic.h"
 #include "covey/rl/deterministic_policy.h"
+#include "covey/rl/distributional.h"
 #include "covey/rl/soft_actor_critic.h"
 
 namespace covey::rl {
@@ -167,6 +168,29 @@ TEST(SoftActorCritic, TheTemperatureMovesTowardsTheTargetEntropy) {
   }
   EXPECT_DOUBLE_EQ(target_entropy(true, 5), 0.5 * std::log(5.0));
   EXPECT_DOUBLE_EQ(target_entropy(false, 5), -5.0);
+}
+
+// D4PG's projection against a hand computation. Atoms -2, -1, 0, 1, 2 (dz = 1); the next
+// distribution has mass 0.5 on 0 and 0.5 on 2; G = 0.5, d = 0.5 moves them to 0.5 and 1.5, which
+// split evenly between their neighbours: 0.25 on each of 0, 1 (from 0.5) and 1, 2 (from 1.5).
+TEST(Distributional, ProjectionSplitsEachMovedAtomBetweenItsNeighbours) {
+  const auto next = torch::tensor({{0.0f, 0.0f, 0.5f, 0.0f, 0.5f}});
+  const auto m = categorical_projection(next, torch::tensor({0.5f}), torch::tensor({0.5f}), -2.0, 2.0);
+  EXPECT_TRUE(torch::allclose(m, torch::tensor({{0.0f, 0.0f, 0.25f, 0.5f, 0.25f}}))) << m;
+  // A termination (d = 0) puts everything on G, here exactly on an atom; past v_max it clamps.
+  const auto uniform = torch::full({1, 5}, 0.2f);
+  EXPECT_TRUE(torch::allclose(categorical_projection(uniform, torch::tensor({1.0f}), torch::tensor({0.0f}), -2.0, 2.0),
+                              torch::tensor({{0.0f, 0.0f, 0.0f, 1.0f, 0.0f}})));
+  EXPECT_TRUE(torch::allclose(categorical_projection(uniform, torch::tensor({7.0f}), torch::tensor({0.9f}), -2.0, 2.0),
+                              torch::tensor({{0.0f, 0.0f, 0.0f, 0.0f, 1.0f}})));
+  // Mass is kept, and the mean moves as G + d * mean.
+  const auto probs = torch::softmax(torch::randn({20, 5}), -1);
+  const auto g = torch::rand({20}) - 0.5, d = torch::rand({20}) * 0.5;
+  const auto projected = categorical_projection(probs, g, d, -2.0, 2.0);
+  EXPECT_TRUE(torch::allclose(projected.sum(-1), torch::ones({20}), 1e-5, 1e-5));
+  const auto z = atom_support(-2.0, 2.0, 5, probs);
+  EXPECT_TRUE(torch::allclose((projected * z).sum(-1), g + d * (probs * z).sum(-1), 1e-4, 1e-5));
+  EXPECT_NEAR(distribution_mean(torch::log(next), z)[0].item<float>(), 1.0, 1e-5);
 }
 
 }  // namespace

@@ -152,6 +152,12 @@ std::vector<Case> cases() {
        spread("masac", "[env.params]\ncontinuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\n"
                        "updates_per_step = 2\n[model]\nhidden = 16\n"),
        2},
+      // MAD4PG: the categorical critic on projected 3-step targets, hard target copies.
+      {"mad4pg_spread_box",
+       spread("mad4pg", "[env.params]\ncontinuous_actions = true\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\n"
+                        "updates_per_step = 2\nn_step = 3\ntarget_update = 2\natoms = 11\nv_min = -20.0\nv_max = 0.0\n"
+                        "[model]\nhidden = 16\n"),
+       2},
       // A mixed team: MADDPG pursuers whose critics see the DDPG prey's actions.
       {"maddpg_tag_mixed",
        "seed = 3\nalgo = \"maddpg\"\n[env]\nname = \"mpe/simple_tag\"\nnum_envs = 2\nthreads = 1\n[env.params]\n"

@@ -135,6 +135,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
                       ResumeCase{"matd3", kReplayParams, {}},
                       ResumeCase{"masac", kReplayParams, {"env.params.continuous_actions=true"}},
+                      ResumeCase{"mad4pg", kReplayParams, {"env.params.continuous_actions=true", "algo_params.v_min=-30"}},
                       // A mixed team: MADDPG pursuers beside a DDPG prey with its own learning rate.
                       ResumeCase{"maddpg", kReplayParams,
                                  {"env.name=mpe/simple_tag", "env.params.continuous_actions=true",

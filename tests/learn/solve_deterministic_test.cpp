@@ -1,4 +1,4 @@
-// The MADDPG family (MADDPG, DDPG, MATD3, MASAC) on toy games whose optimum is known, in
+// The MADDPG family (MADDPG, DDPG, MATD3, MASAC, MAD4PG) on toy games whose optimum is known, in
 // seconds: the continuous bandit (Box actions, best a = 0.5) and the monotonic matrix game
 // (Discrete actions through the Gumbel-softmax, optimum 5); and MATD3's delayed actor, seen in
 // the statistics it logs after every update.
@@ -21,23 +21,33 @@ std::string toy_config(const std::string& algo, const std::string& env, const st
          "final_eval_episodes = 100\ntorch_threads = 1\n";
 }
 
+// MAD4PG's atoms span the toy games' returns (the bandit's -2.25 to 0, the matrix game's 0 to 5).
+std::string atoms_for(const std::string& algo) { return algo == "mad4pg" ? "v_min = -3.0\nv_max = 6.0\n" : ""; }
+
 class DeterministicSolves : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DeterministicSolves, ContinuousBandit) {
   const auto s = train_toml(toy_config(GetParam(), "toy/bandit", "continuous_actions = true\nagents = 2\n",
-                                       "actor_lr = 0.003\ncritic_lr = 0.003\n"),
+                                       "actor_lr = 0.003\ncritic_lr = 0.003\n" + atoms_for(GetParam())),
                             {"train.total_env_steps=4000"});
   EXPECT_GT(agent_return(s), -0.01) << s.final_eval.dump();  // |a - 0.5| < 0.1 for every agent
 }
 
-TEST_P(DeterministicSolves, MonotonicMatrixGame) {
+INSTANTIATE_TEST_SUITE_P(Algorithms, DeterministicSolves, ::testing::Values("maddpg", "ddpg", "matd3", "masac", "mad4pg"));
+
+// Discrete actions through the Gumbel-softmax. MAD4PG is not among them: Mava's MAD4PG (its
+// reference) is continuous-only, and on this game covey's finds 5 or settles at 4, 2 or 1 by seed
+// and budget (docs/off_policy.md); it stays out until that is understood.
+class DiscreteSolves : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DiscreteSolves, MonotonicMatrixGame) {
   const auto s = train_toml(toy_config(GetParam(), "toy/matrix_game", "game = \"monotonic\"\n",
-                                       "actor_lr = 0.003\ncritic_lr = 0.003\n"),
+                                       "actor_lr = 0.003\ncritic_lr = 0.003\n" + atoms_for(GetParam())),
                             {"train.total_env_steps=6000"});
   EXPECT_DOUBLE_EQ(agent_return(s), 5.0) << s.final_eval.dump();
 }
 
-INSTANTIATE_TEST_SUITE_P(Algorithms, DeterministicSolves, ::testing::Values("maddpg", "ddpg", "matd3", "masac"));
+INSTANTIATE_TEST_SUITE_P(Algorithms, DiscreteSolves, ::testing::Values("maddpg", "ddpg", "matd3", "masac"));
 
 // A centralised critic on every learning agent's observations instead of the state.
 TEST(DeterministicSolves, MaddpgWithCriticsOnTheObservations) {
