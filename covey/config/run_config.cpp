@@ -1,6 +1,7 @@
 #include "covey/config/run_config.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <charconv>
 #include <cstdio>
 #include <cstdlib>
@@ -462,11 +463,27 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
         has_params = true;
         group.erase("algo_params");
       }
+      // "checkpoint:<path>", a group trained in another run, names a path the config can check
+      // exists; the trainer loads it (covey/train/fixed_policy.h).
+      std::string checkpoint;
+      if (const toml::node* policy = group.get("policy"); policy && policy->is_string()) {
+        const std::string text = policy->as_string()->get();
+        if (text.rfind("checkpoint:", 0) == 0) {
+          const std::string path = text.substr(std::string("checkpoint:").size());
+          std::error_code ec;
+          if (path.empty() || !std::filesystem::is_directory(path, ec)) {
+            throw InputError(where + ": policy = \"" + text + "\": '" + path +
+                             "' is not a directory (a run directory or one of its checkpoints)");
+          }
+          checkpoint = text;
+          group.erase("policy");
+        }
+      }
       const std::vector<ParamDef> group_defs = {
           ParamDef::choice("policy", "learn", group_policy_names(c.env_name, g), "how the group acts"),
           ParamDef::text("algo", "", "the algorithm the group learns with (default: the run's algo)")};
       const ParamValues values = resolve_params(where, group_defs, section_values(&group, where));
-      c.group_policy[g] = values.get_choice("policy");
+      c.group_policy[g] = checkpoint.empty() ? values.get_choice("policy") : checkpoint;
       const std::string group_algo = values.get_text("algo");
       if (c.group_policy[g] != "learn" && (has_params || !group_algo.empty())) {
         throw InputError(where + ": policy = \"" + c.group_policy[g] + "\" does not learn, so it takes no algo or algo_params");

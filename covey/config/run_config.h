@@ -11,7 +11,8 @@
 //   [algo_params] the algorithm's hyperparameters (`covey algos` lists them with defaults)
 //   [model]      network sizes and parameter sharing, the keys the algorithm's family reads
 //   [train]      budget, logging, evaluation, checkpoints, stopping
-//   [groups.<group>] policy = "learn" | "random" | "noop" | "scripted:<name>" (default: learn),
+//   [groups.<group>] policy = "learn" | "random" | "noop" | "scripted:<name>" | "checkpoint:<path>"
+//                (default: learn),
 //                algo (another algorithm of the run's family) and [groups.<group>.algo_params]
 //
 // Every section is checked against its declared keys: an unknown key is an InputError naming the

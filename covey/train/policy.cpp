@@ -1,11 +1,13 @@
 #include "covey/train/policy.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "covey/algos/registry.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/train/checkpoint.h"
+#include "covey/train/fixed_policy.h"
 
 namespace covey::train {
 
@@ -45,7 +47,12 @@ Policy Policy::load(const std::string& path, torch::Device device) {
       }
     } else {
       try {
-        group.scripted = make_scripted_policy(group.policy);
+        const EnvFactory factory(p.env_name_, p.env_params_);
+        const EnvSpec& spec = factory.spec();
+        const auto it = std::find_if(spec.groups.begin(), spec.groups.end(),
+                                     [&](const AgentGroup& a) { return a.name == group.name; });
+        if (it == spec.groups.end()) throw InputError("env " + p.env_name_ + " has no such group");
+        group.scripted = make_fixed_policy(group.policy, *it);
       } catch (const InputError& e) {
         throw InputError(gw + ".policy: " + e.what() + " (or learn)");
       }
