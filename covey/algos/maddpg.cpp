@@ -307,8 +307,7 @@ class MaddpgFamily final : public OffPolicyLearner {
 
   std::map<std::string, double> update(const rl::TransitionReplay& replay) override {
     // 1. The batch, and its actions as the critics read them.
-    const rl::ReplayBatch batch = replay.sample(p_.batch_size, p_.n_step, p_.gamma,
-                                                rl::TransitionReplay::truncation(p_.time_limit_bootstrap));
+    const rl::ReplayBatch batch = sample_batch(replay, p_);
     std::vector<torch::Tensor> taken, obs, next_obs;
     for (size_t i = 0; i < nets_.size(); ++i) {
       taken.push_back(encode(i, batch.groups[i].actions));

@@ -38,6 +38,13 @@ struct ReplaySchedule {
   bool checkpoint_replay = true;
 };
 
+// A learner's batch, as its hyperparameters ask: batch_size transitions with n_step returns
+// discounted by gamma, a time limit valued by time_limit_bootstrap.
+template <class Params>
+rl::ReplayBatch sample_batch(const rl::TransitionReplay& replay, const Params& p) {
+  return replay.sample(p.batch_size, p.n_step, p.gamma, rl::TransitionReplay::truncation(p.time_limit_bootstrap));
+}
+
 class OffPolicyLearner {
  public:
   virtual ~OffPolicyLearner() = default;

@@ -162,8 +162,7 @@ class ValueBased final : public OffPolicyLearner {
 
   std::map<std::string, double> update(const rl::TransitionReplay& replay) override {
     // 1. The batch.
-    const rl::ReplayBatch batch = replay.sample(p_.batch_size, p_.n_step, p_.gamma,
-                                                rl::TransitionReplay::truncation(p_.time_limit_bootstrap));
+    const rl::ReplayBatch batch = sample_batch(replay, p_);
     // 2. Q of the stored actions; next-state values.
     std::vector<torch::Tensor> taken, next_values;
     for (size_t i = 0; i < online_.size(); ++i) {

@@ -18,13 +18,12 @@ jobs=${JOBS:-2}
 seeds=${SEEDS:-0 1 2}
 steps=${STEPS:-500000}
 rows=${ROWS:-*}
-mkdir -p "$out/runs"
-[ -x "$covey" ] || { echo "run.sh: $covey not built (make build)" >&2; exit 2; }
-command -v python3 > /dev/null || { echo "run.sh: the table needs python3 (apt-get install python3)" >&2; exit 2; }
+# shellcheck source=experiments/grid_runs.sh
+source "$here/../grid_runs.sh"
+check_study_tools
 
 jobs_file=$(mktemp)
 trap 'rm -f "$jobs_file"' EXIT
-trim() { local s=$1; s=${s#"${s%%[![:space:]]*}"}; echo "${s%"${s##*[![:space:]]}"}"; }
 while IFS='|' read -r id scenario vehicles algo params; do
   id=$(trim "$id")
   if [[ -z "$id" || "$id" == \#* ]]; then continue; fi
@@ -43,23 +42,8 @@ while IFS='|' read -r id scenario vehicles algo params; do
   done
 done < "$here/grid.txt"
 
-run_one() {
-  IFS='|' read -r id config seed sets <<< "$1"
-  dir="$out/runs/$id-s$seed"
-  if [ -f "$dir/eval.json" ]; then return 0; fi
-  if [ -f "$dir/config.toml" ]; then
-    "$covey" train --resume "$dir" > "$dir.log" 2>&1 || { echo "run.sh: $id seed $seed failed (see $dir.log)" >&2; return 1; }
-  else
-    # shellcheck disable=SC2086
-    "$covey" train "$config" --set seed="$seed" $sets --run-dir "$dir" > "$dir.log" 2>&1 ||
-      { echo "run.sh: $id seed $seed failed (see $dir.log)" >&2; return 1; }
-  fi
-  echo "done: $id seed $seed"
-}
-export -f run_one
-export out covey
 status=0
-xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} < "$jobs_file" || status=$?
+run_grid_jobs "$jobs_file" "$jobs" || status=$?
 
 # Baselines: the random policy and the best constant action on the same 50 seeds.
 for scenario in catchup slowdown; do
