@@ -2,6 +2,7 @@
 // their exit codes.
 #include <gtest/gtest.h>
 
+#include "covey/core/files.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
 
@@ -73,6 +74,33 @@ TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("targets must share one configuration"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "mixed.json"));
+}
+
+// Fixed policies without a trained run: the baseline a learned team is compared with. Scripted
+// pursuers tag a scripted prey more than random ones do; unnamed groups act at random; a policy
+// that is not the group's, or a group the env lacks, is refused before anything is written.
+TEST_F(LearnCli, EvalOfFixedPoliciesGivesTheScriptedBaseline) {
+  const std::string scripted = (dir_ / "scripted.json").string(), random = (dir_ / "random.json").string();
+  auto r = covey("eval --env mpe/simple_tag --policy adversary=scripted:chase --policy agent=scripted:flee --episodes 200 "
+                 "--out " + scripted);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = covey("eval --env mpe/simple_tag --policy agent=scripted:flee --episodes 200 --out " + random);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto chase = nlohmann::json::parse(read_file(scripted));
+  const auto anyhow = nlohmann::json::parse(read_file(random));
+  EXPECT_GT(chase["metrics"]["tags"]["mean"].get<double>(), 2 * anyhow["metrics"]["tags"]["mean"].get<double>())
+      << chase["metrics"].dump() << " vs " << anyhow["metrics"].dump();
+  EXPECT_EQ(chase["policies"], nlohmann::json::array({"adversary=scripted:chase", "agent=scripted:flee"}));
+  const std::string bad = (dir_ / "bad.json").string();
+  r = covey("eval --env mpe/simple_tag --policy agent=scripted:chase --out " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--policy agent=scripted:chase: not a policy of group agent"), std::string::npos) << r.err;
+  r = covey("eval --env mpe/simple_tag --policy prey=noop --out " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("does not have (its groups: adversary, agent)"), std::string::npos) << r.err;
+  r = covey("eval --policy agent=noop --out " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(bad));
 }
 
 TEST_F(LearnCli, BadInputExitsWithTwoAndNamesIt) {

@@ -11,6 +11,11 @@
 // saved as ./eval.json unless --out says otherwise. The targets must share env and env parameters,
 // compared with defaults filled in (a resumed run's checkpoint lists every parameter, a fresh run's
 // only those its config gave).
+// No target, `--env NAME [--policy GROUP=POLICY ...]`: the groups act by fixed policies (random,
+// noop, scripted:<name>, checkpoint:<path>; random where none is named), for the baselines a
+// learned team is compared with (scripted pursuers against a scripted prey); saved as ./eval.json
+// unless --out says otherwise.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -22,6 +27,7 @@
 #include "covey/core/files.h"
 #include "covey/eval/evaluate.h"
 #include "covey/eval/statistics.h"
+#include "covey/train/fixed_policy.h"
 #include "covey/train/policy.h"
 
 namespace covey::cli {
@@ -39,7 +45,48 @@ struct EvalCommandOptions {
   std::string episode_seeds;
   bool episodes_given = false;
   std::vector<std::string> params;  // KEY=VALUE env parameters overriding the trained run's
+  std::string env;                   // no target: the env the fixed policies act on
+  std::vector<std::string> policies;  // no target: GROUP=POLICY
 };
+
+// Every group's actor by the --policy list (random where none is named); InputError for a group
+// the env does not have, one named twice, or a policy that does not fit it.
+std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
+  std::map<std::string, std::string> by_group;
+  for (const auto& p : policies) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--policy '" + p + "' must have the form GROUP=POLICY");
+    const std::string group = p.substr(0, eq);
+    if (!by_group.emplace(group, p.substr(eq + 1)).second) throw InputError("--policy names group " + group + " twice");
+  }
+  std::vector<std::shared_ptr<rl::Actor>> actors;
+  for (const auto& group : spec.groups) {
+    const auto it = by_group.find(group.name);
+    const std::string policy = it == by_group.end() ? "random" : it->second;
+    if (it != by_group.end()) by_group.erase(it);
+    if (policy.rfind("checkpoint:", 0) != 0) {
+      const auto names = scripted_policy_names(spec.name, group.name);
+      if (std::find(names.begin(), names.end(), policy) == names.end()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        throw InputError("--policy " + group.name + "=" + policy + ": not a policy of group " + group.name + " of " +
+                         spec.name + " (" + list + ", or checkpoint:<path>)");
+      }
+    }
+    try {
+      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, group)));
+    } catch (const InputError& e) {
+      throw InputError("--policy " + group.name + "=" + policy + ": " + e.what());
+    }
+  }
+  if (!by_group.empty()) {
+    std::string names;
+    for (const auto& g : spec.groups) names += (names.empty() ? "" : ", ") + g.name;
+    throw InputError("--policy names group " + by_group.begin()->first + ", which " + spec.name +
+                     " does not have (its groups: " + names + ")");
+  }
+  return actors;
+}
 
 
 nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key, const char* std_key,
@@ -68,6 +115,23 @@ void run(const EvalCommandOptions& o) {
   options.threads = o.threads;
 
   const std::map<std::string, std::string> overrides = parse_params(o.params);
+  if (o.targets.empty() == o.env.empty()) {
+    throw InputError(o.targets.empty() ? "eval: name the run or checkpoint directories to evaluate, or --env with "
+                                         "--policy GROUP=POLICY for fixed policies"
+                                       : "eval: --env evaluates fixed policies and takes no targets");
+  }
+  if (!o.policies.empty() && o.env.empty()) throw InputError("eval: --policy needs --env (and no targets)");
+  if (!o.env.empty()) {
+    const EnvFactory factory(o.env, overrides);
+    auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, fixed_actors(factory.spec(), o.policies), options),
+                                    options);
+    report["policies"] = o.policies;
+    print_eval_summary(report);
+    const std::string path = o.out.empty() ? "eval.json" : o.out;
+    write_file_atomically(path, report.dump(2) + "\n");
+    std::printf("saved %s\n", path.c_str());
+    return;
+  }
 
   std::vector<nlohmann::ordered_json> reports;
   std::string env_key;
@@ -146,7 +210,11 @@ void add_eval_command(CLI::App& app) {
   const auto [command, options] = add_command<EvalCommandOptions>(
       app, "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json",
       run);
-  command->add_option("targets", options->targets, "run directories or checkpoint directories")->required();
+  command->add_option("targets", options->targets, "run directories or checkpoint directories");
+  command->add_option("--env", options->env, "no targets: evaluate fixed policies on this env (see --policy)");
+  command->add_option("--policy", options->policies,
+                      "with --env: GROUP=POLICY, how a group acts (random, noop, scripted:<name>, checkpoint:<path>; "
+                      "default random; repeatable)");
   command->add_option("--episodes", options->episodes, "episodes per target")
       ->capture_default_str()
       ->each([given = &options->episodes_given](const std::string&) { *given = true; });
