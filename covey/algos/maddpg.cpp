@@ -193,6 +193,8 @@ class MaddpgFamily final : public OffPolicyLearner {
         }
       }
     }
+    // The device and dtype the bounds, the atoms and the temperature take.
+    const torch::Tensor on_device = torch::zeros({1}, torch::TensorOptions().device(setup.device));
     int64_t joint_actions = 0, all_obs = 0;
     for (int g : setup.learning_groups) {
       const AgentGroup& group = spec.groups[g];
@@ -253,14 +255,14 @@ class MaddpgFamily final : public OffPolicyLearner {
       n.critic_optimizer =
           std::make_unique<torch::optim::Adam>(n.critic->parameters(), torch::optim::AdamOptions(n.p.critic_lr));
       if (!group.action_space.is_discrete()) {
-        n.box = rl::box_bounds(group.action_space, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
+        n.box = rl::box_bounds(group.action_space, on_device);
       }
       if (v == MaddpgVariant::kMad4pg) {
-        n.support = rl::atom_support(n.p.v_min, n.p.v_max, n.p.atoms, torch::zeros({1}, torch::TensorOptions().device(setup.device)));
+        n.support = rl::atom_support(n.p.v_min, n.p.v_max, n.p.atoms, on_device);
       }
       if (v == MaddpgVariant::kMasac) {
         // The temperature alpha = exp(log_alpha), from 1 (marlbenchmark), learned at the actor's rate.
-        n.log_alpha = torch::zeros({1}, torch::TensorOptions().device(setup.device)).requires_grad_(true);
+        n.log_alpha = torch::zeros_like(on_device).requires_grad_(true);
         n.alpha_optimizer = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{n.log_alpha},
                                                                  torch::optim::AdamOptions(n.p.actor_lr));
         n.entropy_target = rl::target_entropy(group.action_space.is_discrete(), action_width(group));

@@ -1,10 +1,10 @@
 #include "covey/config/run_config.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <charconv>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -504,9 +504,12 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
                                : "a run's groups learn with algorithms of one family"));
     }
     if (!algo.per_group) {
+      std::string per_group;
+      for (const auto& e : algorithm_schemas()) {
+        if (e.per_group) per_group += (per_group.empty() ? "" : ", ") + e.name;
+      }
       throw InputError(where + ": the " + algo.family + " family trains every group with the run's algo and " +
-                       "[algo_params]; per-group algorithms and hyperparameters are for the MADDPG family " +
-                       "(maddpg, ddpg, matd3, masac)");
+                       "[algo_params]; per-group algorithms and hyperparameters are for " + per_group);
     }
     // The run's [algo_params] keys the group's algorithm reads, then the group's own.
     std::map<std::string, std::string> merged;

@@ -1,5 +1,7 @@
 #include "covey/train/fixed_policy.h"
 
+#include <algorithm>
+
 #include <torch/torch.h>
 
 #include "covey/core/error.h"
@@ -27,17 +29,20 @@ class CheckpointPolicy final : public ScriptedPolicy {
   mutable nn::GroupActorCritic model_;  // acting runs its forward, which torch's modules do not mark const
 };
 
-bool same_space(const Space& a, const Space& b) {
-  if (a.is_discrete() != b.is_discrete()) return false;
-  if (a.is_discrete()) return a.n() == b.n();
-  return a.shape() == b.shape() && a.low() == b.low() && a.high() == b.high();
-}
-
 }  // namespace
 
-std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& policy, const AgentGroup& group) {
+std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& policy, const std::string& env,
+                                                        const AgentGroup& group) {
   const std::string prefix = "checkpoint:";
-  if (policy.rfind(prefix, 0) != 0) return make_scripted_policy(policy);
+  if (policy.rfind(prefix, 0) != 0) {
+    const auto names = scripted_policy_names(env, group.name);
+    if (std::find(names.begin(), names.end(), policy) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("not a policy of group " + group.name + " of " + env + " (" + list + ", or checkpoint:<path>)");
+    }
+    return make_scripted_policy(policy);
+  }
   const std::string path = policy.substr(prefix.size());
   const std::string where = "policy \"" + policy + "\" of group " + group.name;
   const Policy loaded = Policy::load(path);
@@ -53,7 +58,7 @@ std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& polic
     }
     nn::GroupActorCritic model = loaded.model(g);
     const nn::ActorCriticOptions& o = model->options();
-    if (o.num_agents != group.num_agents() || o.obs_size != group.obs_size() || !same_space(o.action_space, group.action_space)) {
+    if (o.num_agents != group.num_agents() || o.obs_size != group.obs_size() || o.action_space != group.action_space) {
       throw InputError(where + ": the network of " + loaded.checkpoint() + " (" + std::to_string(o.num_agents) +
                        " agents, observation size " + std::to_string(o.obs_size) + ") does not fit this env's group (" +
                        std::to_string(group.num_agents()) + " agents, observation size " +

@@ -1,6 +1,7 @@
 // How a group that does not learn acts: `policy` as a config names it, "random", "noop",
-// "scripted:<name>" (covey/env/scripted_policy.h) or "checkpoint:<path>", a group trained in
-// another run, loaded from its checkpoint or run directory (as covey eval reads one, Policy::load).
+// "scripted:<name>" (covey/env/scripted_policy.h; one registered for this env and group, else an
+// InputError listing the valid names) or "checkpoint:<path>", a group trained in another run,
+// loaded from its checkpoint or run directory (as covey eval reads one, Policy::load).
 //
 // A checkpoint policy acts greedily with the loaded network (the argmax, or the Box action the
 // network gives), one forward over every env per step, the same whatever the rngs. The loaded run
@@ -17,6 +18,7 @@
 
 namespace covey::train {
 
-std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& policy, const AgentGroup& group);
+std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& policy, const std::string& env,
+                                                        const AgentGroup& group);
 
 }  // namespace covey::train

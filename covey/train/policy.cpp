@@ -52,7 +52,7 @@ Policy Policy::load(const std::string& path, torch::Device device) {
         const auto it = std::find_if(spec.groups.begin(), spec.groups.end(),
                                      [&](const AgentGroup& a) { return a.name == group.name; });
         if (it == spec.groups.end()) throw InputError("env " + p.env_name_ + " has no such group");
-        group.scripted = make_fixed_policy(group.policy, *it);
+        group.scripted = make_fixed_policy(group.policy, p.env_name_, *it);
       } catch (const InputError& e) {
         throw InputError(gw + ".policy: " + e.what() + " (or learn)");
       }

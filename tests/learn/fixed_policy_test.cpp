@@ -42,7 +42,7 @@ TEST_F(FixedPolicy, ACheckpointGroupActsAsThatRunsGreedyPolicy) {
   const EnvFactory factory("mpe/simple_tag", {});
   const int agent = 1;
   ASSERT_EQ(factory.spec().groups[agent].name, "agent");
-  const auto fixed = train::make_fixed_policy("checkpoint:" + prey_run_, factory.spec().groups[agent]);
+  const auto fixed = train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", factory.spec().groups[agent]);
   EXPECT_EQ(fixed->name(), "checkpoint:" + prey_run_);
   const train::Policy loaded = train::Policy::load(prey_run_);
   VectorEnv env(factory, 3, 9);
@@ -90,13 +90,13 @@ TEST_F(FixedPolicy, APathOrNetworkThatDoesNotFitIsRefused) {
   const EnvFactory tag("mpe/simple_tag", {}), spread("mpe/simple_spread", {});
   // A group the run did not learn, and the prey's network for another env's group.
   try {
-    train::make_fixed_policy("checkpoint:" + prey_run_, tag.spec().groups[0]);
+    train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", tag.spec().groups[0]);
     FAIL() << "the random pursuers were accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("did not learn group adversary"), std::string::npos) << e.what();
   }
   try {
-    train::make_fixed_policy("checkpoint:" + prey_run_, spread.spec().groups[0]);
+    train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_spread", spread.spec().groups[0]);
     FAIL() << "simple_spread's group was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("does not fit"), std::string::npos) << e.what();

@@ -15,7 +15,6 @@
 // noop, scripted:<name>, checkpoint:<path>; random where none is named), for the baselines a
 // learned team is compared with (scripted pursuers against a scripted prey); saved as ./eval.json
 // unless --out says otherwise.
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -64,17 +63,8 @@ std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const 
     const auto it = by_group.find(group.name);
     const std::string policy = it == by_group.end() ? "random" : it->second;
     if (it != by_group.end()) by_group.erase(it);
-    if (policy.rfind("checkpoint:", 0) != 0) {
-      const auto names = scripted_policy_names(spec.name, group.name);
-      if (std::find(names.begin(), names.end(), policy) == names.end()) {
-        std::string list;
-        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-        throw InputError("--policy " + group.name + "=" + policy + ": not a policy of group " + group.name + " of " +
-                         spec.name + " (" + list + ", or checkpoint:<path>)");
-      }
-    }
     try {
-      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, group)));
+      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, spec.name, group)));
     } catch (const InputError& e) {
       throw InputError("--policy " + group.name + "=" + policy + ": " + e.what());
     }
