@@ -30,6 +30,7 @@ checks=(
   "qmix_simple_spread -14.0 2000000"
   "vdn_simple_spread -14.0 2000000"
   "iql_simple_spread -15.0 2000000"
+  "coma_simple_spread -20.0 2000000"
   "qmix_simple_speaker_listener -12.0 2000000"
   "matd3_simple_spread -14.5 2000000"
   "masac_simple_spread -14.5 2000000"

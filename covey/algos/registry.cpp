@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "covey/algos/a2c.h"
+#include "covey/algos/coma.h"
 #include "covey/algos/maddpg.h"
 #include "covey/algos/networked/networked.h"
 #include "covey/algos/on_policy.h"
@@ -24,6 +25,10 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
                             }};
     };
     std::vector<AlgorithmEntry> e = {
+        on_policy("coma",
+                  "COMA: counterfactual policy gradients, a centralised critic scoring each agent's own actions "
+                  "with the others' fixed (PyMARL, EPyMARL; Discrete actions)",
+                  coma_table().defs(), true, make_coma),
         on_policy("ia2c", "independent advantage actor-critic, n-step targets, local critics (EPyMARL)",
                   a2c_table(false).defs(), false, make_a2c),
         on_policy("ippo", "independent PPO: clipped surrogate, GAE, critics on local observations", ppo_table().defs(),

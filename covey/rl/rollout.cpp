@@ -12,6 +12,8 @@ GroupRollout::GroupRollout(const AgentGroup& group, const nn::GroupActorCritic& 
   const int64_t ain = model->actor_input(probe_obs).size(-1);
   const int64_t cin = model->critic_input(probe_obs, probe_state).size(-1);
   actor_in = torch::zeros({steps, num_envs, a, ain}, f32);
+  last_actor_in = torch::zeros({num_envs, a, ain}, f32);
+  final_actor_in = torch::zeros({steps, num_envs, a, ain}, f32);
   critic_in = torch::zeros({steps + 1, num_envs, a, cin}, f32);
   final_critic_in = torch::zeros({steps, num_envs, a, cin}, f32);
   if (group.has_action_mask) {

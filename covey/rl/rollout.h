@@ -3,6 +3,9 @@
 // Every tensor is preallocated once (outside InferenceMode, so an update may backpropagate through
 // what is computed from them) and filled with copy_ step by step. Layout [T, B, A, ...]:
 //   actor_in          what the actor saw (normalised observation, agent id)
+//   last_actor_in     [B, A, ...]: what the actor sees after the last step
+//   final_actor_in    what the actor would see at the final observation of an episode truncated
+//                     at t (a learner that bootstraps from the team's next actions samples them)
 //   critic_in         [T + 1, ...]: what the critic sees at each step, index T after the last step
 //   final_critic_in   the critic's input for the final observation of an episode truncated at t
 //   action_mask       [T, B, A, n] uint8 for a masked Discrete group, else undefined
@@ -33,7 +36,7 @@ struct GroupRollout {
 
   int64_t steps() const { return rewards.size(0); }
 
-  torch::Tensor actor_in, critic_in, final_critic_in, action_mask, actions, log_probs, rewards,
+  torch::Tensor actor_in, last_actor_in, final_actor_in, critic_in, final_critic_in, action_mask, actions, log_probs, rewards,
       active, continues, truncated;
   torch::Tensor actor_h, critic_h, final_critic_h;
 };

@@ -155,8 +155,9 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       r.continues[t].copy_((1.0 - ended) * (1.0 - terminated) * active_next);
       r.truncated[t].copy_(ended * (1.0 - terminated) * r.active[t]);
       if (any_ended) {
-        r.final_critic_in[t].copy_(model->critic_input(final_obs_tensor(env_, static_cast<int>(g), device_),
-                                                       final_state_tensor(env_, device_)));
+        auto final_obs = final_obs_tensor(env_, static_cast<int>(g), device_);
+        r.final_actor_in[t].copy_(model->actor_input(final_obs));
+        r.final_critic_in[t].copy_(model->critic_input(final_obs, final_state_tensor(env_, device_)));
       }
       if (model->recurrent()) {
         const size_t i = learner - 1;
@@ -171,8 +172,9 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     if (!envs_.control()[g].learns) continue;
     torch::InferenceMode inference;
-    rollouts[learner].critic_in[steps].copy_(
-        models[learner]->critic_input(obs_tensor(env_, static_cast<int>(g), device_), state_tensor(env_, device_)));
+    auto obs = obs_tensor(env_, static_cast<int>(g), device_);
+    rollouts[learner].last_actor_in.copy_(models[learner]->actor_input(obs));
+    rollouts[learner].critic_in[steps].copy_(models[learner]->critic_input(obs, state_tensor(env_, device_)));
     if (models[learner]->recurrent()) rollouts[learner].critic_h[steps].copy_(critic_h_[learner]);
     ++learner;
   }

@@ -208,8 +208,8 @@ TEST_F(LearnCli, TrainRefusesAKeyTheAlgorithmDoesNotRead) {
   const std::string config = write("c.toml", std::string(kConfig));
   auto r = covey("train " + config + " --set algo=dial --set model.layers=3 --quiet");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, mad4pg, maddpg, "
-                       "mappo, masac, matd3, qmix, vdn)"),
+  EXPECT_NE(r.err.find("algorithm dial does not read model.layers (read by coma, ddpg, ia2c, ippo, iql, maa2c, mad4pg, "
+                       "maddpg, mappo, masac, matd3, qmix, vdn)"),
             std::string::npos)
       << r.err;
   r = covey("train " + config + " --set algo_params.update_epochs=2 --quiet");

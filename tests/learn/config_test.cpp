@@ -116,8 +116,8 @@ TEST(RunConfig, EveryAlgorithmRefusesEveryKeyItDoesNotRead) {
 
 TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "model.layers=3"}),
-                       "algorithm dial does not read model.layers (read by ddpg, ia2c, ippo, iql, maa2c, mad4pg, maddpg, "
-                       "mappo, masac, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
+                       "algorithm dial does not read model.layers (read by coma, ddpg, ia2c, ippo, iql, maa2c, mad4pg, "
+                       "maddpg, mappo, masac, matd3, qmix, vdn); its [model] keys: fc, hidden, share_parameters"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "algo_params.hidden=8"}),
                        "does not read algo_params.hidden (it reads model.hidden)"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.hidden=8"}),
@@ -125,7 +125,7 @@ TEST(RunConfig, ARefusedKeySaysWhereItIsRead) {
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=dial", "algo_params.update_epochs=2"}),
                        "does not read algo_params.update_epochs (renamed: it is algo_params.epochs now)"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=ippo", "model.critic_agent_id=false"}),
-                       "algorithm ippo does not read model.critic_agent_id (read by maa2c, mappo)"));
+                       "algorithm ippo does not read model.critic_agent_id (read by coma, maa2c, mappo)"));
   EXPECT_TRUE(contains(error_of(kMinimal, {"algo=mappo", "model.hiden=8"}), "(did you mean 'hidden'?)"));
 }
 

@@ -39,6 +39,31 @@ TEST_P(SolvesToy, TwoStepMatrixGame) {
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, SolvesToy, ::testing::Values("ippo", "mappo", "ia2c", "maa2c"));
 
+// COMA (Discrete actions only) on the same bandit and two-step game, and the monotonic matrix
+// game the value-based learners solve (tests/learn/solve_matrix_test.cpp).
+TEST(ComaSolvesToy, DiscreteBandit) {
+  const auto s = train_toml(config("coma", "toy/bandit", "[env.params]\nagents = 2"),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=8000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003"});
+  EXPECT_DOUBLE_EQ(agent_return(s), 1.0) << s.final_eval.dump();
+}
+
+// With the reference's entropy_coef 0.01 agent_0 commits to the safe 7 before the 2B branch is
+// learned (seeds 3, 4, 5 alike); an entropy bonus of 0.2 keeps 2B visited until it pays 8.
+TEST(ComaSolvesToy, TwoStepMatrixGame) {
+  const auto s = train_toml(config("coma", "toy/two_step", ""),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=30000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003", "algo_params.entropy_coef=0.2"});
+  EXPECT_DOUBLE_EQ(agent_return(s), 8.0) << s.final_eval.dump();
+}
+
+TEST(ComaSolvesToy, MonotonicMatrixGame) {
+  const auto s = train_toml(config("coma", "toy/matrix_game", "[env.params]\ngame = \"monotonic\""),
+                            {"algo_params.rollout_steps=4", "train.total_env_steps=20000", "algo_params.lr=0.003",
+                             "algo_params.critic_lr=0.003"});
+  EXPECT_DOUBLE_EQ(agent_return(s), 5.0) << s.final_eval.dump();
+}
+
 }  // namespace
 }  // namespace covey::testing
 
