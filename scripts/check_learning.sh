@@ -37,6 +37,15 @@ checks=(
   "maddpg_simple_spread -15.5 2000000"
   "mad4pg_simple_spread -15.5 2000000"
 )
+# Checks against a scripted side: the learned GROUP of CHECK must beat the env's scripted GROUP
+# playing against the same opponents (covey eval --env ENV --param PARAMS --policy POLICIES, 1000
+# episodes): its return at least RATIO times theirs, its 95% interval above theirs, and, where
+# METRIC is not '-', that episode metric's mean at least MIN.
+# check  group  ratio  metric  min  budget  env  params  scripted policies (the baseline team)
+scripted_checks=(
+  "maddpg_simple_tag adversary 1.5 tags 2 2000000 mpe/simple_tag continuous_actions=true adversary=scripted:chase,agent=scripted:flee"
+  "maddpg_simple_adversary agent 1.0 - - 2000000 mpe/simple_adversary continuous_actions=true adversary=scripted:centroid_landmark,agent=scripted:goal"
+)
 seeds=(${SEEDS:-0 1 2})
 
 wanted=("$@")
@@ -56,9 +65,10 @@ score() {
     END { team = sum / n; printf "%.3f %s %s\n", team, (team >= required ? "PASS" : "FAIL"), steps }' "$1"
 }
 
-# run_check NAME SEED REQUIRED BUDGET: trains (or resumes) one run; its output goes to train.log.
+# run_check NAME SEED REQUIRED BUDGET [GROUP]: trains (or resumes) one run until its evaluation's
+# return (GROUP's, else the team's) reaches REQUIRED or the budget is spent; output to train.log.
 run_check() {
-  local name=$1 seed=$2 required=$3 budget=$4
+  local name=$1 seed=$2 required=$3 budget=$4 group=${5:-}
   local dir="$root/$name-seed$seed"
   local common=(--set train.total_env_steps="$budget" --set train.stop_at_return="$required"
                 --set train.eval_every=100000 --set train.eval_episodes=1000
@@ -66,6 +76,10 @@ run_check() {
   if [[ -f $dir/eval.json ]]; then
     local verdict steps
     read -r _ verdict steps <<<"$(score "$dir/eval.json" "$required")"
+    if [[ -n $group ]]; then
+      verdict=$(python3 -c 'import json, sys; e = json.load(open(sys.argv[1]))
+print("PASS" if e["groups"][sys.argv[2]]["return_mean"] >= float(sys.argv[3]) else "FAIL")' "$dir/eval.json" "$group" "$required")
+    fi
     [[ $verdict == PASS || $steps -ge $budget ]] && return 0
     rm "$dir/eval.json"
   fi
@@ -83,7 +97,52 @@ run_check() {
   fi
 }
 
+# baseline CHECK ENV PARAMS POLICIES: the scripted team's evaluation, $root/CHECK-scripted.json.
+baseline() {
+  local file="$root/$1-scripted.json" args=() p
+  [[ -f $file ]] && return 0
+  for p in ${3//,/ }; do args+=(--param "$p"); done
+  for p in ${4//,/ }; do args+=(--policy "$p"); done
+  "$covey" eval --env "$2" "${args[@]}" --episodes 1000 --out "$file.tmp" >/dev/null && mv "$file.tmp" "$file"
+}
+
+# scripted_score LEARNED_JSON BASELINE_JSON GROUP RATIO METRIC MIN: prints "RETURN PASS|FAIL
+# ENV_STEPS DETAIL"; with an empty LEARNED_JSON, prints the return at which training may stop.
+scripted_score() {
+  python3 - "$@" <<'PY'
+import json, sys
+learned, baseline, group, ratio, metric, least = sys.argv[1:7]
+b = json.load(open(baseline))
+bg = b['groups'][group]
+lo, hi = bg['return_ci95']
+ratio = float(ratio)
+need = max(ratio * bg['return_mean'] if bg['return_mean'] > 0 else bg['return_mean'], hi + (hi - lo) / 2)
+if not learned:
+    print(f'{need:.6f}')
+    sys.exit()
+e = json.load(open(learned))
+g = e['groups'][group]
+ok = g['return_mean'] >= ratio * bg['return_mean'] and g['return_ci95'][0] > hi
+detail = f"[{g['return_ci95'][0]:.3f}, {g['return_ci95'][1]:.3f}] vs scripted {bg['return_mean']:.3f} [{lo:.3f}, {hi:.3f}]"
+if metric != '-':
+    m = e['metrics'][metric]['mean']
+    ok = ok and m >= float(least)
+    detail += f", {metric} {m:.2f} (at least {least})"
+print(f"{g['return_mean']:.3f} {'PASS' if ok else 'FAIL'} {e['env_steps']} {detail}")
+PY
+}
+
 started=$(date +%s)
+for check in "${scripted_checks[@]}"; do
+  read -r name group ratio metric least budget env params policies <<<"$check"
+  selected "$name" || continue
+  baseline "$name" "$env" "$params" "$policies" || { echo "check_learning.sh: the scripted baseline of $name failed" >&2; exit 1; }
+  required=$(scripted_score "" "$root/$name-scripted.json" "$group" "$ratio" "$metric" "$least")
+  for seed in "${seeds[@]}"; do
+    while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
+    run_check "$name" "$seed" "$required" "$budget" "$group" &
+  done
+done
 for check in "${checks[@]}"; do
   read -r name required budget <<<"$check"
   selected "$name" || continue
@@ -111,6 +170,23 @@ for check in "${checks[@]}"; do
     [[ $verdict == PASS ]] || failures=$((failures + 1))
     printf '  %-30s seed %s  %8s  (required %s)  %s  after %s env-steps\n' "$name" "$seed" "$reached" "$required" \
       "$verdict" "$steps"
+  done
+done
+for check in "${scripted_checks[@]}"; do
+  read -r name group ratio metric least budget _ <<<"$check"
+  selected "$name" || continue
+  for seed in "${seeds[@]}"; do
+    dir="$root/$name-seed$seed"
+    if [[ ! -f $dir/eval.json ]]; then
+      printf '  %-30s seed %s  FAIL: no evaluation (see %s/train.log)\n' "$name" "$seed" "$dir"
+      failures=$((failures + 1))
+      continue
+    fi
+    read -r reached verdict steps detail <<<"$(scripted_score "$dir/eval.json" "$root/$name-scripted.json" "$group" \
+      "$ratio" "$metric" "$least")"
+    [[ $verdict == PASS ]] || failures=$((failures + 1))
+    printf '  %-30s seed %s  %s %8s %s  (required %sx the scripted side, intervals apart)  %s  after %s env-steps\n' \
+      "$name" "$seed" "$group" "$reached" "$detail" "$ratio" "$verdict" "$steps"
   done
 done
 if [[ $failures -gt 0 ]]; then

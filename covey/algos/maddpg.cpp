@@ -577,8 +577,12 @@ class MaddpgFamily final : public OffPolicyLearner {
 }  // namespace
 
 std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant) {
-  return std::make_unique<MaddpgFamily>(setup, variant, maddpg_table(variant).resolve(setup.params),
-                                           agent_network_table().resolve(setup.model));
+  const AgentNetworkParams model = agent_network_table().resolve(setup.model);
+  if (model.recurrent) {
+    throw InputError("model.recurrent = true: the MADDPG family's actors and critics are feed-forward in covey "
+                     "(the recurrent agent is the value-based learners')");
+  }
+  return std::make_unique<MaddpgFamily>(setup, variant, maddpg_table(variant).resolve(setup.params), model);
 }
 
 }  // namespace covey::algos

@@ -7,7 +7,14 @@
 //
 // Acting (explore): each learning group's agent network gives Q [B, A, n]; epsilon-greedy over
 // the legal actions, epsilon linear from epsilon_start to epsilon_finish over
-// epsilon_anneal_steps env-steps. Evaluation and deployment act greedily (argmax Q).
+// epsilon_anneal_steps env-steps. Evaluation and deployment act greedily (argmax Q). A recurrent
+// agent network ([model] recurrent, EPyMARL's RNN agent) carries its hidden state from step to
+// step, zeroed where an episode starts.
+//
+// With a recurrent network the batch is whole episodes instead (EPyMARL's episode buffer,
+// rl::TransitionReplay::sample_episodes): batch_size / episode_limit of them, each unrolled from
+// a zero hidden state over its observations and final observation, 1-step targets at every step,
+// the loss the mean over the episodes' valid steps. Otherwise:
 //
 // One update, top to bottom:
 //  1. batch_size transitions drawn uniformly from the replay, with n-step returns and discounts
@@ -94,7 +101,10 @@ const ParamTable<AgentNetworkParams>& agent_network_table() {
           .boolean("layer_norm", &M::layer_norm, false, "LayerNorm on the network inputs (EPyMARL: none)")
           .boolean("share_parameters", &M::share_parameters, true,
                    "one network for every agent of a group (EPyMARL agent parameter sharing)")
-          .boolean("agent_id", &M::agent_id, true, "append the agent's one-hot id (EPyMARL obs_agent_id True)");
+          .boolean("agent_id", &M::agent_id, true, "append the agent's one-hot id (EPyMARL obs_agent_id True)")
+          .boolean("recurrent", &M::recurrent, false,
+                   "iql, vdn, qmix: MLP -> GRU -> head agent network trained on whole episodes (EPyMARL's "
+                   "rnn agent, its default; covey's default is the feed-forward agent, MPE being fully observed)");
   return table;
 }
 
@@ -118,6 +128,11 @@ class ValueBased final : public OffPolicyLearner {
       o = for_group(o, setup.spec, group);
       o.value_norm = false;
       o.critic = false;
+      o.recurrent = m.recurrent;
+      if (m.recurrent) {
+        explore_h_.push_back(torch::zeros({setup.num_envs, group.num_agents(), m.hidden},
+                                          torch::TensorOptions().device(setup.device)));
+      }
       online_.push_back(nn::GroupActorCritic(o));
       target_.push_back(nn::GroupActorCritic(o));
       online_.back()->to(setup.device);
@@ -136,6 +151,17 @@ class ValueBased final : public OffPolicyLearner {
       rl::soft_update(*mixer_target_, *mixer_online_, 1.0);
       for (auto& t : mixer_online_->parameters()) params.push_back(t);
     }
+    if (m.recurrent) {
+      explore_episode_.assign(static_cast<size_t>(setup.num_envs), 1);  // every env runs its first episode
+      if (setup.spec.episode_limit <= 0) {
+        throw InputError("model.recurrent = true: " + name() + " trains a recurrent network on whole episodes, and " +
+                         setup.spec.name + " sets no episode limit");
+      }
+      if (p.n_step != 1) {
+        throw InputError("model.recurrent = true: " + name() + " trains on whole episodes with 1-step targets, so "
+                         "algo_params.n_step must be 1 (it is " + std::to_string(p.n_step) + ")");
+      }
+    }
     params_ = params;
     optimizer_ = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(p.lr));
     updates_ = torch::zeros({1}, torch::kInt64);
@@ -148,11 +174,31 @@ class ValueBased final : public OffPolicyLearner {
 
   std::vector<torch::Tensor> explore(VectorEnv& env, int64_t env_steps) override {
     epsilon_ = rl::linear_schedule(p_.epsilon_start, p_.epsilon_finish, p_.epsilon_anneal_steps, env_steps);
+    // A recurrent network's state is zeroed in envs that started an episode since the last step,
+    // told by their episode counters (which a checkpoint restores, unlike the last step's flags).
+    torch::Tensor new_episode;
+    if (!explore_h_.empty()) {
+      std::vector<float> keep(static_cast<size_t>(env.num_envs()));
+      for (int64_t k = 0; k < env.num_envs(); ++k) {
+        const int64_t started = env.episodes_started(k);
+        keep[k] = started == explore_episode_[k] ? 1.0f : 0.0f;
+        explore_episode_[k] = started;
+      }
+      new_episode = torch::tensor(keep).to(setup_.device).view({-1, 1, 1});
+    }
     std::vector<torch::Tensor> out;
     for (size_t i = 0; i < online_.size(); ++i) {
       const int g = setup_.learning_groups[i];
       torch::InferenceMode inference;
-      auto q = online_[i]->actor_output(online_[i]->actor_input(rl::obs_tensor(env, g, setup_.device)));
+      auto in = online_[i]->actor_input(rl::obs_tensor(env, g, setup_.device));
+      torch::Tensor q;
+      if (online_[i]->recurrent()) {
+        torch::Tensor next;
+        q = online_[i]->actor_output(in, explore_h_[i] * new_episode, &next);
+        explore_h_[i] = next;
+      } else {
+        q = online_[i]->actor_output(in);
+      }
       auto actions = rl::epsilon_greedy(q, rl::action_mask_tensor(env, g, setup_.device), epsilon_);
       rl::write_actions(env, g, actions);
       out.push_back(actions);
@@ -161,6 +207,36 @@ class ValueBased final : public OffPolicyLearner {
   }
 
   std::map<std::string, double> update(const rl::TransitionReplay& replay) override {
+    // 1-4. The batch, its targets and the loss.
+    const Loss l = online_[0]->recurrent() ? episode_loss(replay) : transition_loss(replay);
+    // 5. The gradient step.
+    optimizer_->zero_grad();
+    l.loss.backward();
+    const double grad_norm = rl::clip_grad_norm(params_, p_.max_grad_norm);
+    optimizer_->step();
+    // 6. Target networks.
+    const int64_t updates = updates_.item<int64_t>() + 1;
+    updates_.fill_(updates);
+    const bool polyak = p_.target_update <= 1.0;
+    if (polyak || updates % static_cast<int64_t>(p_.target_update) == 0) {
+      const double tau = polyak ? p_.target_update : 1.0;
+      for (size_t i = 0; i < online_.size(); ++i) rl::soft_update(*target_[i], *online_[i], tau);
+      if (mixer_online_) rl::soft_update(*mixer_target_, *mixer_online_, tau);
+    }
+    return {{"td_loss", l.loss.item<double>()},
+            {"q_taken", l.q_mean},
+            {"target", l.target_mean},
+            {"grad_norm", grad_norm},
+            {"epsilon", epsilon_}};
+  }
+
+ private:
+  struct Loss {
+    torch::Tensor loss;
+    double q_mean = 0, target_mean = 0;
+  };
+
+  Loss transition_loss(const rl::TransitionReplay& replay) {
     // 1. The batch.
     const rl::ReplayBatch batch = sample_batch(replay, p_);
     // 2. Q of the stored actions; next-state values.
@@ -210,27 +286,80 @@ class ValueBased final : public OffPolicyLearner {
       q_mean = q_tot.mean().item<double>();
       target_mean = y.mean().item<double>();
     }
-    // 5. The gradient step.
-    optimizer_->zero_grad();
-    loss.backward();
-    const double grad_norm = rl::clip_grad_norm(params_, p_.max_grad_norm);
-    optimizer_->step();
-    // 6. Target networks.
-    const int64_t updates = updates_.item<int64_t>() + 1;
-    updates_.fill_(updates);
-    const bool polyak = p_.target_update <= 1.0;
-    if (polyak || updates % static_cast<int64_t>(p_.target_update) == 0) {
-      const double tau = polyak ? p_.target_update : 1.0;
-      for (size_t i = 0; i < online_.size(); ++i) rl::soft_update(*target_[i], *online_[i], tau);
-      if (mixer_online_) rl::soft_update(*mixer_target_, *mixer_online_, tau);
-    }
-    return {{"td_loss", loss.item<double>()},
-            {"q_taken", q_mean},
-            {"target", target_mean},
-            {"grad_norm", grad_norm},
-            {"epsilon", epsilon_}};
+    return {loss, q_mean, target_mean};
   }
 
+  // The recurrent networks' loss on whole episodes [L, N, ...] (valid marks the episodes' steps).
+  Loss episode_loss(const rl::TransitionReplay& replay) {
+    const int64_t length = setup_.spec.episode_limit;
+    const rl::EpisodeBatch batch = replay.sample_episodes(std::max<int64_t>(1, p_.batch_size / length), length);
+    const int64_t episodes = batch.valid.size(1);
+    // A time limit counts as a termination unless time_limit_bootstrap.
+    auto discount = p_.gamma * (p_.time_limit_bootstrap ? torch::ones_like(batch.ended) : 1.0 - batch.ended);
+    std::vector<torch::Tensor> taken, next_values, masks;
+    for (size_t i = 0; i < online_.size(); ++i) {
+      const auto& b = batch.groups[i];
+      // x[k] is what the agents saw at step k, x[L] the observation after the last step; within
+      // an episode next_obs[k] = obs[k + 1], at its end next_obs holds the final observation.
+      auto x = torch::cat({b.obs.slice(0, 0, 1), b.next_obs}, 0);
+      const auto shape = x.sizes();
+      auto in = [&](nn::GroupActorCritic& net) {
+        auto flat = net->actor_input(x.reshape({shape[0] * shape[1], shape[2], shape[3]}));
+        return flat.reshape({shape[0], shape[1], shape[2], flat.size(-1)});
+      };
+      auto h0 = torch::zeros({episodes, shape[2], online_[i]->hidden_size()}, x.options());
+      auto one_episode = torch::ones({shape[0], shape[1], shape[2]}, x.options());
+      auto q = online_[i]->unroll_actor_output(in(online_[i]), h0, one_episode);  // [L + 1, N, A, n]
+      taken.push_back(q.slice(0, 0, length).gather(-1, b.actions.unsqueeze(-1)).squeeze(-1));
+      masks.push_back(b.active * batch.valid.unsqueeze(-1));
+      torch::NoGradGuard no_grad;
+      auto target_q = target_[i]->unroll_actor_output(in(target_[i]), h0, one_episode).slice(0, 1);
+      auto online_next = p_.double_q ? q.slice(0, 1).detach() : torch::Tensor();
+      next_values.push_back(rl::next_state_values(target_q, online_next, b.next_mask, p_.double_q));
+    }
+    auto ones = torch::ones_like(batch.valid);
+    Loss out;
+    if (mixer_ == Mixer::kNone) {
+      out.loss = torch::zeros({}, taken[0].options());
+      for (size_t i = 0; i < online_.size(); ++i) {
+        const auto& b = batch.groups[i];
+        torch::Tensor y;
+        {
+          torch::NoGradGuard no_grad;
+          y = rl::td_targets(standardised(b.rewards, ones.unsqueeze(-1), replay.reward_moments(i)),
+                             discount.unsqueeze(-1) * b.bootstrap, next_values[i]);
+        }
+        auto error = taken[i] - y;
+        out.loss = out.loss + rl::masked_mean(error * error, masks[i]);
+        out.q_mean += rl::masked_mean(taken[i].detach(), masks[i]).item<double>() / online_.size();
+        out.target_mean += rl::masked_mean(y, masks[i]).item<double>() / online_.size();
+      }
+      return out;
+    }
+    std::vector<torch::Tensor> q_all, next_all;
+    for (size_t i = 0; i < online_.size(); ++i) {
+      q_all.push_back(taken[i] * batch.groups[i].active);
+      next_all.push_back(next_values[i] * batch.groups[i].active);
+    }
+    const int64_t rows = length * episodes;
+    auto flat = [&](const torch::Tensor& t) { return t.reshape({rows, t.size(-1)}); };
+    auto q_tot = mix(mixer_online_, flat(torch::cat(q_all, -1)), flat(batch.state)).reshape({length, episodes});
+    torch::Tensor y;
+    {
+      torch::NoGradGuard no_grad;
+      auto next_tot = mix(mixer_target_, flat(torch::cat(next_all, -1)), flat(batch.next_state)).reshape({length, episodes});
+      y = rl::td_targets(standardised(batch.team_reward, ones, replay.team_reward_moments()),
+                         discount * batch.team_bootstrap, next_tot);
+    }
+    auto error = q_tot - y;
+    out.loss = rl::masked_mean(error * error, batch.valid);
+    out.q_mean = rl::masked_mean(q_tot.detach(), batch.valid).item<double>();
+    out.target_mean = rl::masked_mean(y, batch.valid).item<double>();
+    return out;
+  }
+
+
+ public:
   void save(torch::serialize::OutputArchive& archive) override {
     for (size_t i = 0; i < online_.size(); ++i) {
       const std::string name = setup_.spec.groups[setup_.learning_groups[i]].name;
@@ -251,6 +380,9 @@ class ValueBased final : public OffPolicyLearner {
     optimizer_->save(optimizer);
     archive.write("optimizer", optimizer);
     archive.write("updates", updates_);
+    // A recurrent agent's state while exploring: an exact resume continues from it.
+    for (size_t i = 0; i < explore_h_.size(); ++i) archive.write("explore_hidden/" + std::to_string(i), explore_h_[i]);
+    if (!explore_h_.empty()) archive.write("explore_episodes", torch::tensor(explore_episode_, torch::kInt64));
   }
 
   void load(torch::serialize::InputArchive& archive) override {
@@ -275,6 +407,21 @@ class ValueBased final : public OffPolicyLearner {
     torch::Tensor updates;
     archive.read("updates", updates);
     updates_ = updates.to(torch::kInt64).reshape({1}).clone();
+    for (size_t i = 0; i < explore_h_.size(); ++i) {
+      torch::Tensor h;
+      archive.read("explore_hidden/" + std::to_string(i), h);
+      if (h.sizes() != explore_h_[i].sizes()) throw InputError("the checkpoint's exploring hidden state has another shape than this run's");
+      explore_h_[i] = h.to(setup_.device);
+    }
+    if (!explore_h_.empty()) {
+      torch::Tensor episodes;
+      archive.read("explore_episodes", episodes);
+      if (episodes.numel() != static_cast<int64_t>(explore_episode_.size())) {
+        throw InputError("the checkpoint's exploring episode counters are for another number of envs");
+      }
+      auto e = episodes.to(torch::kInt64).contiguous();
+      explore_episode_.assign(e.data_ptr<int64_t>(), e.data_ptr<int64_t>() + e.numel());
+    }
   }
 
  private:
@@ -300,6 +447,8 @@ class ValueBased final : public OffPolicyLearner {
   std::vector<torch::Tensor> params_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
   torch::Tensor updates_;  // gradient updates made, for the hard target copies
+  std::vector<torch::Tensor> explore_h_;  // recurrent networks: per group [B, A, hidden] while exploring
+  std::vector<int64_t> explore_episode_;  // per env, the episodes it had started when explore_h_ was last used
   double epsilon_ = 1.0;   // the exploration of the latest step
 };
 

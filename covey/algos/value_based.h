@@ -38,6 +38,7 @@ struct AgentNetworkParams {
   bool layer_norm = false;
   bool share_parameters = true;
   bool agent_id = true;
+  bool recurrent = false;  // value-based learners only: trained on whole episodes
 };
 const ParamTable<AgentNetworkParams>& agent_network_table();
 

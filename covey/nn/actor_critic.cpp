@@ -241,12 +241,16 @@ torch::Tensor unroll(const torch::Tensor& x, const torch::Tensor& h0, const torc
 }
 }  // namespace
 
-ActionDistribution GroupActorCriticImpl::unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
-                                                       const torch::Tensor& h0, const torch::Tensor& continues) {
-  auto out = unroll(actor_in, h0, continues, [&](const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
+torch::Tensor GroupActorCriticImpl::unroll_actor_output(const torch::Tensor& actor_in, const torch::Tensor& h0,
+                                                        const torch::Tensor& continues) {
+  return unroll(actor_in, h0, continues, [&](const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
     return actor_out(x, h, h_out);
   });
-  return distribution(out, action_mask);
+}
+
+ActionDistribution GroupActorCriticImpl::unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
+                                                       const torch::Tensor& h0, const torch::Tensor& continues) {
+  return distribution(unroll_actor_output(actor_in, h0, continues), action_mask);
 }
 
 torch::Tensor GroupActorCriticImpl::unroll_value(const torch::Tensor& critic_in, const torch::Tensor& h0,

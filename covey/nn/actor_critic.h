@@ -97,6 +97,10 @@ class GroupActorCriticImpl : public torch::nn::Module {
   const torch::Tensor& log_std() const { return log_std_; }
   ActionDistribution unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
                                    const torch::Tensor& h0, const torch::Tensor& continues);
+  // The actor's raw outputs over a stored sequence, [L, S, A', out] (a recurrent value-based
+  // learner's Q-values over an episode).
+  torch::Tensor unroll_actor_output(const torch::Tensor& actor_in, const torch::Tensor& h0,
+                                    const torch::Tensor& continues);
   torch::Tensor unroll_value(const torch::Tensor& critic_in, const torch::Tensor& h0, const torch::Tensor& continues);
   bool recurrent() const { return options_.recurrent; }
   int64_t hidden_size() const { return options_.hidden; }

@@ -178,6 +178,50 @@ ReplayBatch TransitionReplay::gather(const torch::Tensor& slots, const torch::Te
   return out;
 }
 
+EpisodeBatch TransitionReplay::sample_episodes(int64_t episodes, int64_t length) const {
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64).device(device_);
+  // starts[s, e]: slot s of env e begins an episode.
+  auto starts = torch::zeros({slots_, envs_}, i64.dtype(torch::kBool));
+  if (filled_ > 0) {
+    const bool wrapped = filled_ == slots_;
+    auto after_end = ended_.roll(1, 0).ne(0);  // row s: did the step stored before s end?
+    starts.slice(0, 0, filled_).copy_(after_end.slice(0, 0, filled_));
+    starts[wrapped ? head_ : 0].fill_(!wrapped);  // the oldest stored step
+  }
+  auto candidates = starts.nonzero();  // [K, 2]: slot, env
+  if (candidates.size(0) == 0) {
+    throw InputError("the replay buffer holds no episode's first step: buffer_size must hold more than one episode");
+  }
+  auto pick = candidates.index({torch::randint(candidates.size(0), {episodes}, i64)});
+  auto s0 = pick.select(1, 0), e = pick.select(1, 1);
+  auto ahead = torch::remainder(head_ - 1 - s0, slots_);  // steps stored after s0
+  auto f32 = torch::TensorOptions().dtype(torch::kFloat32).device(device_);
+  std::vector<torch::Tensor> slot_at, valid_at;
+  auto valid = torch::ones({episodes}, f32.dtype(torch::kBool));
+  for (int64_t k = 0; k < length; ++k) {
+    auto sk = torch::remainder(s0 + k, slots_);
+    if (k > 0) valid = valid & ahead.ge(k) & ended_.index({slot_at.back(), e}).eq(0);
+    slot_at.push_back(sk);
+    valid_at.push_back(valid.to(torch::kFloat32));
+  }
+  auto slots = torch::stack(slot_at);                       // [L, N]
+  auto envs = e.unsqueeze(0).expand({length, episodes});  // [L, N]
+  auto at = [&](const torch::Tensor& t) { return t.index({slots, envs}); };
+  EpisodeBatch out;
+  for (const Group& g : groups_) {
+    GroupEpisodes x{at(g.obs), at(g.actions), at(g.active), at(g.rewards), at(g.next_obs), {}, at(g.bootstrap)};
+    if (g.next_mask.defined()) x.next_mask = at(g.next_mask);
+    out.groups.push_back(std::move(x));
+  }
+  out.state = at(state_);
+  out.next_state = at(next_state_);
+  out.team_reward = at(team_reward_);
+  out.team_bootstrap = at(team_bootstrap_);
+  out.ended = at(ended_).to(torch::kFloat32);
+  out.valid = torch::stack(valid_at);
+  return out;
+}
+
 std::vector<TransitionReplay::Stored> TransitionReplay::stored() const {
   // Tensors share their storage, so copy_ into these copies fills the buffer itself.
   std::vector<Stored> out;

@@ -34,6 +34,16 @@
 // Index draws use torch's default generator, so a run's seed (and its checkpointed generator
 // state) fixes them.
 //
+// Whole episodes, for recurrent learners (EPyMARL's episode buffer, read from the same ring):
+// sample_episodes() draws stored episode starts uniformly and returns L = length steps of each
+// from its first, [L, N, ...]; valid[k] is 1 while step k belongs to the episode (the steps after
+// its end, or past the newest stored step, hold other data and must be masked). A step starts an
+// episode when the step before it in its env's column ended one; the first step the buffer
+// stored counts as a start too (a run's envs begin fresh), the oldest step of a ring that has
+// wrapped does not (what came before it is overwritten). After a resume without the replay
+// (checkpoint_replay = false) the first stored steps are taken as a start although the envs are
+// mid-episode: one more inexactness of that mode.
+//
 // Reward moments: the mean and standard deviation of every reward stored so far (per group over
 // its active agents, and of the team reward), which value-based learners standardise with
 // (EPyMARL's standardise_rewards keeps the same running moments, over the rewards it samples).
@@ -63,6 +73,16 @@ struct ReplayBatch {
   torch::Tensor team_returns, team_weights, team_discounts;  // [N]
 };
 
+struct GroupEpisodes {
+  torch::Tensor obs, actions, active, rewards, next_obs, next_mask, bootstrap;  // [L, N, A, ...]
+};
+
+struct EpisodeBatch {
+  std::vector<GroupEpisodes> groups;  // per learning group, in the buffer's order
+  torch::Tensor state, next_state;    // [L, N, S]
+  torch::Tensor team_reward, team_bootstrap, ended, valid;  // [L, N] (float32)
+};
+
 class TransitionReplay {
  public:
   // groups: the spec group indices the buffer stores (the learning groups, ascending).
@@ -90,6 +110,10 @@ class TransitionReplay {
   // The transitions at (slots[i], envs[i]) (int64 [N] each), with n-step returns as above.
   ReplayBatch gather(const torch::Tensor& slots, const torch::Tensor& envs, int64_t n_step, double gamma,
                      Truncation truncation = Truncation::kBootstrap) const;
+
+  // `episodes` whole episodes drawn uniformly with replacement among the stored starts, `length`
+  // steps each (above); InputError when no start is stored.
+  EpisodeBatch sample_episodes(int64_t episodes, int64_t length) const;
 
   struct Moments {
     double count = 0, mean = 0, m2 = 0;

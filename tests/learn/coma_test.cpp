@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "covey/core/error.h"
 #include "covey/rl/counterfactual.h"
 #include "tests/learn/learn_test_support.h"
 
@@ -41,12 +40,7 @@ TEST(Coma, RefusesBoxActionsAndRecurrentModels) {
   const std::string toml =
       "algo = \"coma\"\n[env]\nname = \"mpe/simple_spread\"\nnum_envs = 2\n[train]\ntotal_env_steps = 100\n";
   auto message = [&](const std::vector<std::string>& overrides) {
-    try {
-      covey::testing::train_toml(toml, overrides);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return covey::testing::train_input_error(toml, overrides);
   };
   EXPECT_NE(message({"env.params.continuous_actions=true"}).find("group 'agent' has Box actions"), std::string::npos)
       << message({"env.params.continuous_actions=true"});

@@ -131,6 +131,11 @@ std::vector<Case> cases() {
        "seed = 3\nalgo = \"vdn\"\n[env]\nname = \"toy/two_step\"\nnum_envs = 8\nthreads = 1\n[algo_params]\n"
        "batch_size = 16\nlearning_starts = 8\nupdates_per_step = 2\ntarget_update = 1\n[model]\nhidden = 16\n",
        8},
+      // A GRU agent network on whole episodes (the truncating spread's 25 steps), 2 per batch.
+      {"qmix_spread_recurrent",
+       spread("qmix", "[algo_params]\nbatch_size = 50\nlearning_starts = 2\nupdates_per_step = 2\ntarget_update = 2\n"
+                      "[model]\nhidden = 16\nrecurrent = true\n"),
+       2},
       {"qmix_spread",
        spread("qmix", "[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 3\ntarget_update = 2\n"
                       "[model]\nhidden = 16\n"),

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "covey/core/error.h"
 #include "covey/train/process_setup.h"
 
 namespace covey::testing {
@@ -52,6 +53,15 @@ std::string read_text(const std::string& path) {
 
 double agent_return(const train::TrainSummary& summary) {
   return summary.final_eval["groups"]["agent"]["return_mean"].get<double>();
+}
+
+std::string train_input_error(const std::string& toml, const std::vector<std::string>& overrides) {
+  try {
+    train_toml(toml, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 }  // namespace covey::testing

@@ -25,4 +25,7 @@ std::string read_text(const std::string& path);
 // The final evaluation's mean return of group "agent" (the toy envs' only group).
 double agent_return(const train::TrainSummary& summary);
 
+// The InputError message training the TOML text (with overrides) gives, or "no error".
+std::string train_input_error(const std::string& toml, const std::vector<std::string>& overrides);
+
 }  // namespace covey::testing

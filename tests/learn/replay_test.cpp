@@ -1,11 +1,13 @@
 // The replay buffer (covey/rl/replay.h): n-step returns and discounts against a hand computation
 // from the rewards the envs gave, termination (no bootstrap) kept apart from truncation (bootstrap
 // from the final observation), the ring's overwrite, the reward moments, and the checkpoint round
-// trip.
+// trip, and whole episodes for recurrent learners.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -125,6 +127,52 @@ TEST(Replay, TerminationStopsTheBootstrap) {
   // The stored actions and observations are the ones taken and seen.
   EXPECT_EQ(two.groups[0].actions[0][0].item<int64_t>(), 1);
   EXPECT_FLOAT_EQ(two.groups[0].obs[0][0][0].item<float>(), 1.0f);  // state 0's one-hot
+}
+
+TEST(Replay, EpisodesStartAtAnEpisodesFirstStepAndAreValidUntilItsEnd) {
+  // simple_spread truncates every 3 steps: episodes start at steps 0, 3 and 6 of both envs; fill's
+  // actions (7t + 3) mod 5 are 3, 0, 2 | 4, 1, 3 | 0, so each start has its own first action.
+  const EnvFactory factory("mpe/simple_spread", {{"N", "2"}, {"max_cycles", "3"}});
+  VectorEnv env(factory, 2, 5);
+  TransitionReplay replay(factory.spec(), {0}, 2, 100, torch::kCPU);
+  const Recorded rec = fill(env, replay, 7);
+  torch::manual_seed(1);
+  const EpisodeBatch batch = replay.sample_episodes(200, 3);
+  const auto& g = batch.groups[0];
+  ASSERT_EQ(g.obs.sizes(), (std::vector<int64_t>{3, 200, 2, factory.spec().groups[0].obs_size()}));
+  std::map<int64_t, int64_t> starts = {{3, 0}, {4, 3}, {0, 6}};  // first action -> first step
+  std::set<int64_t> seen;
+  for (int64_t i = 0; i < 200; ++i) {
+    const int64_t first = g.actions[0][i][0].item<int64_t>();
+    ASSERT_TRUE(starts.count(first)) << "episode " << i << " starts with action " << first;
+    const int64_t t0 = starts[first];
+    seen.insert(t0);
+    const int64_t stored = std::min<int64_t>(3, 7 - t0);  // the last episode has one stored step
+    for (int64_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(batch.valid[k][i].item<float>(), k < stored ? 1.0f : 0.0f) << "episode " << i << " step " << k;
+      if (k >= stored) continue;
+      EXPECT_EQ(g.actions[k][i][0].item<int64_t>(), (7 * (t0 + k) + 3) % 5);
+      // Which env it came from is not known here; both envs step alike but for their seeds, so
+      // the step's next observation is one of theirs.
+      const bool env0 = torch::equal(g.next_obs[k][i], rec.next_obs[t0 + k][0]);
+      const bool env1 = torch::equal(g.next_obs[k][i], rec.next_obs[t0 + k][1]);
+      EXPECT_TRUE(env0 || env1);
+      if (k + 1 < stored) {
+        EXPECT_TRUE(torch::equal(g.next_obs[k][i], g.obs[k + 1][i]));
+      }
+      EXPECT_EQ(batch.ended[k][i].item<float>(), k == 2 ? 1.0f : 0.0f);
+    }
+  }
+  EXPECT_EQ(seen, (std::set<int64_t>{0, 3, 6}));
+  // A ring that has wrapped: 4 slots hold steps 4, 5, 6 and 3. Step 3 is the oldest (what came
+  // before it is overwritten), so only step 6 counts as a start.
+  VectorEnv env2(factory, 2, 5);
+  TransitionReplay ring(factory.spec(), {0}, 2, 8, torch::kCPU);
+  EXPECT_THROW(ring.sample_episodes(1, 3), InputError);
+  fill(env2, ring, 7);
+  const EpisodeBatch wrapped = ring.sample_episodes(50, 3);
+  EXPECT_TRUE(wrapped.groups[0].actions[0].eq(0).all().item<bool>());
+  EXPECT_TRUE(torch::equal(wrapped.valid.sum(0), torch::ones({50})));
 }
 
 TEST(Replay, TheRingOverwritesTheOldestStepAndSamplesOnlyStoredOnes) {

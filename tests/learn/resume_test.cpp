@@ -133,6 +133,8 @@ INSTANTIATE_TEST_SUITE_P(
                       // Off-policy: the replay buffer, the target networks and the update debt.
                       ResumeCase{"qmix", kReplayParams, {}},
                       ResumeCase{"iql", kReplayParams, {"algo_params.n_step=3"}},
+                      // A recurrent agent: whole episodes, and its hidden state while exploring.
+                      ResumeCase{"vdn", kReplayParams, {"model.recurrent=true"}},
                       // Deterministic policies: Box actions; Discrete ones with a delayed actor.
                       ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
                       ResumeCase{"matd3", kReplayParams, {}},

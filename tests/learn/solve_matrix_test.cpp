@@ -44,7 +44,33 @@ TEST_P(ValueBasedSolves, NonMonotonicGameIsAnExpectedFailure) {
   EXPECT_DOUBLE_EQ(agent_return(s), 0.0) << "it should settle on the safe 0: " << s.final_eval.dump();
 }
 
+// A recurrent agent network (trained on whole episodes) carries the cue of step 1 to step 2 of
+// toy/memory and resets between episodes; the feed-forward one can only guess (about 0.5).
+TEST_P(ValueBasedSolves, RecurrentAgentRemembersTheCueMlpCannot) {
+  const std::string toml = "algo = \"" + GetParam() +
+                           "\"\nseed = 5\n[env]\nname = \"toy/memory\"\nnum_envs = 32\n[algo_params]\nbatch_size = 64\n"
+                           "learning_starts = 64\nbuffer_size = 4000\nepsilon_anneal_steps = 5000\ntarget_update = 50\n"
+                           "[model]\nhidden = 32\n[train]\ntotal_env_steps = 20000\nlog_every = 5000\neval_every = 0\n"
+                           "checkpoint_every = 10000000\nfinal_eval_episodes = 200\ntorch_threads = 1\n";
+  const auto recurrent = train_toml(toml, {"model.recurrent=true"});
+  EXPECT_DOUBLE_EQ(agent_return(recurrent), 1.0) << recurrent.final_eval.dump();
+  const auto mlp = train_toml(toml);
+  EXPECT_LT(agent_return(mlp), 0.6) << mlp.final_eval.dump();
+}
+
 INSTANTIATE_TEST_SUITE_P(Algorithms, ValueBasedSolves, ::testing::Values("iql", "vdn", "qmix"));
+
+// Where a recurrent agent cannot be trained, the run is refused before it starts, saying why: the
+// MADDPG family has no recurrent networks, and episodes are trained with 1-step targets.
+TEST(RecurrentAgents, AreRefusedWhereTheyCannotTrain) {
+  const std::string toml = "[env]\nname = \"mpe/simple_spread\"\nnum_envs = 2\n[model]\nrecurrent = true\n"
+                           "[train]\ntotal_env_steps = 100\n";
+  auto message = [&](const std::vector<std::string>& overrides) { return train_input_error(toml, overrides); };
+  EXPECT_NE(message({"algo=maddpg"}).find("the MADDPG family's actors and critics are feed-forward"),
+            std::string::npos);
+  EXPECT_NE(message({"algo=qmix", "algo_params.n_step=3"}).find("algo_params.n_step must be 1 (it is 3)"),
+            std::string::npos);
+}
 
 }  // namespace
 }  // namespace covey::testing
