@@ -153,6 +153,13 @@ for check in "${checks[@]}"; do
 done
 wait
 
+# evaluated NAME SEED DIR: true when the run has its final evaluation, else prints the failure.
+evaluated() {
+  [[ -f $3/eval.json ]] && return 0
+  printf '  %-30s seed %s  FAIL: no evaluation (see %s/train.log)\n' "$1" "$2" "$3"
+  return 1
+}
+
 failures=0
 echo
 echo "learning checks (greedy evaluation over 1000 episodes, per-agent return; $(( $(date +%s) - started )) s):"
@@ -161,11 +168,7 @@ for check in "${checks[@]}"; do
   selected "$name" || continue
   for seed in "${seeds[@]}"; do
     dir="$root/$name-seed$seed"
-    if [[ ! -f $dir/eval.json ]]; then
-      printf '  %-30s seed %s  FAIL: no evaluation (see %s/train.log)\n' "$name" "$seed" "$dir"
-      failures=$((failures + 1))
-      continue
-    fi
+    evaluated "$name" "$seed" "$dir" || { failures=$((failures + 1)); continue; }
     read -r reached verdict steps <<<"$(score "$dir/eval.json" "$required")"
     [[ $verdict == PASS ]] || failures=$((failures + 1))
     printf '  %-30s seed %s  %8s  (required %s)  %s  after %s env-steps\n' "$name" "$seed" "$reached" "$required" \
@@ -177,11 +180,7 @@ for check in "${scripted_checks[@]}"; do
   selected "$name" || continue
   for seed in "${seeds[@]}"; do
     dir="$root/$name-seed$seed"
-    if [[ ! -f $dir/eval.json ]]; then
-      printf '  %-30s seed %s  FAIL: no evaluation (see %s/train.log)\n' "$name" "$seed" "$dir"
-      failures=$((failures + 1))
-      continue
-    fi
+    evaluated "$name" "$seed" "$dir" || { failures=$((failures + 1)); continue; }
     read -r reached verdict steps detail <<<"$(scripted_score "$dir/eval.json" "$root/$name-scripted.json" "$group" \
       "$ratio" "$metric" "$least")"
     [[ $verdict == PASS ]] || failures=$((failures + 1))

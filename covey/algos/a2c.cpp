@@ -71,15 +71,7 @@ class A2c final : public OnPolicyLearner {
   int64_t rollout_steps() const override { return p_.rollout_steps; }
   int64_t gradient_steps_per_update() const override { return 1; }
 
-  std::vector<std::string> stat_names() const override {
-    std::vector<std::string> names;
-    for (size_t i = 0; i < models_.size(); ++i) {
-      for (const char* s : {"policy_loss", "value_loss", "entropy", "actor_grad_norm", "critic_grad_norm"}) {
-        names.push_back(std::string(s) + "/" + group_name(i));
-      }
-    }
-    return names;
-  }
+  std::vector<std::string> stat_names() const override { return per_group(kStepStatNames); }
 
   std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
     std::map<std::string, double> stats;
@@ -160,12 +152,8 @@ class A2c final : public OnPolicyLearner {
       copy_into_target(i, 1.0);
     }
 
-    const std::string g = "/" + group_name(i);
-    stats["policy_loss" + g] = policy_loss.item<double>();
-    stats["value_loss" + g] = value_loss.item<double>();
-    stats["entropy" + g] = mean_entropy.item<double>();
-    stats["actor_grad_norm" + g] = actor_norm;
-    stats["critic_grad_norm" + g] = critic_norm;
+    record(stats, i, {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm,
+                      critic_norm});
   }
 
   const A2cParams p_;

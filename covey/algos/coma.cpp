@@ -42,6 +42,7 @@
 #include "covey/rl/advantages.h"
 #include "covey/rl/counterfactual.h"
 #include "covey/rl/losses.h"
+#include "covey/rl/q_learning.h"
 
 namespace covey::algos {
 
@@ -106,7 +107,7 @@ class Coma final : public OnPolicyLearner {
       targets_.push_back(extra_.register_module("target_critic/" + g, nn::QCritic(c)));
       critics_.back()->to(setup.device);
       targets_.back()->to(setup.device);
-      copy_into_target(i, 1.0);
+      rl::soft_update(*targets_[i], *critics_[i], 1.0);
       actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
@@ -123,15 +124,7 @@ class Coma final : public OnPolicyLearner {
   int64_t rollout_steps() const override { return p_.rollout_steps; }
   int64_t gradient_steps_per_update() const override { return 1; }
 
-  std::vector<std::string> stat_names() const override {
-    std::vector<std::string> names;
-    for (size_t i = 0; i < models_.size(); ++i) {
-      for (const char* s : {"policy_loss", "value_loss", "entropy", "actor_grad_norm", "critic_grad_norm"}) {
-        names.push_back(std::string(s) + "/" + group_name(i));
-      }
-    }
-    return names;
-  }
+  std::vector<std::string> stat_names() const override { return per_group(kStepStatNames); }
 
   std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
     std::map<std::string, double> stats;
@@ -141,13 +134,6 @@ class Coma final : public OnPolicyLearner {
   }
 
  private:
-  void copy_into_target(size_t i, double tau) {
-    torch::NoGradGuard no_grad;
-    auto source = critics_[i]->parameters();
-    auto target = targets_[i]->parameters();
-    for (size_t k = 0; k < source.size(); ++k) target[k].mul_(1.0 - tau).add_(source[k] * tau);
-  }
-
   int64_t num_actions(size_t i) const { return models_[i]->options().action_space.n(); }
 
   // Q(s, (u^-a, u'_a)) for every own action u'_a: critic_in [T', B, A, c], actions [T', B, A]
@@ -226,17 +212,13 @@ class Coma final : public OnPolicyLearner {
 
     // Step 6: target critic.
     if (p_.target_update <= 1.0) {
-      copy_into_target(i, p_.target_update);
+      rl::soft_update(*targets_[i], *critics_[i], p_.target_update);
     } else if (updates_.item<int64_t>() % static_cast<int64_t>(p_.target_update) == 0) {
-      copy_into_target(i, 1.0);
+      rl::soft_update(*targets_[i], *critics_[i], 1.0);
     }
 
-    const std::string g = "/" + group_name(i);
-    stats["policy_loss" + g] = policy_loss.item<double>();
-    stats["value_loss" + g] = value_loss.item<double>();
-    stats["entropy" + g] = mean_entropy.item<double>();
-    stats["actor_grad_norm" + g] = actor_norm;
-    stats["critic_grad_norm" + g] = critic_norm;
+    record(stats, i, {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm,
+                      critic_norm});
   }
 
   // A critic output in standardised return space, mapped back to returns.

@@ -91,6 +91,23 @@ OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, const nn::ActorCriti
   extra_.to(setup.device);
 }
 
+std::vector<std::string> OnPolicyLearner::per_group(std::initializer_list<const char*> stats) const {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < models_.size(); ++i) {
+    for (const char* s : stats) names.push_back(std::string(s) + "/" + group_name(i));
+  }
+  return names;
+}
+
+void OnPolicyLearner::record(std::map<std::string, double>& stats, size_t i, const StepStats& s) const {
+  const std::string g = "/" + group_name(i);
+  stats["policy_loss" + g] = s.policy_loss;
+  stats["value_loss" + g] = s.value_loss;
+  stats["entropy" + g] = s.entropy;
+  stats["actor_grad_norm" + g] = s.actor_grad_norm;
+  stats["critic_grad_norm" + g] = s.critic_grad_norm;
+}
+
 torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const rl::GroupRollout& rollout) {
   torch::NoGradGuard no_grad;
   if (!reward_stats_.empty()) {

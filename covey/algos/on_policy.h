@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -110,6 +111,15 @@ class OnPolicyLearner {
 
  protected:
   const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
+  // "<stat>/<group>" for every statistic and learning group: what stat_names() returns.
+  std::vector<std::string> per_group(std::initializer_list<const char*> stats) const;
+  // What one actor step and one critic step report (A2C, COMA), into stats under group i's names.
+  struct StepStats {
+    double policy_loss, value_loss, entropy, actor_grad_norm, critic_grad_norm;
+  };
+  static constexpr std::initializer_list<const char*> kStepStatNames = {"policy_loss", "value_loss", "entropy",
+                                                                        "actor_grad_norm", "critic_grad_norm"};
+  void record(std::map<std::string, double>& stats, size_t i, const StepStats& s) const;
   // The rollout's rewards as the losses use them, by the learner's RewardNorm.
   torch::Tensor normalized_rewards(size_t i, const rl::GroupRollout& rollout);
   // Critic outputs for a [T', B, A, cin] input, as [T', B, A]; a recurrent critic reads the

@@ -94,14 +94,8 @@ class Ppo final : public OnPolicyLearner {
   int64_t gradient_steps_per_update() const override { return p_.epochs * p_.minibatches; }
 
   std::vector<std::string> stat_names() const override {
-    std::vector<std::string> names;
-    for (size_t i = 0; i < models_.size(); ++i) {
-      for (const char* s : {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
-                            "actor_grad_norm", "critic_grad_norm"}) {
-        names.push_back(std::string(s) + "/" + group_name(i));
-      }
-    }
-    return names;
+    return per_group({"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "actor_grad_norm",
+                      "critic_grad_norm"});
   }
 
   std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
