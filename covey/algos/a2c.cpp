@@ -50,10 +50,10 @@ const ParamTable<A2cParams>& a2c_table(bool centralised_critic) {
 
 namespace {
 
-class A2c final : public OnPolicyLearner {
+class A2c final : public StepwiseActorCritic {
  public:
   A2c(const LearnerSetup& setup, const A2cParams& p, const nn::ActorCriticOptions& model)
-      : OnPolicyLearner(setup, model, parse_reward_norm(p.reward_norm), p.gamma), p_(p) {
+      : StepwiseActorCritic(setup, model, parse_reward_norm(p.reward_norm), p.gamma, p.rollout_steps), p_(p) {
     for (size_t i = 0; i < models_.size(); ++i) {
       auto& m = models_[i];
       actor_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
@@ -65,19 +65,6 @@ class A2c final : public OnPolicyLearner {
       targets_.back()->to(setup.device);
       copy_into_target(i, 1.0);
     }
-    updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
-  }
-
-  int64_t rollout_steps() const override { return p_.rollout_steps; }
-  int64_t gradient_steps_per_update() const override { return 1; }
-
-  std::vector<std::string> stat_names() const override { return per_group(kStepStatNames); }
-
-  std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
-    std::map<std::string, double> stats;
-    updates_ += 1;
-    for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
-    return stats;
   }
 
  private:
@@ -88,7 +75,7 @@ class A2c final : public OnPolicyLearner {
     for (size_t k = 0; k < source.size(); ++k) target[k].mul_(1.0 - tau).add_(source[k] * tau);
   }
 
-  void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
+  StepStats update_group(size_t i, rl::GroupRollout& r) override {
     auto& model = models_[i];
     const int64_t steps = r.steps();
 
@@ -115,10 +102,7 @@ class A2c final : public OnPolicyLearner {
                             : critic_values(model, r.critic_in.slice(0, 0, steps));
     auto td = targets - values;
     auto value_loss = rl::masked_mean(td * td, r.active);
-    critic_optimizers_[i]->zero_grad();
-    value_loss.backward();
-    const double critic_norm = rl::clip_grad_norm(model->critic_parameters(), p_.max_grad_norm);
-    critic_optimizers_[i]->step();
+    const double critic_norm = descend(*critic_optimizers_[i], value_loss, model->critic_parameters(), p_.max_grad_norm);
 
     // Actor step, with the advantages of the critic before its step.
     auto advantages = td.detach();
@@ -129,10 +113,7 @@ class A2c final : public OnPolicyLearner {
       log_probs = dist.log_prob(seq(r.actions)).reshape(tba);
       entropy = dist.entropy().reshape(tba);
     } else {
-      auto flat_in = r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]});
-      auto flat_mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1})
-                                               : torch::Tensor();
-      auto dist = model->policy(flat_in, flat_mask);
+      auto dist = rollout_policy(i, r);
       auto flat_actions = r.actions.reshape(r.actions.dim() == 3 ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
                                                                  : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
       log_probs = dist.log_prob(flat_actions).reshape(tba);
@@ -140,25 +121,17 @@ class A2c final : public OnPolicyLearner {
     }
     auto policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
     auto mean_entropy = rl::masked_mean(entropy, r.active);
-    actor_optimizers_[i]->zero_grad();
-    (policy_loss - p_.entropy_coef * mean_entropy).backward();
-    const double actor_norm = rl::clip_grad_norm(model->actor_parameters(), p_.max_grad_norm);
-    actor_optimizers_[i]->step();
+    const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
+                                      model->actor_parameters(), p_.max_grad_norm);
 
-    const double target_update = p_.target_update;
-    if (target_update <= 1.0) {
-      copy_into_target(i, target_update);
-    } else if (updates_.item<int64_t>() % static_cast<int64_t>(target_update) == 0) {
-      copy_into_target(i, 1.0);
-    }
+    double tau;
+    if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);
 
-    record(stats, i, {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm,
-                      critic_norm});
+    return {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm, critic_norm};
   }
 
   const A2cParams p_;
   std::vector<nn::GroupActorCritic> targets_;
-  torch::Tensor updates_;
 };
 
 }  // namespace

@@ -78,10 +78,10 @@ const ParamTable<ComaParams>& coma_table() {
 
 namespace {
 
-class Coma final : public OnPolicyLearner {
+class Coma final : public StepwiseActorCritic {
  public:
   Coma(const LearnerSetup& setup, const ComaParams& p, const nn::ActorCriticOptions& model)
-      : OnPolicyLearner(setup, model, parse_reward_norm(p.reward_norm), p.gamma), p_(p) {
+      : StepwiseActorCritic(setup, model, parse_reward_norm(p.reward_norm), p.gamma, p.rollout_steps), p_(p) {
     for (size_t i = 0; i < models_.size(); ++i) {
       auto& m = models_[i];
       const auto& o = m->options();
@@ -118,19 +118,6 @@ class Coma final : public OnPolicyLearner {
         return_stats_.back()->to(setup.device);
       }
     }
-    updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
-  }
-
-  int64_t rollout_steps() const override { return p_.rollout_steps; }
-  int64_t gradient_steps_per_update() const override { return 1; }
-
-  std::vector<std::string> stat_names() const override { return per_group(kStepStatNames); }
-
-  std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
-    std::map<std::string, double> stats;
-    updates_ += 1;
-    for (size_t i = 0; i < models_.size(); ++i) update_group(i, rollouts[i], stats);
-    return stats;
   }
 
  private:
@@ -157,7 +144,7 @@ class Coma final : public OnPolicyLearner {
     return sampled.reshape(std::vector<int64_t>(s.begin(), s.end() - 1));
   }
 
-  void update_group(size_t i, rl::GroupRollout& r, std::map<std::string, double>& stats) {
+  StepStats update_group(size_t i, rl::GroupRollout& r) override {
     auto& model = models_[i];
     const int64_t steps = r.steps();
 
@@ -188,37 +175,25 @@ class Coma final : public OnPolicyLearner {
     auto q = q_values(critics_[i], i, r.critic_in.slice(0, 0, steps), r.actions);
     auto td = targets - taken(q, r.actions);
     auto value_loss = rl::masked_mean(td * td, r.active);
-    critic_optimizers_[i]->zero_grad();
-    value_loss.backward();
-    const double critic_norm = rl::clip_grad_norm(critics_[i]->parameters(), p_.max_grad_norm);
-    critic_optimizers_[i]->step();
+    const double critic_norm = descend(*critic_optimizers_[i], value_loss, critics_[i]->parameters(), p_.max_grad_norm);
 
     // Step 5: actor, with the critic's values before its step.
-    const auto shape = r.actor_in.sizes();
-    const std::vector<int64_t> tba = {shape[0], shape[1], shape[2]};
-    auto flat_mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1})
-                                             : torch::Tensor();
-    auto dist = model->policy(r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]}), flat_mask);
-    auto log_probs = dist.log_prob(r.actions.reshape({shape[0] * shape[1], shape[2]})).reshape(tba);
+    const auto tba = r.actions.sizes();
+    auto dist = rollout_policy(i, r);
+    auto log_probs = dist.log_prob(r.actions.reshape({tba[0] * tba[1], tba[2]})).reshape(tba);
     auto entropy = dist.entropy().reshape(tba);
-    auto probs = dist.probs().reshape({shape[0], shape[1], shape[2], -1});
+    auto probs = dist.probs().reshape({tba[0], tba[1], tba[2], -1});
     auto advantages = rl::counterfactual_advantages(q.detach(), probs.detach(), r.actions);
     auto policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
     auto mean_entropy = rl::masked_mean(entropy, r.active);
-    actor_optimizers_[i]->zero_grad();
-    (policy_loss - p_.entropy_coef * mean_entropy).backward();
-    const double actor_norm = rl::clip_grad_norm(model->actor_parameters(), p_.max_grad_norm);
-    actor_optimizers_[i]->step();
+    const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
+                                      model->actor_parameters(), p_.max_grad_norm);
 
     // Step 6: target critic.
-    if (p_.target_update <= 1.0) {
-      rl::soft_update(*targets_[i], *critics_[i], p_.target_update);
-    } else if (updates_.item<int64_t>() % static_cast<int64_t>(p_.target_update) == 0) {
-      rl::soft_update(*targets_[i], *critics_[i], 1.0);
-    }
+    double tau;
+    if (target_due(p_.target_update, &tau)) rl::soft_update(*targets_[i], *critics_[i], tau);
 
-    record(stats, i, {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm,
-                      critic_norm});
+    return {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm, critic_norm};
   }
 
   // A critic output in standardised return space, mapped back to returns.
@@ -230,7 +205,6 @@ class Coma final : public OnPolicyLearner {
   const ComaParams p_;
   std::vector<nn::QCritic> critics_, targets_;
   std::vector<nn::RunningMeanStd> return_stats_;
-  torch::Tensor updates_;
 };
 
 }  // namespace

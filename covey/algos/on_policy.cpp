@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "covey/core/error.h"
+#include "covey/rl/losses.h"
 
 namespace covey::algos {
 
@@ -99,13 +100,49 @@ std::vector<std::string> OnPolicyLearner::per_group(std::initializer_list<const 
   return names;
 }
 
-void OnPolicyLearner::record(std::map<std::string, double>& stats, size_t i, const StepStats& s) const {
-  const std::string g = "/" + group_name(i);
-  stats["policy_loss" + g] = s.policy_loss;
-  stats["value_loss" + g] = s.value_loss;
-  stats["entropy" + g] = s.entropy;
-  stats["actor_grad_norm" + g] = s.actor_grad_norm;
-  stats["critic_grad_norm" + g] = s.critic_grad_norm;
+double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
+                                const std::vector<torch::Tensor>& params, double max_grad_norm) {
+  optimizer.zero_grad();
+  loss.backward();
+  const double norm = rl::clip_grad_norm(params, max_grad_norm);
+  optimizer.step();
+  return norm;
+}
+
+nn::ActionDistribution OnPolicyLearner::rollout_policy(size_t i, const rl::GroupRollout& r) {
+  const auto shape = r.actor_in.sizes();
+  auto mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1}) : torch::Tensor();
+  return models_[i]->policy(r.actor_in.reshape({shape[0] * shape[1], shape[2], shape[3]}), mask);
+}
+
+StepwiseActorCritic::StepwiseActorCritic(const LearnerSetup& setup, const nn::ActorCriticOptions& model,
+                                         RewardNorm reward_norm, double gamma, int64_t rollout_steps)
+    : OnPolicyLearner(setup, model, reward_norm, gamma), rollout_steps_(rollout_steps) {
+  updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
+}
+
+std::vector<std::string> StepwiseActorCritic::stat_names() const {
+  return per_group({"policy_loss", "value_loss", "entropy", "actor_grad_norm", "critic_grad_norm"});
+}
+
+std::map<std::string, double> StepwiseActorCritic::update(std::vector<rl::GroupRollout>& rollouts) {
+  std::map<std::string, double> stats;
+  updates_ += 1;
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const StepStats s = update_group(i, rollouts[i]);
+    const std::string g = "/" + group_name(i);
+    stats["policy_loss" + g] = s.policy_loss;
+    stats["value_loss" + g] = s.value_loss;
+    stats["entropy" + g] = s.entropy;
+    stats["actor_grad_norm" + g] = s.actor_grad_norm;
+    stats["critic_grad_norm" + g] = s.critic_grad_norm;
+  }
+  return stats;
+}
+
+bool StepwiseActorCritic::target_due(double target_update, double* tau) const {
+  *tau = target_update <= 1.0 ? target_update : 1.0;
+  return target_update <= 1.0 || updates() % static_cast<int64_t>(target_update) == 0;
 }
 
 torch::Tensor OnPolicyLearner::normalized_rewards(size_t i, const rl::GroupRollout& rollout) {

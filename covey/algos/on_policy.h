@@ -1,13 +1,16 @@
-// The on-policy actor-critic family (IPPO, MAPPO, IA2C, MAA2C) as the trainer sees it.
+// The on-policy actor-critic family (IPPO, MAPPO, IA2C, MAA2C, COMA) as the trainer sees it.
 //
 // OnPolicyLearner owns, for every learning group, a GroupActorCritic and its actor and critic
 // optimisers (Adam). The trainer collects `rollout_steps()` steps into GroupRollouts with the
 // models as they are, then calls update() once; update() returns the statistics named by
 // stat_names() (losses, entropy, gradient norms), averaged over its gradient steps.
 //
-// Each algorithm is one file (ppo.cpp, a2c.cpp) holding its hyperparameters (a typed struct and
-// its ParamTable, with the reference defaults and their sources) and its update, readable top to
-// bottom. The family's networks are configured by [model] (OnPolicyModelParams, below).
+// Each algorithm is one file (ppo.cpp, a2c.cpp, coma.cpp) holding its hyperparameters (a typed
+// struct and its ParamTable, with the reference defaults and their sources) and its update,
+// readable top to bottom. One that makes a single critic step and a single actor step per batch
+// derives from StepwiseActorCritic (A2C, COMA), which loops over the groups and counts updates.
+// The family's networks are configured by [model] (OnPolicyModelParams, below); COMA's critic is
+// its own (covey/algos/coma.cpp).
 //
 // save()/load() write and read every tensor the learner owns (networks, normalisers, optimiser
 // moments, step counters) into a torch archive, so a resumed run continues the same run.
@@ -113,13 +116,13 @@ class OnPolicyLearner {
   const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
   // "<stat>/<group>" for every statistic and learning group: what stat_names() returns.
   std::vector<std::string> per_group(std::initializer_list<const char*> stats) const;
-  // What one actor step and one critic step report (A2C, COMA), into stats under group i's names.
-  struct StepStats {
-    double policy_loss, value_loss, entropy, actor_grad_norm, critic_grad_norm;
-  };
-  static constexpr std::initializer_list<const char*> kStepStatNames = {"policy_loss", "value_loss", "entropy",
-                                                                        "actor_grad_norm", "critic_grad_norm"};
-  void record(std::map<std::string, double>& stats, size_t i, const StepStats& s) const;
+  // One optimiser step on loss over params, their gradient norm clipped to max_grad_norm (0: not
+  // clipped); returns the norm before clipping.
+  static double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
+                        const std::vector<torch::Tensor>& params, double max_grad_norm);
+  // Group i's policy over every collected step of its rollout, as rows [T * B, A].
+  nn::ActionDistribution rollout_policy(size_t i, const rl::GroupRollout& rollout);
+
   // The rollout's rewards as the losses use them, by the learner's RewardNorm.
   torch::Tensor normalized_rewards(size_t i, const rl::GroupRollout& rollout);
   // Critic outputs for a [T', B, A, cin] input, as [T', B, A]; a recurrent critic reads the
@@ -135,6 +138,36 @@ class OnPolicyLearner {
   torch::nn::Module extra_;
   std::vector<nn::RunningMeanStd> reward_stats_;
   std::vector<nn::ReturnScaler> return_scalers_;
+};
+
+// A learner that makes one critic step and one actor step per learning group and batch (A2C,
+// COMA): it counts its updates (for hard target copies), reports what each group's steps give,
+// and collects rollout_steps steps per update.
+class StepwiseActorCritic : public OnPolicyLearner {
+ public:
+  StepwiseActorCritic(const LearnerSetup& setup, const nn::ActorCriticOptions& model, RewardNorm reward_norm,
+                      double gamma, int64_t rollout_steps);
+
+  int64_t rollout_steps() const override { return rollout_steps_; }
+  int64_t gradient_steps_per_update() const override { return 1; }
+  std::vector<std::string> stat_names() const override;
+  std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override;
+
+ protected:
+  struct StepStats {
+    double policy_loss, value_loss, entropy, actor_grad_norm, critic_grad_norm;
+  };
+  // Group i's critic and actor steps on its rollout.
+  virtual StepStats update_group(size_t i, rl::GroupRollout& rollout) = 0;
+  // Updates made, the running one included.
+  int64_t updates() const { return updates_.item<int64_t>(); }
+  // Whether the target networks move after this update, and by how much: target_update <= 1 is
+  // a Polyak tau after every update, above 1 a hard copy every target_update updates.
+  bool target_due(double target_update, double* tau) const;
+
+ private:
+  int64_t rollout_steps_;
+  torch::Tensor updates_;
 };
 
 // Checkpoints: a policy.json "model" entry of the family is nn::options_to_json of its

@@ -179,15 +179,10 @@ class Ppo final : public OnPolicyLearner {
         const auto& policy_loss = loss.policy;
         const auto& value_loss = loss.value;
 
-        actor_optimizers_[i]->zero_grad();
-        (policy_loss - p_.entropy_coef * entropy).backward();
-        const double actor_norm = rl::clip_grad_norm(model->actor_parameters(), p_.max_grad_norm);
-        actor_optimizers_[i]->step();
-
-        critic_optimizers_[i]->zero_grad();
-        (p_.value_coef * value_loss).backward();
-        const double critic_norm = rl::clip_grad_norm(model->critic_parameters(), p_.max_grad_norm);
-        critic_optimizers_[i]->step();
+        const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy,
+                                          model->actor_parameters(), p_.max_grad_norm);
+        const double critic_norm = descend(*critic_optimizers_[i], p_.value_coef * value_loss,
+                                           model->critic_parameters(), p_.max_grad_norm);
 
         torch::NoGradGuard no_grad;
         auto log_ratio = log_probs - mb_old;
