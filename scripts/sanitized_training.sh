@@ -47,6 +47,8 @@ train ippo-tag ippo_simple_tag --set model.share_parameters=false
 train ia2c-box ia2c_simple_spread --set env.params.continuous_actions=true --set algo_params.reward_norm=scale
 train maa2c-gru maa2c_simple_reference --set model.recurrent=true
 train mappo-gru mappo_simple_speaker_listener --set model.recurrent=true --set algo_params.chunk_length=5 --set env.threads=2
+# COMA: its own critic over the others' actions, the team's sampled next actions.
+train coma coma_simple_spread --set algo_params.target_update=0.05
 # The value-based family on replay: n-step targets, Polyak targets, per-agent networks; QMIX's
 # mixer over two groups of different spaces; a checkpointed replay resumed. (The scripted sides run
 # in the sanitized simulation tests.)
@@ -63,6 +65,9 @@ num_envs = 4
 TOML
 checked qmix-listener train "$work/qmix.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/qmix-listener"
 train vdn vdn_simple_spread "${replay[@]}" --set algo_params.updates_per_step=2
+# A recurrent QMIX on whole episodes, resumed with its exploring hidden states.
+train qmix-gru qmix_simple_spread "${replay[@]}" --set model.recurrent=true
+checked resume-qmix-gru train --resume "$work/qmix-gru" --set train.total_env_steps=4500 --quiet
 checked resume-vdn train --resume "$work/vdn" --set train.total_env_steps=4500 --quiet
 # The deterministic policies: Box actions with per-agent critics, DDPG's own-observation critics,
 # MATD3 on Discrete actions (Gumbel-softmax, twin critics, a delayed actor), MASAC's squashed
