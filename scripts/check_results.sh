@@ -70,7 +70,8 @@ check_mpe_learning() {
   fi
   local table now
   # "| MAPPO simple_speaker_listener | -12.0 | -10.27 (0.4M) | ..." : seed 0's figure.
-  table=$(awk -F'|' '$2 ~ /MAPPO simple_speaker_listener/ { split($4, f, " "); print f[1] }' \
+  # The first table naming the check holds the current figures (older ones follow it).
+  table=$(awk -F'|' '$2 ~ /MAPPO simple_speaker_listener/ { split($4, f, " "); print f[1]; exit }' \
     "$root/docs/results/learning_checks.md")
   # The team return: the mean over groups of each group's mean return (eval.json, one key a line).
   now=$(awk '/"return_mean":/ { gsub(/[ ,]/, "", $2); s += $2; n += 1 } END { if (n) printf "%.6f", s / n }' \
