@@ -121,8 +121,22 @@ StepwiseActorCritic::StepwiseActorCritic(const LearnerSetup& setup, const nn::Ac
   updates_ = extra_.register_buffer("updates", torch::zeros({}, torch::kInt64));
 }
 
+namespace {
+// Each statistic a stepwise learner reports, named once.
+constexpr std::pair<const char*, double StepwiseActorCritic::StepStats::*> kStepStats[] = {
+    {"policy_loss", &StepwiseActorCritic::StepStats::policy_loss},
+    {"value_loss", &StepwiseActorCritic::StepStats::value_loss},
+    {"entropy", &StepwiseActorCritic::StepStats::entropy},
+    {"actor_grad_norm", &StepwiseActorCritic::StepStats::actor_grad_norm},
+    {"critic_grad_norm", &StepwiseActorCritic::StepStats::critic_grad_norm}};
+}  // namespace
+
 std::vector<std::string> StepwiseActorCritic::stat_names() const {
-  return per_group({"policy_loss", "value_loss", "entropy", "actor_grad_norm", "critic_grad_norm"});
+  std::vector<std::string> names;
+  for (size_t i = 0; i < models_.size(); ++i) {
+    for (const auto& [name, field] : kStepStats) names.push_back(std::string(name) + "/" + group_name(i));
+  }
+  return names;
 }
 
 std::map<std::string, double> StepwiseActorCritic::update(std::vector<rl::GroupRollout>& rollouts) {
@@ -130,12 +144,7 @@ std::map<std::string, double> StepwiseActorCritic::update(std::vector<rl::GroupR
   updates_ += 1;
   for (size_t i = 0; i < models_.size(); ++i) {
     const StepStats s = update_group(i, rollouts[i]);
-    const std::string g = "/" + group_name(i);
-    stats["policy_loss" + g] = s.policy_loss;
-    stats["value_loss" + g] = s.value_loss;
-    stats["entropy" + g] = s.entropy;
-    stats["actor_grad_norm" + g] = s.actor_grad_norm;
-    stats["critic_grad_norm" + g] = s.critic_grad_norm;
+    for (const auto& [name, field] : kStepStats) stats[std::string(name) + "/" + group_name(i)] = s.*field;
   }
   return stats;
 }

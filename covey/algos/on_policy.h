@@ -153,10 +153,12 @@ class StepwiseActorCritic : public OnPolicyLearner {
   std::vector<std::string> stat_names() const override;
   std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override;
 
- protected:
+  // What one group's critic and actor steps report.
   struct StepStats {
     double policy_loss, value_loss, entropy, actor_grad_norm, critic_grad_norm;
   };
+
+ protected:
   // Group i's critic and actor steps on its rollout.
   virtual StepStats update_group(size_t i, rl::GroupRollout& rollout) = 0;
   // Updates made, the running one included.
