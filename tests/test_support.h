@@ -15,7 +15,10 @@
 
 namespace covey::testing {
 
-inline std::string data_path(const std::string& relative) { return std::string(COVEY_TEST_DATA_DIR) + "/" + relative; }
+inline std::string data_path(const std::string& relative) {
+  // Built with filesystem::path: string + literal here trips GCC 12's array-bounds false positive.
+  return (std::filesystem::path(COVEY_TEST_DATA_DIR) / relative).string();
+}
 
 // The *.json files under data_path(dir), sorted by name.
 std::vector<std::filesystem::path> recorded_files(const std::string& dir);

@@ -15,7 +15,10 @@
 // as sent to the env (Box) or one-hot (Discrete). Each group has its own variant and
 // hyperparameters in a mixed team (covey/algos/maddpg.h); the replay's keys are the team's.
 // Scripted groups are part of the environment to the critics: their actions are not inputs
-// (they cannot be known at a target's next state).
+// (they cannot be known at a target's next state). A value-based group of a mixed team is a
+// learning group the family does not train: its stored actions are inputs, and its next action in
+// a target is its own target policy's (OffPolicyLearner::target_actions, the greedy action of its
+// target network).
 //
 // Acting (explore): Box, the actor's action plus Gaussian noise of exploration_std half-ranges,
 // clipped to the Box (MASAC: a draw of its squashed Gaussian); Discrete, a Gumbel-softmax draw (a
@@ -45,6 +48,8 @@
 //  6. Target networks: on those updates a Polyak average with tau = target_update (at most 1);
 //     with target_update above 1, a hard copy every target_update updates.
 #include "covey/algos/maddpg.h"
+
+#include <stdexcept>
 
 #include "covey/algos/value_based.h"
 #include "covey/core/error.h"
@@ -173,15 +178,27 @@ std::string variant_name(MaddpgVariant v) {
 class MaddpgFamily final : public OffPolicyLearner {
  public:
   MaddpgFamily(const LearnerSetup& setup, MaddpgVariant variant, const MaddpgParams& p,
-                  const AgentNetworkParams& m)
-      : setup_(setup), p_(p), agent_id_(m.agent_id) {
+                  const AgentNetworkParams& m, OffPolicyLearner* others)
+      : setup_(setup), p_(p), agent_id_(m.agent_id), others_(others) {
     schedule_ = {p.buffer_size, p.batch_size, p.learning_starts, p.updates_per_step, p.checkpoint_replay};
     const EnvSpec& spec = setup.spec;
     // Each group's variant and hyperparameters; the replay's keys are the team's.
     std::vector<MaddpgVariant> variants;
     std::vector<MaddpgParams> params;
+    std::vector<bool> foreign;
+    size_t foreign_models = 0;
     for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
       const bool own = i < setup.group_algos.size();
+      foreign.push_back(own && !is_maddpg_family(setup.group_algos[i]));
+      if (foreign.back()) {
+        if (others == nullptr) {
+          throw std::logic_error("group " + spec.groups[setup.learning_groups[i]].name + " learns with " +
+                                 setup.group_algos[i] + ", and no other learner was given");
+        }
+        variants.push_back(variant);
+        params.push_back(p);
+        continue;
+      }
       variants.push_back(own ? parse_maddpg_variant(setup.group_algos[i]) : variant);
       params.push_back(own ? maddpg_table(variants.back()).resolve(setup.group_params[i]) : p);
       const ParamValues& values = own ? setup.group_params[i] : setup.params;
@@ -202,6 +219,13 @@ class MaddpgFamily final : public OffPolicyLearner {
       all_obs += group.num_agents() * group.obs_size();
     }
     for (size_t i = 0; i < setup.learning_groups.size(); ++i) {
+      if (foreign[i]) {
+        Networks n;
+        n.foreign_model = foreign_models++;
+        nets_.push_back(std::move(n));
+        continue;
+      }
+      own_.push_back(i);
       const AgentGroup& group = spec.groups[setup.learning_groups[i]];
       const MaddpgVariant v = variants[i];
       const bool central = v != MaddpgVariant::kDdpg;
@@ -275,7 +299,7 @@ class MaddpgFamily final : public OffPolicyLearner {
   const ReplaySchedule& schedule() const override { return schedule_; }
   std::vector<std::string> stat_names() const override {
     std::vector<std::string> names;
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       for (const char* s : {"critic_loss", "actor_loss", "q_taken", "target", "critic_grad_norm", "actor_grad_norm"}) {
         names.push_back(std::string(s) + "/" + group_name(i));
       }
@@ -283,12 +307,26 @@ class MaddpgFamily final : public OffPolicyLearner {
     }
     return names;
   }
-  size_t num_models() const override { return nets_.size(); }
-  nn::GroupActorCritic& model(size_t i) override { return nets_[i].actor; }
+  size_t num_models() const override { return own_.size(); }
+  nn::GroupActorCritic& model(size_t i) override { return nets_[own_[i]].actor; }
+
+  // The actions the targets of step 2 take: the target actor's (its argmax on Discrete; MASAC:
+  // a draw of its current policy), without MATD3's smoothing noise.
+  torch::Tensor target_actions(size_t model, const torch::Tensor& obs, const torch::Tensor& /*mask*/) override {
+    const size_t i = own_[model];
+    torch::NoGradGuard no_grad;
+    if (nets_[i].variant == MaddpgVariant::kMasac) {
+      const auto action = policy_sample(i, obs).action;
+      return discrete(i) ? action.argmax(-1) : action;
+    }
+    auto& target = nets_[i].actor_target;
+    auto y = target->actor_output(target->actor_input(obs));
+    return discrete(i) ? y.argmax(-1) : y;
+  }
 
   std::vector<torch::Tensor> explore(VectorEnv& env, int64_t /*env_steps*/) override {
     std::vector<torch::Tensor> out;
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       const int g = setup_.learning_groups[i];
       torch::InferenceMode inference;
       auto& actor = nets_[i].actor;
@@ -322,6 +360,11 @@ class MaddpgFamily final : public OffPolicyLearner {
     {
       torch::NoGradGuard no_grad;
       for (size_t i = 0; i < nets_.size(); ++i) {
+        if (!nets_[i].actor) {
+          next_actions.push_back(
+              encode(i, others_->target_actions(nets_[i].foreign_model, next_obs[i], batch.groups[i].next_mask)));
+          continue;
+        }
         if (nets_[i].variant == MaddpgVariant::kMasac) {
           const rl::PolicySample sample = policy_sample(i, next_obs[i]);
           next_actions.push_back(sample.action);
@@ -342,7 +385,7 @@ class MaddpgFamily final : public OffPolicyLearner {
     }
     std::map<std::string, double> stats;
     // 3. The critics.
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       const auto& b = batch.groups[i];
       Networks& n = nets_[i];
       torch::Tensor loss, q_mean, target_mean;
@@ -388,7 +431,7 @@ class MaddpgFamily final : public OffPolicyLearner {
     const int64_t updates = updates_.item<int64_t>() + 1;
     updates_.fill_(updates);
     // 4. The actors, each agent's own action replaced by its actor's.
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       const auto& b = batch.groups[i];
       Networks& n = nets_[i];
       if (updates % n.p.policy_delay != 0) continue;
@@ -421,13 +464,14 @@ class MaddpgFamily final : public OffPolicyLearner {
         stats["alpha/" + group_name(i)] = alpha(i);
       }
     }
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       // A delayed actor reports its latest update's figures.
       stats["actor_loss/" + group_name(i)] = nets_[i].last_actor_loss;
       stats["actor_grad_norm/" + group_name(i)] = nets_[i].last_actor_grad_norm;
     }
     // 6. Target networks.
-    for (auto& n : nets_) {
+    for (size_t i : own_) {
+      Networks& n = nets_[i];
       const bool polyak = n.p.target_update <= 1.0;
       const bool actor_step = updates % n.p.policy_delay == 0;
       if ((polyak && actor_step) || (!polyak && updates % static_cast<int64_t>(n.p.target_update) == 0)) {
@@ -440,7 +484,7 @@ class MaddpgFamily final : public OffPolicyLearner {
   }
 
   void save(torch::serialize::OutputArchive& archive) override {
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       Networks& n = nets_[i];
       const std::string g = "/" + group_name(i);
       auto write = [&](const std::string& key, auto& saveable) {
@@ -464,7 +508,7 @@ class MaddpgFamily final : public OffPolicyLearner {
   }
 
   void load(torch::serialize::InputArchive& archive) override {
-    for (size_t i = 0; i < nets_.size(); ++i) {
+    for (size_t i : own_) {
       Networks& n = nets_[i];
       const std::string g = "/" + group_name(i);
       auto read = [&](const std::string& key, auto& loadable) {
@@ -508,6 +552,7 @@ class MaddpgFamily final : public OffPolicyLearner {
     torch::Tensor log_alpha;  // MASAC
     std::unique_ptr<torch::optim::Adam> alpha_optimizer;
     double entropy_target = 0;
+    size_t foreign_model = 0;  // a group another learner trains (no actor): its model index there
   };
 
   double alpha(size_t i) const { return nets_[i].log_alpha.exp().item<double>(); }
@@ -569,20 +614,27 @@ class MaddpgFamily final : public OffPolicyLearner {
   LearnerSetup setup_;
   MaddpgParams p_;  // the run's [algo_params]: the replay's keys are read from it
   bool agent_id_;
+  OffPolicyLearner* others_;  // the learner of the team's value-based groups, if it has any
   ReplaySchedule schedule_;
-  std::vector<Networks> nets_;
+  std::vector<Networks> nets_;  // per learning group, those another learner trains without networks
+  std::vector<size_t> own_;     // the learning groups (indices into nets_) this learner trains
   torch::Tensor updates_;  // gradient updates made: the policy delay and hard target copies count them
 };
 
 }  // namespace
 
-std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant) {
+bool is_maddpg_family(const std::string& name) {
+  return name == "maddpg" || name == "ddpg" || name == "matd3" || name == "masac" || name == "mad4pg";
+}
+
+std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant,
+                                                     OffPolicyLearner* others) {
   const AgentNetworkParams model = agent_network_table().resolve(setup.model);
   if (model.recurrent) {
     throw InputError("model.recurrent = true: the MADDPG family's actors and critics are feed-forward in covey "
                      "(the recurrent agent is the value-based learners')");
   }
-  return std::make_unique<MaddpgFamily>(setup, variant, maddpg_table(variant).resolve(setup.params), model);
+  return std::make_unique<MaddpgFamily>(setup, variant, maddpg_table(variant).resolve(setup.params), model, others);
 }
 
 }  // namespace covey::algos

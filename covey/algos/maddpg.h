@@ -41,12 +41,17 @@ MaddpgVariant parse_maddpg_variant(const std::string& name);
 
 // Mixed teams: each learning group learns with its own variant and [algo_params]
 // (LearnerSetup::group_algos and group_params: MADDPG pursuers beside a DDPG prey). The keys of the
-// one replay the team shares (team_keys()) are the run's, and a group that sets them otherwise is
-// an InputError.
+// one replay the family's groups share (maddpg_team_keys()) are the run's, and a group that sets
+// them otherwise is an InputError.
 const std::vector<std::string>& maddpg_team_keys();
+// "maddpg" | "ddpg" | "matd3" | "masac" | "mad4pg"
+bool is_maddpg_family(const std::string& name);
 
 // [model] is the agent network's (value_based.h, agent_network_table()): the actor, and each
-// critic with the same hidden layers.
-std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant);
+// critic with the same hidden layers. setup.learning_groups are every learning group of the team;
+// those whose group_algos name no variant of the family (a value-based group) are `others`'s
+// models, in order, which the critics read but this learner does not train.
+std::unique_ptr<OffPolicyLearner> make_maddpg_family(const LearnerSetup& setup, MaddpgVariant variant,
+                                                     OffPolicyLearner* others = nullptr);
 
 }  // namespace covey::algos

@@ -1,12 +1,19 @@
-// The off-policy family (IQL, VDN, QMIX; the actor-critics on replay later) as the trainer sees it.
+// The off-policy family (IQL, VDN, QMIX; the MADDPG family) as the trainer sees it.
 //
-// off_policy_training() (covey/algos/training_algorithm.h, off_policy_training.cpp) owns the envs, one rl::TransitionReplay for every
-// learning group of the team, and the loop of one iterate(): each learning group explores
-// (OffPolicyLearner::explore writes its actions into the envs), the scripted groups act, the envs
-// step, the transition is stored; then, once the buffer holds learning_starts transitions, the
-// learner makes updates_per_step gradient updates per vector step (a fraction accumulates: 0.25 is
-// one update every fourth vector step). Budgets are therefore explicit: a run of E env-steps over
-// B envs makes about E / B * updates_per_step updates.
+// off_policy_training() (covey/algos/training_algorithm.h, off_policy_training.cpp) owns the envs
+// and the loop of one iterate(): each learning group explores (OffPolicyLearner::explore writes its
+// actions into the envs), the scripted groups act, the envs step, the transition is stored; then,
+// once the buffer holds learning_starts transitions, the learner makes updates_per_step gradient
+// updates per vector step (a fraction accumulates: 0.25 is one update every fourth vector step).
+// Budgets are therefore explicit: a run of E env-steps over B envs makes about E / B *
+// updates_per_step updates.
+//
+// A team has one learner per family that it learns with: the value-based groups share one (one
+// mixer spans them), the MADDPG family's groups another. Each learner has its own
+// rl::TransitionReplay and its own schedule: the value-based one stores its groups (its team
+// reward is theirs), the MADDPG family's stores every learning group, since its centralised
+// critics read every learning agent's action (a value-based group's next action is its target
+// policy's, target_actions()).
 //
 // Checkpoints hold the networks, the optimisers, the target networks and, with
 // checkpoint_replay (the default), every stored transition, so a resumed run continues exactly;
@@ -57,9 +64,16 @@ class OffPolicyLearner {
   // One gradient update from the replay; its statistics as stat_names() names them.
   virtual std::map<std::string, double> update(const rl::TransitionReplay& replay) = 0;
 
-  // The networks that act (one per learning group, spec order): evaluation, policy.json, checkpoints.
+  // The networks that act (one per learning group it trains, spec order): evaluation, policy.json,
+  // checkpoints.
   virtual size_t num_models() const = 0;
   virtual nn::GroupActorCritic& model(size_t i) = 0;
+
+  // What the target policy of model i's group does at observations obs [N, A, obs] (mask: its
+  // legal actions [N, A, n], or undefined): int64 [N, A] on Discrete, float [N, A, d] on Box.
+  // Another learner of a mixed team reads it: a MADDPG critic's target needs every learning
+  // group's next action, a value-based group's included.
+  virtual torch::Tensor target_actions(size_t i, const torch::Tensor& obs, const torch::Tensor& mask) = 0;
 
   // Every tensor the learner owns (networks, targets, optimisers, counters).
   virtual void save(torch::serialize::OutputArchive& archive) = 0;

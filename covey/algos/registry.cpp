@@ -42,9 +42,7 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     auto value_based = [](const char* name, const char* summary, Mixer mixer) {
       return AlgorithmEntry{{name, summary, "value-based", false, value_based_table(mixer).defs(),
                              agent_network_table().defs(), {}, {}},
-                            [mixer](const TrainingSetup& s) {
-                              return off_policy_training(make_value_based(s.learner, mixer), s);
-                            }};
+                            [name](const TrainingSetup& s) { return off_policy_training(name, s); }};
     };
     e.push_back(value_based("iql", "independent Q-learning: per-agent DQN on replay, double Q, target networks (EPyMARL)",
                             Mixer::kNone));
@@ -56,9 +54,7 @@ const std::vector<AlgorithmEntry>& algorithm_registry() {
     auto deterministic = [](const char* name, const char* summary, MaddpgVariant variant) {
       return AlgorithmEntry{{name, summary, "actor-critic on replay", true, maddpg_table(variant).defs(),
                              agent_network_table().defs(), {}, {}},
-                            [variant](const TrainingSetup& s) {
-                              return off_policy_training(make_maddpg_family(s.learner, variant), s);
-                            }};
+                            [name](const TrainingSetup& s) { return off_policy_training(name, s); }};
     };
     e.push_back(deterministic("maddpg",
                               "MADDPG: deterministic actors, critics on the state and every learning agent's action "

@@ -72,8 +72,9 @@ std::string first_non_finite_parameter(const std::vector<nn::GroupActorCritic>& 
 // The on-policy family: an OnPolicyLearner fed by an OnPolicyRunner.
 std::unique_ptr<TrainingAlgorithm> on_policy_training(std::unique_ptr<OnPolicyLearner> learner,
                                                       const TrainingSetup& setup);
-// The off-policy family: an OffPolicyLearner fed from a TransitionReplay.
-std::unique_ptr<TrainingAlgorithm> off_policy_training(std::unique_ptr<OffPolicyLearner> learner,
-                                                       const TrainingSetup& setup);
+// The off-policy family: an OffPolicyLearner per family the team learns with (the value-based
+// groups', the MADDPG family's), each fed from its TransitionReplay. algo: the run's algorithm,
+// for the learning groups setup.learner.group_algos does not name.
+std::unique_ptr<TrainingAlgorithm> off_policy_training(const std::string& algo, const TrainingSetup& setup);
 
 }  // namespace covey::algos

@@ -35,6 +35,7 @@
 #include "covey/algos/value_based.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "covey/core/error.h"
 #include "covey/nn/mixers.h"
@@ -171,6 +172,15 @@ class ValueBased final : public OffPolicyLearner {
   std::vector<std::string> stat_names() const override { return {"td_loss", "q_taken", "target", "grad_norm", "epsilon"}; }
   size_t num_models() const override { return online_.size(); }
   nn::GroupActorCritic& model(size_t i) override { return online_[i]; }
+
+  // The greedy action of the target network, the policy its targets assume. A recurrent network
+  // would need the hidden state of each sampled step, which a transition batch does not carry;
+  // a mixed team with the MADDPG family, which refuses recurrent models, never asks for it.
+  torch::Tensor target_actions(size_t i, const torch::Tensor& obs, const torch::Tensor& mask) override {
+    if (target_[i]->recurrent()) throw std::logic_error(name() + ": target_actions() of a recurrent network");
+    torch::NoGradGuard no_grad;
+    return rl::masked_argmax(target_[i]->actor_output(target_[i]->actor_input(obs)), mask);
+  }
 
   std::vector<torch::Tensor> explore(VectorEnv& env, int64_t env_steps) override {
     epsilon_ = rl::linear_schedule(p_.epsilon_start, p_.epsilon_finish, p_.epsilon_anneal_steps, env_steps);
@@ -453,6 +463,13 @@ class ValueBased final : public OffPolicyLearner {
 };
 
 }  // namespace
+
+Mixer parse_mixer(const std::string& name) {
+  if (name == "iql") return Mixer::kNone;
+  if (name == "vdn") return Mixer::kVdn;
+  if (name == "qmix") return Mixer::kQmix;
+  throw InputError("'" + name + "' is not a value-based algorithm (iql, vdn, qmix)");
+}
 
 std::unique_ptr<OffPolicyLearner> make_value_based(const LearnerSetup& setup, Mixer mixer) {
   return std::make_unique<ValueBased>(setup, mixer, value_based_table(mixer).resolve(setup.params),

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "covey/algos/off_policy.h"
@@ -41,6 +42,9 @@ struct AgentNetworkParams {
   bool recurrent = false;  // value-based learners only: trained on whole episodes
 };
 const ParamTable<AgentNetworkParams>& agent_network_table();
+
+// "iql" | "vdn" | "qmix"
+Mixer parse_mixer(const std::string& name);
 
 std::unique_ptr<OffPolicyLearner> make_value_based(const LearnerSetup& setup, Mixer mixer);
 

@@ -33,9 +33,10 @@ struct AlgorithmSchema {
   std::string summary;
   // The family whose learner trains it: "on-policy", "value-based", "actor-critic on replay" (the
   // MADDPG family), "networked". A run's learning groups may name other algorithms
-  // ([groups.<g>] algo) only of the run's family, and only where per_group (its learner trains
-  // each group with its own algorithm and [groups.<g>.algo_params]); an on-policy group beside an
-  // off-policy one is refused.
+  // ([groups.<g>] algo) of the run's family where per_group (its learner trains each group with
+  // its own algorithm and [groups.<g>.algo_params]), and the two off-policy families may sit
+  // side by side (the value-based groups with one algorithm and one [algo_params]); an on-policy
+  // group beside an off-policy one is refused.
   std::string family;
   bool per_group = false;
   std::vector<ParamDef> params;        // [algo_params]

@@ -256,6 +256,11 @@ const std::vector<ParamDef>& section_defs(const AlgorithmSchema& algo, const std
   return section == "model" ? algo.model_params : algo.params;
 }
 
+// The families that learn on replay: their groups may mix in one run (covey/algos/off_policy.h).
+bool off_policy(const AlgorithmSchema& algo) {
+  return algo.family == "value-based" || algo.family == "actor-critic on replay";
+}
+
 bool declares(const std::vector<ParamDef>& defs, const std::string& key) {
   return std::any_of(defs.begin(), defs.end(), [&](const ParamDef& d) { return d.name == key; });
 }
@@ -495,7 +500,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
     const auto& [name, own] = entry;
     const std::string where = source + " [groups." + g + "]";
     const AlgorithmSchema& group_algo = find_algorithm_schema(name);
-    if (group_algo.family != algo.family) {
+    if (group_algo.family != algo.family && !(off_policy(group_algo) && off_policy(algo))) {
       const bool on_off = group_algo.family == "on-policy" || algo.family == "on-policy";
       throw InputError(where + ": algo " + name + " (" + group_algo.family + ") beside the run's algo " + c.algo + " (" +
                        algo.family + "): " +
@@ -503,7 +508,10 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
                                  "its replay, so one run cannot serve both; train them in separate runs"
                                : "a run's groups learn with algorithms of one family"));
     }
-    if (!algo.per_group) {
+    // A family that trains every group alike (value-based: one mixer over its groups) takes no
+    // per-group algorithm or parameters from within itself; the other off-policy family may sit
+    // beside it.
+    if (group_algo.family == algo.family && !algo.per_group) {
       std::string per_group;
       for (const auto& e : algorithm_schemas()) {
         if (e.per_group) per_group += (per_group.empty() ? "" : ", ") + e.name;
@@ -525,6 +533,27 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
     c.group_algo[g] = name;
     c.group_algo_params[g] =
         resolve_params(source + " [groups." + g + ".algo_params] (" + name + ")", group_algo.params, merged);
+  }
+  // The value-based groups beside a MADDPG-family run learn as one team (one learner, one mixer):
+  // one algorithm, one [algo_params].
+  std::string first_value_based;
+  for (const auto& [g, name] : c.group_algo) {
+    const AlgorithmSchema& group_algo = find_algorithm_schema(name);
+    if (group_algo.family == algo.family || group_algo.family != "value-based") continue;
+    if (first_value_based.empty()) {
+      first_value_based = g;
+      continue;
+    }
+    const std::string& first = c.group_algo.at(first_value_based);
+    bool same = name == first;
+    for (const auto& def : group_algo.params) {
+      same = same && c.group_algo_params.at(g).text(def.name) == c.group_algo_params.at(first_value_based).text(def.name);
+    }
+    if (!same) {
+      throw InputError(source + " [groups." + g + "]: algo " + name + " and its [algo_params] differ from group " +
+                       first_value_based + "'s (" + first + "): a run's value-based groups learn as one team, with one "
+                       "algorithm and one [algo_params] (one mixer spans them)");
+    }
   }
   bool any_learns = false;
   for (const auto& [g, policy] : c.group_policy) any_learns |= policy == "learn";

@@ -59,7 +59,8 @@ struct RunConfig {
   std::map<std::string, std::string> group_policy;  // group -> learn | random | noop, every group
   // Learning groups with [groups.<g>] algo or [groups.<g>.algo_params]: the algorithm they learn
   // with and its hyperparameters (the run's [algo_params] keys that algorithm reads, then the
-  // group's own). Only a per_group family takes them (covey/config/algorithm_schema.h).
+  // group's own). Only a per_group family, or the other off-policy family beside the run's, takes
+  // them (covey/config/algorithm_schema.h).
   std::map<std::string, std::string> group_algo;
   std::map<std::string, ParamValues> group_algo_params;
 

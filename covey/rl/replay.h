@@ -1,5 +1,5 @@
-// TransitionReplay: the replay storage of the off-policy learners, one buffer for every learning
-// group of a team (so a mixer or a centralised critic sees every group's agents at the same
+// TransitionReplay: the replay storage of the off-policy learners, one buffer for the groups a
+// learner reads (so a mixer or a centralised critic sees every group's agents at the same
 // transitions), preallocated once, sampled uniformly.
 //
 // Layout. The buffer is a ring of `slots` vector steps of B envs (capacity in transitions,
@@ -15,8 +15,8 @@
 //   bootstrap         1 where the agent's target bootstraps from next_obs: it goes on, or its
 //                     episode was truncated (termination and an agent that stops acting give 0)
 // and per team, [slots, B, ...]: state and next_state (the final state where the episode ended),
-// team_reward (the sum of every learning agent's reward: what a mixer's Q_tot learns, EPyMARL's
-// scalarisation), team_bootstrap (0 only when the episode ended with no learning agent to
+// team_reward (the sum of every stored agent's reward: what a mixer's Q_tot learns, EPyMARL's
+// scalarisation), team_bootstrap (0 only when the episode ended with no stored agent to
 // bootstrap: a termination), ended (1 where the step ended the episode).
 //
 // Filling, every vector step: begin_step(env) before env.step() copies what the agents saw;

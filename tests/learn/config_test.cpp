@@ -222,7 +222,8 @@ TEST(RunConfig, AScriptedPolicyIsAChoiceOnlyForItsEnvAndGroup) {
 
 // Mixed teams: a group of the MADDPG family may learn with another of its algorithms
 // and hyperparameters of its own, on top of the run's [algo_params] keys its algorithm reads; the
-// resolved TOML keeps them. Other mixes are refused, saying why.
+// resolved TOML keeps them. Value-based groups may sit beside them. Other mixes are refused,
+// saying why.
 TEST(RunConfig, AGroupMayLearnWithAnotherAlgorithmOfTheRunsFamily) {
   const std::string tag = "algo = \"maddpg\"\n[env]\nname = \"mpe/simple_tag\"\n[algo_params]\ncritic_input = "
                           "\"observations\"\nupdates_per_step = 0.5\n";
@@ -241,7 +242,22 @@ TEST(RunConfig, AGroupMayLearnWithAnotherAlgorithmOfTheRunsFamily) {
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=mappo"}),
                        "bad.toml [groups.agent]: algo mappo (on-policy) beside the run's algo maddpg "
                        "(actor-critic on replay): an on-policy learner trains on the rollout just collected"));
-  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=qmix"}), "a run's groups learn with algorithms of one family"));
+  // The value-based family may sit beside the MADDPG family, its groups with one algorithm.
+  const auto beside = parse_run_config(tag + "[groups.agent]\nalgo = \"iql\"\n", "beside.toml");
+  EXPECT_EQ(beside.group_algo.at("agent"), "iql");
+  EXPECT_DOUBLE_EQ(beside.group_algo_params.at("agent").get_double("updates_per_step"), 0.5);
+  EXPECT_DOUBLE_EQ(beside.group_algo_params.at("agent").get_double("lr"), 5e-4);  // iql's default
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=iql", "groups.adversary.algo=vdn"}),
+                       "bad.toml [groups.agent]: algo iql and its [algo_params] differ from group adversary's (vdn): "
+                       "a run's value-based groups "
+                       "learn as one team"));
+  EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=iql", "groups.adversary.algo=iql",
+                                      "groups.adversary.algo_params.lr=0.1"}),
+                       "differ from group adversary's (iql)"));
+  EXPECT_TRUE(contains(error_of("algo = \"qmix\"\n[env]\nname = \"mpe/simple_tag\"\n", {"groups.agent.algo=iql"}),
+                       "the value-based family trains every group with the run's algo and [algo_params]"));
+  EXPECT_NO_THROW(parse_run_config("algo = \"qmix\"\n[env]\nname = \"mpe/simple_tag\"\n[groups.agent]\nalgo = \"ddpg\"\n",
+                                   "qmix_beside_ddpg.toml"));
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=ddpg", "groups.agent.algo_params.critic_input=state"}),
                        "bad.toml [groups.agent.algo_params]: algorithm ddpg does not read algo_params.critic_input"));
   EXPECT_TRUE(contains(error_of(tag, {"groups.agent.algo=dddpg"}), "unknown algorithm 'dddpg' (did you mean 'ddpg'?)"));

@@ -143,7 +143,12 @@ INSTANTIATE_TEST_SUITE_P(
                       // A mixed team: MADDPG pursuers beside a DDPG prey with its own learning rate.
                       ResumeCase{"maddpg", kReplayParams,
                                  {"env.name=mpe/simple_tag", "env.params.continuous_actions=true",
-                                  "groups.agent.algo=ddpg", "groups.agent.algo_params.actor_lr=0.001"}}));
+                                  "groups.agent.algo=ddpg", "groups.agent.algo_params.actor_lr=0.001"}},
+                      // Two learners, two replays: MADDPG critics that read an IQL prey's actions,
+                      // and a QMIX team beside a MATD3 prey.
+                      ResumeCase{"maddpg", kReplayParams, {"env.name=mpe/simple_tag", "groups.agent.algo=iql"}},
+                      ResumeCase{"qmix", kReplayParams,
+                                 {"env.name=mpe/simple_tag", "groups.agent.algo=matd3"}}));
 
 // A run that goes non-finite later keeps the checkpoints it wrote while it was sound and names the
 // newest. To get there, a sound run's config is edited before resuming it, so that from the

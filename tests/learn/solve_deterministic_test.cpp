@@ -1,7 +1,7 @@
 // The MADDPG family (MADDPG, DDPG, MATD3, MASAC, MAD4PG) on toy games whose optimum is known, in
 // seconds: the continuous bandit (Box actions, best a = 0.5) and the monotonic matrix game
 // (Discrete actions through the Gumbel-softmax, optimum 5); and MATD3's delayed actor, seen in
-// the statistics it logs after every update.
+// the statistics it logs after every update; and a mixed team of MADDPG and IQL.
 #include <filesystem>
 #include <sstream>
 
@@ -48,6 +48,19 @@ TEST_P(DiscreteSolves, MonotonicMatrixGame) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, DiscreteSolves, ::testing::Values("maddpg", "ddpg", "matd3", "masac"));
+
+// A team of two families: a MADDPG row player, whose critic reads the column player's actions, and
+// an IQL column player, each with its own learner and replay, both find the optimum.
+TEST(DeterministicSolves, AMixedTeamOfTwoFamiliesFindsTheMonotonicOptimum) {
+  const auto s = train_toml(toy_config("maddpg", "toy/matrix_game", "game = \"monotonic\"\ntwo_groups = true\n",
+                                       "actor_lr = 0.003\ncritic_lr = 0.003\n") +
+                                "[groups.column]\nalgo = \"iql\"\n[groups.column.algo_params]\nepsilon_anneal_steps = 2000\n",
+                            {"train.total_env_steps=6000"});
+  for (const char* group : {"row", "column"}) {
+    EXPECT_DOUBLE_EQ(s.final_eval["groups"][group]["return_mean"].get<double>(), 5.0) << s.final_eval.dump();
+  }
+  EXPECT_DOUBLE_EQ(s.final_eval["metrics"]["optimal"]["mean"].get<double>(), 1.0);
+}
 
 // A centralised critic on every learning agent's observations instead of the state.
 TEST(DeterministicSolves, MaddpgWithCriticsOnTheObservations) {

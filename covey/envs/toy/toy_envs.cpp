@@ -21,7 +21,9 @@
 //   climbing        [[11, -30, 0], [-30, 7, 6], [0, 0, 5]]  (Claus and Boutilier 1998; optimum 11)
 //   non_monotonic   [[8, -12, -12], [-12, 0, 0], [-12, 0, 0]]  (Son et al. 2019, QTRAN; optimum 8,
 //                   which no monotonic mixer of per-agent utilities represents)
-// Metric optimal: 1 when the joint action was the optimum.
+// Metric optimal: 1 when the joint action was the optimum. With two_groups, each agent is a group
+// of its own ("row" playing a_0, "column" a_1), so that two groups can learn with different
+// algorithms (a mixed team).
 //
 // toy/memory — a cue to remember: one agent, two steps, Discrete(2) actions. Step 1's
 // observation shows a cue (a random bit: [1, 0, 0] or [0, 1, 0]); step 2's shows only [0, 0, 1].
@@ -198,7 +200,15 @@ class MatrixGame final : public Env {
  public:
   explicit MatrixGame(const ParamValues& p) : payoff_(matrix_payoff(p.get_choice("game"))) {
     spec_.name = "toy/matrix_game";
-    spec_.groups.push_back(agent_group(2, 1, Space::discrete(3)));
+    if (p.get_bool("two_groups")) {
+      for (const char* name : {"row", "column"}) {
+        spec_.groups.push_back(agent_group(1, 1, Space::discrete(3)));
+        spec_.groups.back().name = name;
+        spec_.groups.back().agents = {std::string(name) + "_0"};
+      }
+    } else {
+      spec_.groups.push_back(agent_group(2, 1, Space::discrete(3)));
+    }
     spec_.state_shape = {1};
     spec_.episode_limit = 1;
     spec_.metrics = {{"optimal", "1 when the joint action was the optimum"}};
@@ -212,22 +222,27 @@ class MatrixGame final : public Env {
     observe(out);
   }
   void step(const ActionSlot& actions, const OutputSlot& out) override {
-    const double reward = payoff_[actions[0].discrete[0]][actions[0].discrete[1]];
+    const bool two = spec_.groups.size() == 2;
+    const double reward = payoff_[actions[0].discrete[0]][two ? actions[1].discrete[0] : actions[0].discrete[1]];
     optimal_ = reward == best_ ? 1.0 : 0.0;
-    const GroupOutputs& g = out.groups[0];
-    for (int i = 0; i < 2; ++i) {
-      g.reward[i] = reward;
-      g.terminated[i] = 1;
-      g.truncated[i] = 0;
+    for (size_t k = 0; k < spec_.groups.size(); ++k) {
+      const GroupOutputs& g = out.groups[k];
+      for (int64_t i = 0; i < spec_.groups[k].num_agents(); ++i) {
+        g.reward[i] = reward;
+        g.terminated[i] = 1;
+        g.truncated[i] = 0;
+      }
     }
     observe(out);
     *out.episode_end = 1;
   }
   void observe(const OutputSlot& out) const override {
-    const GroupOutputs& g = out.groups[0];
-    for (int i = 0; i < 2; ++i) {
-      g.obs[i] = 1.0f;
-      g.active[i] = 1;
+    for (size_t k = 0; k < spec_.groups.size(); ++k) {
+      const GroupOutputs& g = out.groups[k];
+      for (int64_t i = 0; i < spec_.groups[k].num_agents(); ++i) {
+        g.obs[i] = 1.0f;
+        g.active[i] = 1;
+      }
     }
     out.state[0] = 1.0f;
     out.metrics[0] = optimal_;
@@ -319,7 +334,8 @@ const EnvRegistrar registered({
       ParamDef::real("reward_scale", 1.0, 0.0, 1e300, "multiplies every reward (the best arm pays it)")},
      [](const ParamValues& p) { return std::make_unique<Bandit>(p); }},
     {"toy/matrix_game", "a one-step cooperative matrix game of two agents (monotonic, climbing or non-monotonic)",
-     {ParamDef::choice("game", "monotonic", {"monotonic", "climbing", "non_monotonic"}, "the payoff matrix")},
+     {ParamDef::choice("game", "monotonic", {"monotonic", "climbing", "non_monotonic"}, "the payoff matrix"),
+      ParamDef::boolean("two_groups", false, "each agent a group of its own (row, column), for mixed teams")},
      [](const ParamValues& p) { return std::make_unique<MatrixGame>(p); }},
     {"toy/memory", "remember a cue across one step (only a recurrent policy solves it)", {},
      [](const ParamValues&) { return std::make_unique<Memory>(); }},
