@@ -40,11 +40,14 @@ checks=(
 # Checks against a scripted side: the learned GROUP of CHECK must beat the env's scripted GROUP
 # playing against the same opponents (covey eval --env ENV --param PARAMS --policy POLICIES, 1000
 # episodes): its return at least RATIO times theirs, its 95% interval above theirs, and, where
-# METRIC is not '-', that episode metric's mean at least MIN.
-# check  group  ratio  metric  min  budget  env  params  scripted policies (the baseline team)
+# METRIC is not '-', that episode metric's mean at least MIN. Training stops at the first
+# evaluation whose return clears both return conditions with room (the interval's half-width
+# above theirs) and STOP, the least return at which the metric's condition can hold ('-': none):
+# on simple_tag every tag pays each adversary 10, so 2 tags need 20.
+# check  group  ratio  metric  min  stop  budget  env  params  scripted policies (the baseline team)
 scripted_checks=(
-  "maddpg_simple_tag adversary 1.5 tags 2 2000000 mpe/simple_tag continuous_actions=true adversary=scripted:chase,agent=scripted:flee"
-  "maddpg_simple_adversary agent 1.0 - - 2000000 mpe/simple_adversary continuous_actions=true adversary=scripted:centroid_landmark,agent=scripted:goal"
+  "maddpg_simple_tag adversary 1.5 tags 2 20 2000000 mpe/simple_tag continuous_actions=true adversary=scripted:chase,agent=scripted:flee"
+  "maddpg_simple_adversary agent 1.0 - - - 2000000 mpe/simple_adversary continuous_actions=true adversary=scripted:centroid_landmark,agent=scripted:goal"
 )
 seeds=(${SEEDS:-0 1 2})
 
@@ -106,17 +109,20 @@ baseline() {
   "$covey" eval --env "$2" "${args[@]}" --episodes 1000 --out "$file.tmp" >/dev/null && mv "$file.tmp" "$file"
 }
 
-# scripted_score LEARNED_JSON BASELINE_JSON GROUP RATIO METRIC MIN: prints "RETURN PASS|FAIL
+# scripted_score LEARNED_JSON BASELINE_JSON GROUP RATIO METRIC MIN [STOP]: prints "RETURN PASS|FAIL
 # ENV_STEPS DETAIL"; with an empty LEARNED_JSON, prints the return at which training may stop.
 scripted_score() {
   python3 - "$@" <<'PY'
 import json, sys
 learned, baseline, group, ratio, metric, least = sys.argv[1:7]
+stop = sys.argv[7] if len(sys.argv) > 7 and sys.argv[7] != '-' else None
 b = json.load(open(baseline))
 bg = b['groups'][group]
 lo, hi = bg['return_ci95']
 ratio = float(ratio)
 need = max(ratio * bg['return_mean'] if bg['return_mean'] > 0 else bg['return_mean'], hi + (hi - lo) / 2)
+if stop is not None:
+    need = max(need, float(stop))
 if not learned:
     print(f'{need:.6f}')
     sys.exit()
@@ -134,10 +140,10 @@ PY
 
 started=$(date +%s)
 for check in "${scripted_checks[@]}"; do
-  read -r name group ratio metric least budget env params policies <<<"$check"
+  read -r name group ratio metric least stop budget env params policies <<<"$check"
   selected "$name" || continue
   baseline "$name" "$env" "$params" "$policies" || { echo "check_learning.sh: the scripted baseline of $name failed" >&2; exit 1; }
-  required=$(scripted_score "" "$root/$name-scripted.json" "$group" "$ratio" "$metric" "$least")
+  required=$(scripted_score "" "$root/$name-scripted.json" "$group" "$ratio" "$metric" "$least" "$stop")
   for seed in "${seeds[@]}"; do
     while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
     run_check "$name" "$seed" "$required" "$budget" "$group" &
@@ -176,7 +182,7 @@ for check in "${checks[@]}"; do
   done
 done
 for check in "${scripted_checks[@]}"; do
-  read -r name group ratio metric least budget _ <<<"$check"
+  read -r name group ratio metric least _ budget _ <<<"$check"
   selected "$name" || continue
   for seed in "${seeds[@]}"; do
     dir="$root/$name-seed$seed"
