@@ -67,7 +67,7 @@ TEST_F(CompareCli, BadInputExitsWithTwoNamingTheFileAndLeavesNoOutput) {
   const std::string a = run("a", 0, -14, 1), out = (dir_ / "out.md").string();
   auto r = covey("compare " + a + " " + run("tag", 0, 5, 1, {}, "mpe/simple_tag") + " --out " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("compare runs of one env"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("give runs of one env"), std::string::npos) << r.err;
   r = covey("compare " + a + " --metric tags --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no metric 'tags' (it has return, return/agent, collisions)"), std::string::npos) << r.err;

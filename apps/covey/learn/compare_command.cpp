@@ -9,21 +9,19 @@
 // learning groups of each group's return; `return/<group>` one group's return; any other name an
 // episode metric's mean. The runs must be of one env; a run without eval.json, or without the
 // metric, is an InputError naming the file.
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
-#include "covey/config/run_config.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
 #include "covey/core/json_fields.h"
 #include "covey/eval/comparison.h"
+#include "covey/train/run_set.h"
 
 namespace covey::cli {
 
@@ -89,70 +87,14 @@ double run_figure(const nlohmann::json& report, const config::RunConfig& config,
 }
 
 Run read_run(const std::string& dir, const std::string& metric) {
-  if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
-  const std::string config_file = (std::filesystem::path(dir) / "config.toml").string();
-  if (!std::filesystem::exists(config_file)) throw InputError(dir + ": no config.toml, so not a run directory");
-  Run run;
-  run.dir = dir;
-  std::ostringstream ignored;  // an earlier covey's renamed keys do not matter here
-  run.config = config::load_resolved_config(config_file, {}, &ignored);
+  train::RunRecord record = train::read_run_record(dir);
+  Run run{record.dir, std::move(record.config), 0};
   const std::string eval_file = (std::filesystem::path(dir) / "eval.json").string();
   if (!std::filesystem::exists(eval_file)) {
     throw InputError(eval_file + ": missing: the run has no final evaluation yet (covey eval " + dir + " writes one)");
   }
   run.value = run_figure(read_json_file(eval_file), run.config, metric, eval_file);
   return run;
-}
-
-// "section.key = value" lines of a resolved config, seed and name left out.
-std::vector<std::string> config_lines(config::RunConfig c) {
-  c.seed = 0;
-  c.name.clear();
-  std::vector<std::string> lines;
-  std::istringstream toml(c.to_toml());
-  std::string line, section;
-  while (std::getline(toml, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') {
-      section = line.substr(1, line.find(']') - 1);
-      continue;
-    }
-    if (line.rfind("seed =", 0) == 0 || line.rfind("name =", 0) == 0) continue;
-    lines.push_back(section.empty() ? line : section + "." + line);
-  }
-  return lines;
-}
-
-std::vector<Config> group_runs(const std::vector<Run>& runs) {
-  std::vector<Config> configs;
-  std::vector<std::vector<std::string>> keys;
-  for (const auto& run : runs) {
-    const auto lines = config_lines(run.config);
-    size_t k = 0;
-    while (k < keys.size() && keys[k] != lines) ++k;
-    if (k == keys.size()) {
-      keys.push_back(lines);
-      configs.push_back({});
-      configs.back().label = run.config.name;
-    }
-    configs[k].runs.push_back(&run);
-    configs[k].values.push_back(run.value);
-  }
-  // What sets each configuration apart: its lines that not every configuration has.
-  for (size_t k = 0; k < configs.size(); ++k) {
-    for (const auto& line : keys[k]) {
-      bool everywhere = true;
-      for (const auto& other : keys) everywhere = everywhere && std::find(other.begin(), other.end(), line) != other.end();
-      if (!everywhere) configs[k].differs.push_back(line);
-    }
-  }
-  // Labels are the configs' names, numbered where two configurations share one.
-  std::map<std::string, int> seen;
-  for (auto& c : configs) {
-    const int n = ++seen[c.label];
-    if (n > 1) c.label += " #" + std::to_string(n);
-  }
-  return configs;
 }
 
 std::string format_number(double v) {
@@ -182,14 +124,23 @@ void run(const CompareOptions& o) {
     throw InputError("--format '" + o.format + "' must be md, csv or json");
   }
   std::vector<Run> runs;
-  for (const auto& dir : o.runs) runs.push_back(read_run(dir, o.metric));
-  for (const auto& r : runs) {
-    if (r.config.env_name != runs[0].config.env_name) {
-      throw InputError(r.dir + " trained " + r.config.env_name + " and " + runs[0].dir + " " + runs[0].config.env_name +
-                       ": compare runs of one env");
-    }
+  std::vector<train::RunRecord> records;
+  for (const auto& dir : o.runs) {
+    runs.push_back(read_run(dir, o.metric));
+    records.push_back({runs.back().dir, runs.back().config});
   }
-  std::vector<Config> configs = group_runs(runs);
+  train::require_one_env(records);
+  std::vector<Config> configs;
+  for (const auto& g : train::group_by_config(records)) {
+    Config c;
+    c.label = g.label;
+    c.differs = g.differs;
+    for (size_t i : g.runs) {
+      c.runs.push_back(&runs[i]);
+      c.values.push_back(runs[i].value);
+    }
+    configs.push_back(std::move(c));
+  }
   const eval::BootstrapOptions boot{o.resamples, o.seed};
   std::vector<std::string> warnings;
   for (size_t k = 0; k < configs.size(); ++k) {

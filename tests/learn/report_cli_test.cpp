@@ -1,0 +1,83 @@
+// covey report on trained runs: one self-contained page (Chart.js inlined, no request to make)
+// holding each configuration's curves and final evaluation; bad input exits 2 and leaves no page.
+#include <gtest/gtest.h>
+
+#include "tests/cli_support.h"
+
+namespace covey::testing {
+namespace {
+
+const char* kConfig = R"(
+name = "bandit"
+algo = "ippo"
+[env]
+name = "toy/bandit"
+num_envs = 4
+[algo_params]
+rollout_steps = 4
+[train]
+total_env_steps = 256
+log_every = 32
+eval_every = 128
+eval_episodes = 8
+final_eval_episodes = 16
+torch_threads = 1
+)";
+
+using ReportCli = CliTest;
+
+TEST_F(ReportCli, WritesOneSelfContainedPageOfEveryConfiguration) {
+  const std::string config = write("c.toml", std::string(kConfig));
+  std::string runs;
+  for (const std::string name : {"s0", "s1", "lr"}) {
+    const std::string dir = (dir_ / name).string();
+    const std::string extra = name == "s1" ? " --set seed=1" : name == "lr" ? " --set algo_params.lr=0.01" : "";
+    ASSERT_EQ(covey("train " + config + " --run-dir " + dir + extra + " --quiet").code, 0);
+    runs += " " + dir;
+  }
+  const std::string out = (dir_ / "report.html").string();
+  auto r = covey("report" + runs + " --out " + out + " --points 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 runs, 2 configurations"), std::string::npos) << r.out;
+  const std::string html = slurp(out);
+  EXPECT_NE(html.find("Chart.js v"), std::string::npos);  // inlined
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  const auto at = html.find("const REPORT = ");
+  ASSERT_NE(at, std::string::npos);
+  const auto end = html.find(";</script>", at);
+  const auto report = nlohmann::json::parse(html.substr(at + 15, end - at - 15));
+  ASSERT_EQ(report["configs"].size(), 2u);
+  EXPECT_EQ(report["configs"][0]["runs"].size(), 2u);
+  EXPECT_EQ(report["configs"][1]["differs"], nlohmann::json({"algo_params.lr = 0.01"}));
+  bool eval_curve = false;
+  for (const auto& ch : report["charts"]) {
+    EXPECT_EQ(ch["lines"][0]["x"].size(), 20u);
+    eval_curve |= ch["title"] == "agent return (greedy evaluation)" && ch["x"] == "env-steps";
+  }
+  EXPECT_TRUE(eval_curve);
+  EXPECT_EQ(report["final"][0]["figure"], "agent return");
+  EXPECT_EQ(report["final"][0]["runs"], 2);
+  EXPECT_EQ(report["final"][0]["episodes"], 16);
+  EXPECT_EQ(report["throughput"].size(), 3u);
+}
+
+TEST_F(ReportCli, BadInputExitsWithTwoAndWritesNoPage) {
+  const std::string out = (dir_ / "report.html").string();
+  const std::string run = (dir_ / "run").string();
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + run + " --quiet").code, 0);
+  std::ofstream(fs::path(run) / "metrics.csv", std::ios::app) << "512,x\n";
+  auto r = covey("report " + run + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("metrics.csv:"), std::string::npos) << r.err;
+  fs::remove(fs::path(run) / "metrics.csv");
+  r = covey("report " + run + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("metrics.csv: cannot read it"), std::string::npos) << r.err;
+  r = covey("report " + (dir_ / "nowhere").string() + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace covey::testing
