@@ -163,6 +163,10 @@ if(COVEY_BUILD_TESTS)
       COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
       COVEY_BINARY="$<TARGET_FILE:covey>")
     gtest_discover_tests(covey_learn_tests DISCOVERY_TIMEOUT 120)
+    # covey report's page in a real browser: Debian's chromium, headless (tests/browser/).
+    add_test(NAME Browser.ReportOpensInChromiumWithoutErrorsOrRequests
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/browser/page_check.py $<TARGET_FILE:covey>
+                     ${CMAKE_BINARY_DIR}/browser-check)
   endif()
 endif()
 

@@ -9,9 +9,10 @@ CMAKE_ARGS ?=
 
 # Debian packages the build needs. libtorch-dev is for the learning code (COVEY_WITH_TORCH);
 # libopenblas-dev must back it (Debian's reference BLAS makes LibTorch about 5x slower).
-# libjs-chart.js is the charting library covey report inlines into its pages.
+# libjs-chart.js is the charting library covey report inlines into its pages; chromium opens
+# them headless in the browser test (python3 drives it).
 PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev \
-            libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js
+            libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium
 
 .PHONY: all deps configure build demo test sanitize bench check-learning check-results clean
 
