@@ -77,6 +77,12 @@ train ddpg maddpg_simple_spread "${replay[@]}" --set algo=ddpg
 train matd3-discrete matd3_simple_spread "${replay[@]}" --set env.params.continuous_actions=false
 train masac masac_simple_spread "${replay[@]}"
 train mad4pg mad4pg_simple_spread "${replay[@]}"
+# A team of two families: QMIX pursuers beside a MATD3 prey, each with its own replay, resumed.
+train qmix-matd3-tag qmix_simple_tag "${replay[@]}" --set groups.agent.policy=learn --set groups.agent.algo=matd3
+checked resume-qmix-matd3-tag train --resume "$work/qmix-matd3-tag" --set train.total_env_steps=4500 --quiet
+# Reading runs back: the comparison table and the HTML report.
+checked compare-spread compare "$work/mappo" "$work/mappo-seed1" --format json --out "$work/compare.json"
+checked report report "$work/mappo" "$work/mappo-seed1" "$work/vdn" --out "$work/report.html"
 
 step "train ippo-cacc-comm"
 cat >"$work/cacc.toml" <<'TOML'
