@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Opens covey's HTML pages in headless Chromium and fails on what a user would see go wrong.
 
-Usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR]
+Usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR] [--runs RUN_DIR ...]
 
-Trains two tiny runs of two configurations, writes their `covey report`, then, in Debian's
-chromium (headless; --no-sandbox as root):
+Trains three tiny runs of two configurations (or takes the --runs given), writes their
+`covey report`, then, in Debian's chromium (headless; --no-sandbox as root):
   - the page's script ran to its end (the DOM after it holds its marker and one canvas per chart);
   - the console shows no error, and the page made no network request: Chromium's net log lists
     every request, and one whose network isolation key is the page's (file://) and whose URL is
@@ -135,7 +135,12 @@ def main():
     if len(sys.argv) < 3:
         fail("usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR]")
     covey, work = sys.argv[1], os.path.abspath(sys.argv[2])
-    shots = os.path.abspath(sys.argv[4]) if len(sys.argv) > 4 and sys.argv[3] == "--screenshot-dir" else work
+    rest = sys.argv[3:]
+    given = []
+    if "--runs" in rest:
+        given = rest[rest.index("--runs") + 1:]
+        rest = rest[:rest.index("--runs")]
+    shots = os.path.abspath(rest[1]) if len(rest) > 1 and rest[0] == "--screenshot-dir" else work
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     os.makedirs(shots, exist_ok=True)
@@ -145,8 +150,8 @@ def main():
                 "[algo_params]\nrollout_steps = 25\nepochs = 1\n[model]\nhidden = 16\n"
                 "[train]\ntotal_env_steps = 2000\nlog_every = 200\neval_every = 1000\neval_episodes = 5\n"
                 "final_eval_episodes = 10\ntorch_threads = 1\n")
-    runs = []
-    for name, sets in [("a0", []), ("a1", ["--set", "seed=1"]), ("b0", ["--set", "algo_params.lr=0.001"])]:
+    runs = list(given)
+    for name, sets in [] if given else [("a0", []), ("a1", ["--set", "seed=1"]), ("b0", ["--set", "algo_params.lr=0.001"])]:
         d = os.path.join(work, name)
         run([covey, "train", config, "--run-dir", d, "--quiet"] + sets)
         runs.append(d)
