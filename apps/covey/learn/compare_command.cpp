@@ -192,6 +192,7 @@ void run(const CompareOptions& o) {
     }
     out << report.dump(2) << "\n";
   } else if (o.format == "csv") {
+    out.precision(10);  // as metrics.csv writes numbers
     out << "statistic,config,over,value,ci95_low,ci95_high,runs\n";
     for (size_t a = 0; a < configs.size(); ++a) {
       const auto& c = configs[a];
