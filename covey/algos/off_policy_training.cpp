@@ -1,6 +1,7 @@
 // The off-policy family as a TrainingAlgorithm: one vector step per iterate(), stored in each
 // learner's TransitionReplay, then the updates each learner owes (covey/algos/off_policy.h).
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "covey/algos/maddpg.h"
@@ -35,14 +36,14 @@ class OffPolicyTraining final : public TrainingAlgorithm {
                                                            part.learner->schedule().buffer_size, device_);
     }
     // The acting networks in spec order, whichever learner trains them.
-    for (int g : learning_groups_) {
-      for (auto& part : parts_) {
-        for (size_t k = 0; k < part.trains.size(); ++k) {
-          if (part.trains[k] == g) models_.push_back(part.learner->model(k));
-        }
-      }
+    std::map<int, nn::GroupActorCritic> by_group;
+    for (auto& part : parts_) {
+      for (size_t k = 0; k < part.trains.size(); ++k) by_group.emplace(part.trains[k], part.learner->model(k));
     }
-    if (models_.size() != learning_groups_.size()) throw std::logic_error("a learning group has no learner");
+    for (int g : learning_groups_) {
+      if (!by_group.count(g)) throw std::logic_error("a learning group has no learner");
+      models_.push_back(by_group.at(g));
+    }
   }
 
   int64_t env_steps() const override { return envs_.env_steps(); }
@@ -183,13 +184,12 @@ class OffPolicyTraining final : public TrainingAlgorithm {
 std::unique_ptr<TrainingAlgorithm> off_policy_training(const std::string& algo, const TrainingSetup& setup) {
   const LearnerSetup& team = setup.learner;
   // Each learning group's algorithm, and the team's value-based and MADDPG-family groups.
-  std::vector<size_t> value_based, actor_critic;
-  for (size_t i = 0; i < team.learning_groups.size(); ++i) {
-    const std::string& name = i < team.group_algos.size() ? team.group_algos[i] : algo;
-    (is_maddpg_family(name) ? actor_critic : value_based).push_back(i);
-  }
   auto algo_of = [&](size_t i) { return i < team.group_algos.size() ? team.group_algos[i] : algo; };
   auto params_of = [&](size_t i) { return i < team.group_params.size() ? team.group_params[i] : team.params; };
+  std::vector<size_t> value_based, actor_critic;
+  for (size_t i = 0; i < team.learning_groups.size(); ++i) {
+    (is_maddpg_family(algo_of(i)) ? actor_critic : value_based).push_back(i);
+  }
   std::vector<Part> parts;
   if (!value_based.empty()) {
     // One learner, one mixer, over the value-based groups (config validation gives them one

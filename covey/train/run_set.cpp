@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "covey/core/error.h"
+#include "covey/core/json_fields.h"
 
 namespace covey::train {
 
@@ -75,6 +76,24 @@ void require_one_env(const std::vector<RunRecord>& runs) {
                        ": give runs of one env");
     }
   }
+}
+
+std::optional<nlohmann::json> read_final_eval(const std::string& dir) {
+  const std::string file = (fs::path(dir) / "eval.json").string();
+  if (!fs::exists(file)) return std::nullopt;
+  nlohmann::json report = read_json_file(file);
+  const auto& groups = json_field(report, "groups", file);
+  if (!groups.is_object()) throw InputError(file + ".groups must be an object");
+  for (const auto& [g, v] : groups.items()) {
+    json_number(json_field(v, "return_mean", file + ".groups." + g), file + ".groups." + g + ".return_mean");
+  }
+  if (report.contains("metrics")) {
+    if (!report["metrics"].is_object()) throw InputError(file + ".metrics must be an object");
+    for (const auto& [m, v] : report["metrics"].items()) {
+      json_number(json_field(v, "mean", file + ".metrics." + m), file + ".metrics." + m + ".mean");
+    }
+  }
+  return report;
 }
 
 int MetricsTable::column(const std::string& name) const {

@@ -5,14 +5,19 @@
 // configuration: two runs share one when their config.toml files agree on every key but `seed`
 // and `name`. A configuration is labelled by its `name`, numbered ("name #2") where two share one,
 // and `differs` lists its "section.key = value" lines that not every configuration has.
-// require_one_env() refuses runs of different envs. read_metrics_csv() reads metrics.csv
+// require_one_env() refuses runs of different envs. read_final_eval() reads a run's eval.json,
+// each group's return_mean and each metric's mean checked to be numbers (nullopt when the run has
+// none yet). read_metrics_csv() reads metrics.csv
 // (covey/train/metrics_log.h): one row per log interval, an empty cell read as NaN.
 // Each is an InputError naming the file and the problem on bad input.
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "covey/config/run_config.h"
 
@@ -32,6 +37,7 @@ struct ConfigGroup {
 };
 std::vector<ConfigGroup> group_by_config(const std::vector<RunRecord>& runs);
 void require_one_env(const std::vector<RunRecord>& runs);
+std::optional<nlohmann::json> read_final_eval(const std::string& dir);
 
 struct MetricsTable {
   std::vector<std::string> columns;

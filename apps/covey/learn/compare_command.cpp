@@ -19,7 +19,6 @@
 #include "apps/covey/commands.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/core/json_fields.h"
 #include "covey/eval/comparison.h"
 #include "covey/train/run_set.h"
 
@@ -36,65 +35,49 @@ struct CompareOptions {
   uint64_t seed = 0;
 };
 
-struct Run {
-  std::string dir;
-  config::RunConfig config;
-  double value = 0;
-};
-
 struct Config {
   std::string label;
-  std::vector<const Run*> runs;
+  std::vector<size_t> runs;  // indices into the runs given
   std::vector<double> values;
   std::vector<std::string> differs;  // "section.key = value" where configurations disagree
   eval::Estimate mean, iqm;
 };
 
-// The figure `metric` of a run's eval.json (whose path is `file`).
-double run_figure(const nlohmann::json& report, const config::RunConfig& config, const std::string& metric,
-                  const std::string& file) {
-  auto number = [&](const nlohmann::json& at, const std::string& key, const std::string& where) {
-    return json_number(json_field(at, key, where), where + "." + key);
-  };
-  const nlohmann::json& groups = json_field(report, "groups", file);
+// The figure `metric` of a run's final evaluation (read_final_eval() checked its numbers).
+double run_figure(const std::string& dir, const config::RunConfig& config, const std::string& metric) {
+  const std::string file = (std::filesystem::path(dir) / "eval.json").string();
+  const auto report = train::read_final_eval(dir);
+  if (!report) throw InputError(file + ": missing: the run has no final evaluation yet (covey eval " + dir + " writes one)");
+  const nlohmann::json& groups = (*report)["groups"];
+  auto group_return = [&](const std::string& g) { return groups.at(g).at("return_mean").get<double>(); };
   if (metric == "return") {
     double sum = 0;
     int n = 0;
     for (const auto& [group, policy] : config.group_policy) {
       if (policy != "learn") continue;
-      sum += number(json_field(groups, group, file + ".groups"), "return_mean", file + ".groups." + group);
+      if (!groups.contains(group)) throw InputError(file + ".groups: no group '" + group + "'");
+      sum += group_return(group);
       ++n;
     }
     return sum / n;
   }
   if (metric.rfind("return/", 0) == 0) {
     const std::string group = metric.substr(7);
-    if (!groups.is_object() || !groups.contains(group)) {
+    if (!groups.contains(group)) {
       std::string names;
       for (const auto& [g, _] : groups.items()) names += (names.empty() ? "" : ", ") + g;
       throw InputError(file + ": no group '" + group + "' (its groups: " + names + ")");
     }
-    return number(groups[group], "return_mean", file + ".groups." + group);
+    return group_return(group);
   }
-  const nlohmann::json& metrics = json_field(report, "metrics", file);
-  if (!metrics.is_object() || !metrics.contains(metric)) {
+  const nlohmann::json metrics = report->value("metrics", nlohmann::json::object());
+  if (!metrics.contains(metric)) {
     std::string names = "return, ";
     for (const auto& [g, _] : groups.items()) names += "return/" + g + ", ";
     for (const auto& [m, _] : metrics.items()) names += m + ", ";
     throw InputError(file + ": no metric '" + metric + "' (it has " + names.substr(0, names.size() - 2) + ")");
   }
-  return number(metrics[metric], "mean", file + ".metrics." + metric);
-}
-
-Run read_run(const std::string& dir, const std::string& metric) {
-  train::RunRecord record = train::read_run_record(dir);
-  Run run{record.dir, std::move(record.config), 0};
-  const std::string eval_file = (std::filesystem::path(dir) / "eval.json").string();
-  if (!std::filesystem::exists(eval_file)) {
-    throw InputError(eval_file + ": missing: the run has no final evaluation yet (covey eval " + dir + " writes one)");
-  }
-  run.value = run_figure(read_json_file(eval_file), run.config, metric, eval_file);
-  return run;
+  return metrics[metric].at("mean").get<double>();
 }
 
 std::string format_number(double v) {
@@ -123,22 +106,21 @@ void run(const CompareOptions& o) {
   if (o.format != "md" && o.format != "csv" && o.format != "json") {
     throw InputError("--format '" + o.format + "' must be md, csv or json");
   }
-  std::vector<Run> runs;
   std::vector<train::RunRecord> records;
+  std::vector<double> values;  // each run's figure
   for (const auto& dir : o.runs) {
-    runs.push_back(read_run(dir, o.metric));
-    records.push_back({runs.back().dir, runs.back().config});
+    records.push_back(train::read_run_record(dir));
+    values.push_back(run_figure(dir, records.back().config, o.metric));
   }
   train::require_one_env(records);
+  const std::string& env = records[0].config.env_name;
   std::vector<Config> configs;
   for (const auto& g : train::group_by_config(records)) {
     Config c;
     c.label = g.label;
     c.differs = g.differs;
-    for (size_t i : g.runs) {
-      c.runs.push_back(&runs[i]);
-      c.values.push_back(runs[i].value);
-    }
+    c.runs = g.runs;
+    for (size_t i : g.runs) c.values.push_back(values[i]);
     configs.push_back(std::move(c));
   }
   const eval::BootstrapOptions boot{o.resamples, o.seed};
@@ -166,7 +148,7 @@ void run(const CompareOptions& o) {
   std::ostringstream out;
   if (o.format == "json") {
     nlohmann::ordered_json report;
-    report["env"] = runs[0].config.env_name;
+    report["env"] = env;
     report["metric"] = o.metric;
     report["bootstrap"] = {{"resamples", o.resamples}, {"seed", o.seed}, {"interval", "percentile, 95%"}};
     report["warnings"] = warnings;
@@ -175,7 +157,9 @@ void run(const CompareOptions& o) {
       nlohmann::ordered_json entry;
       entry["label"] = c.label;
       entry["runs"] = nlohmann::ordered_json::array();
-      for (const Run* r : c.runs) entry["runs"].push_back({{"dir", r->dir}, {"seed", r->config.seed}, {"value", r->value}});
+      for (size_t i : c.runs) {
+        entry["runs"].push_back({{"dir", records[i].dir}, {"seed", records[i].config.seed}, {"value", values[i]}});
+      }
       entry["mean"] = estimate_json(c.mean);
       entry["iqm"] = estimate_json(c.iqm);
       entry["differs"] = c.differs;
@@ -208,7 +192,7 @@ void run(const CompareOptions& o) {
       }
     }
   } else {
-    out << "Final " << o.metric << " on " << runs[0].config.env_name << ", per configuration over its runs (95% "
+    out << "Final " << o.metric << " on " << env << ", per configuration over its runs (95% "
         << "percentile bootstrap intervals, " << o.resamples << " resamples, seed " << o.seed << "):\n\n";
     out << "| config | runs | mean | IQM | per run | differs |\n|---|---|---|---|---|---|\n";
     for (const auto& c : configs) {

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -22,7 +21,6 @@
 #include "apps/covey/commands.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/core/json_fields.h"
 #include "covey/env/registry.h"
 #include "covey/eval/curves.h"
 #include "covey/eval/evaluate.h"
@@ -165,14 +163,6 @@ nlohmann::json throughput(const std::vector<train::ConfigGroup>& configs, const 
   return rows;
 }
 
-std::string read_text(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read " + path + " (" + what + ")");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // JSON inside <script>: "</" would end the element.
 std::string script_safe(std::string json) {
   for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
@@ -292,21 +282,7 @@ void run(const ReportOptions& o) {
   for (const auto& dir : o.runs) {
     LoadedRun r{train::read_run_record(dir), train::read_metrics_csv((fs::path(dir) / "metrics.csv").string()), nullptr};
     if (r.metrics.rows.empty()) throw InputError((fs::path(dir) / "metrics.csv").string() + ": no rows yet");
-    const std::string eval_file = (fs::path(dir) / "eval.json").string();
-    if (fs::exists(eval_file)) {
-      r.eval = read_json_file(eval_file);
-      const std::string where = eval_file;
-      const auto& groups = json_field(r.eval, "groups", where);
-      if (!groups.is_object()) throw InputError(where + ".groups must be an object");
-      for (const auto& [g, v] : groups.items()) {
-        json_number(json_field(v, "return_mean", where + ".groups." + g), where + ".groups." + g + ".return_mean");
-      }
-      if (r.eval.contains("metrics")) {
-        for (const auto& [m, v] : r.eval["metrics"].items()) {
-          json_number(json_field(v, "mean", where + ".metrics." + m), where + ".metrics." + m + ".mean");
-        }
-      }
-    }
+    if (auto e = train::read_final_eval(dir)) r.eval = std::move(*e);
     records.push_back(r.record);
     runs.push_back(std::move(r));
   }
@@ -332,7 +308,11 @@ void run(const ReportOptions& o) {
   }
   report["final"] = final_table(configs, runs);
   report["throughput"] = throughput(configs, runs);
-  write_file_atomically(o.out, page(report, read_text(COVEY_CHARTJS, "Chart.js, from Debian's libjs-chart.js")));
+  if (!fs::exists(COVEY_CHARTJS)) {
+    throw InputError(std::string(COVEY_CHARTJS) + " is missing: covey report inlines Debian's Chart.js (apt-get install "
+                     "libjs-chart.js, which make deps does)");
+  }
+  write_file_atomically(o.out, page(report, read_file(COVEY_CHARTJS)));
   std::printf("report: %s (%zu runs, %zu configurations, %zu charts)\n", o.out.c_str(), runs.size(), configs.size(),
               report["charts"].size());
 }
