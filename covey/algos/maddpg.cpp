@@ -544,7 +544,7 @@ class MaddpgFamily final : public OffPolicyLearner {
     nn::GroupActorCritic actor{nullptr}, actor_target{nullptr};
     nn::QCritic critic{nullptr}, critic_target{nullptr};
     std::unique_ptr<torch::optim::Adam> actor_optimizer, critic_optimizer;
-    MaddpgVariant variant;
+    MaddpgVariant variant = MaddpgVariant::kMaddpg;
     MaddpgParams p;  // the group's own [algo_params]
     rl::BoxBounds box;        // Box groups only
     double last_actor_loss = 0, last_actor_grad_norm = 0;

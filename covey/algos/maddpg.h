@@ -23,9 +23,10 @@ enum class MaddpgVariant { kMaddpg, kDdpg, kMatd3, kMasac, kMad4pg };
 
 // [algo_params] of the three; maddpg_table() gives every field's default and source.
 struct MaddpgParams {
-  double actor_lr, critic_lr, gamma, max_grad_norm;
-  int64_t buffer_size, batch_size, learning_starts, n_step;
-  double updates_per_step, target_update;
+  // Zero until resolved: a foreign group's Networks (a value-based group's slot) keeps these.
+  double actor_lr = 0, critic_lr = 0, gamma = 0, max_grad_norm = 0;
+  int64_t buffer_size = 0, batch_size = 0, learning_starts = 0, n_step = 0;
+  double updates_per_step = 0, target_update = 0;
   // Rows only some variants have keep these values in the others.
   double exploration_std = 0, logit_reg = 0;  // all but MASAC, whose stochastic actors explore
   std::string critic_input = "state";  // all but DDPG: "state" | "observations"
@@ -33,7 +34,7 @@ struct MaddpgParams {
   double target_noise = 0, target_noise_clip = 0;  // MATD3
   int64_t atoms = 51;                               // MAD4PG
   double v_min = -150, v_max = 150;                 // MAD4PG
-  bool time_limit_bootstrap, checkpoint_replay;
+  bool time_limit_bootstrap = false, checkpoint_replay = false;
 };
 const ParamTable<MaddpgParams>& maddpg_table(MaddpgVariant variant);
 // "maddpg" | "ddpg" | "matd3" | "masac" | "mad4pg"
