@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and the
 # learning code (LibTorch itself is not instrumented; covey's code around it is). Together the runs
-# reach every algorithm family (on-policy, value-based on replay, networked), Discrete and Box actions, several groups, recurrent and per-agent models,
-# observation and reward normalisation, a CACC platoon sharing observations over a noisy channel,
-# checkpoints, resume, policy selection on validation seeds, evaluation across seeds and on listed
-# seeds, a deployed Policy (through eval of a checkpoint file) and the divergence stop. Any
-# sanitizer report fails the run: UBSan does not recover, and ASan and LeakSanitizer (which reports
-# at exit) end the process with exit code 23. No leak suppressions are needed: LibTorch 1.13's
-# static registries stay reachable from globals, so LeakSanitizer reports none of them (checked on
-# Debian 12's libtorch 1.13 with every run below).
+# reach every algorithm family (on-policy, value-based on replay, off-policy actor-critics,
+# networked), Discrete and Box actions, several groups, recurrent and per-agent models, observation
+# and reward normalisation, a CACC platoon sharing observations over a noisy channel, checkpoints,
+# resume, policy selection on validation seeds, evaluation across seeds and on listed seeds, a
+# deployed Policy (through eval of a checkpoint file), replays (covey render) and the divergence
+# stop. Any sanitizer report fails the run: UBSan does not recover, and ASan and LeakSanitizer
+# (which reports at exit) end the process with exit code 23. No leak suppressions are needed:
+# LibTorch 1.13's static registries stay reachable from globals, so LeakSanitizer reports none of
+# them (checked on Debian 12's libtorch 1.13 with every run below).
 #
 # Usage: scripts/sanitized_training.sh BUILD_DIR   (a build configured with COVEY_SANITIZE=ON)
 set -euo pipefail
@@ -154,6 +155,10 @@ checked eval eval "$work/mappo" "$work/mappo-seed1" --episodes 8 --out "$work/ev
 step "eval a checkpoint, stochastic"
 checkpoint=$(ls -d "$work"/mappo-gru/checkpoints/* | tail -n 1)
 checked eval-gru eval "$checkpoint" --episodes 8 --stochastic --out "$work/eval-gru.json"
+
+step "render a run's episodes, and a platoon without a policy"
+checked render render "$work/mappo" --episodes 2 --out "$work/replay.html"
+checked render-cacc render --env cacc/catchup --action 1 --out "$work/cacc.html"
 
 step "divergence stop"
 cat >"$work/diverge.toml" <<'TOML'

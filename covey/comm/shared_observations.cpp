@@ -134,6 +134,8 @@ class SharedObservationEnv final : public Env {
   }
 
   nlohmann::json step_facts() const override { return inner_->step_facts(); }
+  // The world is the inner env's; what the channel delivered is not drawn.
+  nlohmann::json frame() const override { return inner_->frame(); }
 
   nlohmann::json save_state() const override {
     return {{"env", inner_->save_state()}, {"channel", channel_.save_state()}, {"received", received_}, {"mask", mask_}};

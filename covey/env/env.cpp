@@ -6,6 +6,8 @@ namespace covey {
 
 nlohmann::json Env::step_facts() const { return nlohmann::json::object(); }
 
+nlohmann::json Env::frame() const { return save_state(); }
+
 EnvOutputs::EnvOutputs(const EnvSpec& spec, bool entities) {
   groups.resize(spec.groups.size());
   slot.groups.resize(spec.groups.size());

@@ -27,6 +27,10 @@
 //    observations in the double precision an env computes them in, when its reference's are
 //    float64 (CACC; MPE's are float32 by definition and say no), and step_facts() names facts of
 //    the last step beyond rewards and flags (CACC: "collision", "done").
+//  - frame() is what a replay draws of the current step (covey render): a JSON object in the format
+//    the env family's drawing reads (covey/envs/<family>/draw.js; docs/architecture.md). By default
+//    save_state(); an env overrides it where drawing needs more than its state (MPE: entity sizes
+//    and colours). Called between steps only, never while stepping, so it may allocate.
 // tests/env/contract_test.cpp checks this contract for every registered env.
 #pragma once
 
@@ -82,6 +86,8 @@ class Env {
   virtual bool observe_f64(size_t /*group*/, double* /*out*/) const { return false; }
   // Facts of the current step a replay prints beside rewards and flags; an empty object if none.
   virtual nlohmann::json step_facts() const;
+  // What a replay draws of the current step; save_state() unless the env says otherwise.
+  virtual nlohmann::json frame() const;
 };
 
 // Buffers for ONE env, laid out as a spec asks, with an OutputSlot pointing into them. For tools

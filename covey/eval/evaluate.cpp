@@ -76,7 +76,9 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr
   while (finished < options.episodes) {
     for (size_t g = 0; g < spec.groups.size(); ++g) actors[g]->act(env, static_cast<int>(g), options.stochastic, rngs);
     count_actions(env, options.episodes, result.action_counts);
+    if (options.observer) options.observer->before_step(env);
     env.step();
+    if (options.observer) options.observer->after_step(env);
     returns.add_step(env);
     for (int64_t k = 0; k < envs && !result.policy_metric_specs.empty(); ++k) {
       const int64_t j = env.episode_number(k) - envs;  // the episode that just ended, if it did

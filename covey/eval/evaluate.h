@@ -26,6 +26,18 @@
 
 namespace covey::eval {
 
+// Watches an evaluation step by step (covey render records its episodes through one). Called with
+// every env of the batch, including episodes past the last counted one.
+class EvalObserver {
+ public:
+  virtual ~EvalObserver() = default;
+  // The actors have written the step's actions into env's action buffers; nothing has stepped.
+  virtual void before_step(const VectorEnv& env) = 0;
+  // env has stepped (and auto-reset the envs whose episode ended); the actions are still in its
+  // buffers, clipped where they were out of bounds.
+  virtual void after_step(const VectorEnv& env) = 0;
+};
+
 struct EvalOptions {
   int64_t episodes = 1000;
   uint64_t seed = 0;
@@ -36,6 +48,7 @@ struct EvalOptions {
   // reference_seeding=true).
   std::vector<uint64_t> episode_seeds;
   int threads = 1;
+  EvalObserver* observer = nullptr;  // not owned; null: none
 };
 
 struct EvalResult {

@@ -4,13 +4,16 @@
 Usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR] [--runs RUN_DIR ...]
 
 Trains three tiny runs of two configurations (or takes the --runs given), writes their
-`covey report`, then, in Debian's chromium (headless; --no-sandbox as root):
+`covey report` and a `covey render` replay of the first, then checks each page in Debian's
+chromium (headless; --no-sandbox as root):
   - the page's script ran to its end (the DOM after it holds its marker and one canvas per chart);
   - the console shows no error, and the page made no network request: Chromium's net log lists
     every request, and one whose network isolation key is the page's (file://) and whose URL is
     not a file or data URL fails the check (the browser's own background requests have other
     keys); every request goes to a proxy that does not exist, so none leaves the machine;
-  - a screenshot is not blank: the variance of its pixels' grey levels is well above zero.
+  - a screenshot is not blank: the variance of its pixels' grey levels is well above zero;
+  - the replay's frame counter stays at 0 when the page opens and advances when it plays (opened
+    with #play, which presses play on load).
 Exits 1 with what failed; 77 (CTest's skip) never: a missing chromium is a failure, since
 `make test` installs it.
 """
@@ -102,7 +105,17 @@ def page_requests(net_log):
     return sorted(urls)
 
 
-def check_page(page, screenshot, expect_canvases):
+def frame_shown(dom):
+    """The replay's frame counter in a dumped DOM."""
+    at = dom.find('id="frame">')
+    if at < 0:
+        return None
+    return int(dom[at + len('id="frame">'):].split("<", 1)[0])
+
+
+def check_page(page, screenshot, expect_canvases, shot_at=""):
+    """Checks `page` (its script ran, no request, no console error, the canvases expected), takes a
+    screenshot of it opened at address fragment `shot_at`, and returns the dumped DOM."""
     base = chromium_args()
     net_log = screenshot + ".netlog.json"
     dom = run(base + ["--virtual-time-budget=5000", "--log-net-log=" + net_log, "--dump-dom", "file://" + page])
@@ -114,12 +127,12 @@ def check_page(page, screenshot, expect_canvases):
         fail(page + ": its script did not run to the end:\n" + dom.stderr[-3000:])
     canvases = dom.stdout.count("<canvas")
     if canvases != expect_canvases:
-        fail(page + ": " + str(canvases) + " charts drawn, " + str(expect_canvases) + " expected")
+        fail(page + ": " + str(canvases) + " canvases drawn, " + str(expect_canvases) + " expected")
     for line in dom.stderr.splitlines():
         if ":CONSOLE(" in line or "Uncaught" in line or "net::ERR" in line:
             fail(page + ": the browser reported: " + line)
     shot = run(base + ["--window-size=1400,1000", "--virtual-time-budget=5000", "--screenshot=" + screenshot,
-                       "file://" + page])
+                       "file://" + page + shot_at])
     for line in shot.stderr.splitlines():
         if ":CONSOLE(" in line or "net::ERR" in line:
             fail(page + ": the browser reported: " + line)
@@ -128,7 +141,23 @@ def check_page(page, screenshot, expect_canvases):
     variance = sum((g - mean) ** 2 for g in grey) / len(grey)
     if variance < 50:
         fail(screenshot + " looks blank: grey-level variance " + format(variance, ".1f"))
-    print("page_check: " + page + ": " + str(canvases) + " charts, screenshot variance " + format(variance, ".0f"))
+    print("page_check: " + page + ": " + str(canvases) + " canvases, screenshot variance " + format(variance, ".0f"))
+    return dom.stdout
+
+
+def check_replay(page, screenshot):
+    replay = json.loads(open(page).read().split("const REPLAY = ", 1)[1].split(";\nconst DRAWINGS", 1)[0])
+    groups = len(set(a["group"] for a in replay["agents"]))
+    frames = len(replay["episodes"][0]["frames"])
+    # The world, a reward chart per group and one per metric (MPE draws no curves of its own).
+    dom = check_page(page, screenshot, 1 + groups + len(replay["metric_names"]), "#frame=" + str(frames // 2))
+    if frame_shown(dom) != 0:
+        fail(page + ": opened without playing, it shows frame " + str(frame_shown(dom)) + ", not 0")
+    played = run(chromium_args() + ["--virtual-time-budget=5000", "--dump-dom", "file://" + page + "#play"])
+    shown = frame_shown(played.stdout)
+    if shown is None or shown < 1:
+        fail(page + ": played for 5 s of virtual time, its frame counter shows " + str(shown))
+    print("page_check: " + page + ": played to frame " + str(shown) + " of " + str(frames - 1))
 
 
 def main():
@@ -160,6 +189,9 @@ def main():
     report = json.loads(open(page).read().split("const REPORT = ", 1)[1].split(";</script>", 1)[0])
     check_page(page, os.path.join(shots, "report.png"), len(report["charts"]))
     print(out.stdout.strip())
+    replay = os.path.join(work, "replay.html")
+    run([covey, "render", runs[0], "--episodes", "2", "--out", replay])
+    check_replay(replay, os.path.join(shots, "replay.png"))
 
 
 if __name__ == "__main__":

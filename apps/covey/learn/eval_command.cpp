@@ -48,37 +48,6 @@ struct EvalCommandOptions {
   std::vector<std::string> policies;  // no target: GROUP=POLICY
 };
 
-// Every group's actor by the --policy list (random where none is named); InputError for a group
-// the env does not have, one named twice, or a policy that does not fit it.
-std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
-  std::map<std::string, std::string> by_group;
-  for (const auto& p : policies) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--policy '" + p + "' must have the form GROUP=POLICY");
-    const std::string group = p.substr(0, eq);
-    if (!by_group.emplace(group, p.substr(eq + 1)).second) throw InputError("--policy names group " + group + " twice");
-  }
-  std::vector<std::shared_ptr<rl::Actor>> actors;
-  for (const auto& group : spec.groups) {
-    const auto it = by_group.find(group.name);
-    const std::string policy = it == by_group.end() ? "random" : it->second;
-    if (it != by_group.end()) by_group.erase(it);
-    try {
-      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, spec.name, group)));
-    } catch (const InputError& e) {
-      throw InputError("--policy " + group.name + "=" + policy + ": " + e.what());
-    }
-  }
-  if (!by_group.empty()) {
-    std::string names;
-    for (const auto& g : spec.groups) names += (names.empty() ? "" : ", ") + g.name;
-    throw InputError("--policy names group " + by_group.begin()->first + ", which " + spec.name +
-                     " does not have (its groups: " + names + ")");
-  }
-  return actors;
-}
-
-
 nlohmann::ordered_json summary_json(const eval::Summary& s, const char* mean_key, const char* std_key,
                                     const char* ci_key) {
   return {{mean_key, s.mean}, {std_key, s.std}, {ci_key, {s.ci95_low, s.ci95_high}}};
@@ -127,17 +96,7 @@ void run(const EvalCommandOptions& o) {
   std::string env_key;
   for (const auto& target : o.targets) {
     const auto policy = train::Policy::load(target);
-    std::map<std::string, std::string> params = policy.env_params();
-    for (const auto& [key, value] : overrides) params[key] = value;
-    const EnvFactory factory(policy.env_name(), params);
-    if (!overrides.empty()) {
-      const EnvFactory trained(policy.env_name(), policy.env_params());
-      if (!same_agent_interface(factory.spec(), trained.spec())) {
-        throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
-                         " was trained on; only parameters that keep them (such as train_reward or "
-                         "reference_seeding) can change for evaluation");
-      }
-    }
+    const EnvFactory factory = trained_env(policy, overrides, target);
     const std::string key = policy.env_name() + " " + factory.params().describe();
     if (env_key.empty()) env_key = key;
     if (key != env_key) {

@@ -2,13 +2,80 @@
 
 #include <cstdio>
 
+#include <filesystem>
+
+#include "covey/core/error.h"
+#include "covey/core/files.h"
+#include "covey/train/fixed_policy.h"
 #include "covey/train/process_setup.h"
 
+#ifndef COVEY_CHARTJS
+#define COVEY_CHARTJS "/usr/share/javascript/chart.js/chart.min.js"  // Debian's libjs-chart.js
+#endif
+
 namespace covey::cli {
+
+std::string chartjs_source(const std::string& command) {
+  if (!std::filesystem::exists(COVEY_CHARTJS)) {
+    throw InputError(std::string(COVEY_CHARTJS) + " is missing: " + command +
+                     " inlines Debian's Chart.js (apt-get install libjs-chart.js, which make deps does)");
+  }
+  return read_file(COVEY_CHARTJS);
+}
+
+std::string script_safe(std::string json) {
+  for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
+  return json;
+}
 
 train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options) {
   train::set_torch_threads(config.train.get_int("torch_threads"));
   return train::train(config, options);
+}
+
+std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
+  std::map<std::string, std::string> by_group;
+  for (const auto& p : policies) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--policy '" + p + "' must have the form GROUP=POLICY");
+    const std::string group = p.substr(0, eq);
+    if (!by_group.emplace(group, p.substr(eq + 1)).second) throw InputError("--policy names group " + group + " twice");
+  }
+  std::vector<std::shared_ptr<rl::Actor>> actors;
+  for (const auto& group : spec.groups) {
+    const auto it = by_group.find(group.name);
+    const std::string policy = it == by_group.end() ? "random" : it->second;
+    if (it != by_group.end()) by_group.erase(it);
+    try {
+      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, spec.name, group)));
+    } catch (const InputError& e) {
+      throw InputError("--policy " + group.name + "=" + policy + ": " + e.what());
+    }
+  }
+  if (!by_group.empty()) {
+    std::string names;
+    for (const auto& g : spec.groups) names += (names.empty() ? "" : ", ") + g.name;
+    throw InputError("--policy names group " + by_group.begin()->first + ", which " + spec.name +
+                     " does not have (its groups: " + names + ")");
+  }
+  return actors;
+}
+
+
+EnvFactory trained_env(const train::Policy& policy, const std::map<std::string, std::string>& overrides,
+                       const std::string& target) {
+  std::map<std::string, std::string> params = policy.env_params();
+  for (const auto& [key, value] : overrides) params[key] = value;
+  EnvFactory factory(policy.env_name(), params);
+  if (!overrides.empty()) {
+    const EnvFactory trained(policy.env_name(), policy.env_params());
+    if (!same_agent_interface(factory.spec(), trained.spec())) {
+      throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
+                       " was trained on; only parameters that keep them (such as train_reward or "
+                       "reference_seeding) can change for evaluation");
+    }
+  }
+  return factory;
 }
 
 void print_eval_summary(const nlohmann::ordered_json& report) {

@@ -1,9 +1,17 @@
-// Shared by the learning commands: training a run as the program does, and printing an
-// evaluation report.
+// Shared by the learning commands: training a run as the program does, the env and the actors an
+// evaluation or a replay runs, and printing an evaluation report.
 #pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "covey/env/registry.h"
+#include "covey/rl/actor.h"
+#include "covey/train/policy.h"
 #include "covey/train/trainer.h"
 
 namespace covey::cli {
@@ -11,6 +19,23 @@ namespace covey::cli {
 // train::train() with LibTorch's threads set to the run's train.torch_threads first: a
 // process-wide setting, so the program makes it, not the library.
 train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options);
+
+// Every group's actor by a --policy GROUP=POLICY list (random where none is named: fixed policies
+// as covey/train/fixed_policy.h names them); InputError for a group the env does not have, one
+// named twice, or a policy that does not fit it.
+std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies);
+
+// The env a loaded policy acts on: its run's env and parameters with `overrides` (--param) on top,
+// which must keep the agents, observations and actions it was trained on (InputError naming
+// `target` otherwise).
+EnvFactory trained_env(const train::Policy& policy, const std::map<std::string, std::string>& overrides,
+                       const std::string& target);
+
+// Debian's Chart.js (libjs-chart.js), which covey's pages inline; InputError naming the missing file
+// and the package otherwise (`command` says who needs it).
+std::string chartjs_source(const std::string& command);
+// JSON made safe inside <script>: "</" would end the element.
+std::string script_safe(std::string json);
 
 // One line per group ("agent: return -10.21 +- 0.12 (95% CI [-10.33, -10.09]) over 1000 episodes")
 // and per metric.

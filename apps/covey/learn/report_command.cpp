@@ -19,6 +19,7 @@
 
 #include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
+#include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
 #include "covey/env/registry.h"
@@ -26,10 +27,6 @@
 #include "covey/eval/evaluate.h"
 #include "covey/eval/statistics.h"
 #include "covey/train/run_set.h"
-
-#ifndef COVEY_CHARTJS
-#define COVEY_CHARTJS "/usr/share/javascript/chart.js/chart.min.js"  // Debian's libjs-chart.js
-#endif
 
 namespace covey::cli {
 
@@ -161,12 +158,6 @@ nlohmann::json throughput(const std::vector<train::ConfigGroup>& configs, const 
     }
   }
   return rows;
-}
-
-// JSON inside <script>: "</" would end the element.
-std::string script_safe(std::string json) {
-  for (size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
-  return json;
 }
 
 const char* kPageScript = R"JS(
@@ -308,11 +299,7 @@ void run(const ReportOptions& o) {
   }
   report["final"] = final_table(configs, runs);
   report["throughput"] = throughput(configs, runs);
-  if (!fs::exists(COVEY_CHARTJS)) {
-    throw InputError(std::string(COVEY_CHARTJS) + " is missing: covey report inlines Debian's Chart.js (apt-get install "
-                     "libjs-chart.js, which make deps does)");
-  }
-  write_file_atomically(o.out, page(report, read_file(COVEY_CHARTJS)));
+  write_file_atomically(o.out, page(report, chartjs_source("covey report")));
   std::printf("report: %s (%zu runs, %zu configurations, %zu charts)\n", o.out.c_str(), runs.size(), configs.size(),
               report["charts"].size());
 }

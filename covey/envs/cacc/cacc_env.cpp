@@ -170,6 +170,17 @@ class CaccEnv final : public Env {
     return {{"collision", platoon_.collision}, {"done", platoon_.done()}};
   }
 
+  // What covey/envs/cacc/draw.js draws: the state without the leader's whole profile (601 numbers
+  // a frame), only its speed now.
+  nlohmann::json frame() const override {
+    return {{"t", platoon_.t},
+            {"collision", platoon_.collision},
+            {"headway_m", platoon_.headway},
+            {"velocity_mps", platoon_.velocity},
+            {"accel_mps2", platoon_.accel},
+            {"leader_velocity_mps", platoon_.leader_velocity[static_cast<size_t>(platoon_.t)]}};
+  }
+
   nlohmann::json save_state() const override {
     return {{"t", platoon_.t},
             {"collision", platoon_.collision},

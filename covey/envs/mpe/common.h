@@ -61,4 +61,14 @@ inline void put_range(float*& out, const double* values, int count) {
   out += count;
 }
 
+// A render colour (Scenario::colours), RGB in [0, 1] as the reference's entity.color.
+struct Colour {
+  double r, g, b;
+};
+inline void set_colour(double* rgb, int entity, Colour c) {
+  rgb[3 * entity] = c.r;
+  rgb[3 * entity + 1] = c.g;
+  rgb[3 * entity + 2] = c.b;
+}
+
 }  // namespace covey::mpe

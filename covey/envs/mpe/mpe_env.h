@@ -198,6 +198,28 @@ class MpeEnv final : public Env {
     steps_ = steps;
   }
 
+  // What covey/envs/mpe/draw.js draws: per entity its name, whether it is an agent, position,
+  // size, the reference's colour and, for a speaking agent, its communication state c; the
+  // action kind decides how a message reads (simple_env.py: a letter, or the numbers).
+  nlohmann::json frame() const override {
+    std::vector<double> rgb(3 * static_cast<size_t>(world_.num_entities()));
+    scenario_.colours(world_, rgb.data());
+    nlohmann::json entities = nlohmann::json::array();
+    for (int i = 0; i < world_.num_entities(); ++i) {
+      nlohmann::json e = {{"name", world_.names[i]},
+                          {"agent", i < world_.num_agents},
+                          {"p_pos", {world_.px[i], world_.py[i]}},
+                          {"size", world_.size[i]},
+                          {"color", {rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]}}};
+      if (i < world_.num_agents && !world_.silent[i]) {
+        const double* c = &world_.c[static_cast<size_t>(i) * world_.dim_c];
+        e["c"] = std::vector<double>(c, c + world_.dim_c);
+      }
+      entities.push_back(std::move(e));
+    }
+    return {{"t", steps_}, {"continuous_actions", continuous_}, {"entities", std::move(entities)}};
+  }
+
   const World& world() const { return world_; }
 
  private:

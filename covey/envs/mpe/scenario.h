@@ -53,6 +53,9 @@ concept MpeScenario = requires(S& s, const S& cs, World& w, const World& cw, Ran
   // each step.
   { S::metrics() } -> std::same_as<std::vector<MetricDef>>;
   cs.update_metrics(cw, values);
+  // The colour the reference renders each entity with (reset_world's entity.color, RGB in [0, 1];
+  // a 4-channel colour drops its fourth, as pygame's opaque surface does), [entities, 3].
+  cs.colours(cw, values);
   // Hidden choices (a goal landmark, by name) into a saved state, and back: InputError naming
   // the field on bad input, the scenario unchanged.
   cs.save_hidden(out);

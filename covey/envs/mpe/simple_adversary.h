@@ -46,6 +46,17 @@ class SimpleAdversary : public ScenarioDefaults {
     for (int i = 0; i < n_; ++i) world.add_landmark("landmark_" + std::to_string(i), kLandmarkSize, false);
   }
 
+  // reset_world: the adversary (0.85, 0.35, 0.35), the agents (0.35, 0.35, 0.85), landmarks
+  // (0.15, 0.15, 0.15) but the goal (0.15, 0.65, 0.15).
+  void colours(const World& world, double* rgb) const {
+    for (int e = 0; e < world.num_entities(); ++e) {
+      set_colour(rgb, e, e < kAdversaries ? Colour{0.85, 0.35, 0.35}
+                         : e < world.num_agents ? Colour{0.35, 0.35, 0.85}
+                         : e == goal_ ? Colour{0.15, 0.65, 0.15}
+                                      : Colour{0.15, 0.15, 0.15});
+    }
+  }
+
   int obs_size(const World& world, int agent) const {
     const int size = 2 * world.num_landmarks + 2 * (world.num_agents - 1);
     return agent < kAdversaries ? size : size + 2;

@@ -36,6 +36,16 @@ class SimpleCrypto : public ScenarioDefaults {
     for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.05, false);
   }
 
+  // reset_world: eve (0.75, 0.25, 0.25), alice (0.25, 0.25, 0.25), bob (agents[1]) the goal's
+  // colour; landmark k the one-hot e_k, whose first three channels pygame draws.
+  void colours(const World& world, double* rgb) const {
+    auto one_hot = [](int k) { return Colour{k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0}; };
+    set_colour(rgb, kEve, {0.75, 0.25, 0.25});
+    set_colour(rgb, 1, one_hot(goal_));
+    set_colour(rgb, 2, {0.25, 0.25, 0.25});
+    for (int l = 0; l < world.num_landmarks; ++l) set_colour(rgb, world.num_agents + l, one_hot(l));
+  }
+
   int obs_size(const World& world, int agent) const {
     return agent == kEve ? world.dim_c : 2 * world.dim_c;
   }

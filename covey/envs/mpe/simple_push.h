@@ -41,6 +41,16 @@ class SimplePush : public ScenarioDefaults {
     for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), kSize, false);
   }
 
+  // reset_world: the adversary (0.75, 0.25, 0.25), the good agent its goal-encoding colour,
+  // landmark k 0.1 plus 0.8 in channel k + 1.
+  void colours(const World& world, double* rgb) const {
+    set_colour(rgb, 0, {0.75, 0.25, 0.25});
+    set_colour(rgb, 1, {agent_color_[0], agent_color_[1], agent_color_[2]});
+    for (int l = 0; l < world.num_landmarks; ++l) {
+      set_colour(rgb, kAgents + l, {landmark_color(l, 0), landmark_color(l, 1), landmark_color(l, 2)});
+    }
+  }
+
   int obs_size(const World& world, int agent) const {
     const int size = 2 + 2 * world.num_landmarks + 2 * (world.num_agents - 1);
     return agent < kAdversaries ? size : size + 2 + 3 + 3 * world.num_landmarks;

@@ -41,6 +41,18 @@ class SimpleReference {
     for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.05, false);
   }
 
+  // reset_world: agent i's goal_a is the other agent, which takes the colour of agent i's goal_b;
+  // landmarks red, green, blue.
+  void colours(const World& world, double* rgb) const {
+    for (int i = 0; i < kAgents; ++i) {
+      const double* c = kLandmarkColor[goal_b_[other_agent(i)] - world.num_agents];
+      set_colour(rgb, i, {c[0], c[1], c[2]});
+    }
+    for (int l = 0; l < world.num_landmarks; ++l) {
+      set_colour(rgb, kAgents + l, {kLandmarkColor[l][0], kLandmarkColor[l][1], kLandmarkColor[l][2]});
+    }
+  }
+
   int obs_size(const World& world, int) const {
     return 2 + 2 * world.num_landmarks + 3 + world.dim_c * (world.num_agents - 1);
   }

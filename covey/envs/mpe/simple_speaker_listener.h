@@ -39,6 +39,17 @@ class SimpleSpeakerListener : public ScenarioDefaults {
     for (int i = 0; i < kLandmarks; ++i) world.add_landmark("landmark_" + std::to_string(i), kLandmarkSize, false);
   }
 
+  // reset_world: agents (0.25, 0.25, 0.25), but the listener (the speaker's goal_a) takes the
+  // goal landmark's colour plus 0.45; landmarks their own colours.
+  void colours(const World& world, double* rgb) const {
+    set_colour(rgb, 0, {0.25, 0.25, 0.25});
+    set_colour(rgb, 1, {landmark_color(goal_ - kAgents, 0) + 0.45, landmark_color(goal_ - kAgents, 1) + 0.45,
+                        landmark_color(goal_ - kAgents, 2) + 0.45});
+    for (int l = 0; l < world.num_landmarks; ++l) {
+      set_colour(rgb, kAgents + l, {landmark_color(l, 0), landmark_color(l, 1), landmark_color(l, 2)});
+    }
+  }
+
   int obs_size(const World& world, int agent) const {
     return agent == kSpeaker ? 3 : 2 + 2 * world.num_landmarks + world.dim_c;
   }

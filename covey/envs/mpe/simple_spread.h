@@ -42,6 +42,13 @@ class SimpleSpread : public ScenarioDefaults {
     for (int i = 0; i < n_; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.05, false);
   }
 
+  // reset_world: agents (0.35, 0.35, 0.85), landmarks (0.25, 0.25, 0.25).
+  void colours(const World& world, double* rgb) const {
+    for (int e = 0; e < world.num_entities(); ++e) {
+      set_colour(rgb, e, e < world.num_agents ? Colour{0.35, 0.35, 0.85} : Colour{0.25, 0.25, 0.25});
+    }
+  }
+
   int obs_size(const World& world, int) const {
     return 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + world.dim_c * (world.num_agents - 1);
   }

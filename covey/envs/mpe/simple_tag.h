@@ -52,6 +52,15 @@ class SimpleTag : public ScenarioDefaults {
     for (int i = 0; i < num_obstacles_; ++i) world.add_landmark("landmark_" + std::to_string(i), 0.2, true);
   }
 
+  // reset_world: adversaries (0.85, 0.35, 0.35), good agents (0.35, 0.85, 0.35), landmarks 0.25.
+  void colours(const World& world, double* rgb) const {
+    for (int e = 0; e < world.num_entities(); ++e) {
+      set_colour(rgb, e, e < num_adversaries_ ? Colour{0.85, 0.35, 0.35}
+                         : e < world.num_agents ? Colour{0.35, 0.85, 0.35}
+                                                : Colour{0.25, 0.25, 0.25});
+    }
+  }
+
   int obs_size(const World& world, int agent) const {
     const int other_good = num_good_ - (agent >= num_adversaries_ ? 1 : 0);
     return 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + 2 * other_good;

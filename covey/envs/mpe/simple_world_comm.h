@@ -69,6 +69,20 @@ class SimpleWorldComm : public ScenarioDefaults {
     for (int i = 0; i < num_forests_; ++i) world.add_landmark("forest_" + std::to_string(i), 0.3, false);
   }
 
+  // reset_world: good agents (0.45, 0.95, 0.45), adversaries (0.95, 0.45, 0.45), the leader 0.3
+  // darker; obstacles (0.25, 0.25, 0.25), food (0.15, 0.15, 0.65), forests (0.6, 0.9, 0.6).
+  void colours(const World& world, double* rgb) const {
+    for (int e = 0; e < world.num_entities(); ++e) {
+      Colour c = e < num_adversaries_ ? Colour{0.95, 0.45, 0.45}
+                 : e < world.num_agents ? Colour{0.45, 0.95, 0.45}
+                 : e < first_food_ ? Colour{0.25, 0.25, 0.25}
+                 : e < first_forest_ ? Colour{0.15, 0.15, 0.65}
+                                     : Colour{0.6, 0.9, 0.6};
+      if (e == kLeader) c = {c.r - 0.3, c.g - 0.3, c.b - 0.3};
+      set_colour(rgb, e, c);
+    }
+  }
+
   int obs_size(const World& world, int agent) const {
     const int shared = 4 + 2 * world.num_landmarks + 2 * (world.num_agents - 1) + num_forests_;
     if (agent < num_adversaries_) return shared + 2 * num_good_ + world.dim_c;

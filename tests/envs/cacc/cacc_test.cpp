@@ -166,6 +166,22 @@ TEST(CaccEnv, AnEpisodeWithoutCollisionIsTruncatedAtSixHundredSteps) {
   EXPECT_NEAR(out.metrics[spec.metric_index("mean_headway_m")], 20.0, 2.0);
 }
 
+// What covey render draws (CaccEnv::frame()): the platoon's state, with the leader's speed now in
+// place of its whole profile.
+TEST(CaccEnv, AFrameIsTheStateWithTheLeadersSpeedNow) {
+  const EnvFactory factory("cacc/slowdown", {});
+  const auto env = factory.make();
+  EnvOutputs out(factory.spec());
+  EnvActions actions(factory.spec());
+  env->reset(5, out.slot);
+  for (int t = 0; t < 7; ++t) env->step(actions.slot, out.slot);
+  const nlohmann::json frame = env->frame(), state = env->save_state();
+  EXPECT_EQ(frame["t"], 7);
+  for (const char* key : {"collision", "headway_m", "velocity_mps", "accel_mps2"}) EXPECT_EQ(frame[key], state[key]) << key;
+  EXPECT_EQ(frame["leader_velocity_mps"], state["leader_velocity_mps"][7]);
+  EXPECT_EQ(frame.size(), 6u);
+}
+
 TEST(CaccEnv, ResetsAreSeededAndTheStartsFollowTheScenarios) {
   const EnvFactory catchup("cacc/catchup", {});
   const EnvFactory slowdown("cacc/slowdown", {});
