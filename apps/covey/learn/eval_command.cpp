@@ -58,16 +58,7 @@ void run(const EvalCommandOptions& o) {
   require_at_least("--num-envs", o.num_envs, 1);
   require_threads("--threads", o.threads);
   eval::EvalOptions options;
-  options.episodes = o.episodes;
-  if (!o.episode_seeds.empty()) {
-    options.episode_seeds = parse_episode_seeds(o.episode_seeds);
-    const auto listed = static_cast<int64_t>(options.episode_seeds.size());
-    if (o.episodes_given && o.episodes != listed) {
-      throw InputError("--episodes " + std::to_string(o.episodes) + " disagrees with --episode-seeds, which lists " +
-                       std::to_string(listed) + " episodes");
-    }
-    options.episodes = listed;
-  }
+  set_episodes(options, o.episodes, o.episodes_given, o.episode_seeds);
   options.stochastic = o.stochastic;
   options.seed = o.seed;
   options.num_envs = o.num_envs;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "apps/covey/cli_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
 #include "covey/train/fixed_policy.h"
@@ -61,6 +62,18 @@ std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const 
   return actors;
 }
 
+
+void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_given, const std::string& episode_seeds) {
+  options.episodes = episodes;
+  if (episode_seeds.empty()) return;
+  options.episode_seeds = parse_episode_seeds(episode_seeds);
+  const auto listed = static_cast<int64_t>(options.episode_seeds.size());
+  if (episodes_given && episodes != listed) {
+    throw InputError("--episodes " + std::to_string(episodes) + " disagrees with --episode-seeds, which lists " +
+                     std::to_string(listed) + " episodes");
+  }
+  options.episodes = listed;
+}
 
 EnvFactory trained_env(const train::Policy& policy, const std::map<std::string, std::string>& overrides,
                        const std::string& target) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "covey/env/registry.h"
+#include "covey/eval/evaluate.h"
 #include "covey/rl/actor.h"
 #include "covey/train/policy.h"
 #include "covey/train/trainer.h"
@@ -19,6 +20,10 @@ namespace covey::cli {
 // train::train() with LibTorch's threads set to the run's train.torch_threads first: a
 // process-wide setting, so the program makes it, not the library.
 train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options);
+
+// An evaluation's episodes by --episodes and --episode-seeds: the listed seeds, when given, fix
+// them and must agree with an --episodes the user gave (InputError otherwise).
+void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_given, const std::string& episode_seeds);
 
 // Every group's actor by a --policy GROUP=POLICY list (random where none is named: fixed policies
 // as covey/train/fixed_policy.h names them); InputError for a group the env does not have, one

@@ -127,19 +127,10 @@ void run(const RenderOptions& o) {
                      "]: every frame of every episode goes into the page");
   }
   eval::EvalOptions options;
-  options.episodes = o.episodes;
-  if (!o.episode_seeds.empty()) {
-    options.episode_seeds = parse_episode_seeds(o.episode_seeds);
-    const auto listed = static_cast<int64_t>(options.episode_seeds.size());
-    if (o.episodes_given && o.episodes != listed) {
-      throw InputError("--episodes " + std::to_string(o.episodes) + " disagrees with --episode-seeds, which lists " +
-                       std::to_string(listed) + " episodes");
-    }
-    if (listed > kMaxEpisodes) {
-      throw InputError("--episode-seeds lists " + std::to_string(listed) + " episodes, more than the " +
-                       std::to_string(kMaxEpisodes) + " a page holds");
-    }
-    options.episodes = listed;
+  set_episodes(options, o.episodes, o.episodes_given, o.episode_seeds);
+  if (options.episodes > kMaxEpisodes) {
+    throw InputError("--episode-seeds lists " + std::to_string(options.episodes) + " episodes, more than the " +
+                     std::to_string(kMaxEpisodes) + " a page holds");
   }
   options.seed = o.seed;
   options.stochastic = o.stochastic;

@@ -171,7 +171,7 @@ class CaccEnv final : public Env {
   }
 
   // What covey/envs/cacc/draw.js draws: the state without the leader's whole profile (601 numbers
-  // a frame), only its speed now.
+  // a frame), only its speed now; save_state() adds the profile and the running statistics.
   nlohmann::json frame() const override {
     return {{"t", platoon_.t},
             {"collision", platoon_.collision},
@@ -182,19 +182,15 @@ class CaccEnv final : public Env {
   }
 
   nlohmann::json save_state() const override {
-    return {{"t", platoon_.t},
-            {"collision", platoon_.collision},
-            {"headway_m", platoon_.headway},
-            {"velocity_mps", platoon_.velocity},
-            {"accel_mps2", platoon_.accel},
-            {"leader_velocity_mps", platoon_.leader_velocity},
-            {"episode_stats",
-             {{"points", stats_.points},
-              {"headway", stats_.headway},
-              {"speed", stats_.speed},
-              {"abs_accel", stats_.abs_accel},
-              {"steps", stats_.steps},
-              {"eval_reward", stats_.eval_reward}}}};
+    nlohmann::json state = frame();
+    state["leader_velocity_mps"] = platoon_.leader_velocity;
+    state["episode_stats"] = {{"points", stats_.points},
+                              {"headway", stats_.headway},
+                              {"speed", stats_.speed},
+                              {"abs_accel", stats_.abs_accel},
+                              {"steps", stats_.steps},
+                              {"eval_reward", stats_.eval_reward}};
+    return state;
   }
 
   void load_state(const nlohmann::json& state) override {
