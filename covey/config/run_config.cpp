@@ -57,8 +57,8 @@ const std::vector<ParamDef>& train_params() {
       ParamDef::integer("checkpoint_every", 1'000'000, 1, int64_t{1} << 50, "env-steps between checkpoints"),
       ParamDef::integer("keep_checkpoints", 3, 1, 1 << 20, "checkpoints kept (oldest deleted first)"),
       ParamDef::real("stop_at_return", std::numeric_limits<double>::quiet_NaN(), -1e300, 1e300,
-                     "stop once a greedy evaluation's mean return (over the learning groups) reaches this; "
-                     "unset: train the whole budget"),
+                     "stop once a greedy evaluation's mean return (over the learning groups) reaches this, "
+                     "confirmed on the final evaluation's episodes when it had fewer; unset: train the whole budget"),
       ParamDef::integer("torch_threads", 0, 0, 1024, "threads for LibTorch's updates (0: one per core)"),
   };
   return defs;

@@ -84,4 +84,10 @@ void Progress::finish() {
   if (out_ && terminal_) *out_ << "\n";
 }
 
+void Progress::note(const std::string& line) {
+  if (!out_) return;
+  *out_ << (terminal_ ? "\r\033[K" : "") << line << "\n";
+  out_->flush();
+}
+
 }  // namespace covey::train

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "covey/rl/runner.h"
@@ -29,6 +30,8 @@ class Progress {
   // After every update; force: draw even within 250 ms of the last line.
   void update(int64_t env_steps, int64_t total, const LoopState& state, bool force);
   void finish();  // ends the redrawn line
+  // A line of its own (a stop check's outcome), above the redrawn one.
+  void note(const std::string& line);
 
  private:
   std::ostream* out_;

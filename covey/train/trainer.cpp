@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
 #include "covey/train/algorithm_setup.h"
 #include "covey/train/checkpoint.h"
@@ -43,6 +44,23 @@ nlohmann::ordered_json final_evaluation(algos::TrainingAlgorithm& algorithm, int
   }
   run.write_report("eval.json", report);
   return report;
+}
+
+// train.stop_at_return stops on the figure the final evaluation reports. An evaluation during
+// training smaller than the final one that reaches the threshold (a lucky draw of 200 episodes, say)
+// stops the run only if an evaluation on the final evaluation's episodes reaches it too; that
+// evaluation's report is then the final one's, for the same policy on the same episodes.
+bool confirms_stop(algos::TrainingAlgorithm& algorithm, double eval_return, double stop_at, const ParamValues& t,
+                   const Evaluator& evaluator, LoopState& state, Progress& progress) {
+  const int64_t finals = t.get_int("final_eval_episodes"), during = t.get_int("eval_episodes");
+  if (finals <= during) return true;
+  const double confirmed =
+      evaluator.team_return(evaluator.evaluate(algorithm, finals, Evaluator::When::kFinal, state));
+  std::ostringstream line;
+  line << "stop_at_return " << stop_at << ": evaluation of " << during << " episodes " << eval_return << ", of the final "
+       << finals << " " << confirmed << (confirmed >= stop_at ? ": stopping" : ": training on");
+  progress.note(line.str());
+  return confirmed >= stop_at;
 }
 
 }  // namespace
@@ -93,7 +111,10 @@ TrainSummary train(config::RunConfig config, const TrainOptions& options) {
       state.next_eval = next_boundary(state.next_eval, steps, eval_every);
       state.evaluated = true;
       eval_return = evaluator.team_return(*report);
-      if (!std::isnan(stop_at) && *eval_return >= stop_at) stop = StopReason::kStopAtReturn;
+      if (!std::isnan(stop_at) && *eval_return >= stop_at &&
+          confirms_stop(*algorithm, *eval_return, stop_at, t, evaluator, state, progress)) {
+        stop = StopReason::kStopAtReturn;
+      }
       if (selector.offer(*report, steps, evaluator, state)) checkpointer.write(kBestCheckpointName, state);
     }
     const bool last = steps >= total || stop != StopReason::kBudget;
