@@ -102,9 +102,17 @@ std::vector<std::string> OnPolicyLearner::per_group(std::initializer_list<const 
 
 double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
                                 const std::vector<torch::Tensor>& params, double max_grad_norm) {
-  optimizer.zero_grad();
-  loss.backward();
-  const double norm = rl::clip_grad_norm(params, max_grad_norm);
+  {
+    ProfileScope backward(profile_, "update: backward");
+    optimizer.zero_grad();
+    loss.backward();
+  }
+  double norm = 0;
+  {
+    ProfileScope clip(profile_, "update: gradient clip");
+    norm = rl::clip_grad_norm(params, max_grad_norm);
+  }
+  ProfileScope step(profile_, "update: optimiser step");
   optimizer.step();
   return norm;
 }

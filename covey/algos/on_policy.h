@@ -25,6 +25,7 @@
 
 #include <torch/torch.h>
 
+#include "covey/core/profile.h"
 #include "covey/algos/policy_loader.h"
 #include "covey/core/param_table.h"
 #include "covey/core/params.h"
@@ -111,14 +112,17 @@ class OnPolicyLearner {
 
   void save(torch::serialize::OutputArchive& archive);
   void load(torch::serialize::InputArchive& archive);
+  // update()'s parts ("update: ...") into `profile` (null: none).
+  void profile_into(Profile* profile) { profile_ = profile; }
 
  protected:
   const std::string& group_name(size_t i) const { return setup_.spec.groups[setup_.learning_groups[i]].name; }
   // "<stat>/<group>" for every statistic and learning group: what stat_names() returns.
   std::vector<std::string> per_group(std::initializer_list<const char*> stats) const;
   // One optimiser step on loss over params, their gradient norm clipped to max_grad_norm (0: not
-  // clipped); returns the norm before clipping.
-  static double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
+  // clipped); returns the norm before clipping. Profiled as "update: backward", "update: gradient
+  // clip" and "update: optimiser step".
+  double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
                         const std::vector<torch::Tensor>& params, double max_grad_norm);
   // Group i's policy over every collected step of its rollout, as rows [T * B, A].
   nn::ActionDistribution rollout_policy(size_t i, const rl::GroupRollout& rollout);
@@ -138,6 +142,7 @@ class OnPolicyLearner {
   torch::nn::Module extra_;
   std::vector<nn::RunningMeanStd> reward_stats_;
   std::vector<nn::ReturnScaler> return_scalers_;
+  Profile* profile_ = nullptr;
 };
 
 // A learner that makes one critic step and one actor step per learning group and batch (A2C,

@@ -32,6 +32,10 @@ class OnPolicyTraining final : public TrainingAlgorithm {
     return learner_->update(rollouts_);
   }
   std::vector<std::string> stat_names() const override { return learner_->stat_names(); }
+  void profile_into(Profile* profile) override {
+    runner_->profile_into(profile);
+    learner_->profile_into(profile);
+  }
   rl::EpisodeStats take_episode_stats() override { return runner_->take_episode_stats(); }
 
   std::vector<std::shared_ptr<rl::Actor>> actors() override { return group_actors(control_, models_, device_); }

@@ -17,6 +17,7 @@
 //     each mean taken over active agent-steps; actor and critic are separate networks with
 //     separate Adam optimisers, each gradient clipped to max_grad_norm.
 #include <cmath>
+#include <optional>
 
 #include "covey/algos/on_policy.h"
 #include "covey/algos/ppo.h"
@@ -113,6 +114,7 @@ class Ppo final : public OnPolicyLearner {
     // 1-3: values, advantages, returns.
     torch::Tensor old_values_out, advantages, returns;
     {
+      ProfileScope part(profile_, "update: values and advantages");
       torch::NoGradGuard no_grad;
       auto values_out = critic_values(model, r.critic_in, r.critic_h);  // [T + 1, B, A]
       auto values = model->values(values_out);
@@ -155,6 +157,7 @@ class Ppo final : public OnPolicyLearner {
     for (int64_t epoch = 0; epoch < p_.epochs; ++epoch) {
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
+        std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
         auto pick = [&](const torch::Tensor& x) { return x.index_select(batch_dim, idx); };
         auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
@@ -178,12 +181,14 @@ class Ppo final : public OnPolicyLearner {
                                       clip, p_.huber_delta, p_.clip_value);
         const auto& policy_loss = loss.policy;
         const auto& value_loss = loss.value;
+        forward.reset();
 
         const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy,
                                           model->actor_parameters(), p_.max_grad_norm);
         const double critic_norm = descend(*critic_optimizers_[i], p_.value_coef * value_loss,
                                            model->critic_parameters(), p_.max_grad_norm);
 
+        ProfileScope statistics(profile_, "update: statistics");
         torch::NoGradGuard no_grad;
         auto log_ratio = log_probs - mb_old;
         auto ratio = torch::exp(log_ratio);

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include "covey/core/profile.h"
 #include "covey/algos/off_policy.h"
 #include "covey/algos/on_policy.h"
 #include "covey/env/registry.h"
@@ -57,6 +58,9 @@ class TrainingAlgorithm {
   virtual void load(torch::serialize::InputArchive& archive) = 0;
   virtual nlohmann::json save_state() const = 0;
   virtual void load_state(const nlohmann::json& state) = 0;
+  // Where iterate()'s time goes, into `profile` (null: stop measuring); a family without
+  // measured parts leaves it empty.
+  virtual void profile_into(Profile* /*profile*/) {}
 };
 
 // What the families whose learning groups act by one GroupActorCritic each share. group_actors():

@@ -102,6 +102,7 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
   for (int64_t t = 0; t < steps; ++t) {
     size_t learner = 0;
     for (size_t g = 0; g < spec.groups.size(); ++g) {
+      ProfileScope acting(profile_, "collect: acting");
       if (!envs_.control()[g].learns) {
         envs_.act_scripted(static_cast<int>(g));
         continue;
@@ -138,8 +139,12 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       write_actions(env_, static_cast<int>(g), actions);
     }
 
-    envs_.step();
+    {
+      ProfileScope stepping(profile_, "collect: env step");
+      envs_.step();
+    }
 
+    ProfileScope storing(profile_, "collect: storing");
     auto ended = episode_ended_tensor(env_).to(torch::kFloat32).to(device_).unsqueeze(1);
     const bool any_ended = ended.any().item<bool>();
     learner = 0;

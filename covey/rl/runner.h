@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include "covey/core/profile.h"
 #include "covey/core/random.h"
 #include "covey/env/scripted_policy.h"
 #include "covey/env/vector_env.h"
@@ -101,6 +102,8 @@ class OnPolicyRunner {
   // models: one per learning group in spec order; rollouts likewise.
   void collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts);
   EpisodeStats take_episode_stats();
+  // collect()'s parts ("collect: acting", "collect: env step", "collect: storing") into it.
+  void profile_into(Profile* profile) { profile_ = profile; }
 
   nlohmann::json save_state() const;
   void load_state(const nlohmann::json& state);
@@ -116,6 +119,7 @@ class OnPolicyRunner {
   // Recurrent learning groups: the hidden states the next step starts from, [B, A, hidden]
   // (undefined for MLP models), per learning group in spec order.
   std::vector<torch::Tensor> actor_h_, critic_h_;
+  Profile* profile_ = nullptr;
 };
 
 }  // namespace covey::rl

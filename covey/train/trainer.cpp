@@ -76,6 +76,7 @@ TrainSummary train(config::RunConfig config, const TrainOptions& options) {
   const Evaluator evaluator(config, spec, learners);
   torch::manual_seed(config.seed);
   const auto algorithm = make_algorithm(config, factory);
+  algorithm->profile_into(options.profile);
   const PolicySelector selector(config);
   Progress progress(options.progress, options.progress_is_terminal, learners);
 

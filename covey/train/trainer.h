@@ -29,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "covey/core/profile.h"
 #include "covey/config/run_config.h"
 #include "covey/train/divergence.h"
 #include "covey/train/run_directory.h"
@@ -41,6 +42,7 @@ struct TrainOptions {
   bool resume = false;           // continue run_dir from its newest checkpoint
   std::ostream* progress = nullptr;  // progress and periodic lines (stderr), or none
   bool progress_is_terminal = false; // redraw one line instead of printing plain lines
+  Profile* profile = nullptr;        // where the iterations' time goes (covey bench train), or none
 };
 
 enum class StopReason {

@@ -5,7 +5,10 @@
 // here 100k, 200 episodes) and stops once the last target is reached or the budget is spent.
 // Reports env-steps/s of training (collection and updates; evaluation excluded), the gradient
 // updates made and their rate (optimiser steps on the learning networks), and, per target,
-// the training wall-clock seconds and env-steps at the first evaluation reaching it.
+// the training wall-clock seconds and env-steps at the first evaluation reaching it. For the
+// algorithms that measure their parts (the PPO family: collection's acting, env stepping and
+// storing; the update's values and advantages, minibatch forwards, backward passes, gradient
+// clipping, optimiser steps and statistics), where the training seconds went.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -55,6 +58,8 @@ void run(const BenchTrainOptions& o) {
   std::filesystem::remove_all(dir);
   train::TrainOptions options;
   options.run_dir = dir.string();
+  Profile profile;
+  options.profile = &profile;
   const train::TrainSummary summary = run_training(config, options);
 
   std::ifstream in((dir / "metrics.csv").string());
@@ -105,6 +110,18 @@ void run(const BenchTrainOptions& o) {
       std::printf("  target %.2f: reached after %.1f s of training (%.0f env-steps)\n", o.targets[t],
                   reached[t].seconds, reached[t].steps);
     }
+  }
+  if (!profile.parts().empty()) {
+    std::printf("  where training's %.1f s went (parts as the algorithm measures them):\n", summary.train_seconds);
+    double measured = 0;
+    for (const auto& part : profile.parts()) {
+      measured += part.seconds;
+      std::printf("    %-32s %8.2f s  %5.1f%%  %9lld calls  %9.3f ms a call\n", part.name.c_str(), part.seconds,
+                  100 * part.seconds / summary.train_seconds, static_cast<long long>(part.calls),
+                  1000 * part.seconds / static_cast<double>(part.calls));
+    }
+    std::printf("    %-32s %8.2f s  %5.1f%%\n", "the rest", summary.train_seconds - measured,
+                100 * (summary.train_seconds - measured) / summary.train_seconds);
   }
   if (o.keep) {
     std::printf("  run kept in %s\n", dir.c_str());
