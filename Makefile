@@ -63,6 +63,7 @@ bench: build
 	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2
 	$(BUILD)/covey bench env --env mpe/simple_tag --threads 2
 	$(BUILD)/covey bench train --config configs/mappo_simple_spread.toml
+	$(BUILD)/covey_learn_bench --benchmark_min_time=0.3 --benchmark_filter=threads:1
 
 # Learning thresholds (minutes, not part of `make test`); resumes where an earlier call stopped.
 check-learning: build
