@@ -117,6 +117,28 @@ double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch:
   return norm;
 }
 
+std::pair<double, double> OnPolicyLearner::descend_both(torch::optim::Optimizer& first, const torch::Tensor& first_loss,
+                                                        const std::vector<torch::Tensor>& first_params,
+                                                        torch::optim::Optimizer& second, const torch::Tensor& second_loss,
+                                                        const std::vector<torch::Tensor>& second_params,
+                                                        double max_grad_norm) {
+  {
+    ProfileScope backward(profile_, "update: backward");
+    first.zero_grad();
+    second.zero_grad();
+    (first_loss + second_loss).backward();
+  }
+  std::pair<double, double> norms;
+  {
+    ProfileScope clip(profile_, "update: gradient clip");
+    norms = {rl::clip_grad_norm(first_params, max_grad_norm), rl::clip_grad_norm(second_params, max_grad_norm)};
+  }
+  ProfileScope step(profile_, "update: optimiser step");
+  first.step();
+  second.step();
+  return norms;
+}
+
 nn::ActionDistribution OnPolicyLearner::rollout_policy(size_t i, const rl::GroupRollout& r) {
   const auto shape = r.actor_in.sizes();
   auto mask = r.action_mask.defined() ? r.action_mask.reshape({shape[0] * shape[1], shape[2], -1}) : torch::Tensor();

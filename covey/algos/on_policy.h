@@ -124,6 +124,13 @@ class OnPolicyLearner {
   // clip" and "update: optimiser step".
   double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
                         const std::vector<torch::Tensor>& params, double max_grad_norm);
+  // descend() on two networks that share no parameter and no graph (an actor and its critic) with
+  // one backward pass through both losses: each gradient is what its own backward gives, and one
+  // pass costs one autograd run instead of two. Returns both norms before clipping.
+  std::pair<double, double> descend_both(torch::optim::Optimizer& first, const torch::Tensor& first_loss,
+                                         const std::vector<torch::Tensor>& first_params,
+                                         torch::optim::Optimizer& second, const torch::Tensor& second_loss,
+                                         const std::vector<torch::Tensor>& second_params, double max_grad_norm);
   // Group i's policy over every collected step of its rollout, as rows [T * B, A].
   nn::ActionDistribution rollout_policy(size_t i, const rl::GroupRollout& rollout);
 

@@ -183,10 +183,10 @@ class Ppo final : public OnPolicyLearner {
         const auto& value_loss = loss.value;
         forward.reset();
 
-        const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy,
-                                          model->actor_parameters(), p_.max_grad_norm);
-        const double critic_norm = descend(*critic_optimizers_[i], p_.value_coef * value_loss,
-                                           model->critic_parameters(), p_.max_grad_norm);
+        const auto [actor_norm, critic_norm] =
+            descend_both(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy, model->actor_parameters(),
+                         *critic_optimizers_[i], p_.value_coef * value_loss, model->critic_parameters(),
+                         p_.max_grad_norm);
 
         ProfileScope statistics(profile_, "update: statistics");
         torch::NoGradGuard no_grad;
