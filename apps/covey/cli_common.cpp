@@ -78,4 +78,14 @@ std::vector<uint64_t> parse_episode_seeds(const std::string& text) {
   return seeds;
 }
 
+void require_constant_action(const EnvSpec& spec, int64_t action) {
+  for (const auto& group : spec.groups) {
+    if (!group.action_space.is_discrete() || action >= group.action_space.n()) {
+      throw InputError("--action " + std::to_string(action) + ": group " + group.name + "'s actions are " +
+                       group.action_space.to_string() + " (a constant action needs Discrete groups with more than " +
+                       std::to_string(action) + " actions)");
+    }
+  }
+}
+
 }  // namespace covey::cli

@@ -56,6 +56,10 @@ void require_threads(const std::string& option, int64_t threads);
 // For --seed options: seeds are integers in [0, 2^64); CLI11 alone would wrap "-1" around.
 CLI::Validator non_negative_seed();
 
+// --action K (rollout, render): every group Discrete with more than K actions, else an InputError
+// naming the first that is not.
+void require_constant_action(const EnvSpec& spec, int64_t action);
+
 // "2000:2500:10" (first, end exclusive, step, as Python's range) or "3,7,11": the reset seed of
 // each episode in turn.
 std::vector<uint64_t> parse_episode_seeds(const std::string& text);

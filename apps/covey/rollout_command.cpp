@@ -53,14 +53,7 @@ class RandomPolicy {
  public:
   RandomPolicy(const EnvSpec& spec, uint64_t seed, int64_t constant)
       : spec_(spec), random_(seed), constant_(constant), actions_(spec) {
-    for (const auto& group : spec.groups) {
-      if (constant < 0) continue;
-      if (!group.action_space.is_discrete() || constant >= group.action_space.n()) {
-        throw InputError("--action " + std::to_string(constant) + ": group " + group.name + "'s actions are " +
-                         group.action_space.to_string() + " (a constant action needs Discrete groups with more than " +
-                         std::to_string(constant) + " actions)");
-      }
-    }
+    if (constant >= 0) require_constant_action(spec, constant);
   }
 
   const ActionSlot& act(const OutputSlot& out) {

@@ -100,21 +100,26 @@ std::vector<std::string> OnPolicyLearner::per_group(std::initializer_list<const 
   return names;
 }
 
-double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
-                                const std::vector<torch::Tensor>& params, double max_grad_norm) {
+std::vector<double> OnPolicyLearner::descend_all(std::initializer_list<Descent> networks, const torch::Tensor& loss,
+                                                 double max_grad_norm) {
   {
     ProfileScope backward(profile_, "update: backward");
-    optimizer.zero_grad();
+    for (const auto& n : networks) n.optimizer.zero_grad();
     loss.backward();
   }
-  double norm = 0;
+  std::vector<double> norms;
   {
     ProfileScope clip(profile_, "update: gradient clip");
-    norm = rl::clip_grad_norm(params, max_grad_norm);
+    for (const auto& n : networks) norms.push_back(rl::clip_grad_norm(n.params, max_grad_norm));
   }
   ProfileScope step(profile_, "update: optimiser step");
-  optimizer.step();
-  return norm;
+  for (const auto& n : networks) n.optimizer.step();
+  return norms;
+}
+
+double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
+                                const std::vector<torch::Tensor>& params, double max_grad_norm) {
+  return descend_all({{optimizer, params}}, loss, max_grad_norm)[0];
 }
 
 std::pair<double, double> OnPolicyLearner::descend_both(torch::optim::Optimizer& first, const torch::Tensor& first_loss,
@@ -122,21 +127,9 @@ std::pair<double, double> OnPolicyLearner::descend_both(torch::optim::Optimizer&
                                                         torch::optim::Optimizer& second, const torch::Tensor& second_loss,
                                                         const std::vector<torch::Tensor>& second_params,
                                                         double max_grad_norm) {
-  {
-    ProfileScope backward(profile_, "update: backward");
-    first.zero_grad();
-    second.zero_grad();
-    (first_loss + second_loss).backward();
-  }
-  std::pair<double, double> norms;
-  {
-    ProfileScope clip(profile_, "update: gradient clip");
-    norms = {rl::clip_grad_norm(first_params, max_grad_norm), rl::clip_grad_norm(second_params, max_grad_norm)};
-  }
-  ProfileScope step(profile_, "update: optimiser step");
-  first.step();
-  second.step();
-  return norms;
+  const auto norms = descend_all({{first, first_params}, {second, second_params}}, first_loss + second_loss,
+                                 max_grad_norm);
+  return {norms[0], norms[1]};
 }
 
 nn::ActionDistribution OnPolicyLearner::rollout_policy(size_t i, const rl::GroupRollout& r) {

@@ -131,6 +131,14 @@ class OnPolicyLearner {
                                          const std::vector<torch::Tensor>& first_params,
                                          torch::optim::Optimizer& second, const torch::Tensor& second_loss,
                                          const std::vector<torch::Tensor>& second_params, double max_grad_norm);
+  // What both do: zero the networks' gradients, one backward pass of `loss`, clip each network's
+  // gradient norm, step each optimiser; the norms before clipping, in order.
+  struct Descent {
+    torch::optim::Optimizer& optimizer;
+    const std::vector<torch::Tensor>& params;
+  };
+  std::vector<double> descend_all(std::initializer_list<Descent> networks, const torch::Tensor& loss,
+                                  double max_grad_norm);
   // Group i's policy over every collected step of its rollout, as rows [T * B, A].
   nn::ActionDistribution rollout_policy(size_t i, const rl::GroupRollout& rollout);
 

@@ -34,7 +34,7 @@ train::TrainSummary run_training(const config::RunConfig& config, const train::T
   return train::train(config, options);
 }
 
-std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
+std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vector<std::string>& policies) {
   std::map<std::string, std::string> by_group;
   for (const auto& p : policies) {
     const auto eq = p.find('=');
@@ -42,22 +42,30 @@ std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const 
     const std::string group = p.substr(0, eq);
     if (!by_group.emplace(group, p.substr(eq + 1)).second) throw InputError("--policy names group " + group + " twice");
   }
-  std::vector<std::shared_ptr<rl::Actor>> actors;
+  std::vector<std::string> names;
   for (const auto& group : spec.groups) {
     const auto it = by_group.find(group.name);
-    const std::string policy = it == by_group.end() ? "random" : it->second;
+    names.push_back(it == by_group.end() ? "random" : it->second);
     if (it != by_group.end()) by_group.erase(it);
-    try {
-      actors.push_back(rl::scripted_actor(train::make_fixed_policy(policy, spec.name, group)));
-    } catch (const InputError& e) {
-      throw InputError("--policy " + group.name + "=" + policy + ": " + e.what());
-    }
   }
   if (!by_group.empty()) {
-    std::string names;
-    for (const auto& g : spec.groups) names += (names.empty() ? "" : ", ") + g.name;
+    std::string groups;
+    for (const auto& g : spec.groups) groups += (groups.empty() ? "" : ", ") + g.name;
     throw InputError("--policy names group " + by_group.begin()->first + ", which " + spec.name +
-                     " does not have (its groups: " + names + ")");
+                     " does not have (its groups: " + groups + ")");
+  }
+  return names;
+}
+
+std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
+  const std::vector<std::string> names = fixed_policy_names(spec, policies);
+  std::vector<std::shared_ptr<rl::Actor>> actors;
+  for (size_t g = 0; g < spec.groups.size(); ++g) {
+    try {
+      actors.push_back(rl::scripted_actor(train::make_fixed_policy(names[g], spec.name, spec.groups[g])));
+    } catch (const InputError& e) {
+      throw InputError("--policy " + spec.groups[g].name + "=" + names[g] + ": " + e.what());
+    }
   }
   return actors;
 }

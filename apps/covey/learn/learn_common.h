@@ -29,6 +29,9 @@ void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_gi
 // as covey/train/fixed_policy.h names them); InputError for a group the env does not have, one
 // named twice, or a policy that does not fit it.
 std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies);
+// The policy each group acts by under that list, in spec order ("random" where none is named);
+// the same InputErrors for the list's form and its groups.
+std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vector<std::string>& policies);
 
 // The env a loaded policy acts on: its run's env and parameters with `overrides` (--param) on top,
 // which must keep the agents, observations and actions it was trained on (InputError naming

@@ -64,15 +64,10 @@ class ConstantAction final : public ScriptedPolicy {
 };
 
 std::vector<std::shared_ptr<rl::Actor>> constant_actors(const EnvSpec& spec, int64_t action) {
+  require_constant_action(spec, action);
+  const auto policy = std::make_shared<ConstantAction>(static_cast<int32_t>(action));
   std::vector<std::shared_ptr<rl::Actor>> actors;
-  for (const auto& group : spec.groups) {
-    if (!group.action_space.is_discrete() || action >= group.action_space.n()) {
-      throw InputError("--action " + std::to_string(action) + ": group " + group.name + "'s actions are " +
-                       group.action_space.to_string() + " (a constant action needs Discrete groups with more than " +
-                       std::to_string(action) + " actions)");
-    }
-    actors.push_back(rl::scripted_actor(std::make_shared<ConstantAction>(static_cast<int32_t>(action))));
-  }
+  for (size_t g = 0; g < spec.groups.size(); ++g) actors.push_back(rl::scripted_actor(policy));
   return actors;
 }
 
@@ -165,15 +160,9 @@ void run(const RenderOptions& o) {
       source = "every agent takes action " + std::to_string(o.action);
     } else {
       actors = fixed_actors(factory->spec(), o.policies);
+      const auto names = fixed_policy_names(factory->spec(), o.policies);
       source = "fixed policies: ";
-      for (const auto& g : factory->spec().groups) {
-        std::string p = "random";
-        for (const auto& given : o.policies) {
-          if (given.rfind(g.name + "=", 0) == 0) p = given.substr(g.name.size() + 1);
-        }
-        source += g.name + " " + p + "; ";
-      }
-      source.resize(source.size() - 2);
+      for (size_t g = 0; g < names.size(); ++g) source += (g ? "; " : "") + factory->spec().groups[g].name + " " + names[g];
     }
   }
   source += std::string(", ") + (o.stochastic ? "stochastic" : "greedy") + " actions, the episodes of covey eval --seed " +
