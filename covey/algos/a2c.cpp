@@ -96,33 +96,41 @@ class A2c final : public StepwiseActorCritic {
     const std::vector<int64_t> tba = {shape[0], shape[1], shape[2]};
     auto seq = [&](const torch::Tensor& x) { return model->as_sequences(x, steps); };
 
-    // Critic step.
+    // The critic's loss.
     auto values = recurrent ? model->unroll_value(seq(r.critic_in.slice(0, 0, steps)), seq(r.critic_h.slice(0, 0, steps))[0],
                                                   seq(r.continues)).reshape(tba)
                             : critic_values(model, r.critic_in.slice(0, 0, steps));
     auto td = targets - values;
     auto value_loss = rl::masked_mean(td * td, r.active);
-    const double critic_norm = descend(*critic_optimizers_[i], value_loss, model->critic_parameters(), p_.max_grad_norm);
-
-    // Actor step, with the advantages of the critic before its step.
+    // The critic's step and the actor's, with the advantages of the critic before its step: they
+    // share no parameter, so they run side by side when the learner has two threads.
     auto advantages = td.detach();
-    torch::Tensor log_probs, entropy;
-    if (recurrent) {
-      auto dist = model->unroll_policy(seq(r.actor_in), r.action_mask.defined() ? seq(r.action_mask) : torch::Tensor(),
-                                       seq(r.actor_h)[0], seq(r.continues));
-      log_probs = dist.log_prob(seq(r.actions)).reshape(tba);
-      entropy = dist.entropy().reshape(tba);
-    } else {
-      auto dist = rollout_policy(i, r);
-      auto flat_actions = r.actions.reshape(r.actions.dim() == 3 ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
-                                                                 : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
-      log_probs = dist.log_prob(flat_actions).reshape(tba);
-      entropy = dist.entropy().reshape(tba);
-    }
-    auto policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
-    auto mean_entropy = rl::masked_mean(entropy, r.active);
-    const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
-                                      model->actor_parameters(), p_.max_grad_norm);
+    double critic_norm = 0, actor_norm = 0;
+    torch::Tensor policy_loss, mean_entropy;
+    auto critic_step = [&] {
+      critic_norm = descend(*critic_optimizers_[i], value_loss, model->critic_parameters(), p_.max_grad_norm);
+    };
+    auto actor_step = [&] {
+      torch::Tensor log_probs, entropy;
+      if (recurrent) {
+        auto dist = model->unroll_policy(seq(r.actor_in), r.action_mask.defined() ? seq(r.action_mask) : torch::Tensor(),
+                                         seq(r.actor_h)[0], seq(r.continues));
+        log_probs = dist.log_prob(seq(r.actions)).reshape(tba);
+        entropy = dist.entropy().reshape(tba);
+      } else {
+        auto dist = rollout_policy(i, r);
+        auto flat_actions = r.actions.reshape(r.actions.dim() == 3
+                                                  ? std::vector<int64_t>{shape[0] * shape[1], shape[2]}
+                                                  : std::vector<int64_t>{shape[0] * shape[1], shape[2], -1});
+        log_probs = dist.log_prob(flat_actions).reshape(tba);
+        entropy = dist.entropy().reshape(tba);
+      }
+      policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
+      mean_entropy = rl::masked_mean(entropy, r.active);
+      actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
+                           model->actor_parameters(), p_.max_grad_norm);
+    };
+    side_by_side(critic_step, actor_step);
 
     double tau;
     if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);

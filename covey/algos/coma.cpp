@@ -171,23 +171,31 @@ class Coma final : public StepwiseActorCritic {
       }
     }
 
-    // Step 4: critic.
+    // Step 4: the critic's loss.
     auto q = q_values(critics_[i], i, r.critic_in.slice(0, 0, steps), r.actions);
     auto td = targets - taken(q, r.actions);
     auto value_loss = rl::masked_mean(td * td, r.active);
-    const double critic_norm = descend(*critic_optimizers_[i], value_loss, critics_[i]->parameters(), p_.max_grad_norm);
 
-    // Step 5: actor, with the critic's values before its step.
-    const auto tba = r.actions.sizes();
-    auto dist = rollout_policy(i, r);
-    auto log_probs = dist.log_prob(r.actions.reshape({tba[0] * tba[1], tba[2]})).reshape(tba);
-    auto entropy = dist.entropy().reshape(tba);
-    auto probs = dist.probs().reshape({tba[0], tba[1], tba[2], -1});
-    auto advantages = rl::counterfactual_advantages(q.detach(), probs.detach(), r.actions);
-    auto policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
-    auto mean_entropy = rl::masked_mean(entropy, r.active);
-    const double actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
-                                      model->actor_parameters(), p_.max_grad_norm);
+    // Steps 4 and 5 side by side when the learner has two threads (they share no parameter):
+    // the critic's step, and the actor's, with the critic's values before its step.
+    double critic_norm = 0, actor_norm = 0;
+    torch::Tensor policy_loss, mean_entropy;
+    auto critic_step = [&] {
+      critic_norm = descend(*critic_optimizers_[i], value_loss, critics_[i]->parameters(), p_.max_grad_norm);
+    };
+    auto actor_step = [&] {
+      const auto tba = r.actions.sizes();
+      auto dist = rollout_policy(i, r);
+      auto log_probs = dist.log_prob(r.actions.reshape({tba[0] * tba[1], tba[2]})).reshape(tba);
+      auto entropy = dist.entropy().reshape(tba);
+      auto probs = dist.probs().reshape({tba[0], tba[1], tba[2], -1});
+      auto advantages = rl::counterfactual_advantages(q.detach(), probs.detach(), r.actions);
+      policy_loss = -rl::masked_mean(advantages * log_probs, r.active);
+      mean_entropy = rl::masked_mean(entropy, r.active);
+      actor_norm = descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * mean_entropy,
+                           model->actor_parameters(), p_.max_grad_norm);
+    };
+    side_by_side(critic_step, actor_step);
 
     // Step 6: target critic.
     double tau;

@@ -74,7 +74,7 @@ nn::ActorCriticOptions for_group(nn::ActorCriticOptions model, const EnvSpec& sp
 
 OnPolicyLearner::OnPolicyLearner(const LearnerSetup& setup, const nn::ActorCriticOptions& model,
                                  RewardNorm reward_norm, double gamma)
-    : setup_(setup) {
+    : setup_(setup), pool_(setup.learner_threads) {
   for (int g : setup.learning_groups) {
     models_.push_back(nn::GroupActorCritic(for_group(model, setup.spec, setup.spec.groups[g])));
     models_.back()->to(setup.device);
@@ -100,36 +100,21 @@ std::vector<std::string> OnPolicyLearner::per_group(std::initializer_list<const 
   return names;
 }
 
-std::vector<double> OnPolicyLearner::descend_all(std::initializer_list<Descent> networks, const torch::Tensor& loss,
-                                                 double max_grad_norm) {
-  {
-    ProfileScope backward(profile_, "update: backward");
-    for (const auto& n : networks) n.optimizer.zero_grad();
-    loss.backward();
-  }
-  std::vector<double> norms;
-  {
-    ProfileScope clip(profile_, "update: gradient clip");
-    for (const auto& n : networks) norms.push_back(rl::clip_grad_norm(n.params, max_grad_norm));
-  }
-  ProfileScope step(profile_, "update: optimiser step");
-  for (const auto& n : networks) n.optimizer.step();
-  return norms;
-}
-
 double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
                                 const std::vector<torch::Tensor>& params, double max_grad_norm) {
-  return descend_all({{optimizer, params}}, loss, max_grad_norm)[0];
-}
-
-std::pair<double, double> OnPolicyLearner::descend_both(torch::optim::Optimizer& first, const torch::Tensor& first_loss,
-                                                        const std::vector<torch::Tensor>& first_params,
-                                                        torch::optim::Optimizer& second, const torch::Tensor& second_loss,
-                                                        const std::vector<torch::Tensor>& second_params,
-                                                        double max_grad_norm) {
-  const auto norms = descend_all({{first, first_params}, {second, second_params}}, first_loss + second_loss,
-                                 max_grad_norm);
-  return {norms[0], norms[1]};
+  {
+    ProfileScope backward(profile_, "update: backward");
+    optimizer.zero_grad();
+    loss.backward();
+  }
+  double norm;
+  {
+    ProfileScope clip(profile_, "update: gradient clip");
+    norm = rl::clip_grad_norm(params, max_grad_norm);
+  }
+  ProfileScope step(profile_, "update: optimiser step");
+  optimizer.step();
+  return norm;
 }
 
 nn::ActionDistribution OnPolicyLearner::rollout_policy(size_t i, const rl::GroupRollout& r) {

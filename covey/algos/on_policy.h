@@ -25,10 +25,11 @@
 
 #include <torch/torch.h>
 
-#include "covey/core/profile.h"
 #include "covey/algos/policy_loader.h"
 #include "covey/core/param_table.h"
 #include "covey/core/params.h"
+#include "covey/core/profile.h"
+#include "covey/core/thread_pool.h"
 #include "covey/env/spec.h"
 #include "covey/nn/actor_critic.h"
 #include "covey/rl/rollout.h"
@@ -50,6 +51,8 @@ struct LearnerSetup {
   std::vector<ParamValues> group_params;
   torch::Device device = torch::kCPU;
   int64_t num_envs = 1;
+  // train.learner_threads: threads an update may run its independent networks on (1 or 2).
+  int learner_threads = 1;
 };
 
 // [model] for the on-policy family: nn::ActorCriticOptions less the sizes and spaces, which come
@@ -122,23 +125,25 @@ class OnPolicyLearner {
   // One optimiser step on loss over params, their gradient norm clipped to max_grad_norm (0: not
   // clipped); returns the norm before clipping. Profiled as "update: backward", "update: gradient
   // clip" and "update: optimiser step".
-  double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss,
-                        const std::vector<torch::Tensor>& params, double max_grad_norm);
-  // descend() on two networks that share no parameter and no graph (an actor and its critic) with
-  // one backward pass through both losses: each gradient is what its own backward gives, and one
-  // pass costs one autograd run instead of two. Returns both norms before clipping.
-  std::pair<double, double> descend_both(torch::optim::Optimizer& first, const torch::Tensor& first_loss,
-                                         const std::vector<torch::Tensor>& first_params,
-                                         torch::optim::Optimizer& second, const torch::Tensor& second_loss,
-                                         const std::vector<torch::Tensor>& second_params, double max_grad_norm);
-  // What both do: zero the networks' gradients, one backward pass of `loss`, clip each network's
-  // gradient norm, step each optimiser; the norms before clipping, in order.
-  struct Descent {
-    torch::optim::Optimizer& optimizer;
-    const std::vector<torch::Tensor>& params;
-  };
-  std::vector<double> descend_all(std::initializer_list<Descent> networks, const torch::Tensor& loss,
-                                  double max_grad_norm);
+  double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss, const std::vector<torch::Tensor>& params,
+                 double max_grad_norm);
+  // Calls first() and second(), work on networks that share no parameter and no graph (an
+  // actor's step and its critic's), side by side on the learner's two threads when
+  // train.learner_threads is 2, else one after the other. Each must write only its own results;
+  // either way they compute exactly the same. An exception from either is rethrown here once
+  // both are done.
+  template <class First, class Second>
+  void side_by_side(First&& first, Second&& second) {
+    pool_.run(2, [&](int64_t begin, int64_t end) {
+      for (int64_t k = begin; k < end; ++k) {
+        if (k == 0) {
+          first();
+        } else {
+          second();
+        }
+      }
+    });
+  }
   // Group i's policy over every collected step of its rollout, as rows [T * B, A].
   nn::ActionDistribution rollout_policy(size_t i, const rl::GroupRollout& rollout);
 
@@ -158,6 +163,9 @@ class OnPolicyLearner {
   std::vector<nn::RunningMeanStd> reward_stats_;
   std::vector<nn::ReturnScaler> return_scalers_;
   Profile* profile_ = nullptr;
+
+ private:
+  ThreadPool pool_;
 };
 
 // A learner that makes one critic step and one actor step per learning group and batch (A2C,

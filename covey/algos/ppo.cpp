@@ -63,12 +63,15 @@ const ParamTable<PpoParams>& ppo_table() {
   return table;
 }
 
-PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs, const torch::Tensor& advantages,
-                 const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
-                 const torch::Tensor& active, double clip, double huber_delta, bool clip_value) {
-  auto surrogate = rl::clipped_surrogate(log_probs, old_log_probs, advantages, clip);
-  auto value_rows = rl::value_error(values, old_values, targets, clip_value ? clip : rl::kNoValueClip, huber_delta);
-  return {-rl::masked_mean(surrogate, active), rl::masked_mean(value_rows, active)};
+torch::Tensor ppo_policy_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                              const torch::Tensor& advantages, const torch::Tensor& active, double clip) {
+  return -rl::masked_mean(rl::clipped_surrogate(log_probs, old_log_probs, advantages, clip), active);
+}
+
+torch::Tensor ppo_value_loss(const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
+                             const torch::Tensor& active, double clip, double huber_delta, bool clip_value) {
+  return rl::masked_mean(
+      rl::value_error(values, old_values, targets, clip_value ? clip : rl::kNoValueClip, huber_delta), active);
 }
 
 namespace {
@@ -157,48 +160,53 @@ class Ppo final : public OnPolicyLearner {
     for (int64_t epoch = 0; epoch < p_.epochs; ++epoch) {
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
-        std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
         auto pick = [&](const torch::Tensor& x) { return x.index_select(batch_dim, idx); };
-        auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
-        auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx), pick(continues))
-                              : model->policy(pick(actor_in), mb_mask);
-        auto values = recurrent ? model->unroll_value(pick(critic_in), critic_h0.index_select(0, idx), pick(continues))
-                                : model->value(pick(critic_in));
-        auto mb_active = pick(active);
-        auto log_probs = dist.log_prob(pick(actions));
-        auto mb_old = pick(old_log_probs);
-        auto entropy = rl::masked_mean(dist.entropy(), mb_active);
+        // The actor's and the critic's steps share no parameter and no graph, so they run side by
+        // side when the learner has two threads, each writing only its own sums.
+        auto actor_step = [&] {
+          std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
+          auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
+          auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx),
+                                                       pick(continues))
+                                : model->policy(pick(actor_in), mb_mask);
+          auto mb_active = pick(active);
+          auto log_probs = dist.log_prob(pick(actions));
+          auto mb_old = pick(old_log_probs);
+          auto entropy = rl::masked_mean(dist.entropy(), mb_active);
+          auto policy_loss = ppo_policy_loss(log_probs, mb_old, pick(adv), mb_active, clip);
+          forward.reset();
+          sums[5] += descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy,
+                             model->actor_parameters(), p_.max_grad_norm);
 
-        auto mb_old_v = pick(old_v);
-        auto mb_ret = pick(ret);
-        torch::Tensor target = mb_ret;
-        if (model->options().value_norm) {
-          model->value_norm()->update(mb_ret);
-          target = model->value_norm()->normalize(mb_ret);
-        }
-        const PpoLoss loss = ppo_loss(log_probs, mb_old, pick(adv), values, mb_old_v, target, mb_active,
-                                      clip, p_.huber_delta, p_.clip_value);
-        const auto& policy_loss = loss.policy;
-        const auto& value_loss = loss.value;
-        forward.reset();
-
-        const auto [actor_norm, critic_norm] =
-            descend_both(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy, model->actor_parameters(),
-                         *critic_optimizers_[i], p_.value_coef * value_loss, model->critic_parameters(),
-                         p_.max_grad_norm);
-
-        ProfileScope statistics(profile_, "update: statistics");
-        torch::NoGradGuard no_grad;
-        auto log_ratio = log_probs - mb_old;
-        auto ratio = torch::exp(log_ratio);
-        sums[0] += policy_loss.item<double>();
-        sums[1] += value_loss.item<double>();
-        sums[2] += entropy.item<double>();
-        sums[3] += rl::masked_mean((ratio - 1.0) - log_ratio, mb_active).item<double>();  // KL estimate k3
-        sums[4] += rl::masked_mean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mb_active).item<double>();
-        sums[5] += actor_norm;
-        sums[6] += critic_norm;
+          ProfileScope statistics(profile_, "update: statistics");
+          torch::NoGradGuard no_grad;
+          auto log_ratio = log_probs - mb_old;
+          auto ratio = torch::exp(log_ratio);
+          sums[0] += policy_loss.item<double>();
+          sums[2] += entropy.item<double>();
+          sums[3] += rl::masked_mean((ratio - 1.0) - log_ratio, mb_active).item<double>();  // KL estimate k3
+          sums[4] += rl::masked_mean(((ratio - 1.0).abs() > clip).to(torch::kFloat32), mb_active).item<double>();
+        };
+        auto critic_step = [&] {
+          std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
+          auto values = recurrent
+                            ? model->unroll_value(pick(critic_in), critic_h0.index_select(0, idx), pick(continues))
+                            : model->value(pick(critic_in));
+          auto mb_ret = pick(ret);
+          torch::Tensor target = mb_ret;
+          if (model->options().value_norm) {
+            model->value_norm()->update(mb_ret);
+            target = model->value_norm()->normalize(mb_ret);
+          }
+          auto value_loss =
+              ppo_value_loss(values, pick(old_v), target, pick(active), clip, p_.huber_delta, p_.clip_value);
+          forward.reset();
+          sums[6] += descend(*critic_optimizers_[i], p_.value_coef * value_loss, model->critic_parameters(),
+                             p_.max_grad_norm);
+          sums[1] += value_loss.item<double>();
+        };
+        side_by_side(actor_step, critic_step);
         ++count;
       }
     }

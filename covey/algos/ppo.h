@@ -22,19 +22,16 @@ struct PpoParams {
 };
 const ParamTable<PpoParams>& ppo_table();
 
-// The clipped-surrogate and value losses of one minibatch (tensors of one shape; active is the
-// 0/1 mask of agent-steps that count; values and old_values are critic outputs, targets the
-// returns in the critic's space):
+// The two losses of one minibatch (tensors of one shape; active is the 0/1 mask of agent-steps
+// that count; values and old_values are critic outputs, targets the returns in the critic's space):
 //   policy = -mean(min(rho A, clip(rho, 1-clip, 1+clip) A)),  rho = exp(log_probs - old_log_probs)
 //   value  = mean(max(huber(targets - values), huber(targets - V_clipped))), V_clipped = old_values
 //            + clip(values - old_values, -clip, clip) (without clip_value: the first term only)
 // huber_delta <= 0 makes huber(e) = e^2 / 2.
-struct PpoLoss {
-  torch::Tensor policy, value;
-};
-PpoLoss ppo_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs, const torch::Tensor& advantages,
-                 const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
-                 const torch::Tensor& active, double clip, double huber_delta, bool clip_value);
+torch::Tensor ppo_policy_loss(const torch::Tensor& log_probs, const torch::Tensor& old_log_probs,
+                              const torch::Tensor& advantages, const torch::Tensor& active, double clip);
+torch::Tensor ppo_value_loss(const torch::Tensor& values, const torch::Tensor& old_values, const torch::Tensor& targets,
+                             const torch::Tensor& active, double clip, double huber_delta, bool clip_value);
 // IPPO (local critics) or MAPPO (centralised_critic), its PpoParams and networks read from setup.
 std::unique_ptr<OnPolicyLearner> make_ppo(const LearnerSetup& setup, bool centralised_critic);
 

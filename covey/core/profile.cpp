@@ -3,6 +3,7 @@
 namespace covey {
 
 void Profile::add(const char* part, double seconds) {
+  std::lock_guard<std::mutex> lock(mutex_);
   for (auto& p : parts_) {
     if (p.name == part) {
       p.seconds += seconds;

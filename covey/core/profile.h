@@ -6,11 +6,14 @@
 // order they were first entered; a part entered inside another is counted in both (the report
 // says which parts nest). The clock is the wall clock of the calling thread's work as it sees it:
 // on the CPU, LibTorch's operations have finished when they return; on an accelerator they may not
-// have, so a profile there measures launches, not kernels.
+// have, so a profile there measures launches, not kernels. Scopes may close on several threads at
+// once (add() takes a lock); parts that ran side by side on two threads then add up to more than
+// the wall-clock time they took.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -24,9 +27,11 @@ class Profile {
     int64_t calls = 0;
   };
   void add(const char* part, double seconds);
+  // Read when no scope is open.
   const std::vector<Part>& parts() const { return parts_; }
 
  private:
+  std::mutex mutex_;
   std::vector<Part> parts_;
 };
 

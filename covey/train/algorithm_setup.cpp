@@ -54,6 +54,7 @@ std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const config::RunConfig
   }
   learner.device = device;
   learner.num_envs = config.env.get_int("num_envs");
+  learner.learner_threads = static_cast<int>(config.train.get_int("learner_threads"));
   training.seed = config.seed;
   training.threads = static_cast<int>(config.env.get_int("threads"));
   return algos::find_algorithm(config.algo).make(training);

@@ -45,10 +45,10 @@ struct Case {
 
 // Two updates, one metrics.csv row each, no evaluations, one checkpoint at the end. One thread
 // everywhere: the figures must not depend on how work is split.
-std::string train_section(int64_t env_steps_per_update) {
+std::string train_section(int64_t env_steps_per_update, const std::string& extra = "") {
   return "[train]\ntotal_env_steps = " + std::to_string(2 * env_steps_per_update) +
          "\nlog_every = 1\neval_every = 0\nfinal_eval_episodes = 0\ncheckpoint_every = 1000000000\n"
-         "torch_threads = 1\n";
+         "torch_threads = 1\n" + extra;
 }
 
 // On-policy cases: mpe/simple_spread (3 agents, 25-step episodes) on 2 envs for 13 steps per
@@ -177,6 +177,13 @@ std::vector<Case> cases() {
 
 void PrintTo(const Case& c, std::ostream* out) { *out << c.name; }
 
+// The case's `algo = "..."`.
+std::string algo_of(const Case& c) {
+  const std::string key = "algo = \"";
+  const size_t at = c.toml.find(key) + key.size();
+  return c.toml.substr(at, c.toml.find('"', at) - at);
+}
+
 // Built with filesystem::path: string + literal here trips GCC 12's array-bounds false positive.
 std::string golden_path() { return (std::filesystem::path(COVEY_TEST_DATA_DIR) / "golden" / "updates.json").string(); }
 
@@ -232,9 +239,9 @@ nlohmann::ordered_json parameter_checksum(const std::string& checkpoint) {
   return {{"elements", elements}, {"sum", sum}, {"sum_squares", sum_squares}};
 }
 
-nlohmann::ordered_json run_case(const Case& c) {
+nlohmann::ordered_json run_case(const Case& c, const std::string& extra_train = "") {
   const std::string dir = temp_dir("golden");
-  const auto summary = train_toml(c.toml + train_section(c.env_steps_per_update), {}, dir);
+  const auto summary = train_toml(c.toml + train_section(c.env_steps_per_update, extra_train), {}, dir);
   EXPECT_EQ(summary.env_steps, 2 * c.env_steps_per_update);
   const auto checkpoints = train::list_checkpoints(dir);
   EXPECT_EQ(checkpoints.size(), 1u);
@@ -297,6 +304,19 @@ bool writing() {
   return w && std::string(w) == "1";
 }
 
+void expect_record(const std::string& name, const nlohmann::ordered_json& now) {
+  ASSERT_TRUE(std::filesystem::exists(golden_path())) << golden_path() << " is missing (COVEY_WRITE_GOLDEN=1 writes it)";
+  const auto all = nlohmann::ordered_json::parse(read_file(golden_path()));
+  ASSERT_TRUE(all.contains(name)) << name << " has no golden record (COVEY_WRITE_GOLDEN=1 writes it)";
+  const auto& golden = all[name];
+  ASSERT_EQ(golden["updates"].size(), now["updates"].size());
+  for (size_t u = 0; u < now["updates"].size(); ++u) {
+    expect_same_figures(golden["updates"][u], now["updates"][u], name + " update " + std::to_string(u + 1));
+  }
+  EXPECT_EQ(golden["parameters"]["elements"], now["parameters"]["elements"]) << name;
+  expect_same_figures(golden["parameters"], now["parameters"], name + " parameters");
+}
+
 class GoldenUpdate : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GoldenUpdate, Matches) {
@@ -308,28 +328,39 @@ TEST_P(GoldenUpdate, Matches) {
     write_entry(c.name, now);
     return;
   }
-  ASSERT_TRUE(std::filesystem::exists(golden_path())) << golden_path() << " is missing (COVEY_WRITE_GOLDEN=1 writes it)";
-  const auto all = nlohmann::ordered_json::parse(read_file(golden_path()));
-  ASSERT_TRUE(all.contains(c.name)) << c.name << " has no golden record (COVEY_WRITE_GOLDEN=1 writes it)";
-  const auto& golden = all[c.name];
-  ASSERT_EQ(golden["updates"].size(), now["updates"].size());
-  for (size_t u = 0; u < now["updates"].size(); ++u) {
-    expect_same_figures(golden["updates"][u], now["updates"][u], c.name + " update " + std::to_string(u + 1));
-  }
-  EXPECT_EQ(golden["parameters"]["elements"], now["parameters"]["elements"]) << c.name;
-  expect_same_figures(golden["parameters"], now["parameters"], c.name + " parameters");
+  expect_record(c.name, now);
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, GoldenUpdate, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+// train.learner_threads = 2 runs an update's independent networks (an actor and its critic) side by
+// side on two threads: every case of a learner that does so gives its one-thread record.
+std::vector<Case> side_by_side_cases() {
+  const std::set<std::string> learners = {"ippo", "mappo", "ia2c", "maa2c", "coma"};
+  std::vector<Case> picked;
+  for (const auto& c : cases()) {
+    if (learners.count(algo_of(c))) picked.push_back(c);
+  }
+  return picked;
+}
+
+class GoldenOnTwoLearnerThreads : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GoldenOnTwoLearnerThreads, MatchesTheOneThreadRecord) {
+  if (writing()) GTEST_SKIP() << "writing the golden records";
+  const Case& c = GetParam();
+  expect_record(c.name, run_case(c, "learner_threads = 2\n"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Golden, GoldenOnTwoLearnerThreads, ::testing::ValuesIn(side_by_side_cases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 // The cases above cover every algorithm `algo = "..."` accepts: a new one gets its own golden case.
 TEST(GoldenUpdates, EveryRegisteredAlgorithmHasACase) {
   std::set<std::string> covered;
   for (const auto& c : cases()) {
-    const std::string key = "algo = \"";
-    const size_t at = c.toml.find(key) + key.size();
-    covered.insert(c.toml.substr(at, c.toml.find('"', at) - at));
+    covered.insert(algo_of(c));
   }
   for (const auto& entry : algos::algorithm_registry()) EXPECT_TRUE(covered.count(entry.name)) << entry.name;
 }

@@ -20,45 +20,39 @@ struct Batch {
 
 TEST(PpoLoss, ClippedSurrogateAndClippedValueLoss) {
   Batch b;
-  auto loss = ppo_loss(b.log_probs, b.old_log_probs, b.advantages, b.values, b.old_values, b.targets,
-                       torch::ones({2}), 0.2, 10.0, true);
+  auto policy = ppo_policy_loss(b.log_probs, b.old_log_probs, b.advantages, torch::ones({2}), 0.2);
+  auto value = ppo_value_loss(b.values, b.old_values, b.targets, torch::ones({2}), 0.2, 10.0, true);
   // min(1.25 * 1, 1.2 * 1) = 1.2; min(0.5 * -2, 0.8 * -2) = -1.6; loss = -(1.2 - 1.6) / 2.
-  EXPECT_NEAR(loss.policy.item<float>(), 0.2f, 1e-6);
+  EXPECT_NEAR(policy.item<float>(), 0.2f, 1e-6);
   // Clipped values 0.2, 2.2: squared halves max(0.125, 0.32) and max(0.125, 0.045).
-  EXPECT_NEAR(loss.value.item<float>(), (0.32f + 0.125f) / 2, 1e-6);
+  EXPECT_NEAR(value.item<float>(), (0.32f + 0.125f) / 2, 1e-6);
 }
 
 TEST(PpoLoss, InactiveAgentStepsDoNotCount) {
   Batch b;
-  auto loss = ppo_loss(b.log_probs, b.old_log_probs, b.advantages, b.values, b.old_values, b.targets,
-                       torch::tensor({1.0f, 0.0f}), 0.2, 10.0, true);
-  EXPECT_NEAR(loss.policy.item<float>(), -1.2f, 1e-6);
-  EXPECT_NEAR(loss.value.item<float>(), 0.32f, 1e-6);
+  const auto active = torch::tensor({1.0f, 0.0f});
+  EXPECT_NEAR(ppo_policy_loss(b.log_probs, b.old_log_probs, b.advantages, active, 0.2).item<float>(), -1.2f, 1e-6);
+  EXPECT_NEAR(ppo_value_loss(b.values, b.old_values, b.targets, active, 0.2, 10.0, true).item<float>(), 0.32f, 1e-6);
 }
 
 TEST(PpoLoss, HuberBeyondDeltaAndUnclippedValueLoss) {
   Batch b;
   b.targets = torch::tensor({4.0f, -1.0f});  // errors 3.5 and -4.0 against values 0.5, 3.0
-  auto loss = ppo_loss(b.log_probs, b.old_log_probs, b.advantages, b.values, b.old_values, b.targets,
-                       torch::ones({2}), 0.2, 1.0, false);
+  auto value = ppo_value_loss(b.values, b.old_values, b.targets, torch::ones({2}), 0.2, 1.0, false);
   // Huber with delta 1: |e| - 0.5 for both (a negative error counts like a positive one).
-  EXPECT_NEAR(loss.value.item<float>(), (3.0f + 3.5f) / 2, 1e-6);
+  EXPECT_NEAR(value.item<float>(), (3.0f + 3.5f) / 2, 1e-6);
 }
 
 TEST(PpoLoss, GradientOfTheClippedSideIsZero) {
   Batch b;
   auto log_probs = b.log_probs.clone().requires_grad_(true);
-  auto loss = ppo_loss(log_probs, b.old_log_probs, b.advantages, b.values, b.old_values, b.targets,
-                       torch::ones({2}), 0.2, 10.0, true);
-  loss.policy.backward();
+  ppo_policy_loss(log_probs, b.old_log_probs, b.advantages, torch::ones({2}), 0.2).backward();
   // Both samples sit on the clipped side of the min: no gradient flows to either.
   EXPECT_FLOAT_EQ(log_probs.grad()[0].item<float>(), 0.0f);
   EXPECT_FLOAT_EQ(log_probs.grad()[1].item<float>(), 0.0f);
   // Inside the clip range the gradient is -ratio * A / n.
   auto near = torch::log(torch::tensor({0.42f, 0.4f})).requires_grad_(true);
-  auto inside = ppo_loss(near, b.old_log_probs, b.advantages, b.values, b.old_values, b.targets, torch::ones({2}),
-                         0.2, 10.0, true);
-  inside.policy.backward();
+  ppo_policy_loss(near, b.old_log_probs, b.advantages, torch::ones({2}), 0.2).backward();
   EXPECT_NEAR(near.grad()[0].item<float>(), -(0.42f / 0.4f) * 1.0f / 2, 1e-5);
   EXPECT_NEAR(near.grad()[1].item<float>(), 2.0f / 2, 1e-5);
 }
