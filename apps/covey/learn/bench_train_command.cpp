@@ -120,8 +120,14 @@ void run(const BenchTrainOptions& o) {
                   100 * part.seconds / summary.train_seconds, static_cast<long long>(part.calls),
                   1000 * part.seconds / static_cast<double>(part.calls));
     }
-    std::printf("    %-32s %8.2f s  %5.1f%%\n", "the rest", summary.train_seconds - measured,
-                100 * (summary.train_seconds - measured) / summary.train_seconds);
+    if (config.train.get_int("learner_threads") > 1) {
+      // Parts then run on two threads at once, each thread's time counted: no remainder to print.
+      std::printf("    (learner_threads = %lld: the update's parts add each thread's time, so they can add past 100%%)\n",
+                  static_cast<long long>(config.train.get_int("learner_threads")));
+    } else {
+      std::printf("    %-32s %8.2f s  %5.1f%%\n", "the rest", summary.train_seconds - measured,
+                  100 * (summary.train_seconds - measured) / summary.train_seconds);
+    }
   }
   if (o.keep) {
     std::printf("  run kept in %s\n", dir.c_str());
