@@ -5,7 +5,8 @@
 # one line per run, "ID|CONFIG|SEED|--set ... overrides", to a jobs file, and calls
 # run_grid_jobs FILE JOBS. Each run trains into $out/runs/<ID>-s<SEED> (its output in
 # <ID>-s<SEED>.log): a finished run (eval.json present) is skipped, an interrupted one resumes
-# from its newest checkpoint. run_grid_jobs returns non-zero when a run failed.
+# from its newest checkpoint, and one interrupted before its first checkpoint starts again.
+# run_grid_jobs returns non-zero when a run failed.
 
 check_study_tools() {
   [ -x "$covey" ] || { echo "run.sh: $covey not built (make build)" >&2; exit 2; }
@@ -19,6 +20,7 @@ run_one() {
   IFS='|' read -r id config seed sets <<< "$1"
   dir="$out/runs/$id-s$seed"
   if [ -f "$dir/eval.json" ]; then return 0; fi
+  if [ -d "$dir" ] && ! compgen -G "$dir/checkpoints/*" > /dev/null; then rm -rf "$dir"; fi
   if [ -f "$dir/config.toml" ]; then
     "$covey" train --resume "$dir" > "$dir.log" 2>&1 || { echo "run.sh: $id seed $seed failed (see $dir.log)" >&2; return 1; }
   else

@@ -41,8 +41,8 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
   const std::vector<std::string> expected = {
       "cacc/catchup",      "cacc/slowdown",        "mpe/simple_adversary",        "mpe/simple_crypto",
       "mpe/simple_push",   "mpe/simple_reference", "mpe/simple_speaker_listener", "mpe/simple_spread",
-      "mpe/simple_tag",    "mpe/simple_world_comm", "toy/bandit",                 "toy/matrix_game",
-      "toy/memory",        "toy/two_step",
+      "mpe/simple_tag",    "mpe/simple_world_comm", "rescue/grid",                "toy/bandit",
+      "toy/matrix_game",   "toy/memory",            "toy/two_step",
   };
   EXPECT_EQ(names, expected);
 }
@@ -50,7 +50,7 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
 TEST(EnvRegistry, ANameRegisteredTwiceIsAProgrammingError) {
   const EnvEntry again = find_env("toy/bandit");
   EXPECT_THROW(EnvRegistrar({again}), std::logic_error);
-  EXPECT_EQ(env_registry().size(), 14u);
+  EXPECT_EQ(env_registry().size(), 15u);
 }
 
 // What `covey envs` lists for every env besides its own parameters: strict_actions, then the
@@ -109,6 +109,11 @@ const std::vector<ContractCase> kExtraCases = {
      "two_on_two_continuous"},
     {"mpe/simple_world_comm", {{"num_good", "3"}, {"num_forests", "0"}}, "three_good_no_forests"},
     {"mpe/simple_adversary", {{"N", "3"}, {"max_cycles", "7"}}, "three_good_short"},
+    {"rescue/grid",
+     {{"agents", "2"}, {"team_ends", "false"}, {"noop_action", "true"}, {"normalize_obs", "true"},
+      {"explore_reward_reading", "per_cell"}, {"width", "6"}, {"height", "4"}},
+     "two_drones_alone_noop_normalised"},
+    {"rescue/grid", {{"share_maps", "false"}, {"agents", "1"}, {"max_steps", "30"}}, "one_drone_truncated"},
     {"toy/bandit", {{"agents", "3"}, {"arms", "4"}, {"best_arm", "2"}}, "three_agents_four_arms"},
     {"toy/matrix_game", {{"game", "non_monotonic"}}, "non_monotonic"},
 };
