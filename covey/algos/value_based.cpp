@@ -6,8 +6,8 @@
 // says so.
 //
 // Acting (explore): each learning group's agent network gives Q [B, A, n]; epsilon-greedy over
-// the legal actions, epsilon linear from epsilon_start to epsilon_finish over
-// epsilon_anneal_steps env-steps. Evaluation and deployment act greedily (argmax Q). A recurrent
+// the legal actions, epsilon from epsilon_start to epsilon_finish over epsilon_anneal_steps
+// env-steps (or training episodes, epsilon_unit), linearly or geometrically (epsilon_schedule). Evaluation and deployment act greedily (argmax Q). A recurrent
 // agent network ([model] recurrent, EPyMARL's RNN agent) carries its hidden state from step to
 // step, zeroed where an episode starts.
 //
@@ -26,7 +26,9 @@
 //     moments of every reward stored: per group for IQL, of the team reward for the mixers.
 //  4. Targets and loss: IQL, per agent, y = G + d * Q'(next), loss = mean over active agents of
 //     (Q - y)^2; VDN and QMIX, per transition, y = G_team + d_team * Mix'(Q'(next), s'),
-//     loss = mean of (Mix(Q, s) - y)^2 (a masked agent's Q counts as 0 in the mix).
+//     loss = mean of (Mix(Q, s) - y)^2 (a masked agent's Q counts as 0 in the mix). With
+//     bellman_rate a < 1 the target moves only part of the way from the target network's own
+//     value of the stored action: y = (1 - a) Q'(s, u) + a y (Mix' of Q'(s, u) for the mixers).
 //  5. One Adam step on every agent network and the mixer, the global gradient norm clipped to
 //     max_grad_norm.
 //  6. Target networks: a hard copy every target_update updates, or with target_update <= 1 a
@@ -70,7 +72,19 @@ const ParamTable<ValueBasedParams>& value_based_table(Mixer mixer) {
         .real("epsilon_start", &P::epsilon_start, 1.0, 0.0, 1.0, "initial exploration (EPyMARL epsilon_start 1.0)")
         .real("epsilon_finish", &P::epsilon_finish, 0.05, 0.0, 1.0, "final exploration (EPyMARL epsilon_finish 0.05)")
         .integer("epsilon_anneal_steps", &P::epsilon_anneal_steps, 50000, 0, 1000000000,
-                 "env-steps of the linear decay (EPyMARL epsilon_anneal_time 50000)")
+                 "length of the decay, in epsilon_unit (EPyMARL epsilon_anneal_time 50000 env-steps)")
+        .choice("epsilon_unit", &P::epsilon_unit, "env_steps", {"env_steps", "episodes"},
+                "what epsilon_anneal_steps counts: env-steps, or training episodes finished over all envs "
+                "(the rescue study decays epsilon per episode)")
+        .choice("epsilon_schedule", &P::epsilon_schedule, "linear", {"linear", "exponential"},
+                "linear from epsilon_start to epsilon_finish (EPyMARL); exponential: times "
+                "(finish / start)^(1 / epsilon_anneal_steps) per unit, reaching epsilon_finish at the same "
+                "horizon (a decay by 1% per episode from 1 to 0.01 is 458 episodes)")
+        .real("bellman_rate", &P::bellman_rate, 1.0, 1e-6, 1.0,
+              "the target moves this part of the way from the target network's value of the stored action, "
+              "y = (1 - rate) Q'(s, u) + rate (G + d Q'(next)); 1: plain DQN (the rescue study's 'learning "
+              "rate 0.9 for the Bellman equation'; with the online network in Q'(s, u)'s place it would only "
+              "rescale the gradient, which Adam undoes)")
         .boolean("double_q", &P::double_q, true, "double Q-learning targets (EPyMARL double_q True)")
         .boolean("standardise_rewards", &P::standardise_rewards, true,
                  "standardise rewards by the running moments of the stored ones (EPyMARL standardise_rewards True, "
@@ -162,6 +176,10 @@ class ValueBased final : public OffPolicyLearner {
         throw InputError("model.recurrent = true: " + name() + " trains on whole episodes with 1-step targets, so "
                          "algo_params.n_step must be 1 (it is " + std::to_string(p.n_step) + ")");
       }
+      if (p.bellman_rate != 1.0) {
+        throw InputError("model.recurrent = true: algo_params.bellman_rate = " + std::to_string(p.bellman_rate) +
+                         " needs the feed-forward agent network (model.recurrent = false)");
+      }
     }
     params_ = params;
     optimizer_ = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(p.lr));
@@ -183,7 +201,14 @@ class ValueBased final : public OffPolicyLearner {
   }
 
   std::vector<torch::Tensor> explore(VectorEnv& env, int64_t env_steps) override {
-    epsilon_ = rl::linear_schedule(p_.epsilon_start, p_.epsilon_finish, p_.epsilon_anneal_steps, env_steps);
+    int64_t t = env_steps;
+    if (p_.epsilon_unit == "episodes") {  // finished over every env: each has started one more
+      t = 0;
+      for (int64_t k = 0; k < env.num_envs(); ++k) t += env.episodes_started(k) - 1;
+    }
+    epsilon_ = p_.epsilon_schedule == "exponential"
+                   ? rl::exponential_schedule(p_.epsilon_start, p_.epsilon_finish, p_.epsilon_anneal_steps, t)
+                   : rl::linear_schedule(p_.epsilon_start, p_.epsilon_finish, p_.epsilon_anneal_steps, t);
     // A recurrent network's state is zeroed in envs that started an episode since the last step,
     // told by their episode counters (which a checkpoint restores, unlike the last step's flags).
     torch::Tensor new_episode;
@@ -271,6 +296,7 @@ class ValueBased final : public OffPolicyLearner {
         {
           torch::NoGradGuard no_grad;
           y = rl::td_targets(standardised(b.returns, b.weights, replay.reward_moments(i)), b.discounts, next_values[i]);
+          if (p_.bellman_rate < 1.0) y = rl::partial_targets(target_taken(i, b), y, p_.bellman_rate);
         }
         auto error = taken[i] - y;
         loss = loss + rl::masked_mean(error * error, b.active);
@@ -290,6 +316,13 @@ class ValueBased final : public OffPolicyLearner {
         torch::NoGradGuard no_grad;
         y = rl::td_targets(standardised(batch.team_returns, batch.team_weights, replay.team_reward_moments()),
                            batch.team_discounts, mix(mixer_target_, next, batch.next_state));
+        if (p_.bellman_rate < 1.0) {
+          std::vector<torch::Tensor> old_all;
+          for (size_t i = 0; i < online_.size(); ++i) {
+            old_all.push_back(target_taken(i, batch.groups[i]) * batch.groups[i].active);
+          }
+          y = rl::partial_targets(mix(mixer_target_, torch::cat(old_all, 1), batch.state), y, p_.bellman_rate);
+        }
       }
       auto error = q_tot - y;
       loss = (error * error).mean();
@@ -297,6 +330,14 @@ class ValueBased final : public OffPolicyLearner {
       target_mean = y.mean().item<double>();
     }
     return {loss, q_mean, target_mean};
+  }
+
+  // The target network's Q of the stored actions [N, A] (no gradient): where bellman_rate < 1
+  // starts the target from.
+  torch::Tensor target_taken(size_t i, const rl::GroupTransitions& b) {
+    torch::NoGradGuard no_grad;
+    auto q = target_[i]->actor_output(target_[i]->actor_input(b.obs));
+    return q.gather(-1, b.actions.unsqueeze(-1)).squeeze(-1);
   }
 
   // The recurrent networks' loss on whole episodes [L, N, ...] (valid marks the episodes' steps).

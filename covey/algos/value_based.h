@@ -23,6 +23,8 @@ struct ValueBasedParams {
   double updates_per_step, target_update;
   double epsilon_start, epsilon_finish;
   int64_t epsilon_anneal_steps;
+  std::string epsilon_unit, epsilon_schedule;
+  double bellman_rate;
   bool double_q, standardise_rewards, time_limit_bootstrap, checkpoint_replay;
   int64_t mixing_embed, hypernet_embed, hypernet_layers;  // QMIX only
 };

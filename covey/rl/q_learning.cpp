@@ -1,6 +1,7 @@
 #include "covey/rl/q_learning.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -42,6 +43,16 @@ double linear_schedule(double start, double finish, int64_t steps, int64_t t) {
   if (steps <= 0 || t >= steps) return finish;
   const double f = static_cast<double>(std::max<int64_t>(t, 0)) / static_cast<double>(steps);
   return start + f * (finish - start);
+}
+
+double exponential_schedule(double start, double finish, int64_t steps, int64_t t) {
+  if (steps <= 0 || t >= steps || start <= 0.0 || finish <= 0.0) return finish;
+  const double f = static_cast<double>(std::max<int64_t>(t, 0)) / static_cast<double>(steps);
+  return start * std::pow(finish / start, f);
+}
+
+torch::Tensor partial_targets(const torch::Tensor& old, const torch::Tensor& target, double rate) {
+  return (1.0 - rate) * old + rate * target;
 }
 
 void soft_update(torch::nn::Module& target, torch::nn::Module& online, double tau) {

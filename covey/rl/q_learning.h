@@ -31,6 +31,13 @@ torch::Tensor epsilon_greedy(const torch::Tensor& q, const torch::Tensor& mask, 
 // A linear schedule from `start` at t = 0 to `finish` at t = steps, constant after it (EPyMARL's
 // DecayThenFlatSchedule, decay "linear"); steps <= 0 gives finish at once.
 double linear_schedule(double start, double finish, int64_t steps, int64_t t);
+// start * (finish / start)^(t / steps) until t = steps, then finish: the geometric decay that
+// reaches finish at the same horizon (start and finish > 0; finish at once when start is 0).
+double exponential_schedule(double start, double finish, int64_t steps, int64_t t);
+
+// (1 - rate) * old + rate * target, elementwise: a target that moves only part of the way from a
+// network's current value (rate 1: the target itself).
+torch::Tensor partial_targets(const torch::Tensor& old, const torch::Tensor& target, double rate);
 
 // Polyak averaging, target <- (1 - tau) target + tau online, parameter by parameter and buffer by
 // buffer (tau = 1: a hard copy). The two modules must have the same structure.

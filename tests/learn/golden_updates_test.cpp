@@ -140,6 +140,15 @@ std::vector<Case> cases() {
        spread("qmix", "[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 3\ntarget_update = 2\n"
                       "[model]\nhidden = 16\n"),
        2},
+      // The rescue study's learner on its board: a shared DQN with the Bellman rate, epsilon
+      // decayed geometrically per finished episode, discount 0.8, hard target copies.
+      {"iql_rescue_bellman",
+       "seed = 3\nalgo = \"iql\"\n[env]\nname = \"rescue/grid\"\nnum_envs = 2\nthreads = 1\n[env.params]\n"
+       "width = 6\nheight = 6\n[algo_params]\nbatch_size = 16\nlearning_starts = 2\nupdates_per_step = 2\n"
+       "gamma = 0.8\nbellman_rate = 0.9\ntarget_update = 5\nepsilon_unit = \"episodes\"\n"
+       "epsilon_schedule = \"exponential\"\nepsilon_anneal_steps = 10\nepsilon_finish = 0.01\n"
+       "standardise_rewards = false\n[model]\nhidden = 16\nagent_id = false\n",
+       2},
       // The MADDPG family: Box actions with Polyak targets; Discrete actions through
       // the Gumbel-softmax with twin critics, target smoothing and a delayed actor; two learning
       // groups with their own critics.

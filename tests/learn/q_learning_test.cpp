@@ -49,6 +49,22 @@ TEST(QLearning, LinearScheduleDecaysThenStaysFlat) {
   EXPECT_DOUBLE_EQ(linear_schedule(1.0, 0.05, 0, 0), 0.05);
 }
 
+TEST(QLearning, ExponentialScheduleIsGeometricAndReachesTheFinishAtTheSameHorizon) {
+  EXPECT_DOUBLE_EQ(exponential_schedule(1.0, 0.01, 100, 0), 1.0);
+  EXPECT_NEAR(exponential_schedule(1.0, 0.01, 100, 50), 0.1, 1e-12);  // halfway in log space
+  EXPECT_DOUBLE_EQ(exponential_schedule(1.0, 0.01, 100, 100), 0.01);
+  EXPECT_DOUBLE_EQ(exponential_schedule(1.0, 0.01, 100, 5000), 0.01);
+  // The rescue study's 1% a unit from 1 to 0.01: 458 units.
+  EXPECT_NEAR(exponential_schedule(1.0, 0.01, 458, 1), 0.99, 1e-4);
+  EXPECT_DOUBLE_EQ(exponential_schedule(0.0, 0.01, 100, 3), 0.01);
+}
+
+TEST(QLearning, PartialTargetsMoveThatPartOfTheWay) {
+  const auto old = torch::tensor({1.0f, -2.0f}), target = torch::tensor({3.0f, 2.0f});
+  EXPECT_TRUE(torch::allclose(partial_targets(old, target, 0.9), torch::tensor({2.8f, 1.6f})));
+  EXPECT_TRUE(torch::equal(partial_targets(old, target, 1.0), target));
+}
+
 TEST(QLearning, SoftUpdateMovesTheTargetByTauAndOneCopies) {
   torch::manual_seed(2);
   torch::nn::Linear online(3, 2), target(3, 2);
