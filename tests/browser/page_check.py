@@ -4,7 +4,8 @@
 Usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR] [--runs RUN_DIR ...]
 
 Trains three tiny runs of two configurations (or takes the --runs given), writes their
-`covey report` and a `covey render` replay of the first, then checks each page in Debian's
+`covey report`, a `covey render` replay of the first and one of random drones on the rescue
+board, then checks each page in Debian's
 chromium (headless; --no-sandbox as root):
   - the page's script ran to its end (the DOM after it holds its marker and one canvas per chart);
   - the console shows no error, and the page made no network request: Chromium's net log lists
@@ -192,6 +193,10 @@ def main():
     replay = os.path.join(work, "replay.html")
     run([covey, "render", runs[0], "--episodes", "2", "--out", replay])
     check_replay(replay, os.path.join(shots, "replay.png"))
+    # Another family's drawing: random drones on the rescue board, each flying until its own end.
+    rescue = os.path.join(work, "rescue.html")
+    run([covey, "render", "--env", "rescue/grid", "--param", "team_ends=false", "--out", rescue])
+    check_replay(rescue, os.path.join(shots, "rescue.png"))
 
 
 if __name__ == "__main__":

@@ -77,6 +77,15 @@ TEST_F(RenderCli, WithoutAPolicyFixedPoliciesOrAConstantActionAct) {
   replay = replay_of(slurp(out));
   EXPECT_EQ(replay["family"], "toy");
   EXPECT_NE(replay["source"].get<std::string>().find("agent noop"), std::string::npos) << replay["source"];
+  // The rescue board's frames carry what its drawing needs beyond the state.
+  r = covey("render --env rescue/grid --param comm_metric=manhattan --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  replay = replay_of(slurp(out));
+  EXPECT_EQ(replay["family"], "rescue");
+  const auto& frame = replay["episodes"][0]["frames"][0];
+  EXPECT_EQ(frame["comm_metric"], "manhattan");
+  EXPECT_EQ(frame["observation_range"], 1);
+  EXPECT_EQ(frame["maps"].size(), 3u);
 }
 
 TEST_F(RenderCli, BadInputExitsWithTwoAndWritesNoPage) {

@@ -313,6 +313,19 @@ class GridRescue final : public Env {
             {"converged", converged_}};
   }
 
+  // The state and what covey/envs/rescue/draw.js draws beyond it: the window, the radio range,
+  // the full battery.
+  nlohmann::json frame() const override {
+    nlohmann::json f = save_state();
+    f["observation_range"] = range_;
+    f["comm_radius"] = radius_;
+    f["comm_metric"] = metric_ == Metric::kChebyshev   ? "chebyshev"
+                       : metric_ == Metric::kManhattan ? "manhattan"
+                                                       : "euclidean";
+    f["battery_capacity"] = capacity_;
+    return f;
+  }
+
   void load_state(const nlohmann::json& s) override {
     const int64_t w = json_integer(json_field(s, "width", "state"), "state.width");
     const int64_t h = json_integer(json_field(s, "height", "state"), "state.height");
