@@ -15,7 +15,8 @@
 //     value loss         max(huber(R - V), huber(R - V_clipped)), V_clipped = V_old +
 //                        clip(V - V_old, -eps, eps), on ValueNorm-normalised returns,
 //     each mean taken over active agent-steps; actor and critic are separate networks with
-//     separate Adam optimisers, each gradient clipped to max_grad_norm.
+//     separate Adam optimisers, each gradient clipped to max_grad_norm. The two steps share
+//     nothing, so with train.learner_threads = 2 they run side by side (the same results).
 #include <cmath>
 #include <optional>
 
