@@ -66,6 +66,23 @@ num_envs = 4
 TOML
 checked qmix-listener train "$work/qmix.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/qmix-listener"
 train vdn vdn_simple_spread "${replay[@]}" --set algo_params.updates_per_step=2
+# The rescue study's learner on its board: the Bellman rate, epsilon per finished episode,
+# decayed geometrically.
+step "train iql-rescue"
+cat >"$work/rescue.toml" <<'TOML'
+name = "iql-rescue"
+algo = "iql"
+[env]
+name = "rescue/grid"
+num_envs = 4
+[algo_params]
+gamma = 0.8
+bellman_rate = 0.9
+epsilon_unit = "episodes"
+epsilon_schedule = "exponential"
+epsilon_anneal_steps = 20
+TOML
+checked iql-rescue train "$work/rescue.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/iql-rescue"
 # A recurrent QMIX on whole episodes, resumed with its exploring hidden states.
 train qmix-gru qmix_simple_spread "${replay[@]}" --set model.recurrent=true
 checked resume-qmix-gru train --resume "$work/qmix-gru" --set train.total_env_steps=4500 --quiet
