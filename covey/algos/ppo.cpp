@@ -163,6 +163,7 @@ class Ppo final : public OnPolicyLearner {
       for (int64_t m = 0; m < minibatches; ++m) {
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
         auto pick = [&](const torch::Tensor& x) { return x.index_select(batch_dim, idx); };
+        const auto mb_active = pick(active);  // both steps read it
         // The actor's and the critic's steps share no parameter and no graph, so they run side by
         // side when the learner has two threads, each writing only its own sums.
         auto actor_step = [&] {
@@ -171,7 +172,6 @@ class Ppo final : public OnPolicyLearner {
           auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx),
                                                        pick(continues))
                                 : model->policy(pick(actor_in), mb_mask);
-          auto mb_active = pick(active);
           auto log_probs = dist.log_prob(pick(actions));
           auto mb_old = pick(old_log_probs);
           auto entropy = rl::masked_mean(dist.entropy(), mb_active);
@@ -201,7 +201,7 @@ class Ppo final : public OnPolicyLearner {
             target = model->value_norm()->normalize(mb_ret);
           }
           auto value_loss =
-              ppo_value_loss(values, pick(old_v), target, pick(active), clip, p_.huber_delta, p_.clip_value);
+              ppo_value_loss(values, pick(old_v), target, mb_active, clip, p_.huber_delta, p_.clip_value);
           forward.reset();
           sums[6] += descend(*critic_optimizers_[i], p_.value_coef * value_loss, model->critic_parameters(),
                              p_.max_grad_norm);
