@@ -84,11 +84,16 @@ void Channel::transmit(const float* sent, const int32_t* senders, int slots, flo
       Link& l = link(j, i);
       // Send: clip and noise this copy, and queue it.
       float* slot = l.queue.data() + (now % depth) * size_;
-      for (int e = 0; e < size_; ++e) {
-        double x = sent[static_cast<size_t>(j) * size_ + e];
-        if (config_.clip > 0) x = std::clamp(x, -config_.clip, config_.clip);
-        if (config_.noise != ChannelConfig::Noise::kNone) x += noise_sample(config_.noise, scale_, l.random);
-        slot[e] = static_cast<float>(x);
+      const float* message = sent + static_cast<size_t>(j) * size_;
+      if (config_.clip > 0 || config_.noise != ChannelConfig::Noise::kNone) {
+        for (int e = 0; e < size_; ++e) {
+          double x = message[e];
+          if (config_.clip > 0) x = std::clamp(x, -config_.clip, config_.clip);
+          if (config_.noise != ChannelConfig::Noise::kNone) x += noise_sample(config_.noise, scale_, l.random);
+          slot[e] = static_cast<float>(x);
+        }
+      } else {
+        std::copy(message, message + size_, slot);  // a clean copy: the loop's result, without its tests
       }
       l.sent_at[now % depth] = now;
       ++releases_[j];

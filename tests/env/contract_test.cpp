@@ -114,6 +114,10 @@ const std::vector<ContractCase> kExtraCases = {
       {"explore_reward_reading", "per_cell"}, {"width", "6"}, {"height", "4"}},
      "two_drones_alone_noop_normalised"},
     {"rescue/grid", {{"share_maps", "false"}, {"agents", "1"}, {"max_steps", "30"}}, "one_drone_truncated"},
+    {"rescue/grid",
+     {{"agents", "4"}, {"observe_neighbours", "true"}, {"team_ends", "false"}, {"comm_delay", "1"}, {"comm_drop", "0.3"},
+      {"comm_noise", "laplace"}, {"comm_noise_scale", "0.4"}},
+     "four_drones_neighbours_lossy_maps"},
     {"toy/bandit", {{"agents", "3"}, {"arms", "4"}, {"best_arm", "2"}}, "three_agents_four_arms"},
     {"toy/matrix_game", {{"game", "non_monotonic"}}, "non_monotonic"},
 };

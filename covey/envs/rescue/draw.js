@@ -1,11 +1,12 @@
 // covey render's drawing of the rescue board (the interface: docs/architecture.md#drawings).
 // A frame is GridRescue::frame(): its saved state ({width, height, objects: [[x, y, value]],
 // humans: [[x, y, value]], drones: [{x, y, battery, carrying, active, done}], maps: [[code per
-// cell x * height + y]], steps, humans_found, humans_delivered, converged}) with the parameters a
-// drawing needs (observation_range, comm_radius, comm_metric, battery_capacity).
+// cell x * height + y]], observed: [0/1 per cell], steps, humans_found, humans_delivered,
+// converged}) with the parameters a drawing needs (observation_range, comm_radius, comm_metric,
+// battery_capacity).
 //
 // The study's board is drawn by its program, not published; these choices are covey's: x to the
-// right and y down (up, action 0, is y - 1), cells the team has mapped white and the others grey,
+// right and y down (up, action 0, is y - 1), cells some drone has observed white, the others grey,
 // the base's cell outlined in green, objects black with their value, humans orange (pale where
 // no drone has seen them), each drone a blue disc (hollow once its flight is over) with its index,
 // an orange centre when it carries a human, and a battery bar under it; its observed window in
@@ -18,7 +19,7 @@ registerDrawing('rescue', {
     const cell = Math.min(width / w, (height - top) / h);
     const left = (width - cell * w) / 2;
     const px = (x) => left + x * cell, py = (y) => top + y * cell;
-    const known = (x, y) => frame.maps.some(m => m[x * h + y] !== -2);
+    const known = (x, y) => frame.observed[x * h + y] === 1;
     ctx.fillStyle = '#ffffff';
     ctx.fillRect(0, 0, width, height);
     for (let x = 0; x < w; ++x) {

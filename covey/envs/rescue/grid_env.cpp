@@ -11,8 +11,10 @@
 //     known in its own map; move rewards are judged on what that drone alone did not know;
 //  4. a carrying drone on the base delivers its human;
 //  5. crashes (two drones on one cell, or two that swapped cells), empty batteries;
-//  6. map sharing between drones within comm_radius (one hop, from the maps before sharing);
-//  7. completion: the team's maps together cover the board (and, when asked, every human is home).
+//  6. map sharing between drones within comm_radius (one hop, from the maps before sharing),
+//     each map a message through a comm::Channel, so comm_noise, comm_delay and comm_drop apply;
+//  7. completion: the drones together have observed the whole board (and, when asked, every
+//     human is home).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -23,6 +25,9 @@
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/core/random.h"
+#include "covey/comm/channel.h"
+#include "covey/comm/shared_observations.h"
+#include "covey/env/entities.h"
 #include "covey/env/registry.h"
 
 namespace covey::rescue {
@@ -63,6 +68,7 @@ class GridRescue final : public Env {
         team_ends_(p.get_bool("team_ends")),
         normalize_(p.get_bool("normalize_obs")),
         requires_rescue_(p.get_bool("completion_requires_rescue")),
+        neighbours_(p.get_bool("observe_neighbours")),
         value_min_(p.get_int("item_value_min")),
         value_max_(p.get_int("item_value_max")),
         max_steps_(p.get_int("max_steps")),
@@ -72,7 +78,9 @@ class GridRescue final : public Env {
         crash_penalty_(p.get_double("crash_penalty")),
         rescue_reward_(p.get_double("rescue_reward")),
         delivery_reward_(p.get_double("delivery_reward")),
-        completion_reward_(p.get_double("completion_reward")) {
+        completion_reward_(p.get_double("completion_reward")),
+        channel_(comm::channel_config(p), static_cast<int>(agents_), static_cast<int>(width_ * height_)),
+        entities_(neighbour_entities(agents_, width_ * height_)) {
     const std::string reading = p.get_choice("explore_reward_reading");
     explore_ = reading == "any_new" ? Explore::kAnyNew : reading == "per_cell" ? Explore::kPerCell : Explore::kVisit;
     const std::string metric = p.get_choice("comm_metric");
@@ -97,7 +105,8 @@ class GridRescue final : public Env {
     AgentGroup g;
     g.name = "uav";
     for (int64_t i = 0; i < agents_; ++i) g.agents.push_back("uav_" + std::to_string(i));
-    g.obs_shape = {cells + 4};
+    g.obs_shape = {obs_size()};
+    if (neighbours_) g.entities = entities_.spec();
     g.action_space = Space::discrete(noop_ ? 7 : 6);
     spec_.groups.push_back(g);
     spec_.state_shape = {2 * cells + 5 * agents_};
@@ -114,7 +123,11 @@ class GridRescue final : public Env {
     value_.assign(static_cast<size_t>(cells), 0);
     drones_.resize(static_cast<size_t>(agents_));
     maps_.assign(static_cast<size_t>(agents_), std::vector<int32_t>(static_cast<size_t>(cells), kUnknown));
-    scratch_ = maps_;
+    observed_.assign(static_cast<size_t>(cells), 0);
+    sent_.assign(static_cast<size_t>(agents_ * cells), 0.0f);
+    senders_.assign(static_cast<size_t>(agents_ * slots()), -1);
+    received_.assign(static_cast<size_t>(agents_ * slots() * cells), 0.0f);
+    received_mask_.assign(static_cast<size_t>(agents_ * slots()), 0);
     reward_.assign(static_cast<size_t>(agents_), 0.0);
     ended_.assign(static_cast<size_t>(agents_), 0);
     target_.resize(static_cast<size_t>(agents_));
@@ -148,6 +161,10 @@ class GridRescue final : public Env {
       }
     }
     for (auto& m : maps_) std::fill(m.begin(), m.end(), kUnknown);
+    std::fill(observed_.begin(), observed_.end(), 0);
+    observed_count_ = 0;
+    std::fill(ended_.begin(), ended_.end(), 0);  // the last episode's ends must not keep a drone from sharing
+    channel_.reset(seed);
     steps_ = found_ = delivered_ = 0;
     converged_ = false;
     for (size_t i = 0; i < drones_.size(); ++i) observe_window(i);
@@ -259,8 +276,7 @@ class GridRescue final : public Env {
     if (share_) share_maps();
     // 7. Completion.
     ++steps_;
-    const int64_t known = team_known();
-    const bool complete = known == cells && (!requires_rescue_ || every_human_home());
+    const bool complete = team_observed() == cells && (!requires_rescue_ || every_human_home());
     if (complete) {
       converged_ = true;
       for (size_t i = 0; i < drones_.size(); ++i) {
@@ -307,6 +323,8 @@ class GridRescue final : public Env {
             {"humans", humans},
             {"drones", drones},
             {"maps", maps_},
+            {"observed", observed_},
+            {"channel", channel_.save_state()},
             {"steps", steps_},
             {"humans_found", found_},
             {"humans_delivered", delivered_},
@@ -317,6 +335,7 @@ class GridRescue final : public Env {
   // the full battery.
   nlohmann::json frame() const override {
     nlohmann::json f = save_state();
+    f.erase("channel");  // the links' queues and generators: nothing to draw
     f["observation_range"] = range_;
     f["comm_radius"] = radius_;
     f["comm_metric"] = metric_ == Metric::kChebyshev   ? "chebyshev"
@@ -419,10 +438,37 @@ class GridRescue final : public Env {
                        "humans_delivered = " + std::to_string(found - delivered));
     }
     const bool converged = json_bool(json_field(s, "converged", "state"), "state.converged");
+    // Optional, for a hand-written state: the cells observed are then those the maps know (what a
+    // clean channel leaves), and the channel starts empty.
+    std::vector<uint8_t> observed(static_cast<size_t>(cells), 0);
+    if (s.contains("observed")) {
+      const auto& oj = json_array(s["observed"], "state.observed");
+      if (static_cast<int64_t>(oj.size()) != cells) {
+        throw InputError("state.observed must hold " + std::to_string(cells) + " cells, got " + std::to_string(oj.size()));
+      }
+      for (int64_t c = 0; c < cells; ++c) {
+        const int64_t v = json_integer(oj[c], "state.observed[]");
+        if (v != 0 && v != 1) throw InputError("state.observed[] = " + std::to_string(v) + ": 0 or 1");
+        observed[c] = static_cast<uint8_t>(v);
+      }
+    } else {
+      for (const auto& m : ms) {
+        for (int64_t c = 0; c < cells; ++c) observed[c] = observed[c] || m[c] != kUnknown;
+      }
+    }
+    comm::Channel channel = channel_;
+    if (s.contains("channel")) {
+      channel.load_state(s["channel"]);
+    } else {
+      channel.reset(0);
+    }
     kind_ = std::move(kind);
     value_ = std::move(value);
     drones_ = std::move(ds);
     maps_ = std::move(ms);
+    observed_ = std::move(observed);
+    observed_count_ = std::count(observed_.begin(), observed_.end(), uint8_t{1});
+    channel_ = std::move(channel);
     steps_ = steps;
     found_ = found;
     delivered_ = delivered;
@@ -461,6 +507,8 @@ class GridRescue final : public Env {
         const int64_t c = x * height_ + y;
         if (maps_[i][c] == kUnknown) ++fresh;
         maps_[i][c] = kind_[c] == Cell::kFree ? kExplored : value_[c];
+        observed_count_ += observed_[c] == 0;
+        observed_[c] = 1;
       }
     }
     return fresh;
@@ -493,16 +541,44 @@ class GridRescue final : public Env {
     return std::sqrt(dx * dx + dy * dy);
   }
 
-  // Each flying drone takes every cell a flying neighbour within comm_radius knows and it does
-  // not, from the maps as they were before this exchange (one hop: no relaying in a step).
+  // Each flying drone sends its map, as it was before this exchange, to every flying drone within
+  // comm_radius (one hop: no relaying in a step), and takes from each copy it receives every cell
+  // it does not know. Maps travel as messages of one number per cell: 0 unknown, 1 explored, an
+  // item's value plus 1; so a channel's zeros (nothing arrived yet, a copy lost with
+  // comm_drop_fill=zeros) carry no knowledge, and a noised copy is read by rounding, an item's
+  // value clamped into [item_value_min, item_value_max].
   void share_maps() {
-    scratch_ = maps_;
+    const int64_t cells = width_ * height_, k = slots();
+    for (size_t j = 0; j < drones_.size(); ++j) {
+      float* m = sent_.data() + j * cells;
+      for (int64_t c = 0; c < cells; ++c) {
+        const int32_t code = maps_[j][c];
+        m[c] = code == kUnknown ? 0.0f : code == kExplored ? 1.0f : static_cast<float>(code) + 1.0f;
+      }
+    }
     for (size_t i = 0; i < drones_.size(); ++i) {
+      int32_t* from = senders_.data() + i * k;
+      std::fill(from, from + k, -1);
       if (!flying(i)) continue;
+      int64_t slot = 0;
       for (size_t j = 0; j < drones_.size(); ++j) {
-        if (j == i || !flying(j) || distance(drones_[i], drones_[j]) > radius_) continue;
-        for (size_t c = 0; c < maps_[i].size(); ++c) {
-          if (maps_[i][c] == kUnknown && scratch_[j][c] != kUnknown) maps_[i][c] = scratch_[j][c];
+        if (j != i && flying(j) && distance(drones_[i], drones_[j]) <= radius_) from[slot++] = static_cast<int32_t>(j);
+      }
+    }
+    channel_.transmit(sent_.data(), senders_.data(), static_cast<int>(k), received_.data(), received_mask_.data());
+    for (size_t i = 0; i < drones_.size(); ++i) {
+      for (int64_t slot = 0; slot < k; ++slot) {
+        if (!received_mask_[i * k + slot]) continue;
+        const float* copy = received_.data() + (i * k + slot) * cells;
+        int32_t* map = maps_[i].data();
+        for (int64_t c = 0; c < cells; ++c) {
+          // Rounded half up: below 0.5 nothing, below 1.5 explored, else an item.
+          const float v = copy[c];
+          if (map[c] != kUnknown || !(v >= 0.5f)) continue;
+          map[c] = v < 1.5f ? kExplored
+                            : static_cast<int32_t>(std::clamp<double>(std::floor(static_cast<double>(v) + 0.5) - 1.0,
+                                                                      static_cast<double>(value_min_),
+                                                                      static_cast<double>(value_max_)));
         }
       }
     }
@@ -515,17 +591,23 @@ class GridRescue final : public Env {
     return std::none_of(drones_.begin(), drones_.end(), [](const Drone& d) { return d.carrying; });
   }
 
-  int64_t team_known() const {
-    int64_t known = 0;
-    for (size_t c = 0; c < kind_.size(); ++c) {
-      for (const auto& m : maps_) {
-        if (m[c] != kUnknown) {
-          ++known;
-          break;
-        }
-      }
-    }
-    return known;
+  // Cells some drone has observed itself: what the team truly knows, whatever a noisy channel
+  // made of the copies it exchanged (with a clean channel, the union of the drones' maps).
+  int64_t team_observed() const { return observed_count_; }
+
+  int64_t slots() const { return std::max<int64_t>(1, agents_ - 1); }
+  int64_t obs_size() const { return width_ * height_ + 4 + (neighbours_ ? 3 * (agents_ - 1) : 0); }
+
+  // With observe_neighbours: entity 0 is the drone itself (its x, y, battery, carrying), entity
+  // 1 + k the k-th other drone in index order (its dx, dy), shown while it is in radio range.
+  static EntityLayout neighbour_entities(int64_t agents, int64_t cells) {
+    EntityLayout layout(agents, {"x", "y", "battery", "carrying"}, {"self", "drone"},
+                        "entity 0: the drone itself (x, y, battery, carrying); entity 1 + k: the k-th other drone in "
+                        "index order (x, y: its offset dx, dy), masked while out of radio range");
+    const auto c = static_cast<int32_t>(cells);
+    layout.add(0, {c, c + 1, c + 2, c + 3});
+    for (int32_t k = 0; k + 1 < agents; ++k) layout.add(1, {c + 4 + 3 * k + 1, c + 4 + 3 * k + 2, -1, -1});
+    return layout;
   }
 
   float map_code(int32_t code) const {
@@ -540,7 +622,7 @@ class GridRescue final : public Env {
   void write_outputs(const OutputSlot& out) const {
     const GroupOutputs& g = out.groups[0];
     const int64_t cells = width_ * height_;
-    const int64_t obs = cells + 4;
+    const int64_t obs = obs_size();
     for (size_t i = 0; i < drones_.size(); ++i) {
       const Drone& d = drones_[i];
       g.active[i] = d.active ? 1 : 0;
@@ -556,6 +638,29 @@ class GridRescue final : public Env {
                                 : static_cast<float>(d.y);
       o[cells + 2] = static_cast<float>(normalize_ ? d.battery / capacity_ : d.battery);
       o[cells + 3] = d.carrying ? 1.0f : 0.0f;
+      if (!neighbours_) continue;
+      // The other drones within radio range: [in range, dx, dy], dx and dy scaled like x and y.
+      float* n = o + cells + 4;
+      for (size_t j = 0, k = 0; j < drones_.size(); ++j) {
+        if (j == i) continue;
+        float* slot = n + 3 * k++;
+        const Drone& e = drones_[j];
+        const bool seen = e.active && distance(d, e) <= radius_;
+        slot[0] = seen ? 1.0f : 0.0f;
+        slot[1] = seen ? static_cast<float>(e.x - d.x) / (normalize_ ? static_cast<float>(std::max<int64_t>(1, width_ - 1)) : 1.0f) : 0.0f;
+        slot[2] = seen ? static_cast<float>(e.y - d.y) / (normalize_ ? static_cast<float>(std::max<int64_t>(1, height_ - 1)) : 1.0f) : 0.0f;
+      }
+    }
+    if (g.entities) {
+      entities_.write_group(g, agents_, obs);
+      const int64_t E = agents_, F = 4;
+      for (int64_t i = 0; i < agents_; ++i) {
+        if (!g.active[i]) continue;
+        const float* n = g.obs + i * obs + cells + 4;
+        for (int64_t k = 0; k + 1 < agents_; ++k) {
+          if (n[3 * k] == 0.0f) entities_.hide(g.entities + i * E * F, g.entity_mask + i * E, g.entity_kind + i * E, 1 + k);
+        }
+      }
     }
     float* s = out.state;
     for (int64_t c = 0; c < cells; ++c) {
@@ -577,7 +682,7 @@ class GridRescue final : public Env {
       }
       battery += d.battery;
     }
-    const int64_t known = team_known();
+    const int64_t known = team_observed();
     out.metrics[kCellsExplored] = static_cast<double>(known);
     out.metrics[kSteps] = static_cast<double>(steps_);
     out.metrics[kHumansFound] = static_cast<double>(found_);
@@ -591,10 +696,12 @@ class GridRescue final : public Env {
   const double capacity_, decay_;
   const int64_t range_;
   const double radius_;
-  const bool share_, noop_, team_ends_, normalize_, requires_rescue_;
+  const bool share_, noop_, team_ends_, normalize_, requires_rescue_, neighbours_;
   const int64_t value_min_, value_max_, max_steps_;
   const double explore_reward_, invalid_penalty_, leave_penalty_, crash_penalty_, rescue_reward_, delivery_reward_,
       completion_reward_;
+  comm::Channel channel_;  // the maps' channel: the comm_* channel parameters (covey/comm/channel.h)
+  EntityLayout entities_;
   Explore explore_ = Explore::kAnyNew;
   Metric metric_ = Metric::kChebyshev;
   EnvSpec spec_;
@@ -603,10 +710,15 @@ class GridRescue final : public Env {
   std::vector<int32_t> value_;   // an item's value, 0 on free cells
   std::vector<Drone> drones_;
   std::vector<std::vector<int32_t>> maps_;  // each drone's own map: -2 unknown, -1 explored, item values
+  std::vector<uint8_t> observed_;           // 1 where some drone has observed the cell itself
+  int64_t observed_count_ = 0;
   int64_t steps_ = 0, found_ = 0, delivered_ = 0;
   bool converged_ = false;
-  // Per step, kept to avoid allocating.
-  std::vector<std::vector<int32_t>> scratch_;
+  // Per step, kept to avoid allocating: the maps as messages, who hears whom, what arrived.
+  std::vector<float> sent_;             // [agents, cells]
+  std::vector<int32_t> senders_;        // [agents, slots]
+  std::vector<float> received_;         // [agents, slots, cells]
+  std::vector<uint8_t> received_mask_;  // [agents, slots]
   std::vector<double> reward_;
   std::vector<uint8_t> ended_;
   std::vector<Target> target_;
@@ -626,7 +738,12 @@ const EnvRegistrar registered({
       ParamDef::real("comm_radius", 5.0, 0.0, 1e9, "drones this close (comm_metric) share maps (the study: 5)"),
       ParamDef::choice("comm_metric", "chebyshev", {"chebyshev", "manhattan", "euclidean"},
                        "the grid distance comm_radius is measured in (the study names none)"),
-      ParamDef::boolean("share_maps", true, "drones in radio range merge their maps every step (the collaboration switch)"),
+      ParamDef::boolean("share_maps", true,
+                        "drones in radio range merge their maps every step (the collaboration switch), through a "
+                        "channel the comm_noise, comm_delay and comm_drop parameters describe"),
+      ParamDef::boolean("observe_neighbours", false,
+                        "each observation ends with [in range, dx, dy] for every other drone, in index order (zeros "
+                        "out of radio range), and the group gets an entity set of the drone and the drones in range"),
       ParamDef::boolean("noop_action", false, "a seventh action, 6: do nothing"),
       ParamDef::boolean("team_ends", true,
                         "one drone's terminal event (leaving, crashing, an empty battery) ends the episode for the team; "

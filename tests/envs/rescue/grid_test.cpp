@@ -33,6 +33,9 @@ struct Board {
     state["objects"] = nlohmann::json::array();
     state["humans"] = nlohmann::json::array();
     for (auto& m : state["maps"]) m = std::vector<int>(kCells, -2);
+    // A hand-built board: the cells observed are those the maps know, the channel starts empty.
+    state.erase("observed");
+    state.erase("channel");
   }
   void drone(int i, int x, int y, double battery = 100, bool carrying = false) {
     state["drones"][i] = {{"x", x}, {"y", y}, {"battery", battery}, {"carrying", carrying}, {"active", true}, {"done", false}};
@@ -253,6 +256,91 @@ TEST(RescueGrid, DronesInRadioRangeMergeTheirMapsOthersDoNot) {
     EXPECT_EQ(b.map(0, 4, 4), -2) << share;               // drone 2 is out of range
     EXPECT_EQ(b.map(2, 0, 0), -2) << share;
   }
+}
+
+// Maps travel through the comm layer's channel: a delayed copy arrives later, a lost one never,
+// and noise reaches the receiver's map but never the team's figure of what it has observed.
+TEST(RescueGrid, MapsCrossTheChannelWithItsDelayLossAndNoise) {
+  auto two_in_range = [](Params p) {
+    auto b = std::make_unique<Board>(p, 2);
+    b->drone(0, 0, 0);
+    b->drone(1, 2, 0);
+    b->known(1, 4, 4, -1);
+    b->load();
+    return b;
+  };
+  {
+    auto b = two_in_range({{"comm_delay", "1"}});
+    b->step({kDown, kDown});
+    EXPECT_EQ(b->map(0, 4, 4), -2);  // the first copy is on its way
+    b->step({kUp, kUp});
+    EXPECT_EQ(b->map(0, 4, 4), -1);  // and arrives a step later
+  }
+  for (const char* fill : {"last", "zeros"}) {
+    auto b = two_in_range({{"comm_drop", "1"}, {"comm_drop_fill", fill}});
+    b->step({kDown, kDown});
+    b->step({kUp, kUp});
+    EXPECT_EQ(b->map(0, 4, 4), -2) << fill;  // every copy lost: nothing learned, zeros included
+    EXPECT_EQ(b->map(0, 3, 0), -2) << fill;
+  }
+  {
+    auto b = two_in_range({{"comm_noise", "gaussian"}, {"comm_noise_scale", "0.05"}});
+    b->step({kDown, kDown});
+    EXPECT_EQ(b->map(0, 4, 4), -1);  // small noise rounds away
+    EXPECT_EQ(b->map(0, 3, 1), -1);
+  }
+  // Heavy noise: the receiver's map holds what nobody saw, the team's figure does not move.
+  auto noisy = two_in_range({{"comm_noise", "laplace"}, {"comm_noise_scale", "30"}});
+  auto alone = two_in_range({{"share_maps", "false"}});
+  int invented = 0;
+  for (int t = 0; t < 3; ++t) {
+    noisy->step({kDown, kDown});
+    alone->step({kDown, kDown});
+    EXPECT_EQ(noisy->metric("cells_explored"), alone->metric("cells_explored")) << t;
+  }
+  for (int x = 0; x < kW; ++x) {
+    for (int y = 0; y < kH; ++y) invented += noisy->map(0, x, y) > 0;  // an item on an empty board
+  }
+  EXPECT_GT(invented, 0);
+}
+
+TEST(RescueGrid, NeighboursInRadioRangeEndTheObservationAndFormTheEntitySet) {
+  Board b({{"observe_neighbours", "true"}, {"comm_radius", "2"}}, 3);
+  const auto& g = b.env->spec().groups[0];
+  const int obs = kCells + 4 + 3 * 2;
+  ASSERT_EQ(g.obs_size(), obs);
+  ASSERT_EQ(g.entities.max_entities, 3);
+  b.drone(0, 1, 1, 80);
+  b.drone(1, 3, 0);  // dx 2, dy -1 from drone 0: in range
+  b.drone(2, 4, 4);  // out of drone 0's range, in drone 1's? dx 1, dy 4: no
+  b.load();
+  EnvOutputs with_entities(b.env->spec(), true);
+  b.env->observe(with_entities.slot);
+  const GroupOutputs& o = with_entities.slot.groups[0];
+  const float* n0 = o.obs + kCells + 4;
+  EXPECT_EQ(std::vector<float>(n0, n0 + 6), (std::vector<float>{1, 2, -1, 0, 0, 0}));
+  const float* n2 = o.obs + 2 * obs + kCells + 4;
+  EXPECT_EQ(std::vector<float>(n2, n2 + 6), (std::vector<float>{0, 0, 0, 0, 0, 0}));
+  // Drone 0's set: itself (x, y, battery, carrying), drone 1 at its offset, drone 2 masked.
+  const float* e0 = o.entities;
+  EXPECT_EQ(std::vector<float>(e0, e0 + 12), (std::vector<float>{1, 1, 80, 0, 2, -1, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(std::vector<int>(o.entity_mask, o.entity_mask + 3), (std::vector<int>{1, 1, 0}));
+  EXPECT_EQ(std::vector<int>(o.entity_kind, o.entity_kind + 3), (std::vector<int>{0, 1, 0}));
+  EXPECT_EQ(std::vector<int>(o.entity_mask + 6, o.entity_mask + 9), (std::vector<int>{1, 0, 0}));
+}
+
+// The last episode's ended flights must not keep a drone out of the exchange at the next reset.
+TEST(RescueGrid, AResetSharesMapsWhateverEndedTheLastEpisode) {
+  Board b({{"width", "2"}, {"height", "3"}, {"observation_range", "0"}}, 2);
+  b.state["maps"] = {std::vector<int>(6, -2), std::vector<int>(6, -2)};
+  b.drone(0, 0, 0);
+  b.drone(1, 0, 2);
+  b.load();
+  b.step({kDown, kUp});  // both onto (0, 1): a crash ends the episode
+  ASSERT_EQ(*b.out->slot.episode_end, 1);
+  b.env->reset(3, b.out->slot);
+  const float* o = b.out->slot.groups[0].obs;
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(o[c], o[6 + 4 + c]) << "cell " << c;  // both maps merged
 }
 
 TEST(RescueGrid, TheCommRadiusMetricDecidesWhoIsInRange) {
