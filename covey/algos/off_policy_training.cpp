@@ -93,6 +93,7 @@ class OffPolicyTraining final : public TrainingAlgorithm {
     return names;
   }
   rl::EpisodeStats take_episode_stats() override { return envs_.take_episode_stats(); }
+  int64_t pending_episodes() const override { return envs_.pending_episodes(); }
 
   std::vector<std::shared_ptr<rl::Actor>> actors() override { return group_actors(envs_.control(), models_, device_); }
 

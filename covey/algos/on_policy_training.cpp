@@ -37,6 +37,7 @@ class OnPolicyTraining final : public TrainingAlgorithm {
     learner_->profile_into(profile);
   }
   rl::EpisodeStats take_episode_stats() override { return runner_->take_episode_stats(); }
+  int64_t pending_episodes() const override { return runner_->pending_episodes(); }
 
   std::vector<std::shared_ptr<rl::Actor>> actors() override { return group_actors(control_, models_, device_); }
 

@@ -49,6 +49,8 @@ class TrainingAlgorithm {
   virtual std::map<std::string, double> iterate() = 0;
   virtual std::vector<std::string> stat_names() const = 0;
   virtual rl::EpisodeStats take_episode_stats() = 0;
+  // Training episodes finished since the last take_episode_stats().
+  virtual int64_t pending_episodes() const = 0;
   virtual std::vector<std::shared_ptr<rl::Actor>> actors() = 0;
   // The name of the first parameter that is not finite, or "" when all are.
   virtual std::string non_finite_parameter() = 0;

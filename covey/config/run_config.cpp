@@ -29,6 +29,10 @@ const std::vector<ParamDef>& env_section_params() {
 const std::vector<ParamDef>& train_params() {
   static const std::vector<ParamDef> defs = {
       ParamDef::integer("total_env_steps", 10'000'000, 1, int64_t{1} << 50, "training budget in env-steps"),
+      ParamDef::integer("total_episodes", 0, 0, int64_t{1} << 50,
+                        "training budget in finished training episodes, besides total_env_steps (0: none); the "
+                        "iteration in which the budget's last episode ends is the last"),
+      ParamDef::boolean("episode_log", false, "write episodes.csv: one row per training episode"),
       ParamDef::integer("log_every", 50'000, 1, int64_t{1} << 50, "env-steps between metrics.csv rows"),
       ParamDef::integer("eval_every", 100'000, 0, int64_t{1} << 50,
                         "env-steps between greedy evaluations (0: none during training)"),

@@ -19,7 +19,7 @@ void TrainingEnvs::act_scripted(int group) {
 void TrainingEnvs::step() {
   env_.step();
   env_steps_ += env_.num_envs();
-  tally_.add_step(env_);
+  tally_.add_step(env_, env_steps_);
 }
 
 void TrainingEnvs::save_json(nlohmann::json& out) const {
@@ -53,14 +53,22 @@ EpisodeTally::EpisodeTally(const VectorEnv& env) : returns_(env) {
   stats_.metric_sum.assign(static_cast<size_t>(env.spec().num_metrics()), 0.0);
 }
 
-void EpisodeTally::add_step(const VectorEnv& env) {
+void EpisodeTally::add_step(const VectorEnv& env, int64_t env_steps) {
   returns_.add_step(env);
   const int64_t metrics = env.spec().num_metrics();
   for (int64_t k = 0; k < env.num_envs(); ++k) {
     if (!env.episode_ended()[k]) continue;
     const auto group_returns = returns_.finish(k);
-    for (size_t g = 0; g < group_returns.size(); ++g) stats_.return_sum[g] += group_returns[g];
-    for (int64_t m = 0; m < metrics; ++m) stats_.metric_sum[m] += env.final_metrics()[k * metrics + m];
+    stats_.records.push_back(static_cast<double>(env_steps));
+    for (size_t g = 0; g < group_returns.size(); ++g) {
+      stats_.return_sum[g] += group_returns[g];
+      stats_.records.push_back(group_returns[g]);
+    }
+    for (int64_t m = 0; m < metrics; ++m) {
+      const double v = env.final_metrics()[k * metrics + m];
+      stats_.metric_sum[m] += v;
+      stats_.records.push_back(v);
+    }
     ++stats_.episodes;
   }
 }
@@ -70,6 +78,7 @@ EpisodeStats EpisodeTally::take() {
   stats_.episodes = 0;
   std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
   std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
+  stats_.records.clear();
   return out;
 }
 
@@ -80,6 +89,7 @@ void EpisodeTally::save_json(nlohmann::json& out) const {
   out["pending_episodes"] = stats_.episodes;
   out["pending_return_sum"] = stats_.return_sum;
   out["pending_metric_sum"] = stats_.metric_sum;
+  out["pending_records"] = stats_.records;
 }
 
 void EpisodeTally::load_json(const nlohmann::json& state, const std::string& where) {
@@ -90,7 +100,17 @@ void EpisodeTally::load_json(const nlohmann::json& state, const std::string& whe
                                        static_cast<long>(stats_.return_sum.size()));
   const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
                                        static_cast<long>(stats_.metric_sum.size()));
+  // Checkpoints written before episode records existed have none: their pending episodes are
+  // counted but not listed.
+  std::vector<double> records;
+  if (state.contains("pending_records")) {
+    if (episodes < 0) throw InputError(where + ".pending_episodes must be >= 0");
+    records = json_numbers(state["pending_records"], where + ".pending_records",
+                           static_cast<long>(episodes * (1 + static_cast<int64_t>(stats_.return_sum.size()) +
+                                                          static_cast<int64_t>(stats_.metric_sum.size()))));
+  }
   returns_.set_partial(partial);
+  stats_.records = std::move(records);
   stats_.episodes = episodes;
   stats_.return_sum = return_sum;
   stats_.metric_sum = metric_sum;

@@ -43,18 +43,27 @@ struct EpisodeStats {
   int64_t episodes = 0;
   std::vector<double> return_sum;  // per spec group
   std::vector<double> metric_sum;  // per spec metric
+  // Each episode on its own, in the order they ended (env order within a step), record_size()
+  // numbers each: the env-steps counted when it ended, each group's return, each metric.
+  std::vector<double> records;
+  static int64_t record_size(const EnvSpec& spec) {
+    return 1 + static_cast<int64_t>(spec.groups.size()) + spec.num_metrics();
+  }
 };
 
 // The episodes a training loop completes, in covey's return definition: add_step() after every
 // env.step() adds the step's rewards and counts each episode that ended (its group returns and
-// final metrics); take() hands the completed ones over and starts counting afresh.
+// final metrics, summed and one by one); take() hands the completed ones over and starts counting
+// afresh; pending() is how many it would hand over now.
 // save_json()/load_json() cover the partial returns and the completed episodes not yet taken,
 // so a resumed run's next log row counts the same episodes.
 class EpisodeTally {
  public:
   explicit EpisodeTally(const VectorEnv& env);
-  void add_step(const VectorEnv& env);
+  // env_steps: the run's env-steps counted with this step (what an episode's record holds).
+  void add_step(const VectorEnv& env, int64_t env_steps);
   EpisodeStats take();
+  int64_t pending() const { return stats_.episodes; }
   void save_json(nlohmann::json& out) const;  // adds partial_returns and pending_* to `out`
   void load_json(const nlohmann::json& state, const std::string& where);  // InputError naming the field
 
@@ -79,6 +88,7 @@ class TrainingEnvs {
   void act_scripted(int group);  // a group that does not learn writes its actions
   void step();                   // every env steps; counts the env-steps and the episodes that ended
   EpisodeStats take_episode_stats() { return tally_.take(); }
+  int64_t pending_episodes() const { return tally_.pending(); }
 
   void save_json(nlohmann::json& out) const;
   void load_json(const nlohmann::json& state, const std::string& where);  // InputError naming the field
@@ -102,6 +112,7 @@ class OnPolicyRunner {
   // models: one per learning group in spec order; rollouts likewise.
   void collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts);
   EpisodeStats take_episode_stats();
+  int64_t pending_episodes() const { return envs_.pending_episodes(); }
   // collect()'s parts ("collect: acting", "collect: env step", "collect: storing") into it.
   void profile_into(Profile* profile) { profile_ = profile; }
 

@@ -8,6 +8,7 @@
 #include "covey/train/algorithm_setup.h"
 #include "covey/train/checkpoint.h"
 #include "covey/train/checkpointer.h"
+#include "covey/train/episode_log.h"
 #include "covey/train/evaluator.h"
 #include "covey/train/loop_state.h"
 #include "covey/train/metrics_log.h"
@@ -68,6 +69,7 @@ bool confirms_stop(algos::TrainingAlgorithm& algorithm, double eval_return, doub
 TrainSummary train(config::RunConfig config, const TrainOptions& options) {
   const auto& t = config.train;
   const int64_t total = t.get_int("total_env_steps"), log_every = t.get_int("log_every");
+  const int64_t total_episodes = t.get_int("total_episodes");
   const int64_t eval_every = t.get_int("eval_every"), checkpoint_every = t.get_int("checkpoint_every");
   const double stop_at = t.get_double("stop_at_return");
   const EnvFactory factory(config.env_name, config.env_params);
@@ -83,19 +85,27 @@ TrainSummary train(config::RunConfig config, const TrainOptions& options) {
   const RunDirectory run = options.resume ? RunDirectory::open(options.run_dir)
                                           : RunDirectory::create(options.run_dir, options.runs_root, config);
   const MetricsLog log(run.file("metrics.csv"), spec, algorithm->stat_names());
+  const bool log_episodes = t.get_bool("episode_log");
+  const EpisodeLog episode_log(run.file("episodes.csv"), spec);
   Checkpointer checkpointer(run.path(), config, spec, *algorithm);
   LoopState state;
   if (options.resume) {
     state = checkpointer.restore_newest();
     log.cut_back(algorithm->env_steps());
+    if (log_episodes) episode_log.cut_back(state.episodes);
     progress.resumed(algorithm->env_steps(), state.train_seconds);
   } else {
     log.create();
+    if (log_episodes) episode_log.create();
     state = LoopState::starting(log_every, eval_every, checkpoint_every);
   }
 
+  // The episodes finished so far: those the metrics rows have counted, and those still pending.
+  const auto episodes_spent = [&] {
+    return total_episodes > 0 && state.episodes + algorithm->pending_episodes() >= total_episodes;
+  };
   StopReason stop = StopReason::kBudget;
-  while (algorithm->env_steps() < total) {
+  while (algorithm->env_steps() < total && !episodes_spent()) {
     const auto start = std::chrono::steady_clock::now();
     const auto stats = algorithm->iterate();
     ++state.updates;
@@ -118,9 +128,10 @@ TrainSummary train(config::RunConfig config, const TrainOptions& options) {
       }
       if (selector.offer(*report, steps, evaluator, state)) checkpointer.write(kBestCheckpointName, state);
     }
-    const bool last = steps >= total || stop != StopReason::kBudget;
+    const bool last = steps >= total || episodes_spent() || stop != StopReason::kBudget;
     if (steps >= state.next_log || report || last) {
       const rl::EpisodeStats episodes = algorithm->take_episode_stats();
+      if (log_episodes) episode_log.append(episodes, state.episodes);
       const double rate = log.write_row(steps, episodes, report ? &*report : nullptr, state);
       progress.row(steps, rate, episodes, eval_return);
       state.next_log = next_boundary(state.next_log, steps, log_every);

@@ -3,13 +3,14 @@
 // Each pass collects and updates once (TrainingAlgorithm::iterate()), then, at the update
 // boundary at or past each multiple of its interval: evaluates (train.eval_every), writes a
 // metrics row (train.log_every, after every evaluation, after the last update) and a checkpoint
-// (train.checkpoint_every, and after the last update). It stops when the budget
-// (train.total_env_steps) is spent or an evaluation reaches train.stop_at_return. The parts it
+// (train.checkpoint_every, and after the last update). It stops when a budget
+// (train.total_env_steps, train.total_episodes) is spent or an evaluation reaches
+// train.stop_at_return. The parts it
 // drives are each in a file of its own: the run directory, the metrics log, the checkpointer, the
 // evaluator and policy selector, the progress line and the divergence check.
 //
 // A run directory gets config.toml, metrics.csv, checkpoints/ and eval.json (covey/train/
-// run_directory.h). With train.select_policy = "best_validation", eval.json scores the policy the
+// run_directory.h), and with train.episode_log episodes.csv (covey/train/episode_log.h). With train.select_policy = "best_validation", eval.json scores the policy the
 // validation chose (covey/train/policy_selector.h) and eval_last.json the last one.
 //
 // With resume, the newest checkpoint restores the learner, the envs, every RNG and the loop's
@@ -46,7 +47,7 @@ struct TrainOptions {
 };
 
 enum class StopReason {
-  kBudget,        // train.total_env_steps reached
+  kBudget,        // train.total_env_steps or train.total_episodes reached
   kStopAtReturn,  // an evaluation's team return reached train.stop_at_return
 };
 const char* stop_reason_name(StopReason reason);  // "budget", "stop_at_return"

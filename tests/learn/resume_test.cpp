@@ -150,6 +150,79 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"qmix", kReplayParams,
                                  {"env.name=mpe/simple_tag", "groups.agent.algo=matd3"}}));
 
+// episodes.csv: one row per training episode, consistent with metrics.csv, stopped by an episode
+// budget, and written again exactly by a resumed run (here one resumed from an episode budget's
+// stop, between boundaries).
+const char* kRescue = R"(
+name = "episodes"
+seed = 5
+algo = "iql"
+[env]
+name = "rescue/grid"
+num_envs = 3
+[env.params]
+width = 5
+height = 5
+[algo_params]
+buffer_size = 2000
+batch_size = 16
+learning_starts = 32
+target_update = 5
+epsilon_unit = "episodes"
+epsilon_anneal_steps = 50
+[model]
+hidden = 16
+[train]
+total_env_steps = 1000000
+total_episodes = 90
+episode_log = true
+log_every = 60
+eval_every = 0
+checkpoint_every = 100
+final_eval_episodes = 0
+torch_threads = 1
+)";
+
+TEST(EpisodeLog, OneRowPerEpisodeAnEpisodeBudgetAndAnExactResume) {
+  const std::string whole = temp_dir("episodes_whole"), parts = temp_dir("episodes_parts");
+  train_toml(kRescue, {}, whole);
+  const auto episodes = rows(read_text(whole + "/episodes.csv"));
+  const auto metrics = rows(read_text(whole + "/metrics.csv"));
+  ASSERT_EQ(episodes[0], (std::vector<std::string>{"episode", "env_steps", "return/uav", "team_return_sum",
+                                                   "cells_explored", "steps", "humans_found", "humans_delivered",
+                                                   "converged", "exploration_rate", "battery_left"}));
+  // The budget: the iteration that finished the 90th episode was the last (3 envs: up to 2 more).
+  const int64_t n = static_cast<int64_t>(episodes.size()) - 1;
+  EXPECT_GE(n, 90);
+  EXPECT_LE(n, 92);
+  EXPECT_EQ(std::stoll(metrics.back()[2]), n);  // metrics.csv's episodes column counts the same
+  for (int64_t e = 1; e <= n; ++e) {
+    EXPECT_EQ(std::stoll(episodes[e][0]), e - 1);
+    if (e > 1) {
+      EXPECT_GE(std::stoll(episodes[e][1]), std::stoll(episodes[e - 1][1]));
+    }
+    // Three drones: the team's sum is three times the group's per-drone return.
+    EXPECT_NEAR(std::stod(episodes[e][3]), 3 * std::stod(episodes[e][2]), 1e-6);  // 10 digits each
+  }
+  // metrics.csv's first row averages the episodes that ended by then.
+  const int64_t first = std::stoll(metrics[1][2]);
+  ASSERT_GT(first, 0);
+  double sum = 0;
+  for (int64_t e = 1; e <= first; ++e) sum += std::stod(episodes[e][2]);
+  EXPECT_NEAR(std::stod(metrics[1][6]), sum / static_cast<double>(first), 1e-6);
+  EXPECT_LE(std::stoll(episodes[first][1]), std::stoll(metrics[1][0]));
+
+  train_toml(kRescue, {"train.total_episodes=40"}, parts);
+  { std::ofstream(parts + "/episodes.csv", std::ios::app) << "41,99999,junk\n42,1"; }  // a crash's leftovers
+  train::TrainOptions options;
+  options.run_dir = parts;
+  options.resume = true;
+  train::train(train::load_resume_config(parts, {"train.total_episodes=90"}), options);
+  EXPECT_EQ(read_text(parts + "/episodes.csv"), read_text(whole + "/episodes.csv"));
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
+
 // A run that goes non-finite later keeps the checkpoints it wrote while it was sound and names the
 // newest. To get there, a sound run's config is edited before resuming it, so that from the
 // checkpoint on its rewards overflow float32.

@@ -243,6 +243,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   }
 
   rl::EpisodeStats take_episode_stats() override { return tally_.take(); }
+  int64_t pending_episodes() const override { return tally_.pending(); }
 
   std::vector<std::shared_ptr<rl::Actor>> actors() override { return {team_policy(team_)}; }
 
@@ -347,7 +348,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
       auto ended = rl::episode_ended_tensor(env_);
       s.ended = ended.to(torch::kFloat32).to(setup_.device);
       s.terminated = rl::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
-      tally_.add_step(env_);
+      tally_.add_step(env_, env_steps_);
       team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
       rollout_.push_back(std::move(s));
       carried_ = team_->forward(state_, obs(), false);
