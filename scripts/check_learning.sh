@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# `make check-learning`: the MPE learning thresholds of the on-policy and off-policy families,
-# each on 3 seeds.
+# `make check-learning`: the learning thresholds of the on-policy and off-policy families on MPE
+# and of the rescue study's DQN team, each on 3 seeds.
 #
 # Each check trains configs/<check>.toml with one seed into runs/check-learning/<check>-seed<S>/,
 # evaluating greedily over 1000 episodes every 100k env-steps and stopping once that evaluation
 # reaches the threshold or the budget is spent; the final evaluation (the same 1000 episodes, so
 # the same figure when it stopped at the threshold) is scored. A run that passed or spent its
 # budget is only re-reported; any other (interrupted, or stopped short) resumes from its newest
-# checkpoint. Delete runs/check-learning/ to start over. Runs go $JOBS at a time (default: one per
+# checkpoint. The checks against a random team (below) train their config as it is instead.
+# Delete runs/check-learning/ to start over. Runs go $JOBS at a time (default: one per
 # core), each on one thread; a run's output is in its directory's train.log.
 #
 # Usage: [JOBS=N] [SEEDS="0 1 2"] scripts/check_learning.sh BUILD_DIR [CHECK ...]   (default: every check below)
@@ -49,6 +50,15 @@ scripted_checks=(
   "maddpg_simple_tag adversary 1.5 tags 2 20 2000000 mpe/simple_tag continuous_actions=true adversary=scripted:chase,agent=scripted:flee"
   "maddpg_simple_adversary agent 1.0 - - - 2000000 mpe/simple_adversary continuous_actions=true adversary=scripted:centroid_landmark,agent=scripted:goal"
 )
+# Checks against a random team: CHECK's config is trained as it is (its own budget, no stopping
+# on a return), and its final greedy evaluation (1000 episodes) must reach RATIO times the mean of
+# METRIC of a uniform random team on the same env (covey rollout --env ENV --param PARAMS, 1000
+# episodes) and a mean of AT_LEAST_METRIC of at least MIN; GOAL_METRIC at GOAL or more is reported
+# as the goal, not required.
+# check  metric  ratio  at_least_metric  min  goal_metric  goal  env  params
+random_checks=(
+  "iql_rescue_grid cells_explored 2.0 exploration_rate 0.5 converged 0.2 rescue/grid agents=3,share_maps=true"
+)
 seeds=(${SEEDS:-0 1 2})
 
 wanted=("$@")
@@ -86,18 +96,60 @@ print("PASS" if e["groups"][sys.argv[2]]["return_mean"] >= float(sys.argv[3]) el
     [[ $verdict == PASS || $steps -ge $budget ]] && return 0
     rm "$dir/eval.json"
   fi
+  train_run "$dir" "$name" "$seed" "${common[@]}"
+}
+
+# train_run DIR NAME SEED ARGS...: resumes DIR from its newest checkpoint, or trains
+# configs/NAME.toml with SEED into it afresh; ARGS go to covey train either way.
+train_run() {
+  local dir=$1 name=$2 seed=$3
+  shift 3
   if [[ -d $dir/checkpoints ]] && ls "$dir/checkpoints" | grep -q '^[0-9]'; then
     echo "resuming $dir"
-    "$covey" train --resume "$dir" "${common[@]}" >>"$dir/train.log" 2>&1
+    "$covey" train --resume "$dir" "$@" >>"$dir/train.log" 2>&1
   else
     echo "training $dir"
     rm -rf "$dir"
     mkdir -p "$dir"
-    "$covey" train "configs/$name.toml" --run-dir "$dir" --set seed="$seed" "${common[@]}" >"$dir/train.log.tmp" 2>&1
+    "$covey" train "configs/$name.toml" --run-dir "$dir" --set seed="$seed" "$@" >"$dir/train.log.tmp" 2>&1
     local rc=$?
     mv "$dir/train.log.tmp" "$dir/train.log"
     return $rc
   fi
+}
+
+# run_as_shipped NAME SEED: trains configs/NAME.toml as it is (one thread, a 1000-episode final
+# evaluation) unless its run has its evaluation.
+run_as_shipped() {
+  local dir="$root/$1-seed$2"
+  [[ -f $dir/eval.json ]] && return 0
+  train_run "$dir" "$1" "$2" --set train.final_eval_episodes=1000 --set train.torch_threads=1 --quiet
+}
+
+# random_baseline CHECK ENV PARAMS: a uniform random team's 1000 episodes, $root/CHECK-random.json.
+random_baseline() {
+  local file="$root/$1-random.json" args=() p
+  [[ -f $file ]] && return 0
+  for p in ${3//,/ }; do args+=(--param "$p"); done
+  "$covey" rollout --env "$2" "${args[@]}" --episodes 1000 --json >"$file.tmp" && mv "$file.tmp" "$file"
+}
+
+# random_score LEARNED_JSON RANDOM_JSON METRIC RATIO AT_LEAST_METRIC MIN GOAL_METRIC GOAL: prints
+# "VALUE PASS|FAIL DETAIL".
+random_score() {
+  python3 - "$@" <<'PY'
+import json, sys
+learned, random, metric, ratio, at_least, least, goal_metric, goal = sys.argv[1:9]
+e = json.load(open(learned))['metrics']
+r = json.load(open(random))['metrics']
+value, base = e[metric]['mean'], r[metric]['mean']
+ok = value >= float(ratio) * base and e[at_least]['mean'] >= float(least)
+g = e[goal_metric]['mean']
+lo, hi = e[metric]['ci95']
+print(f"{value:.3f} {'PASS' if ok else 'FAIL'} [{lo:.3f}, {hi:.3f}] vs random {base:.3f} (required {ratio}x), "
+      f"{at_least} {e[at_least]['mean']:.3f} (at least {least}), goal {goal_metric} {g:.3f} "
+      f"({'met' if g >= float(goal) else 'not met'}: {goal})")
+PY
 }
 
 # baseline CHECK ENV PARAMS POLICIES: the scripted team's evaluation, $root/CHECK-scripted.json.
@@ -157,6 +209,15 @@ for check in "${checks[@]}"; do
     run_check "$name" "$seed" "$required" "$budget" &
   done
 done
+for check in "${random_checks[@]}"; do
+  read -r name _ _ _ _ _ _ env params <<<"$check"
+  selected "$name" || continue
+  random_baseline "$name" "$env" "$params" || { echo "check_learning.sh: the random baseline of $name failed" >&2; exit 1; }
+  for seed in "${seeds[@]}"; do
+    while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
+    run_as_shipped "$name" "$seed" &
+  done
+done
 wait
 
 # evaluated NAME SEED DIR: true when the run has its final evaluation, else prints the failure.
@@ -192,6 +253,18 @@ for check in "${scripted_checks[@]}"; do
     [[ $verdict == PASS ]] || failures=$((failures + 1))
     printf '  %-30s seed %s  %s %8s %s  (required %sx the scripted side, intervals apart)  %s  after %s env-steps\n' \
       "$name" "$seed" "$group" "$reached" "$detail" "$ratio" "$verdict" "$steps"
+  done
+done
+for check in "${random_checks[@]}"; do
+  read -r name metric ratio at_least least goal_metric goal _ <<<"$check"
+  selected "$name" || continue
+  for seed in "${seeds[@]}"; do
+    dir="$root/$name-seed$seed"
+    evaluated "$name" "$seed" "$dir" || { failures=$((failures + 1)); continue; }
+    read -r reached verdict detail <<<"$(random_score "$dir/eval.json" "$root/$name-random.json" "$metric" "$ratio" \
+      "$at_least" "$least" "$goal_metric" "$goal")"
+    [[ $verdict == PASS ]] || failures=$((failures + 1))
+    printf '  %-30s seed %s  %s %8s %s  %s\n' "$name" "$seed" "$metric" "$reached" "$detail" "$verdict"
   done
 done
 if [[ $failures -gt 0 ]]; then

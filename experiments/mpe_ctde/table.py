@@ -11,12 +11,12 @@ env-steps and training seconds (collection and updates; evaluations excluded).
 import csv
 import glob
 import json
-import math
 import os
 import statistics
 import sys
 
-T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
+from study_tables import interval, write_csv, write_text  # noqa: E402
 
 grid, out = sys.argv[1], sys.argv[2]
 rows = []
@@ -26,16 +26,6 @@ for line in open(grid):
         continue
     rid, part, config, overrides = [x.strip() for x in line.split('|')]
     rows.append((rid, part, config, overrides))
-
-
-def interval(xs):
-    """The mean and the half-width of its 95% interval over seeds (None with one seed)."""
-    if not xs:
-        return None, None
-    m = statistics.fmean(xs)
-    if len(xs) < 2:
-        return m, None
-    return m, T95.get(len(xs) - 1, 1.96) * statistics.stdev(xs) / math.sqrt(len(xs))
 
 
 def fmt(m, h=None, digits=2):
@@ -101,17 +91,9 @@ for rid, part, config, overrides in rows:
                       'seeds': len(xs), 'return': fmt(m, h), 'per_seed': ' / '.join(f'{x:.2f}' for x in xs),
                       'metrics': '; '.join(f'{k} {fmt(statistics.fmean(v))}' for k, v in sorted(per_metric.items()))})
 
-fields = ['row', 'part', 'config', 'overrides', 'group', 'seeds', 'return', 'per_seed', 'metrics']
-with open(os.path.join(out, 'table.csv.partial'), 'w', newline='') as f:
-    w = csv.DictWriter(f, fieldnames=fields)
-    w.writeheader()
-    w.writerows(table)
-os.replace(os.path.join(out, 'table.csv.partial'), os.path.join(out, 'table.csv'))
-with open(os.path.join(out, 'curves.csv.partial'), 'w', newline='') as f:
-    w = csv.DictWriter(f, fieldnames=['row', 'seed', 'group', 'env_steps', 'train_s', 'eval_return'])
-    w.writeheader()
-    w.writerows(curves)
-os.replace(os.path.join(out, 'curves.csv.partial'), os.path.join(out, 'curves.csv'))
+write_csv(out, 'table.csv', ['row', 'part', 'config', 'overrides', 'group', 'seeds', 'return', 'per_seed', 'metrics'],
+          table)
+write_csv(out, 'curves.csv', ['row', 'seed', 'group', 'env_steps', 'train_s', 'eval_return'], curves)
 
 lines = ['| row | group | seeds | final return (mean ± 95% over seeds) | per seed | episode metrics (means) |',
          '|---|---|---|---|---|---|']
@@ -122,6 +104,4 @@ lines += ['', '| N | row | seed | random team | final | env-steps to 95% of the 
 for c in sorted(convergence, key=lambda c: (c['N'], c['seed'])):
     lines.append(f"| {c['N']} | {c['row']} | {c['seed']} | {fmt(c['random'])} | {fmt(c['final'])} | "
                  f"{'' if c['env_steps'] is None else c['env_steps']} | {fmt(c['train_s'], digits=0)} |")
-with open(os.path.join(out, 'table.md.partial'), 'w') as f:
-    f.write('\n'.join(lines) + '\n')
-os.replace(os.path.join(out, 'table.md.partial'), os.path.join(out, 'table.md'))
+write_text(out, 'table.md', lines)

@@ -17,8 +17,11 @@ TEST(ShippedConfigs, EveryConfigParsesAndMatchesItsName) {
     const RunConfig c = load_run_config(entry.path().string());
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(c.name, stem);
+    // <algo>_<env>, the env without its family (mappo_simple_spread), or with it where the env's
+    // own name says little (iql_rescue_grid).
+    const std::string family = c.env_name.substr(0, c.env_name.find('/'));
     const std::string task = c.env_name.substr(c.env_name.find('/') + 1);
-    EXPECT_EQ(stem, c.algo + "_" + task);
+    EXPECT_TRUE(stem == c.algo + "_" + task || stem == c.algo + "_" + family + "_" + task) << stem;
     ++count;
   }
   EXPECT_GE(count, 16);
