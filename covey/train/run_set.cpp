@@ -101,15 +101,17 @@ int MetricsTable::column(const std::string& name) const {
   return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
 }
 
-MetricsTable read_metrics_csv(const std::string& path) {
+MetricsTable read_metrics_csv(const std::string& path) { return read_run_csv(path, "env_steps"); }
+
+MetricsTable read_run_csv(const std::string& path, const std::string& first_column) {
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read it (a run directory holds metrics.csv once it has logged)");
+  if (!in) throw InputError(path + ": cannot read it (a run directory holds it once it has logged)");
   MetricsTable t;
   std::string line;
   if (!std::getline(in, line) || line.empty()) throw InputError(path + ": empty, no header line");
   std::stringstream header(line);
   for (std::string cell; std::getline(header, cell, ',');) t.columns.push_back(cell);
-  if (t.column("env_steps") != 0) throw InputError(path + ": its header does not start with env_steps");
+  if (t.column(first_column) != 0) throw InputError(path + ": its header does not start with " + first_column);
   for (int number = 2; std::getline(in, line); ++number) {
     std::vector<double> row;
     std::stringstream cells(line);
@@ -139,7 +141,7 @@ MetricsTable read_metrics_csv(const std::string& path) {
                        std::to_string(t.columns.size()) + " columns");
     }
     if (!t.rows.empty() && !(row[0] > t.rows.back()[0])) {
-      throw InputError(path + ":" + std::to_string(number) + ": env_steps do not increase");
+      throw InputError(path + ":" + std::to_string(number) + ": " + first_column + " does not increase");
     }
     t.rows.push_back(std::move(row));
   }

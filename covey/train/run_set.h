@@ -7,8 +7,9 @@
 // and `differs` lists its "section.key = value" lines that not every configuration has.
 // require_one_env() refuses runs of different envs. read_final_eval() reads a run's eval.json,
 // each group's return_mean and each metric's mean checked to be numbers (nullopt when the run has
-// none yet). read_metrics_csv() reads metrics.csv
-// (covey/train/metrics_log.h): one row per log interval, an empty cell read as NaN.
+// none yet). read_metrics_csv() reads metrics.csv (covey/train/metrics_log.h): one row per log
+// interval, an empty cell read as NaN; read_run_csv() any table of numbers a run writes whose
+// first column increases (episodes.csv: "episode").
 // Each is an InputError naming the file and the problem on bad input.
 #pragma once
 
@@ -46,5 +47,6 @@ struct MetricsTable {
   int column(const std::string& name) const;
 };
 MetricsTable read_metrics_csv(const std::string& path);
+MetricsTable read_run_csv(const std::string& path, const std::string& first_column);
 
 }  // namespace covey::train

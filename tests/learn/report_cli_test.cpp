@@ -32,7 +32,9 @@ TEST_F(ReportCli, WritesOneSelfContainedPageOfEveryConfiguration) {
   for (const std::string name : {"s0", "s1", "lr"}) {
     const std::string dir = (dir_ / name).string();
     const std::string extra = name == "s1" ? " --set seed=1" : name == "lr" ? " --set algo_params.lr=0.01" : "";
-    ASSERT_EQ(covey("train " + config + " --run-dir " + dir + extra + " --quiet").code, 0);
+    // Every run logs its episodes too (episodes.csv) but the second seed's loses the file.
+    ASSERT_EQ(covey("train " + config + " --run-dir " + dir + extra + " --set train.episode_log=true --quiet").code, 0);
+    if (name == "s1") fs::remove(fs::path(dir) / "episodes.csv");
     runs += " " + dir;
   }
   const std::string out = (dir_ / "report.html").string();
@@ -50,12 +52,20 @@ TEST_F(ReportCli, WritesOneSelfContainedPageOfEveryConfiguration) {
   ASSERT_EQ(report["configs"].size(), 2u);
   EXPECT_EQ(report["configs"][0]["runs"].size(), 2u);
   EXPECT_EQ(report["configs"][1]["differs"], nlohmann::json({"algo_params.lr = 0.01"}));
-  bool eval_curve = false;
+  bool eval_curve = false, episode_curve = false;
   for (const auto& ch : report["charts"]) {
     EXPECT_EQ(ch["lines"][0]["x"].size(), 20u);
     eval_curve |= ch["title"] == "agent return (greedy evaluation)" && ch["x"] == "env-steps";
+    if (ch["title"] == "agent return (training episodes)" && ch["x"] == "training episodes (means over blocks of 25)") {
+      episode_curve = true;
+      ASSERT_EQ(ch["lines"].size(), 2u);
+      EXPECT_EQ(ch["lines"][0]["runs"], 1);  // the runs that have episodes.csv
+      EXPECT_EQ(ch["lines"][0]["x"][0], 25.0);  // the first block's end: 256 one-step episodes in blocks of 25
+      EXPECT_EQ(ch["lines"][0]["x"][19], 250.0);
+    }
   }
   EXPECT_TRUE(eval_curve);
+  EXPECT_TRUE(episode_curve);
   EXPECT_EQ(report["final"][0]["figure"], "agent return");
   EXPECT_EQ(report["final"][0]["runs"], 2);
   EXPECT_EQ(report["final"][0]["episodes"], 16);
@@ -76,6 +86,16 @@ TEST_F(ReportCli, BadInputExitsWithTwoAndWritesNoPage) {
   EXPECT_NE(r.err.find("metrics.csv: cannot read it"), std::string::npos) << r.err;
   r = covey("report " + (dir_ / "nowhere").string() + " --out " + out);
   EXPECT_EQ(r.code, 2);
+  const std::string logged = (dir_ / "logged").string();
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + logged +
+                  " --set train.episode_log=true --quiet").code, 0);
+  r = covey("report " + logged + " --out " + out + " --episode-block 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--episode-block 0 must be in [1, 1000000]"), std::string::npos) << r.err;
+  std::ofstream(fs::path(logged) / "episodes.csv", std::ios::app) << "3,x\n";
+  r = covey("report " + logged + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("episodes.csv:"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -38,13 +38,33 @@ struct ReportOptions {
   std::vector<std::string> runs;
   std::string out = "report.html";
   int points = 100;
+  int episode_block = 25;
 };
 
 struct LoadedRun {
   train::RunRecord record;
   train::MetricsTable metrics;
-  nlohmann::json eval;  // null without eval.json
+  train::MetricsTable episodes;  // episodes.csv's means over blocks of episodes; no rows without it
+  nlohmann::json eval;           // null without eval.json
 };
+
+// episodes.csv (train.episode_log) in consecutive blocks of `block` episodes: per whole block, the
+// episodes counted by its end ("episode") and the mean of every other column.
+train::MetricsTable episode_blocks(const std::string& path, int block) {
+  const train::MetricsTable t = train::read_run_csv(path, "episode");
+  train::MetricsTable out;
+  out.columns = t.columns;
+  for (size_t start = 0; start + static_cast<size_t>(block) <= t.rows.size(); start += static_cast<size_t>(block)) {
+    std::vector<double> mean(t.columns.size(), 0.0);
+    mean[0] = static_cast<double>(start + static_cast<size_t>(block));
+    for (size_t c = 1; c < t.columns.size(); ++c) {
+      for (size_t r = start; r < start + static_cast<size_t>(block); ++r) mean[c] += t.rows[r][c];
+      mean[c] /= block;
+    }
+    out.rows.push_back(std::move(mean));
+  }
+  return out;
+}
 
 // A JSON number, or null for NaN (JSON has no NaN).
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -70,14 +90,24 @@ std::vector<Series> chart_series(const EnvSpec& spec) {
   return out;
 }
 
-// One chart: per configuration, the band of `column` against `x` ("env_steps" or "wall_s").
+// The series of episodes.csv: every group's return, the team's summed return, every metric.
+std::vector<Series> episode_series(const EnvSpec& spec) {
+  std::vector<Series> out;
+  for (const auto& g : spec.groups) out.push_back({"return/" + g.name, g.name + " return (training episodes)"});
+  out.push_back({"team_return_sum", "team return, summed over agents (training episodes)"});
+  for (const auto& m : spec.metrics) out.push_back({m.name, m.name + " (training episodes)"});
+  return out;
+}
+
+// One chart: per configuration, the band of `column` against `x` ("env_steps" or "wall_s" of
+// metrics.csv, or "episode" of the runs' episode blocks).
 nlohmann::json chart(const Series& s, const std::string& x, const std::vector<train::ConfigGroup>& configs,
-                     const std::vector<LoadedRun>& runs, int points) {
+                     const std::vector<LoadedRun>& runs, int points, int episode_block) {
   nlohmann::json lines = nlohmann::json::array();
   for (const auto& c : configs) {
     std::vector<std::vector<double>> xs, ys;
     for (size_t i : c.runs) {
-      const auto& m = runs[i].metrics;
+      const auto& m = x == "episode" ? runs[i].episodes : runs[i].metrics;
       const int cx = m.column(x), cy = m.column(s.column);
       if (cx < 0 || cy < 0) continue;
       std::vector<double> px, py;
@@ -99,9 +129,10 @@ nlohmann::json chart(const Series& s, const std::string& x, const std::vector<tr
                      {"low", numbers(b.low)}, {"high", numbers(b.high)}});
   }
   if (lines.empty()) return nullptr;
-  return {{"title", s.title},
-          {"x", x == "env_steps" ? "env-steps" : "training seconds"},
-          {"lines", lines}};
+  const std::string axis = x == "env_steps" ? "env-steps"
+                           : x == "wall_s"  ? "training seconds"
+                                            : "training episodes (means over blocks of " + std::to_string(episode_block) + ")";
+  return {{"title", s.title}, {"x", axis}, {"lines", lines}};
 }
 
 // Per configuration: every group's final return and every metric, over its runs with eval.json.
@@ -268,11 +299,18 @@ std::string page(const nlohmann::json& report, const std::string& chartjs) {
 void run(const ReportOptions& o) {
   if (o.runs.empty()) throw InputError("covey report needs at least one run directory");
   if (o.points < 2 || o.points > 10000) throw InputError("--points " + std::to_string(o.points) + " must be in [2, 10000]");
+  if (o.episode_block < 1 || o.episode_block > 1000000) {
+    throw InputError("--episode-block " + std::to_string(o.episode_block) + " must be in [1, 1000000]");
+  }
   std::vector<LoadedRun> runs;
   std::vector<train::RunRecord> records;
   for (const auto& dir : o.runs) {
-    LoadedRun r{train::read_run_record(dir), train::read_metrics_csv((fs::path(dir) / "metrics.csv").string()), nullptr};
+    LoadedRun r{train::read_run_record(dir), train::read_metrics_csv((fs::path(dir) / "metrics.csv").string()), {},
+                nullptr};
     if (r.metrics.rows.empty()) throw InputError((fs::path(dir) / "metrics.csv").string() + ": no rows yet");
+    if (const fs::path episodes = fs::path(dir) / "episodes.csv"; fs::exists(episodes)) {
+      r.episodes = episode_blocks(episodes.string(), o.episode_block);
+    }
     if (auto e = train::read_final_eval(dir)) r.eval = std::move(*e);
     records.push_back(r.record);
     runs.push_back(std::move(r));
@@ -293,9 +331,14 @@ void run(const ReportOptions& o) {
   report["charts"] = nlohmann::json::array();
   for (const char* x : {"env_steps", "wall_s"}) {
     for (const auto& s : chart_series(spec)) {
-      auto ch = chart(s, x, configs, runs, o.points);
+      auto ch = chart(s, x, configs, runs, o.points, o.episode_block);
       if (!ch.is_null()) report["charts"].push_back(std::move(ch));
     }
+  }
+  // Runs with episodes.csv (train.episode_log) draw against training episodes too.
+  for (const auto& s : episode_series(spec)) {
+    auto ch = chart(s, "episode", configs, runs, o.points, o.episode_block);
+    if (!ch.is_null()) report["charts"].push_back(std::move(ch));
   }
   report["final"] = final_table(configs, runs);
   report["throughput"] = throughput(configs, runs);
@@ -313,6 +356,9 @@ void add_report_command(CLI::App& app) {
   command->add_option("runs", options->runs, "run directories (each with config.toml and metrics.csv)")->required();
   command->add_option("--out", options->out, "the HTML file to write (atomically)")->capture_default_str();
   command->add_option("--points", options->points, "grid points per curve")->capture_default_str();
+  command->add_option("--episode-block", options->episode_block,
+                      "episodes per point of the curves against training episodes (runs with episodes.csv)")
+      ->capture_default_str();
 }
 
 }  // namespace covey::cli

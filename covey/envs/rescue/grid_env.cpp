@@ -164,7 +164,8 @@ class GridRescue final : public Env {
     std::fill(observed_.begin(), observed_.end(), 0);
     observed_count_ = 0;
     std::fill(ended_.begin(), ended_.end(), 0);  // the last episode's ends must not keep a drone from sharing
-    channel_.reset(seed);
+    // Its own stream: observation sharing (comm_topology) reseeds its channel from `seed` itself.
+    channel_.reset(seed ^ 0x6d61702d6368616eULL);
     steps_ = found_ = delivered_ = 0;
     converged_ = false;
     for (size_t i = 0; i < drones_.size(); ++i) observe_window(i);
