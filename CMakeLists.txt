@@ -20,6 +20,7 @@ option(COVEY_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 option(COVEY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COVEY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(COVEY_WITH_TORCH "Build the learning code (needs LibTorch)" ON)
+option(COVEY_BUILD_PYTHON "Build the Python package (needs pybind11 and Debian's python3)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(COVEY_WERROR)
@@ -156,6 +157,31 @@ if(COVEY_WITH_TORCH)
   set_target_properties(covey PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 
+# The Python package (docs/python.md): python/covey/*.py and the native module _envs, assembled in
+# build/python/covey so that PYTHONPATH=build/python imports it. Built against Debian's own
+# interpreter, whose python3-dev, python3-numpy and pybind11-dev serve it: another python3 earlier
+# on PATH (a pyenv, a venv) must not be picked up, so the interpreter is named, not searched for.
+if(COVEY_BUILD_PYTHON)
+  set(Python_EXECUTABLE /usr/bin/python3)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  pybind11_add_module(covey_python_envs MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/envs_module.cpp)
+  target_link_libraries(covey_python_envs PRIVATE covey_env covey_envs)
+  target_include_directories(covey_python_envs PRIVATE ${PROJECT_SOURCE_DIR})
+  set_target_properties(covey_python_envs PROPERTIES OUTPUT_NAME _envs
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)
+  file(GLOB COVEY_PYTHON_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/covey/*.py)
+  foreach(py ${COVEY_PYTHON_SOURCES})
+    get_filename_component(file ${py} NAME)
+    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/covey/${file}
+                       COMMAND ${CMAKE_COMMAND} -E copy ${py} ${CMAKE_BINARY_DIR}/python/covey/${file}
+                       DEPENDS ${py})
+    list(APPEND COVEY_PYTHON_COPIES ${CMAKE_BINARY_DIR}/python/covey/${file})
+  endforeach()
+  add_custom_target(covey_python ALL DEPENDS ${COVEY_PYTHON_COPIES} covey_python_envs)
+endif()
+
 if(COVEY_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -175,6 +201,13 @@ if(COVEY_BUILD_TESTS)
     COVEY_BINARY="$<TARGET_FILE:covey>")
   include(GoogleTest)
   gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60)
+  if(COVEY_BUILD_PYTHON)
+    # The Python package's pytest suite (tests/python/), on Debian's python3 and python3-pytest.
+    add_test(NAME Python.Pytest
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+    set_tests_properties(Python.Pytest PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COVEY_BINARY=$<TARGET_FILE:covey>;COVEY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
   if(COVEY_WITH_TORCH AND COVEY_LEARN_TEST_SOURCES)
     add_executable(covey_learn_tests ${COVEY_LEARN_TEST_SOURCES}
       ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)

@@ -11,8 +11,10 @@ CMAKE_ARGS ?=
 # libopenblas-dev must back it (Debian's reference BLAS makes LibTorch about 5x slower).
 # libjs-chart.js is the charting library covey report inlines into its pages; chromium opens
 # them headless in the browser test (python3 drives it).
+# pybind11-dev, python3-dev and python3-numpy build the Python package; python3-pytest tests it.
 PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev \
-            libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium
+            libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium \
+            pybind11-dev python3-dev python3-numpy python3-pytest
 
 .PHONY: all deps configure build demo test sanitize bench check-learning check-results clean
 
@@ -52,10 +54,10 @@ test: configure
 # code through short training runs (scripts/sanitized_training.sh). LibTorch itself is not built
 # with the sanitizers, so the learning tests stay out: their time goes to LibTorch's kernels.
 sanitize: deps
-	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_WITH_TORCH=OFF $(CMAKE_ARGS)
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_WITH_TORCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS)
-	cmake -S . -B $(SAN_TORCH_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_TESTS=OFF $(CMAKE_ARGS)
+	cmake -S . -B $(SAN_TORCH_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_TESTS=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
 	cmake --build $(SAN_TORCH_BUILD) -j $(JOBS) --target covey
 	./scripts/sanitized_training.sh $(SAN_TORCH_BUILD)
 

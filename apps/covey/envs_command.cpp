@@ -11,6 +11,7 @@
 #include "apps/covey/cli_common.h"
 #include "apps/covey/commands.h"
 #include "covey/core/error.h"
+#include "covey/env/catalog.h"
 #include "covey/env/scripted_policy.h"
 
 namespace covey::cli {
@@ -21,65 +22,6 @@ struct EnvsOptions {
   EnvOptions env;
   bool json = false;
 };
-
-std::vector<ParamDef> all_params(const EnvEntry& entry) {
-  std::vector<ParamDef> params = entry.params;
-  params.insert(params.end(), framework_params().begin(), framework_params().end());
-  return params;
-}
-
-nlohmann::ordered_json param_value_json(const ParamDef& def, double value) {
-  switch (def.type) {
-    case ParamDef::Type::kBool: return value != 0;
-    case ParamDef::Type::kInt: return static_cast<int64_t>(value);
-    case ParamDef::Type::kDouble: return value;
-    case ParamDef::Type::kChoice: return def.format(value);
-    case ParamDef::Type::kText: return def.default_text;
-  }
-  return value;
-}
-
-nlohmann::ordered_json space_json(const Space& space) {
-  if (space.is_discrete()) return {{"type", "Discrete"}, {"n", space.n()}};
-  return {{"type", "Box"}, {"low", space.low()}, {"high", space.high()}, {"shape", space.shape()}};
-}
-
-nlohmann::ordered_json env_json(const EnvEntry& entry, const EnvSpec& spec) {
-  nlohmann::ordered_json out = {{"name", entry.name}, {"summary", entry.summary}};
-  out["groups"] = nlohmann::ordered_json::array();
-  for (const auto& g : spec.groups) {
-    nlohmann::ordered_json group = {{"name", g.name},
-                                    {"agents", g.agents},
-                                    {"obs_shape", g.obs_shape},
-                                    {"action_space", space_json(g.action_space)},
-                                    {"has_action_mask", g.has_action_mask}};
-    // Only a group with an entity set has the key (docs/architecture.md, Entity sets).
-    if (g.has_entities()) {
-      group["entities"] = {{"max_entities", g.entities.max_entities},
-                           {"features", g.entities.features},
-                           {"kinds", g.entities.kinds},
-                           {"doc", g.entities.doc}};
-    }
-    group["policies"] = scripted_policy_names(spec.name, g.name);  // what [groups.<g>] policy may name
-    out["groups"].push_back(std::move(group));
-  }
-  out["state_shape"] = spec.state_shape;
-  out["episode_limit"] = spec.episode_limit;
-  out["metrics"] = nlohmann::ordered_json::array();
-  for (const auto& m : spec.metrics) out["metrics"].push_back({{"name", m.name}, {"doc", m.doc}});
-  out["parameters"] = nlohmann::ordered_json::array();
-  for (const auto& p : all_params(entry)) {
-    nlohmann::ordered_json param = {
-        {"name", p.name}, {"type", p.type_name()}, {"default", param_value_json(p, p.default_value)}, {"doc", p.doc}};
-    // A choice's type already lists its words; only numbers have a range.
-    if (p.type == ParamDef::Type::kInt || p.type == ParamDef::Type::kDouble) {
-      param["min"] = param_value_json(p, p.min);
-      param["max"] = param_value_json(p, p.max);
-    }
-    out["parameters"].push_back(std::move(param));
-  }
-  return out;
-}
 
 void print_env(const EnvEntry& entry, const EnvSpec& spec) {
   std::printf("%s: %s\n", entry.name.c_str(), entry.summary.c_str());
@@ -108,7 +50,7 @@ void print_env(const EnvEntry& entry, const EnvSpec& spec) {
   if (spec.metrics.empty()) std::printf("    (none)\n");
   for (const auto& m : spec.metrics) std::printf("    %-20s %s\n", m.name.c_str(), m.doc.c_str());
   std::printf("  parameters:\n");
-  for (const auto& p : all_params(entry)) {
+  for (const auto& p : all_env_params(entry)) {
     const bool numeric = p.type == ParamDef::Type::kInt || p.type == ParamDef::Type::kDouble;
     const std::string range = numeric ? "[" + p.format(p.min) + ", " + p.format(p.max) + "]" : "";
     std::printf("    %-20s %-5s default %-7s %-14s %s\n", p.name.c_str(), p.type_name().c_str(),
@@ -128,7 +70,7 @@ void run(const EnvsOptions& options) {
     env_options.env = entry.name;
     const EnvFactory factory = make_factory(env_options);
     if (options.json) {
-      all.push_back(env_json(entry, factory.spec()));
+      all.push_back(env_catalog_json(entry, factory.spec()));
     } else {
       if (!first) std::printf("\n");
       print_env(entry, factory.spec());
