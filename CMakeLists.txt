@@ -179,7 +179,17 @@ if(COVEY_BUILD_PYTHON)
                        DEPENDS ${py})
     list(APPEND COVEY_PYTHON_COPIES ${CMAKE_BINARY_DIR}/python/covey/${file})
   endforeach()
-  add_custom_target(covey_python ALL DEPENDS ${COVEY_PYTHON_COPIES} covey_python_envs)
+  set(COVEY_PYTHON_MODULES covey_python_envs)
+  if(COVEY_WITH_TORCH)
+    # Trained policies (covey.load_policy): the one module that links LibTorch, imported on first use.
+    pybind11_add_module(covey_python_policy MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/policy_module.cpp)
+    target_link_libraries(covey_python_policy PRIVATE covey_train covey_envs)
+    target_include_directories(covey_python_policy PRIVATE ${PROJECT_SOURCE_DIR})
+    set_target_properties(covey_python_policy PROPERTIES OUTPUT_NAME _policy
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)
+    list(APPEND COVEY_PYTHON_MODULES covey_python_policy)
+  endif()
+  add_custom_target(covey_python ALL DEPENDS ${COVEY_PYTHON_COPIES} ${COVEY_PYTHON_MODULES})
 endif()
 
 if(COVEY_BUILD_TESTS)

@@ -8,12 +8,12 @@ SOURCE_DIR = os.environ.get("COVEY_SOURCE_DIR", os.path.join(os.path.dirname(__f
 COVEY_BINARY = os.environ.get("COVEY_BINARY", os.path.join(SOURCE_DIR, "build", "covey"))
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def covey_binary():
     return COVEY_BINARY
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def source_dir():
     return SOURCE_DIR
 
