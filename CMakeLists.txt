@@ -169,7 +169,8 @@ if(COVEY_BUILD_PYTHON)
   pybind11_add_module(covey_python_envs MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/envs_module.cpp)
   target_link_libraries(covey_python_envs PRIVATE covey_env covey_envs)
   target_include_directories(covey_python_envs PRIVATE ${PROJECT_SOURCE_DIR})
-  set_target_properties(covey_python_envs PROPERTIES OUTPUT_NAME _envs
+  # $ORIGIN first: an installed package (setup.py) carries covey's libraries beside its modules.
+  set_target_properties(covey_python_envs PROPERTIES OUTPUT_NAME _envs BUILD_RPATH "\$ORIGIN"
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)
   file(GLOB COVEY_PYTHON_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/covey/*.py)
   foreach(py ${COVEY_PYTHON_SOURCES})
@@ -185,7 +186,7 @@ if(COVEY_BUILD_PYTHON)
     pybind11_add_module(covey_python_policy MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/policy_module.cpp)
     target_link_libraries(covey_python_policy PRIVATE covey_train covey_envs)
     target_include_directories(covey_python_policy PRIVATE ${PROJECT_SOURCE_DIR})
-    set_target_properties(covey_python_policy PROPERTIES OUTPUT_NAME _policy
+    set_target_properties(covey_python_policy PROPERTIES OUTPUT_NAME _policy BUILD_RPATH "\$ORIGIN"
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)
     list(APPEND COVEY_PYTHON_MODULES covey_python_policy)
   endif()
@@ -216,7 +217,7 @@ if(COVEY_BUILD_TESTS)
     add_test(NAME Python.Pytest
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
     set_tests_properties(Python.Pytest PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COVEY_BINARY=$<TARGET_FILE:covey>;COVEY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COVEY_BINARY=$<TARGET_FILE:covey>;COVEY_SOURCE_DIR=${PROJECT_SOURCE_DIR};COVEY_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endif()
   if(COVEY_WITH_TORCH AND COVEY_LEARN_TEST_SOURCES)
     add_executable(covey_learn_tests ${COVEY_LEARN_TEST_SOURCES}

@@ -11,10 +11,11 @@ CMAKE_ARGS ?=
 # libopenblas-dev must back it (Debian's reference BLAS makes LibTorch about 5x slower).
 # libjs-chart.js is the charting library covey report inlines into its pages; chromium opens
 # them headless in the browser test (python3 drives it).
-# pybind11-dev, python3-dev and python3-numpy build the Python package; python3-pytest tests it.
+# pybind11-dev, python3-dev and python3-numpy build the Python package; python3-pytest tests it,
+# python3-venv and python3-wheel test installing it with pip into a virtual environment.
 PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev \
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium \
-            pybind11-dev python3-dev python3-numpy python3-pytest
+            pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-wheel
 
 .PHONY: all deps configure build demo test sanitize bench check-learning check-results clean
 
