@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "covey/core/error.h"
+#include "python/src/errors.h"
 #include "covey/core/random.h"
 #include "covey/env/catalog.h"
 #include "covey/env/registry.h"
@@ -141,13 +142,7 @@ std::string catalog() {
 PYBIND11_MODULE(_envs, m) {
   using covey::python::PyVectorEnv;
   m.doc() = "covey's envs, native half: the registry and VectorEnv over numpy views (see the covey package)";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const covey::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  covey::python::translate_input_errors();
   m.def("catalog", &covey::python::catalog, "every registered env with its default parameters, as JSON");
   m.def("env_names", [] {
     std::vector<std::string> names;

@@ -17,6 +17,7 @@
 #include <pybind11/stl.h>
 
 #include "covey/core/error.h"
+#include "python/src/errors.h"
 #include "covey/train/policy.h"
 
 namespace py = pybind11;
@@ -132,13 +133,7 @@ PYBIND11_MODULE(_policy, m) {
   using covey::python::PyPolicy;
   using covey::python::TeamState;
   m.doc() = "covey's trained policies, native half (see covey.load_policy)";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const covey::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  covey::python::translate_input_errors();
   py::class_<TeamState, std::shared_ptr<TeamState>>(m, "TeamState")
       .def("act", &covey::python::team_act, py::arg("obs"), py::arg("ended") = py::none());
   py::class_<PyPolicy>(m, "Policy")
