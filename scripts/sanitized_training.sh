@@ -67,7 +67,8 @@ TOML
 checked qmix-listener train "$work/qmix.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/qmix-listener"
 train vdn vdn_simple_spread "${replay[@]}" --set algo_params.updates_per_step=2
 # The rescue study's learner on its board: the Bellman rate, epsilon per finished episode,
-# decayed geometrically.
+# decayed geometrically; maps over a lossy, noisy channel, neighbours in the observation; an
+# episode budget and the episode log, resumed.
 step "train iql-rescue"
 cat >"$work/rescue.toml" <<'TOML'
 name = "iql-rescue"
@@ -75,14 +76,24 @@ algo = "iql"
 [env]
 name = "rescue/grid"
 num_envs = 4
+[env.params]
+observe_neighbours = true
+comm_noise = "laplace"
+comm_noise_scale = 0.5
+comm_drop = 0.3
 [algo_params]
 gamma = 0.8
 bellman_rate = 0.9
 epsilon_unit = "episodes"
 epsilon_schedule = "exponential"
 epsilon_anneal_steps = 20
+[train]
+total_episodes = 150
+episode_log = true
 TOML
 checked iql-rescue train "$work/rescue.toml" "${short[@]}" "${replay[@]}" --run-dir "$work/iql-rescue"
+checked resume-iql-rescue train --resume "$work/iql-rescue" --set train.total_episodes=300 \
+  --set train.total_env_steps=6000 --quiet
 # A recurrent QMIX on whole episodes, resumed with its exploring hidden states.
 train qmix-gru qmix_simple_spread "${replay[@]}" --set model.recurrent=true
 checked resume-qmix-gru train --resume "$work/qmix-gru" --set train.total_env_steps=4500 --quiet
