@@ -14,12 +14,12 @@ CASES = [(e["name"], {}) for e in covey.envs()] + [
 ]
 
 
-def sample_actions(env, rng):
+def sample_actions(env, infos, rng):
     actions = {}
     for agent in env.agents:
         space = env.action_space(agent)
         space.seed(int(rng.integers(2**31)))
-        mask = env._info(agent).get("action_mask")
+        mask = infos[agent].get("action_mask")
         actions[agent] = space.sample(mask) if isinstance(space, covey.Discrete) else space.sample()
     return actions
 
@@ -42,7 +42,7 @@ def test_parallel_api(name, params):
         for agent, o in obs.items():
             assert o.dtype == np.float32
             assert env.observation_space(agent).contains(o), agent
-        obs, rewards, terminations, truncations, infos = env.step(sample_actions(env, rng))
+        obs, rewards, terminations, truncations, infos = env.step(sample_actions(env, infos, rng))
         assert set(obs) == set(rewards) == set(terminations) == set(truncations) == set(infos)
         assert set(live) <= set(obs)
         for agent in obs:
