@@ -88,7 +88,7 @@ torch::Tensor Policy::initial_hidden(size_t group, int64_t rows) const {
 }
 
 torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask,
-                          torch::Tensor* hidden) const {
+                          torch::Tensor* hidden, bool sample) const {
   const Group& g = learned_group(group);
   const auto& o = g.model->options();
   if (o.recurrent && (!hidden || !hidden->defined() || hidden->dim() != 3 || hidden->size(0) != obs.size(0))) {
@@ -107,7 +107,7 @@ torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::T
   torch::Tensor next;
   auto dist = o.recurrent ? model->policy(actor_in, mask, *hidden, &next) : model->policy(actor_in, mask);
   if (o.recurrent) *hidden = next;
-  auto actions = dist.mode();
+  auto actions = sample ? dist.sample() : dist.mode();
   if (!dist.discrete()) {
     const auto& space = o.action_space;
     auto low = torch::tensor(space.low(), actions.options());

@@ -47,8 +47,10 @@ class Policy {
                                     std::span<const uint8_t> action_mask = {}) const;
   std::vector<float> act_box(size_t group, std::span<const float> obs) const;
   // obs [M, agents, obs_size] -> int64 [M, agents] or float [M, agents, d] (clipped to the Box).
+  // sample: a draw from the policy's distribution (torch's default generator, as
+  // torch::manual_seed seeds it) instead of its mode.
   torch::Tensor act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask = {},
-                    torch::Tensor* hidden = nullptr) const;
+                    torch::Tensor* hidden = nullptr, bool sample = false) const;
   // A learned group's network (InputError for a team or a group that did not learn).
   nn::GroupActorCritic model(size_t group) const { return learned_group(group).model; }
   bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }

@@ -1,4 +1,5 @@
-"""covey.load_policy(): a trained team acting from Python, greedily, as covey eval acts.
+"""covey.load_policy(): a trained team acting from Python, as covey eval acts (greedily, or by
+draws from its policies with deterministic=False).
 
     policy = covey.load_policy("runs/mappo_simple_spread-...")   # a run or checkpoint directory
     actions, state = policy.act(obs)                # obs: {group: [agents, obs] or [envs, agents, obs]}
@@ -19,16 +20,20 @@ class Policy:
         self.groups = list(native.groups)
         self.learned = [g for g in self.groups if native.learned(g)]
 
+    def seed(self, seed):
+        """Seeds the draws of act(deterministic=False): LibTorch's default generator in this
+        process (covey's LibTorch, not a PyTorch of your own)."""
+        self._native.seed(int(seed))
+
     def act(self, obs, state=None, deterministic=True, action_mask=None, ended=None):
-        """Greedy actions for every group in `obs` ({group: array}, or one array when the policy
+        """Greedy actions (deterministic=False: draws from each policy's distribution, as
+        `covey eval --stochastic` acts; a networked team acts greedily only) for every group in `obs` ({group: array}, or one array when the policy
         has one learned group): [agents, obs_size] for one env, [envs, agents, obs_size] for several.
         Returns (actions, state): actions in the same form, int64 for a Discrete group, float32 for
         a Box one (clipped to it); state to pass to the next call (None for a team without one).
         action_mask: {group: [.., agents, n]} legal actions, where the env has masks. ended: [envs],
         true where an episode ended since the last call (its recurrent or networked state restarts).
         """
-        if not deterministic:
-            raise NotImplementedError("covey policies act greedily from Python (deterministic=True)")
         single = not isinstance(obs, dict)
         if single:
             if len(self.learned) != 1:
@@ -50,6 +55,8 @@ class Policy:
             b = np.ascontiguousarray(o if batched else o[None])
             done = None if ended is None else np.asarray(ended, dtype=np.uint8).reshape(-1)
             if self._native.networked(group):
+                if not deterministic:
+                    raise NotImplementedError(f"group {group} is a networked team: it acts greedily only")
                 team = state.get(group) or self._native.team(group, b.shape[0])
                 a = team.act(b, done)
                 new_state[group] = team
@@ -60,7 +67,7 @@ class Policy:
                 hidden = state.get(group)
                 if hidden is not None and done is not None:
                     hidden = np.where(done.astype(bool)[:, None, None], 0.0, hidden).astype(np.float32)
-                a, h = self._native.act(group, b, mask, hidden)
+                a, h = self._native.act(group, b, mask, hidden, not deterministic)
                 if h is not None:
                     new_state[group] = h
             actions[group] = a if batched else a[0]

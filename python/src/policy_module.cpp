@@ -67,7 +67,8 @@ class PyPolicy {
   // Greedy actions of a learned group: obs [M, A, d]; mask [M, A, n] or None; hidden [M, A, H]
   // for a recurrent group (None: zeros). Returns (actions, the hidden state after this step or
   // None).
-  py::tuple act(const std::string& name, const Floats& obs, const py::object& mask, const py::object& hidden) {
+  py::tuple act(const std::string& name, const Floats& obs, const py::object& mask, const py::object& hidden,
+                bool sample) {
     const size_t g = group(name);
     if (obs.ndim() != 3) throw InputError("group " + name + ": observations must be [envs, agents, obs_size]");
     torch::Tensor mask_t, hidden_t;
@@ -89,7 +90,7 @@ class PyPolicy {
     torch::Tensor actions;
     {
       py::gil_scoped_release release;
-      actions = policy_.act(g, as_tensor(obs, torch::kFloat32), mask_t, recurrent ? &hidden_t : nullptr);
+      actions = policy_.act(g, as_tensor(obs, torch::kFloat32), mask_t, recurrent ? &hidden_t : nullptr, sample);
     }
     py::object out_hidden = recurrent ? py::object(to_numpy<float>(hidden_t)) : py::object(py::none());
     if (actions.scalar_type() == torch::kInt64) return py::make_tuple(to_numpy<int64_t>(actions), out_hidden);
@@ -147,6 +148,8 @@ PYBIND11_MODULE(_policy, m) {
       .def("recurrent", [](const PyPolicy& p, const std::string& g) { return p.policy().recurrent(p.group(g)); })
       .def("networked", [](const PyPolicy& p, const std::string& g) { return p.policy().networked(p.group(g)); })
       .def("act", &PyPolicy::act, py::arg("group"), py::arg("obs"), py::arg("mask") = py::none(),
-           py::arg("hidden") = py::none())
+           py::arg("hidden") = py::none(), py::arg("sample") = false)
+      .def_static("seed", [](uint64_t seed) { torch::manual_seed(seed); }, py::arg("seed"),
+                  "seeds the draws of act(sample=True) (LibTorch's default generator, process-wide)")
       .def("team", &PyPolicy::team, py::arg("group"), py::arg("envs"), py::arg("seed") = 0);
 }

@@ -95,6 +95,25 @@ def test_a_feed_forward_team_acts_in_every_form(bandit_run):
     assert all(r == 1.0 for r in rewards.values())
 
 
+def test_draws_follow_the_policy_and_a_seed_repeats_them(bandit_run):
+    policy = covey.load_policy(bandit_run)
+    env = covey.make(policy.env_name, **policy.env_params)
+    start, _ = env.reset(seed=0)
+    one = np.stack([start[a] for a in env.agents])
+    obs = np.broadcast_to(one, (500,) + one.shape).copy()
+    policy.seed(4)
+    first, _ = policy.act({"agent": obs}, deterministic=False)
+    policy.seed(4)
+    again, _ = policy.act({"agent": obs}, deterministic=False)
+    np.testing.assert_array_equal(first["agent"], again["agent"])
+    draws = first["agent"]
+    assert draws.min() >= 0 and draws.max() < 4
+    greedy, _ = policy.act({"agent": obs})
+    # A trained policy draws its greedy arm most often, and not always.
+    share = float(np.mean(draws == greedy["agent"]))
+    assert 0.5 < share < 1.0 or np.all(draws == greedy["agent"]), share
+
+
 def test_a_recurrent_team_needs_its_carried_state(memory_run):
     policy = covey.load_policy(memory_run)
     vec = covey.make_vec(policy.env_name, 200, **policy.env_params)
@@ -133,6 +152,8 @@ def test_a_networked_team_steps_with_its_state(covey_binary, source_dir, tmp_pat
         obs, _, _, _, infos = vec.step(actions)
         ended = infos["episode_ended"]
     assert "vehicle" in state
+    with pytest.raises(NotImplementedError, match="networked"):
+        policy.act(obs, state, deterministic=False)
 
 
 def test_bad_input_raises(bandit_run, tmp_path):
@@ -145,5 +166,3 @@ def test_bad_input_raises(bandit_run, tmp_path):
         policy.act(np.zeros(3))
     with pytest.raises(ValueError):
         policy.act(np.zeros((2, 99)))  # the wrong observation size
-    with pytest.raises(NotImplementedError):
-        policy.act(np.zeros((2, 1)), deterministic=False)
