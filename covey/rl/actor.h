@@ -39,15 +39,17 @@ class Actor {
 
 // A loaded stateful team acting on raw observations, M envs stepped together. Each step:
 // act(obs) with obs [M, agents, obs_size] (float) returns the greedy actions int64 [M, agents]
-// (CPU); then stepped(ended), ended [M] (nonzero where that step ended env k's episode), before
-// the next act(). Wrong shapes or calls out of order are InputErrors.
+// (CPU), or with `sample` draws from the policy (torch's default generator; the team's state
+// advances as after its greedy step, as in a stochastic evaluation); then stepped(ended), ended
+// [M] (nonzero where that step ended env k's episode), before the next act(). Wrong shapes or
+// calls out of order are InputErrors.
 class TeamActor {
  public:
   virtual ~TeamActor() = default;
   virtual int64_t envs() const = 0;
   virtual int64_t agents() const = 0;
   virtual int64_t obs_size() const = 0;
-  virtual torch::Tensor act(const torch::Tensor& obs) = 0;
+  virtual torch::Tensor act(const torch::Tensor& obs, bool sample = false) = 0;
   virtual void stepped(const torch::Tensor& ended) = 0;
 };
 

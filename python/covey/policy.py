@@ -27,7 +27,7 @@ class Policy:
 
     def act(self, obs, state=None, deterministic=True, action_mask=None, ended=None):
         """Greedy actions (deterministic=False: draws from each policy's distribution, as
-        `covey eval --stochastic` acts; a networked team acts greedily only) for every group in `obs` ({group: array}, or one array when the policy
+        `covey eval --stochastic` acts) for every group in `obs` ({group: array}, or one array when the policy
         has one learned group): [agents, obs_size] for one env, [envs, agents, obs_size] for several.
         Returns (actions, state): actions in the same form, int64 for a Discrete group, float32 for
         a Box one (clipped to it); state to pass to the next call (None for a team without one).
@@ -55,10 +55,8 @@ class Policy:
             b = np.ascontiguousarray(o if batched else o[None])
             done = None if ended is None else np.asarray(ended, dtype=np.uint8).reshape(-1)
             if self._native.networked(group):
-                if not deterministic:
-                    raise NotImplementedError(f"group {group} is a networked team: it acts greedily only")
                 team = state.get(group) or self._native.team(group, b.shape[0])
-                a = team.act(b, done)
+                a = team.act(b, done, not deterministic)
                 new_state[group] = team
             else:
                 mask = None if action_mask is None or group not in action_mask else np.asarray(action_mask[group])

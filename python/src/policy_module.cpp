@@ -109,7 +109,7 @@ class PyPolicy {
 
 // A networked team's step: after its first, the previous step's ends [M] (nonzero where that
 // episode ended) advance the team's state; then it acts on obs [M, A, d].
-py::array team_act(TeamState& s, const Floats& obs, const py::object& ended) {
+py::array team_act(TeamState& s, const Floats& obs, const py::object& ended, bool sample) {
   if (obs.ndim() != 3) throw InputError("a team's observations must be [envs, agents, obs_size]");
   torch::Tensor ended_t = torch::zeros({obs.shape(0)}, torch::kUInt8);
   if (!ended.is_none()) {
@@ -121,7 +121,7 @@ py::array team_act(TeamState& s, const Floats& obs, const py::object& ended) {
   {
     py::gil_scoped_release release;
     if (s.acted) s.actor->stepped(ended_t);
-    actions = s.actor->act(as_tensor(obs, torch::kFloat32));
+    actions = s.actor->act(as_tensor(obs, torch::kFloat32), sample);
     s.acted = true;
   }
   return to_numpy<int64_t>(actions);
@@ -136,7 +136,7 @@ PYBIND11_MODULE(_policy, m) {
   m.doc() = "covey's trained policies, native half (see covey.load_policy)";
   covey::python::translate_input_errors();
   py::class_<TeamState, std::shared_ptr<TeamState>>(m, "TeamState")
-      .def("act", &covey::python::team_act, py::arg("obs"), py::arg("ended") = py::none());
+      .def("act", &covey::python::team_act, py::arg("obs"), py::arg("ended") = py::none(), py::arg("sample") = false);
   py::class_<PyPolicy>(m, "Policy")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def_property_readonly("checkpoint", [](const PyPolicy& p) { return p.policy().checkpoint(); })

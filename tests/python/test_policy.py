@@ -152,8 +152,9 @@ def test_a_networked_team_steps_with_its_state(covey_binary, source_dir, tmp_pat
         obs, _, _, _, infos = vec.step(actions)
         ended = infos["episode_ended"]
     assert "vehicle" in state
-    with pytest.raises(NotImplementedError, match="networked"):
-        policy.act(obs, state, deterministic=False)
+    policy.seed(2)
+    drawn, state = policy.act(obs, state, deterministic=False, ended=ended)
+    assert drawn["vehicle"].shape == (2, 8) and drawn["vehicle"].min() >= 0
 
 
 def test_bad_input_raises(bandit_run, tmp_path):

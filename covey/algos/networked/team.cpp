@@ -110,7 +110,7 @@ class NetworkedTeamActor final : public rl::TeamActor {
   int64_t agents() const override { return team_->model()->options().agents; }
   int64_t obs_size() const override { return team_->model()->options().obs_size; }
 
-  torch::Tensor act(const torch::Tensor& obs) override {
+  torch::Tensor act(const torch::Tensor& obs, bool sample) override {
     if (acted_) throw InputError("networked actor: act() twice without stepped() between");
     if (!obs.defined() || obs.sizes() != std::vector<int64_t>{envs_, agents(), obs_size()}) {
       throw InputError("networked actor: observations must have shape " +
@@ -120,7 +120,9 @@ class NetworkedTeamActor final : public rl::TeamActor {
     torch::InferenceMode inference;
     step_ = team_->forward(state_, obs.to(state_.h.device(), torch::kFloat32), true);
     acted_ = true;
-    return step_.actions.to(torch::kCPU, torch::kInt64);
+    if (!sample) return step_.actions.to(torch::kCPU, torch::kInt64);
+    const auto probs = step_.probs.to(torch::kCPU, torch::kFloat32);
+    return torch::multinomial(probs.reshape({-1, probs.size(-1)}), 1).reshape({envs_, agents()}).to(torch::kInt64);
   }
 
   void stepped(const torch::Tensor& ended) override {
