@@ -89,7 +89,7 @@ class VectorEnv:
         self._native.env.load_state(state)
 
     def render(self, env=0):
-        import json
+        """Env `env`'s frame, as covey render draws it."""
         return json.loads(self._native.env.frame(int(env)))
 
     def close(self):
