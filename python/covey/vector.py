@@ -8,6 +8,8 @@ numbers (Box). Same-step auto-reset as covey's VectorEnv: where infos["episode_e
 episode ended at that step, rewards and flags are that step's, infos["final_obs"][g][k] (and
 final_active, final_state, final_metrics) hold its end, and obs already holds the next episode's
 start. Seeding: env k's episode e starts from covey's derive_seed(seed, k, e)."""
+import json
+
 import numpy as np
 
 from covey._core import Native, check_seed

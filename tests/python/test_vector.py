@@ -29,6 +29,15 @@ def test_arrays_are_views_of_covey_buffers_overwritten_by_the_next_step():
     np.testing.assert_array_equal(a["agent"], first)
 
 
+def test_render_gives_an_envs_frame():
+    vec = covey.make_vec("rescue/grid", 2)
+    vec.reset(seed=1)
+    frame = vec.render(1)
+    assert frame["width"] == 10 and len(frame["drones"]) == 3 and "channel" not in frame
+    with pytest.raises(ValueError, match="env index 2"):
+        vec.render(2)
+
+
 def test_auto_reset_keeps_the_final_observation():
     vec = covey.make_vec("mpe/simple_spread", 2, max_cycles=5)
     vec.reset(seed=0)
