@@ -79,7 +79,23 @@ check_mpe_learning() {
   compare "learning check mappo_simple_speaker_listener seed 0" "$table" "$now" 2
 }
 
-checks=(cacc_study mpe_learning)
+check_rescue_learning() {
+  local dir="$out/iql_rescue_grid-seed0"
+  if [[ ! -f $dir/eval.json ]]; then
+    rm -rf "$dir"
+    "$covey" train "$root/configs/iql_rescue_grid.toml" --run-dir "$dir" --set seed=0 \
+      --set train.final_eval_episodes=1000 --set train.torch_threads=1 --quiet > "$out/iql_rescue_grid.log" 2>&1
+  fi
+  local table now
+  # "| 0 | 86.37 [85.73, 87.01] | 2.26 | ..." under "### The rescue study's team": seed 0's cells.
+  table=$(awk -F'|' '/^### The rescue study/ { on = 1 } on && $2 ~ /^ 0 $/ { split($3, f, " "); print f[1]; exit }' \
+    "$root/docs/results/learning_checks.md")
+  now=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["metrics"]["cells_explored"]["mean"])' \
+    "$dir/eval.json" 2>/dev/null)
+  compare "learning check iql_rescue_grid seed 0 (cells explored)" "$table" "$now" 2
+}
+
+checks=(cacc_study mpe_learning rescue_learning)
 wanted=("$@")
 [[ ${#wanted[@]} -eq 0 ]] && wanted=("${checks[@]}")
 differ=0
