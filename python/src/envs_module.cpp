@@ -315,9 +315,7 @@ class ParallelCore {
   }
 
   static std::string shape_text(const py::array& a) {
-    std::string out = "(";
-    for (py::ssize_t d = 0; d < a.ndim(); ++d) out += std::to_string(a.shape(d)) + (a.ndim() == 1 ? "," : d + 1 < a.ndim() ? ", " : "");
-    return out + ")";
+    return shape_to_string(std::vector<int64_t>(a.shape(), a.shape() + a.ndim()));
   }
 
   py::object owner_;  // keeps the VectorEnv alive
