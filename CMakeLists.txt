@@ -104,7 +104,10 @@ target_link_libraries(covey_envs INTERFACE covey_comm "$<LINK_LIBRARY:covey_regi
 # CPU-seconds instead of 537). The learning tests and the covey program, whose learning commands
 # include LibTorch, are batched the same way.
 if(COVEY_WITH_TORCH)
-  covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES})
+  # The BLAS LibTorch itself calls (libblas.so.3, OpenBLAS's by the Makefile's packages), for the
+  # hand-written small-MLP kernels' sgemm (covey/nn/mlp_kernel.h).
+  find_library(COVEY_BLAS NAMES blas REQUIRED)
+  covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES} ${COVEY_BLAS})
   covey_layer(covey_rl DIRS covey/rl USES covey_env covey_nn)
   covey_layer(covey_algos RECURSE DIRS covey/algos USES covey_rl covey_config)
   covey_layer(covey_eval DIRS covey/eval USES covey_rl)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "covey/core/error.h"
+#include "covey/nn/adam_kernel.h"
 #include "covey/rl/losses.h"
 
 namespace covey::algos {
@@ -107,13 +108,23 @@ double OnPolicyLearner::descend(torch::optim::Optimizer& optimizer, const torch:
     optimizer.zero_grad();
     loss.backward();
   }
+  return apply_gradients(optimizer, params, max_grad_norm);
+}
+
+double OnPolicyLearner::apply_gradients(torch::optim::Optimizer& optimizer, const std::vector<torch::Tensor>& params,
+                                        double max_grad_norm, bool by_hand) {
   double norm;
   {
     ProfileScope clip(profile_, "update: gradient clip");
-    norm = rl::clip_grad_norm(params, max_grad_norm);
+    norm = by_hand ? nn::clip_grad_norm_kernel(params, max_grad_norm) : rl::clip_grad_norm(params, max_grad_norm);
   }
   ProfileScope step(profile_, "update: optimiser step");
-  optimizer.step();
+  auto* adam = by_hand ? dynamic_cast<torch::optim::Adam*>(&optimizer) : nullptr;
+  if (adam) {
+    nn::adam_step_kernel(*adam);
+  } else {
+    optimizer.step();
+  }
   return norm;
 }
 

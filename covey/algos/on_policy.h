@@ -127,6 +127,10 @@ class OnPolicyLearner {
   // clip" and "update: optimiser step".
   double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss, const std::vector<torch::Tensor>& params,
                  double max_grad_norm);
+  // descend()'s last two parts, for gradients already in params' grad() (written by hand); with
+  // by_hand, the clip and an Adam step as loops over the floats (covey/nn/adam_kernel.h).
+  double apply_gradients(torch::optim::Optimizer& optimizer, const std::vector<torch::Tensor>& params,
+                         double max_grad_norm, bool by_hand = false);
   // Calls first() and second(), work on networks that share no parameter and no graph (an
   // actor's step and its critic's), side by side on the learner's two threads when
   // train.learner_threads is 2, else one after the other. Each must write only its own results;

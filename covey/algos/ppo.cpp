@@ -17,11 +17,15 @@
 //     each mean taken over active agent-steps; actor and critic are separate networks with
 //     separate Adam optimisers, each gradient clipped to max_grad_norm. The two steps share
 //     nothing, so with train.learner_threads = 2 they run side by side (the same results).
+//     With kernel_steps, a group that supports it computes each step's forward, losses and
+//     gradients with hand-written kernels instead of LibTorch's autograd (ppo_kernel_steps.h):
+//     the same functions to float rounding, in a fraction of the time.
 #include <cmath>
 #include <optional>
 
 #include "covey/algos/on_policy.h"
 #include "covey/algos/ppo.h"
+#include "covey/algos/ppo_kernel_steps.h"
 #include "covey/core/error.h"
 #include "covey/rl/advantages.h"
 #include "covey/rl/losses.h"
@@ -60,7 +64,12 @@ const ParamTable<PpoParams>& ppo_table() {
           .integer("chunk_length", &P::chunk_length, 10, 1, 100000,
                    "recurrent models: minibatches are sequences of this many steps, each started "
                    "from its stored hidden state (config.py: data_chunk_length 10); rollout_steps "
-                   "must be a multiple of it");
+                   "must be a multiple of it")
+          .boolean("kernel_steps", &P::kernel_steps, true,
+                   "minibatch steps through hand-written kernels (sgemm MLPs, the losses' gradients by "
+                   "hand) for groups that support them: feed-forward, shared parameters, Discrete "
+                   "actions, on the CPU; false: LibTorch's autograd (covey's own; the same losses to "
+                   "float rounding, docs/results/performance.md)");
   return table;
 }
 
@@ -91,6 +100,8 @@ class Ppo final : public OnPolicyLearner {
           m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->critic_parameters(), torch::optim::AdamOptions(p_.critic_lr).eps(p_.adam_eps)));
+      kernels_.push_back(p_.kernel_steps && PpoKernelSteps::supports(m) ? std::make_unique<PpoKernelSteps>(m)
+                                                                         : nullptr);
     }
   }
 
@@ -168,6 +179,22 @@ class Ppo final : public OnPolicyLearner {
         // side when the learner has two threads, each writing only its own sums.
         auto actor_step = [&] {
           std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
+          if (kernels_[i]) {
+            const auto f = kernels_[i]->actor_forward(pick(actor_in), mask.defined() ? pick(mask) : torch::Tensor(),
+                                                      pick(actions), pick(old_log_probs), pick(adv), mb_active, clip,
+                                                      p_.entropy_coef);
+            forward.reset();
+            {
+              ProfileScope backward(profile_, "update: backward");
+              kernels_[i]->actor_backward();
+            }
+            sums[5] += apply_gradients(*actor_optimizers_[i], model->actor_parameters(), p_.max_grad_norm, true);
+            sums[0] += f.policy_loss;
+            sums[2] += f.entropy;
+            sums[3] += f.approx_kl;
+            sums[4] += f.clip_fraction;
+            return;
+          }
           auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
           auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx),
                                                        pick(continues))
@@ -191,15 +218,27 @@ class Ppo final : public OnPolicyLearner {
         };
         auto critic_step = [&] {
           std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
-          auto values = recurrent
-                            ? model->unroll_value(pick(critic_in), critic_h0.index_select(0, idx), pick(continues))
-                            : model->value(pick(critic_in));
           auto mb_ret = pick(ret);
           torch::Tensor target = mb_ret;
           if (model->options().value_norm) {
             model->value_norm()->update(mb_ret);
             target = model->value_norm()->normalize(mb_ret);
           }
+          if (kernels_[i]) {
+            sums[1] += kernels_[i]->critic_forward(pick(critic_in), pick(old_v), target, mb_active,
+                                                   p_.clip_value ? clip : rl::kNoValueClip, p_.huber_delta,
+                                                   p_.value_coef);
+            forward.reset();
+            {
+              ProfileScope backward(profile_, "update: backward");
+              kernels_[i]->critic_backward();
+            }
+            sums[6] += apply_gradients(*critic_optimizers_[i], model->critic_parameters(), p_.max_grad_norm, true);
+            return;
+          }
+          auto values = recurrent
+                            ? model->unroll_value(pick(critic_in), critic_h0.index_select(0, idx), pick(continues))
+                            : model->value(pick(critic_in));
           auto value_loss =
               ppo_value_loss(values, pick(old_v), target, mb_active, clip, p_.huber_delta, p_.clip_value);
           forward.reset();
@@ -217,6 +256,7 @@ class Ppo final : public OnPolicyLearner {
   }
 
   const PpoParams p_;
+  std::vector<std::unique_ptr<PpoKernelSteps>> kernels_;  // per group; null where LibTorch's autograd steps
 };
 
 }  // namespace

@@ -19,6 +19,7 @@ struct PpoParams {
   bool value_norm, normalize_advantages;
   std::string reward_norm;
   int64_t chunk_length;
+  bool kernel_steps;
 };
 const ParamTable<PpoParams>& ppo_table();
 

@@ -57,7 +57,10 @@ std::string spread(const std::string& algo, const std::string& extra = "") {
   return "seed = 3\nalgo = \"" + algo + "\"\n[env]\nname = \"mpe/simple_spread\"\nnum_envs = 2\nthreads = 1\n" +
          extra;
 }
-const char* kPpoSmall = "[algo_params]\nrollout_steps = 13\nepochs = 3\nminibatches = 2\n";
+// PPO's cases pin LibTorch's autograd step; the *_kernels cases pin the hand-written one (the
+// default where a group supports it, covey/algos/ppo_kernel_steps.h).
+const char* kPpoSmall = "[algo_params]\nrollout_steps = 13\nepochs = 3\nminibatches = 2\nkernel_steps = false\n";
+const char* kPpoSmallKernels = "[algo_params]\nrollout_steps = 13\nepochs = 3\nminibatches = 2\n";
 const char* kA2cSmall = "[algo_params]\nrollout_steps = 13\n";
 const char* kModelSmall = "[model]\nhidden = 16\n";
 
@@ -74,6 +77,8 @@ std::vector<Case> cases() {
   return {
       {"ippo_spread", spread("ippo", std::string(kPpoSmall) + kModelSmall), spread_steps},
       {"mappo_spread", spread("mappo", std::string(kPpoSmall) + kModelSmall), spread_steps},
+      {"ippo_spread_kernels", spread("ippo", std::string(kPpoSmallKernels) + kModelSmall), spread_steps},
+      {"mappo_spread_kernels", spread("mappo", std::string(kPpoSmallKernels) + kModelSmall), spread_steps},
       // Box actions, one network per agent, running observation normalisation.
       {"mappo_spread_box",
        spread("mappo", std::string("[env.params]\ncontinuous_actions = true\n") + kPpoSmall +
@@ -94,7 +99,7 @@ std::vector<Case> cases() {
       // A learning group beside a fixed one, with the running return scale.
       {"ippo_tag_fixed_agent",
        "seed = 3\nalgo = \"ippo\"\n[env]\nname = \"mpe/simple_tag\"\nnum_envs = 2\nthreads = 1\n"
-       "[algo_params]\nrollout_steps = 13\nepochs = 2\nreward_norm = \"scale\"\n[model]\nhidden = 16\n"
+       "[algo_params]\nrollout_steps = 13\nepochs = 2\nreward_norm = \"scale\"\nkernel_steps = false\n[model]\nhidden = 16\n"
        "[groups.agent]\npolicy = \"random\"\n",
        spread_steps},
       // Two learning groups with different spaces, rewards as the env pays them.
@@ -104,7 +109,11 @@ std::vector<Case> cases() {
        spread_steps},
       // Episodes that end terminated every 2 steps: no bootstrap after them.
       {"ippo_two_step", "seed = 3\nalgo = \"ippo\"\n[env]\nname = \"toy/two_step\"\nnum_envs = 2\nthreads = 1\n"
-                        "[algo_params]\nrollout_steps = 7\nepochs = 2\n[model]\nhidden = 16\n",
+                        "[algo_params]\nrollout_steps = 7\nepochs = 2\nkernel_steps = false\n[model]\nhidden = 16\n",
+       7 * 2},
+      {"ippo_two_step_kernels",
+       "seed = 3\nalgo = \"ippo\"\n[env]\nname = \"toy/two_step\"\nnum_envs = 2\nthreads = 1\n"
+       "[algo_params]\nrollout_steps = 7\nepochs = 2\n[model]\nhidden = 16\n",
        7 * 2},
       {"net_ia2c", platoon("net_ia2c"), platoon_steps},
       {"net_ia2c_fp", platoon("net_ia2c_fp"), platoon_steps},

@@ -8,7 +8,7 @@
 namespace covey::testing {
 namespace {
 
-const char* kConfig = R"(
+const char* kRenderConfig = R"(
 name = "spread"
 algo = "ippo"
 [env]
@@ -38,7 +38,7 @@ nlohmann::json replay_of(const std::string& html) {
 
 TEST_F(RenderCli, ReplaysEvalsEpisodesOfATrainedRunWithItsFamilysDrawing) {
   const std::string run = (dir_ / "run").string();
-  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + run + " --quiet").code, 0);
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kRenderConfig)) + " --run-dir " + run + " --quiet").code, 0);
   const std::string out = (dir_ / "replay.html").string();
   auto r = covey("render " + run + " --episodes 3 --seed 4 --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -90,7 +90,7 @@ TEST_F(RenderCli, WithoutAPolicyFixedPoliciesOrAConstantActionAct) {
 
 TEST_F(RenderCli, BadInputExitsWithTwoAndWritesNoPage) {
   const std::string run = (dir_ / "run").string();
-  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + run + " --quiet").code, 0);
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kRenderConfig)) + " --run-dir " + run + " --quiet").code, 0);
   const std::string out = " --out " + (dir_ / "replay.html").string();
   struct Case {
     std::string args, message;

@@ -7,7 +7,7 @@
 namespace covey::testing {
 namespace {
 
-const char* kConfig = R"(
+const char* kReportConfig = R"(
 name = "bandit"
 algo = "ippo"
 [env]
@@ -27,7 +27,7 @@ torch_threads = 1
 using ReportCli = CliTest;
 
 TEST_F(ReportCli, WritesOneSelfContainedPageOfEveryConfiguration) {
-  const std::string config = write("c.toml", std::string(kConfig));
+  const std::string config = write("c.toml", std::string(kReportConfig));
   std::string runs;
   for (const std::string name : {"s0", "s1", "lr"}) {
     const std::string dir = (dir_ / name).string();
@@ -75,7 +75,7 @@ TEST_F(ReportCli, WritesOneSelfContainedPageOfEveryConfiguration) {
 TEST_F(ReportCli, BadInputExitsWithTwoAndWritesNoPage) {
   const std::string out = (dir_ / "report.html").string();
   const std::string run = (dir_ / "run").string();
-  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + run + " --quiet").code, 0);
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kReportConfig)) + " --run-dir " + run + " --quiet").code, 0);
   std::ofstream(fs::path(run) / "metrics.csv", std::ios::app) << "512,x\n";
   auto r = covey("report " + run + " --out " + out);
   EXPECT_EQ(r.code, 2);
@@ -87,7 +87,7 @@ TEST_F(ReportCli, BadInputExitsWithTwoAndWritesNoPage) {
   r = covey("report " + (dir_ / "nowhere").string() + " --out " + out);
   EXPECT_EQ(r.code, 2);
   const std::string logged = (dir_ / "logged").string();
-  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + logged +
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kReportConfig)) + " --run-dir " + logged +
                   " --set train.episode_log=true --quiet").code, 0);
   r = covey("report " + logged + " --out " + out + " --episode-block 0");
   EXPECT_EQ(r.code, 2);
