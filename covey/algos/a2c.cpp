@@ -13,9 +13,12 @@
 //  5. Target critic: Polyak average with tau = target_update (IA2C: 0.01) when it is <= 1, else
 //     a hard copy every target_update updates (MAA2C: 200).
 // Both gradient steps clip the gradient norm at max_grad_norm (EPyMARL grad_norm_clip 10).
+// With kernel_steps, a group that supports it computes steps 3 and 4's forward, losses and
+// gradients with hand-written kernels instead of LibTorch's autograd (actor_critic_kernels.h).
 #include <cmath>
 
 #include "covey/algos/a2c.h"
+#include "covey/algos/actor_critic_kernels.h"
 #include "covey/rl/advantages.h"
 #include "covey/rl/losses.h"
 
@@ -42,7 +45,12 @@ const ParamTable<A2cParams>& a2c_table(bool centralised_critic) {
               "gradient norm clip, 0 = off (EPyMARL grad_norm_clip 10)")
         .choice("reward_norm", &P::reward_norm, "standardise", reward_norm_choices(),
                 "reward normalisation: none, standardise (running mean and std), scale (running std of the "
-                "discounted return) (EPyMARL standardise_rewards: True)");
+                "discounted return) (EPyMARL standardise_rewards: True)")
+        .boolean("kernel_steps", &P::kernel_steps, true,
+                 "the critic's and actor's steps through hand-written kernels (sgemm MLPs, the losses' "
+                 "gradients by hand) for groups that support them: feed-forward, shared parameters, "
+                 "Discrete actions, on the CPU; false: LibTorch's autograd (covey's own; the same "
+                 "losses to float rounding, docs/results/performance.md)");
   };
   static const ParamTable<P> ia2c = make(0.001, 0.01), maa2c = make(0.01, 200);
   return centralised_critic ? maa2c : ia2c;
@@ -64,6 +72,8 @@ class A2c final : public StepwiseActorCritic {
       targets_.push_back(extra_.register_module("target/" + group_name(i), nn::GroupActorCritic(m->options())));
       targets_.back()->to(setup.device);
       copy_into_target(i, 1.0);
+      kernels_.push_back(p_.kernel_steps && ActorCriticKernels::supports(m) ? std::make_unique<ActorCriticKernels>(m)
+                                                                             : nullptr);
     }
   }
 
@@ -89,6 +99,8 @@ class A2c final : public StepwiseActorCritic {
                                                  r.continues, r.truncated);
       targets = rl::n_step_returns(rewards, next_values, r.continues, p_.gamma, p_.n_steps);
     }
+
+    if (kernels_[i]) return kernel_steps(i, r, targets);
 
     // Recurrent models unroll the whole rollout from its first stored hidden states.
     const bool recurrent = model->recurrent();
@@ -138,8 +150,51 @@ class A2c final : public StepwiseActorCritic {
     return {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm, critic_norm};
   }
 
+  // Steps 3 and 4 through the hand-written kernels: the critic's values, then its step beside
+  // the actor's, as update_group() makes them.
+  StepStats kernel_steps(size_t i, rl::GroupRollout& r, const torch::Tensor& targets) {
+    auto& k = *kernels_[i];
+    auto& model = models_[i];
+    const int64_t steps = r.steps();
+    torch::Tensor advantages;
+    {
+      ProfileScope forward(profile_, "update: forward");
+      advantages = targets.reshape({-1}) - k.critic_values(r.critic_in.slice(0, 0, steps));
+    }
+    double value_loss = 0, critic_norm = 0, actor_norm = 0;
+    rl::SurrogateFigures f;
+    auto critic_step = [&] {
+      {
+        ProfileScope forward(profile_, "update: forward");
+        // A2C's loss is the squared error, twice huber_delta = 0's e^2 / 2.
+        value_loss = 2.0 * k.value_loss({}, targets, r.active, rl::kNoValueClip, 0.0, 2.0);
+      }
+      {
+        ProfileScope backward(profile_, "update: backward");
+        k.critic_backward();
+      }
+      critic_norm = apply_gradients(*critic_optimizers_[i], model->critic_parameters(), p_.max_grad_norm, true);
+    };
+    auto actor_step = [&] {
+      {
+        ProfileScope forward(profile_, "update: forward");
+        f = k.policy_gradient_forward(r.actor_in, r.action_mask, r.actions, advantages, r.active, p_.entropy_coef);
+      }
+      {
+        ProfileScope backward(profile_, "update: backward");
+        k.actor_backward();
+      }
+      actor_norm = apply_gradients(*actor_optimizers_[i], model->actor_parameters(), p_.max_grad_norm, true);
+    };
+    side_by_side(critic_step, actor_step);
+    double tau;
+    if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);
+    return {f.policy_loss, value_loss, f.entropy, actor_norm, critic_norm};
+  }
+
   const A2cParams p_;
   std::vector<nn::GroupActorCritic> targets_;
+  std::vector<std::unique_ptr<ActorCriticKernels>> kernels_;  // per group; null where LibTorch's autograd steps
 };
 
 }  // namespace

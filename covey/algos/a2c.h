@@ -15,6 +15,7 @@ struct A2cParams {
   int64_t n_steps, rollout_steps;
   double entropy_coef, target_update, max_grad_norm;
   std::string reward_norm;
+  bool kernel_steps;
 };
 // IA2C's table (centralised_critic false) and MAA2C's differ in two defaults, as EPyMARL's
 // ia2c.yaml and maa2c.yaml do: entropy_coef and target_update.

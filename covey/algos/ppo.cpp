@@ -18,14 +18,14 @@
 //     separate Adam optimisers, each gradient clipped to max_grad_norm. The two steps share
 //     nothing, so with train.learner_threads = 2 they run side by side (the same results).
 //     With kernel_steps, a group that supports it computes each step's forward, losses and
-//     gradients with hand-written kernels instead of LibTorch's autograd (ppo_kernel_steps.h):
+//     gradients with hand-written kernels instead of LibTorch's autograd (actor_critic_kernels.h):
 //     the same functions to float rounding, in a fraction of the time.
 #include <cmath>
 #include <optional>
 
+#include "covey/algos/actor_critic_kernels.h"
 #include "covey/algos/on_policy.h"
 #include "covey/algos/ppo.h"
-#include "covey/algos/ppo_kernel_steps.h"
 #include "covey/core/error.h"
 #include "covey/rl/advantages.h"
 #include "covey/rl/losses.h"
@@ -100,7 +100,7 @@ class Ppo final : public OnPolicyLearner {
           m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->critic_parameters(), torch::optim::AdamOptions(p_.critic_lr).eps(p_.adam_eps)));
-      kernels_.push_back(p_.kernel_steps && PpoKernelSteps::supports(m) ? std::make_unique<PpoKernelSteps>(m)
+      kernels_.push_back(p_.kernel_steps && ActorCriticKernels::supports(m) ? std::make_unique<ActorCriticKernels>(m)
                                                                          : nullptr);
     }
   }
@@ -180,7 +180,7 @@ class Ppo final : public OnPolicyLearner {
         auto actor_step = [&] {
           std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
           if (kernels_[i]) {
-            const auto f = kernels_[i]->actor_forward(pick(actor_in), mask.defined() ? pick(mask) : torch::Tensor(),
+            const auto f = kernels_[i]->surrogate_forward(pick(actor_in), mask.defined() ? pick(mask) : torch::Tensor(),
                                                       pick(actions), pick(old_log_probs), pick(adv), mb_active, clip,
                                                       p_.entropy_coef);
             forward.reset();
@@ -225,9 +225,9 @@ class Ppo final : public OnPolicyLearner {
             target = model->value_norm()->normalize(mb_ret);
           }
           if (kernels_[i]) {
-            sums[1] += kernels_[i]->critic_forward(pick(critic_in), pick(old_v), target, mb_active,
-                                                   p_.clip_value ? clip : rl::kNoValueClip, p_.huber_delta,
-                                                   p_.value_coef);
+            kernels_[i]->critic_values(pick(critic_in));
+            sums[1] += kernels_[i]->value_loss(pick(old_v), target, mb_active, p_.clip_value ? clip : rl::kNoValueClip,
+                                               p_.huber_delta, p_.value_coef);
             forward.reset();
             {
               ProfileScope backward(profile_, "update: backward");
@@ -256,7 +256,7 @@ class Ppo final : public OnPolicyLearner {
   }
 
   const PpoParams p_;
-  std::vector<std::unique_ptr<PpoKernelSteps>> kernels_;  // per group; null where LibTorch's autograd steps
+  std::vector<std::unique_ptr<ActorCriticKernels>> kernels_;  // per group; null where LibTorch's autograd steps
 };
 
 }  // namespace

@@ -37,35 +37,58 @@ float huber_slope(float e, float delta) {
   return e > 0 ? delta : (e < 0 ? -delta : 0.0f);
 }
 
+
+// Row i's log-probabilities (into log_p [choices]) and entropy, masked choices at -1e10.
+float row_log_softmax(const CategoricalBatch& b, int64_t i, float* log_p) {
+  const int64_t k = b.choices;
+  const float* z = b.logits + i * k;
+  const bool* allowed = b.mask ? b.mask + i * k : nullptr;
+  float top = -INFINITY;
+  for (int64_t j = 0; j < k; ++j) {
+    log_p[j] = allowed && !allowed[j] ? kDisallowedLogit : z[j];
+    top = std::max(top, log_p[j]);
+  }
+  float sum = 0.0f;
+  for (int64_t j = 0; j < k; ++j) sum += std::exp(log_p[j] - top);
+  const float log_sum = top + std::log(sum);
+  float entropy = 0.0f;
+  for (int64_t j = 0; j < k; ++j) {
+    log_p[j] -= log_sum;
+    entropy -= std::exp(log_p[j]) * log_p[j];
+  }
+  return entropy;
+}
+
+// Row i's dL/dlogits from dL/dlog pi(a) and dL/dH, through log_softmax: d log pi(a)/dz_j =
+// [j = a] - p_j, dH/dz_j = -p_j (log p_j + H); 0 at disallowed choices.
+void row_logit_gradient(const CategoricalBatch& b, int64_t i, const float* log_p, float entropy, float g_log_prob,
+                        float g_entropy, float* grad_logits) {
+  const int64_t k = b.choices, a = b.actions[i];
+  const bool* allowed = b.mask ? b.mask + i * k : nullptr;
+  float* g = grad_logits + i * k;
+  for (int64_t j = 0; j < k; ++j) {
+    if (allowed && !allowed[j]) {
+      g[j] = 0.0f;
+      continue;
+    }
+    const float p = std::exp(log_p[j]);
+    g[j] = g_log_prob * ((j == a ? 1.0f : 0.0f) - p) - g_entropy * p * (log_p[j] + entropy);
+  }
+}
+
 }  // namespace
 
 SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& b, double clip, double entropy_coef,
                                             float* grad_logits) {
-  const int64_t k = b.choices;
   const double scale = 1.0 / counted_rows(b.active, b.rows);
   const float lo = static_cast<float>(1.0 - clip), hi = static_cast<float>(1.0 + clip);
-  std::vector<float> log_p(static_cast<size_t>(k));
+  std::vector<float> log_p(static_cast<size_t>(b.choices));
   SurrogateFigures f;
   for (int64_t i = 0; i < b.rows; ++i) {
-    const float* z = b.logits + i * k;
-    const bool* allowed = b.mask ? b.mask + i * k : nullptr;
-    float top = -INFINITY;
-    for (int64_t j = 0; j < k; ++j) {
-      log_p[j] = allowed && !allowed[j] ? kDisallowedLogit : z[j];
-      top = std::max(top, log_p[j]);
-    }
-    float sum = 0.0f;
-    for (int64_t j = 0; j < k; ++j) sum += std::exp(log_p[j] - top);
-    const float log_sum = top + std::log(sum);
-    float entropy = 0.0f;
-    for (int64_t j = 0; j < k; ++j) {
-      log_p[j] -= log_sum;
-      entropy -= std::exp(log_p[j]) * log_p[j];
-    }
+    const float entropy = row_log_softmax(b, i, log_p.data());
     const float w = b.active[i];
     const float adv = b.advantages[i];
-    const int64_t a = b.actions[i];
-    const float log_ratio = log_p[a] - b.old_log_probs[i];
+    const float log_ratio = log_p[static_cast<size_t>(b.actions[i])] - b.old_log_probs[i];
     const float ratio = std::exp(log_ratio);
     const float unclipped = ratio * adv, clipped = std::clamp(ratio, lo, hi) * adv;
     float to_unclipped, to_clipped;
@@ -75,26 +98,34 @@ SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& b, double cl
     f.entropy += w * entropy;
     f.approx_kl += w * ((ratio - 1.0f) - log_ratio);
     f.clip_fraction += w * (std::abs(ratio - 1.0f) > static_cast<float>(clip) ? 1.0f : 0.0f);
-
-    // dL/dlog pi(a) and dL/dH for this row; then through log_softmax: d log pi(a)/dz_j = [j = a] - p_j,
-    // dH/dz_j = -p_j (log p_j + H).
     const float g_log_prob =
         static_cast<float>(-w * scale) * (to_unclipped + (inside ? to_clipped : 0.0f)) * adv * ratio;
     const float g_entropy = static_cast<float>(-entropy_coef * w * scale);
-    float* g = grad_logits + i * k;
-    for (int64_t j = 0; j < k; ++j) {
-      if (allowed && !allowed[j]) {
-        g[j] = 0.0f;
-        continue;
-      }
-      const float p = std::exp(log_p[j]);
-      g[j] = g_log_prob * ((j == a ? 1.0f : 0.0f) - p) - g_entropy * p * (log_p[j] + entropy);
-    }
+    row_logit_gradient(b, i, log_p.data(), entropy, g_log_prob, g_entropy, grad_logits);
   }
   f.policy_loss *= scale;
   f.entropy *= scale;
   f.approx_kl *= scale;
   f.clip_fraction *= scale;
+  return f;
+}
+
+SurrogateFigures policy_gradient_gradient(const CategoricalBatch& b, double entropy_coef, float* grad_logits) {
+  const double scale = 1.0 / counted_rows(b.active, b.rows);
+  std::vector<float> log_p(static_cast<size_t>(b.choices));
+  SurrogateFigures f;
+  for (int64_t i = 0; i < b.rows; ++i) {
+    const float entropy = row_log_softmax(b, i, log_p.data());
+    const float w = b.active[i];
+    const float adv = b.advantages[i];
+    f.policy_loss -= w * adv * log_p[static_cast<size_t>(b.actions[i])];
+    f.entropy += w * entropy;
+    const float g_log_prob = static_cast<float>(-w * scale) * adv;
+    const float g_entropy = static_cast<float>(-entropy_coef * w * scale);
+    row_logit_gradient(b, i, log_p.data(), entropy, g_log_prob, g_entropy, grad_logits);
+  }
+  f.policy_loss *= scale;
+  f.entropy *= scale;
   return f;
 }
 

@@ -1,9 +1,9 @@
-// PPO's two losses with their gradients written by hand, over plain float arrays: the CPU fast
-// path of the minibatch step (covey/algos/ppo_kernel_steps.h), where the thirty-odd small LibTorch
-// operations and autograd nodes of these losses cost more than their arithmetic.
+// The on-policy losses with their gradients written by hand, over plain float arrays: the CPU
+// fast path of PPO's and A2C's steps (covey/algos/actor_critic_kernels.h), where the thirty-odd
+// small LibTorch operations and autograd nodes of these losses cost more than their arithmetic.
 //
 // Contract: each function computes the same loss as its LibTorch counterpart in
-// covey/algos/ppo.cpp, to float rounding (per-row values in float, sums in double), and writes
+// covey/algos/ppo.cpp or a2c.cpp, to float rounding (per-row values in float, sums in double), and writes
 // dLoss/d(its input) for every row, exactly as autograd would give it: where min, max or clamp
 // meet a tie, the gradient is split or passed as LibTorch's derivatives do (min/max: half to each
 // side; clamp: passed at the bounds). Rows are weighted by `active` (0/1) and means divide by
@@ -17,7 +17,7 @@ namespace covey::rl {
 // A minibatch of a categorical policy's rows: logits [rows, choices], a mask [rows, choices] of
 // allowed choices (nullptr: all allowed; a disallowed logit counts as -1e10, as
 // ActionDistribution::categorical fills it), the actions taken [rows], their log-probabilities
-// under the acting policy [rows], advantages [rows] and active [rows].
+// under the acting policy [rows] (the surrogate only), advantages [rows] and active [rows].
 struct CategoricalBatch {
   const float* logits = nullptr;
   const bool* mask = nullptr;
@@ -40,6 +40,10 @@ struct SurrogateFigures {
 // disallowed choices).
 SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& batch, double clip, double entropy_coef,
                                             float* grad_logits);
+
+// A2C's L = -masked_mean(A log pi(a)) - entropy_coef masked_mean(H); writes dL/dlogits as above.
+// Its figures are policy_loss and entropy (approx_kl and clip_fraction stay 0).
+SurrogateFigures policy_gradient_gradient(const CategoricalBatch& batch, double entropy_coef, float* grad_logits);
 
 // L = masked_mean(max(huber(R - V), huber(R - V_clipped))), V_clipped = V_old + clamp(V - V_old,
 // -value_clip, value_clip) (value_clip < 0: the first term only; huber_delta <= 0: 0.5 e^2).

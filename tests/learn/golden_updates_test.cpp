@@ -58,10 +58,11 @@ std::string spread(const std::string& algo, const std::string& extra = "") {
          extra;
 }
 // PPO's cases pin LibTorch's autograd step; the *_kernels cases pin the hand-written one (the
-// default where a group supports it, covey/algos/ppo_kernel_steps.h).
+// default where a group supports it, covey/algos/actor_critic_kernels.h); A2C's the same.
 const char* kPpoSmall = "[algo_params]\nrollout_steps = 13\nepochs = 3\nminibatches = 2\nkernel_steps = false\n";
 const char* kPpoSmallKernels = "[algo_params]\nrollout_steps = 13\nepochs = 3\nminibatches = 2\n";
-const char* kA2cSmall = "[algo_params]\nrollout_steps = 13\n";
+const char* kA2cSmall = "[algo_params]\nrollout_steps = 13\nkernel_steps = false\n";
+const char* kA2cSmallKernels = "[algo_params]\nrollout_steps = 13\n";
 const char* kModelSmall = "[model]\nhidden = 16\n";
 
 // Networked cases: cacc/catchup with 4 vehicles on a chain, 2 envs, 10 steps per update.
@@ -91,9 +92,11 @@ std::vector<Case> cases() {
        15 * 2},
       {"ia2c_spread", spread("ia2c", std::string(kA2cSmall) + kModelSmall), spread_steps},
       {"maa2c_spread", spread("maa2c", std::string(kA2cSmall) + kModelSmall), spread_steps},
+      {"ia2c_spread_kernels", spread("ia2c", std::string(kA2cSmallKernels) + kModelSmall), spread_steps},
+      {"maa2c_spread_kernels", spread("maa2c", std::string(kA2cSmallKernels) + kModelSmall), spread_steps},
       // COMA: the counterfactual critic, its TD(lambda) targets through a truncation, the team's
       // next actions sampled after the rollout's last step.
-      {"coma_spread", spread("coma", std::string(kA2cSmall) + "target_update = 1\n" + kModelSmall), spread_steps},
+      {"coma_spread", spread("coma", std::string(kA2cSmallKernels) + "target_update = 1\n" + kModelSmall), spread_steps},
       {"ia2c_spread_recurrent", spread("ia2c", std::string(kA2cSmall) + "[model]\nhidden = 16\nrecurrent = true\n"),
        spread_steps},
       // A learning group beside a fixed one, with the running return scale.
@@ -105,7 +108,7 @@ std::vector<Case> cases() {
       // Two learning groups with different spaces, rewards as the env pays them.
       {"maa2c_speaker_listener",
        "seed = 3\nalgo = \"maa2c\"\n[env]\nname = \"mpe/simple_speaker_listener\"\nnum_envs = 2\nthreads = 1\n"
-       "[algo_params]\nrollout_steps = 13\nreward_norm = \"none\"\n[model]\nhidden = 16\n",
+       "[algo_params]\nrollout_steps = 13\nreward_norm = \"none\"\nkernel_steps = false\n[model]\nhidden = 16\n",
        spread_steps},
       // Episodes that end terminated every 2 steps: no bootstrap after them.
       {"ippo_two_step", "seed = 3\nalgo = \"ippo\"\n[env]\nname = \"toy/two_step\"\nnum_envs = 2\nthreads = 1\n"

@@ -1,8 +1,8 @@
-// PPO's hand-written minibatch step (covey/algos/ppo_kernel_steps.h) against LibTorch's autograd
-// on the same networks and minibatch: the losses' figures and every parameter's gradient must
-// agree to float rounding, across the cases the kernels branch on (input LayerNorm or not, ReLU or
-// tanh, action masks, rows outside the clip range, inactive rows, Huber's two pieces, the value
-// clip on and off).
+// The hand-written on-policy steps (covey/algos/actor_critic_kernels.h) against LibTorch's
+// autograd on the same networks and minibatch: the losses' figures and every parameter's gradient
+// must agree to float rounding, for PPO's losses and A2C's, across the cases the kernels branch on
+// (input LayerNorm or not, ReLU or tanh, action masks, rows outside the clip range, inactive rows,
+// Huber's two pieces, the value clip on and off).
 #include <string>
 #include <vector>
 
@@ -10,7 +10,7 @@
 #include <torch/torch.h>
 
 #include "covey/algos/ppo.h"
-#include "covey/algos/ppo_kernel_steps.h"
+#include "covey/algos/actor_critic_kernels.h"
 #include "covey/rl/losses.h"
 
 namespace covey::algos {
@@ -74,13 +74,13 @@ void expect_close(const std::vector<torch::Tensor>& got, const std::vector<torch
   }
 }
 
-class PpoKernelStepsTest : public ::testing::TestWithParam<Variant> {};
+class ActorCriticKernelsTest : public ::testing::TestWithParam<Variant> {};
 
-TEST_P(PpoKernelStepsTest, FiguresAndGradientsMatchAutograd) {
+TEST_P(ActorCriticKernelsTest, FiguresAndGradientsMatchAutograd) {
   torch::manual_seed(7);
   nn::GroupActorCritic model(options(GetParam()));
-  ASSERT_TRUE(PpoKernelSteps::supports(model));
-  PpoKernelSteps kernels(model);
+  ASSERT_TRUE(ActorCriticKernels::supports(model));
+  ActorCriticKernels kernels(model);
   const auto b = minibatch(model, 300, GetParam().masked);
   const double clip = 0.2, entropy_coef = 0.01;
 
@@ -100,7 +100,7 @@ TEST_P(PpoKernelStepsTest, FiguresAndGradientsMatchAutograd) {
   ASSERT_GT(clipped, 0.1);  // the batch reaches both sides of the clip
   ASSERT_LT(clipped, 0.9);
 
-  const auto f = kernels.actor_forward(b.actor_in, b.mask, b.actions, b.old_log_probs, b.advantages, b.active, clip,
+  const auto f = kernels.surrogate_forward(b.actor_in, b.mask, b.actions, b.old_log_probs, b.advantages, b.active, clip,
                                        entropy_coef);
   kernels.actor_backward();
   EXPECT_NEAR(f.policy_loss, policy_loss.item<double>(), 1e-5);
@@ -119,8 +119,9 @@ TEST_P(PpoKernelStepsTest, FiguresAndGradientsMatchAutograd) {
       auto value_loss = ppo_value_loss(values, b.old_values, b.targets, b.active, clip, delta, clip_value);
       (0.5 * value_loss).backward();
       const auto want = grads(model->critic_parameters());
-      const double got = kernels.critic_forward(b.critic_in, b.old_values, b.targets, b.active,
-                                                clip_value ? clip : rl::kNoValueClip, delta, 0.5);
+      kernels.critic_values(b.critic_in);
+      const double got =
+          kernels.value_loss(b.old_values, b.targets, b.active, clip_value ? clip : rl::kNoValueClip, delta, 0.5);
       kernels.critic_backward();
       EXPECT_NEAR(got, value_loss.item<double>(), 1e-5 * std::max(1.0, value_loss.item<double>())) << what;
       expect_close(grads(model->critic_parameters()), want, what);
@@ -128,7 +129,39 @@ TEST_P(PpoKernelStepsTest, FiguresAndGradientsMatchAutograd) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, PpoKernelStepsTest,
+// A2C's losses (a2c.cpp): -mean(A log pi(a)) - entropy_coef mean(H), and the squared error.
+TEST_P(ActorCriticKernelsTest, PolicyGradientAndSquaredErrorMatchAutograd) {
+  torch::manual_seed(11);
+  nn::GroupActorCritic model(options(GetParam()));
+  ActorCriticKernels kernels(model);
+  const auto b = minibatch(model, 300, GetParam().masked);
+  const double entropy_coef = 0.01;
+
+  auto dist = model->policy(b.actor_in, b.mask);
+  auto entropy = rl::masked_mean(dist.entropy(), b.active);
+  auto policy_loss = -rl::masked_mean(b.advantages * dist.log_prob(b.actions), b.active);
+  (policy_loss - entropy_coef * entropy).backward();
+  const auto actor_want = grads(model->actor_parameters());
+  const auto f = kernels.policy_gradient_forward(b.actor_in, b.mask, b.actions, b.advantages, b.active, entropy_coef);
+  kernels.actor_backward();
+  EXPECT_NEAR(f.policy_loss, policy_loss.item<double>(), 1e-5);
+  EXPECT_NEAR(f.entropy, entropy.item<double>(), 1e-5);
+  expect_close(grads(model->actor_parameters()), actor_want, "actor");
+
+  auto values = model->value(b.critic_in);
+  auto td = b.targets - values;
+  auto value_loss = rl::masked_mean(td * td, b.active);
+  value_loss.backward();
+  const auto critic_want = grads(model->critic_parameters());
+  const auto got_values = kernels.critic_values(b.critic_in);
+  EXPECT_LE((got_values - values.detach().reshape({-1})).abs().max().item<double>(), 1e-5);
+  const double got = 2.0 * kernels.value_loss({}, b.targets, b.active, rl::kNoValueClip, 0.0, 2.0);
+  kernels.critic_backward();
+  EXPECT_NEAR(got, value_loss.item<double>(), 1e-5 * std::max(1.0, value_loss.item<double>()));
+  expect_close(grads(model->critic_parameters()), critic_want, "critic");
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, ActorCriticKernelsTest,
                          ::testing::Values(Variant{true, nn::Activation::kRelu, false},
                                            Variant{true, nn::Activation::kRelu, true},
                                            Variant{false, nn::Activation::kTanh, false},
@@ -139,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(Variants, PpoKernelStepsTest,
                                   (v.activation == nn::Activation::kRelu ? "Relu" : "Tanh") + (v.masked ? "Masked" : "");
                          });
 
-TEST(PpoKernelSteps, OnlyFeedForwardSharedDiscreteCpuNetworks) {
+TEST(ActorCriticKernels, OnlyFeedForwardSharedDiscreteCpuNetworks) {
   const Variant v{true, nn::Activation::kRelu, false};
   auto recurrent = options(v);
   recurrent.recurrent = true;
@@ -149,11 +182,11 @@ TEST(PpoKernelSteps, OnlyFeedForwardSharedDiscreteCpuNetworks) {
   box.action_space = Space::box(-1.0f, 1.0f, {2});
   for (const auto& o : {recurrent, unshared, box}) {
     nn::GroupActorCritic model(o);
-    EXPECT_FALSE(PpoKernelSteps::supports(model));
+    EXPECT_FALSE(ActorCriticKernels::supports(model));
   }
   nn::GroupActorCritic model(options(v));
   model->to(torch::kFloat64);
-  EXPECT_FALSE(PpoKernelSteps::supports(model));
+  EXPECT_FALSE(ActorCriticKernels::supports(model));
 }
 
 }  // namespace
