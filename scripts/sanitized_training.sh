@@ -2,14 +2,15 @@
 # Part of `make sanitize`: short training runs of the covey program built with ASan + UBSan and the
 # learning code (LibTorch itself is not instrumented; covey's code around it is). Together the runs
 # reach every algorithm family (on-policy, value-based on replay, off-policy actor-critics,
-# networked), Discrete and Box actions, several groups, recurrent and per-agent models, observation
-# and reward normalisation, a CACC platoon sharing observations over a noisy channel, checkpoints,
-# resume, policy selection on validation seeds, evaluation across seeds and on listed seeds, a
-# deployed Policy (through eval of a checkpoint file), replays (covey render) and the divergence
-# stop. Any sanitizer report fails the run: UBSan does not recover, and ASan and LeakSanitizer
-# (which reports at exit) end the process with exit code 23. No leak suppressions are needed:
-# LibTorch 1.13's static registries stay reachable from globals, so LeakSanitizer reports none of
-# them (checked on Debian 12's libtorch 1.13 with every run below).
+# networked), the hand-written PPO and A2C steps, Discrete and Box actions, several groups,
+# recurrent and per-agent models, observation and reward normalisation, a CACC platoon sharing
+# observations over a noisy channel, checkpoints, resume, policy selection on validation seeds,
+# evaluation across seeds and on listed seeds, a deployed Policy (through eval of a checkpoint
+# file), replays (covey render) and the divergence stop. Any sanitizer report fails the run: UBSan
+# does not recover, and ASan and LeakSanitizer (which reports at exit) end the process with exit
+# code 23. No leak suppressions are needed: LibTorch 1.13's static registries stay reachable from
+# globals, so LeakSanitizer reports none of them (checked on Debian 12's libtorch 1.13 with every
+# run below).
 #
 # Usage: scripts/sanitized_training.sh BUILD_DIR   (a build configured with COVEY_SANITIZE=ON)
 set -euo pipefail
@@ -47,6 +48,7 @@ train mappo-seed1 mappo_simple_spread --set seed=1 --set model.input_norm=true -
 train ippo-tag ippo_simple_tag --set model.share_parameters=false
 train ia2c-box ia2c_simple_spread --set env.params.continuous_actions=true --set algo_params.reward_norm=scale
 train maa2c-gru maa2c_simple_reference --set model.recurrent=true
+train maa2c-kernels maa2c_simple_spread --set algo_params.reward_norm=none  # A2C's hand-written steps
 train mappo-gru mappo_simple_speaker_listener --set model.recurrent=true --set algo_params.chunk_length=5 --set env.threads=2
 # COMA: its own critic over the others' actions, the team's sampled next actions.
 train coma coma_simple_spread --set algo_params.target_update=0.05
