@@ -76,30 +76,23 @@ void row_logit_gradient(const CategoricalBatch& b, int64_t i, const float* log_p
   }
 }
 
-}  // namespace
 
-SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& b, double clip, double entropy_coef,
-                                            float* grad_logits) {
+// The rows of a categorical policy's loss: each row's log-softmax and entropy, the entropy's
+// mean and its part of the gradient, and row_loss(i, log pi(a), w, -w / n, figures), which adds
+// the row's loss terms (weighted by w, its active flag) to the figures and returns dL/dlog pi(a)
+// (n: the active rows); every figure is then a masked mean.
+template <class RowLoss>
+SurrogateFigures categorical_rows(const CategoricalBatch& b, double entropy_coef, float* grad_logits,
+                                  RowLoss&& row_loss) {
   const double scale = 1.0 / counted_rows(b.active, b.rows);
-  const float lo = static_cast<float>(1.0 - clip), hi = static_cast<float>(1.0 + clip);
   std::vector<float> log_p(static_cast<size_t>(b.choices));
   SurrogateFigures f;
   for (int64_t i = 0; i < b.rows; ++i) {
     const float entropy = row_log_softmax(b, i, log_p.data());
     const float w = b.active[i];
-    const float adv = b.advantages[i];
-    const float log_ratio = log_p[static_cast<size_t>(b.actions[i])] - b.old_log_probs[i];
-    const float ratio = std::exp(log_ratio);
-    const float unclipped = ratio * adv, clipped = std::clamp(ratio, lo, hi) * adv;
-    float to_unclipped, to_clipped;
-    min_shares(unclipped, clipped, to_unclipped, to_clipped);
-    const bool inside = ratio >= lo && ratio <= hi;
-    f.policy_loss -= w * std::min(unclipped, clipped);
     f.entropy += w * entropy;
-    f.approx_kl += w * ((ratio - 1.0f) - log_ratio);
-    f.clip_fraction += w * (std::abs(ratio - 1.0f) > static_cast<float>(clip) ? 1.0f : 0.0f);
     const float g_log_prob =
-        static_cast<float>(-w * scale) * (to_unclipped + (inside ? to_clipped : 0.0f)) * adv * ratio;
+        row_loss(i, log_p[static_cast<size_t>(b.actions[i])], w, static_cast<float>(-w * scale), f);
     const float g_entropy = static_cast<float>(-entropy_coef * w * scale);
     row_logit_gradient(b, i, log_p.data(), entropy, g_log_prob, g_entropy, grad_logits);
   }
@@ -110,23 +103,33 @@ SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& b, double cl
   return f;
 }
 
-SurrogateFigures policy_gradient_gradient(const CategoricalBatch& b, double entropy_coef, float* grad_logits) {
-  const double scale = 1.0 / counted_rows(b.active, b.rows);
-  std::vector<float> log_p(static_cast<size_t>(b.choices));
-  SurrogateFigures f;
-  for (int64_t i = 0; i < b.rows; ++i) {
-    const float entropy = row_log_softmax(b, i, log_p.data());
-    const float w = b.active[i];
+}  // namespace
+
+SurrogateFigures clipped_surrogate_gradient(const CategoricalBatch& b, double clip, double entropy_coef,
+                                            float* grad_logits) {
+  const float lo = static_cast<float>(1.0 - clip), hi = static_cast<float>(1.0 + clip);
+  return categorical_rows(b, entropy_coef, grad_logits,
+                          [&](int64_t i, float log_prob, float w, float weight, SurrogateFigures& f) {
     const float adv = b.advantages[i];
-    f.policy_loss -= w * adv * log_p[static_cast<size_t>(b.actions[i])];
-    f.entropy += w * entropy;
-    const float g_log_prob = static_cast<float>(-w * scale) * adv;
-    const float g_entropy = static_cast<float>(-entropy_coef * w * scale);
-    row_logit_gradient(b, i, log_p.data(), entropy, g_log_prob, g_entropy, grad_logits);
-  }
-  f.policy_loss *= scale;
-  f.entropy *= scale;
-  return f;
+    const float log_ratio = log_prob - b.old_log_probs[i];
+    const float ratio = std::exp(log_ratio);
+    const float unclipped = ratio * adv, clipped = std::clamp(ratio, lo, hi) * adv;
+    float to_unclipped, to_clipped;
+    min_shares(unclipped, clipped, to_unclipped, to_clipped);
+    const bool inside = ratio >= lo && ratio <= hi;
+    f.policy_loss -= w * std::min(unclipped, clipped);
+    f.approx_kl += w * ((ratio - 1.0f) - log_ratio);
+    f.clip_fraction += w * (std::abs(ratio - 1.0f) > static_cast<float>(clip) ? 1.0f : 0.0f);
+    return weight * (to_unclipped + (inside ? to_clipped : 0.0f)) * adv * ratio;
+  });
+}
+
+SurrogateFigures policy_gradient_gradient(const CategoricalBatch& b, double entropy_coef, float* grad_logits) {
+  return categorical_rows(b, entropy_coef, grad_logits,
+                          [&](int64_t i, float log_prob, float w, float weight, SurrogateFigures& f) {
+    f.policy_loss -= w * b.advantages[i] * log_prob;
+    return weight * b.advantages[i];
+  });
 }
 
 double value_loss_gradient(const float* values, const float* old_values, const float* targets, const float* active,
