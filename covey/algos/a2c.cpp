@@ -86,9 +86,6 @@ class A2c final : public StepwiseActorCritic {
   }
 
   StepStats update_group(size_t i, rl::GroupRollout& r) override {
-    auto& model = models_[i];
-    const int64_t steps = r.steps();
-
     torch::Tensor targets;
     {
       torch::NoGradGuard no_grad;
@@ -100,8 +97,16 @@ class A2c final : public StepwiseActorCritic {
       targets = rl::n_step_returns(rewards, next_values, r.continues, p_.gamma, p_.n_steps);
     }
 
-    if (kernels_[i]) return kernel_steps(i, r, targets);
+    const StepStats stats = kernels_[i] ? kernel_steps(i, r, targets) : autograd_steps(i, r, targets);
+    double tau;
+    if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);
+    return stats;
+  }
 
+  // Steps 3 and 4 through LibTorch's autograd.
+  StepStats autograd_steps(size_t i, rl::GroupRollout& r, const torch::Tensor& targets) {
+    auto& model = models_[i];
+    const int64_t steps = r.steps();
     // Recurrent models unroll the whole rollout from its first stored hidden states.
     const bool recurrent = model->recurrent();
     const auto shape = r.actor_in.sizes();
@@ -143,15 +148,11 @@ class A2c final : public StepwiseActorCritic {
                            model->actor_parameters(), p_.max_grad_norm);
     };
     side_by_side(critic_step, actor_step);
-
-    double tau;
-    if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);
-
     return {policy_loss.item<double>(), value_loss.item<double>(), mean_entropy.item<double>(), actor_norm, critic_norm};
   }
 
   // Steps 3 and 4 through the hand-written kernels: the critic's values, then its step beside
-  // the actor's, as update_group() makes them.
+  // the actor's, as autograd_steps() makes them.
   StepStats kernel_steps(size_t i, rl::GroupRollout& r, const torch::Tensor& targets) {
     auto& k = *kernels_[i];
     auto& model = models_[i];
@@ -187,8 +188,6 @@ class A2c final : public StepwiseActorCritic {
       actor_norm = apply_gradients(*actor_optimizers_[i], model->actor_parameters(), p_.max_grad_norm, true);
     };
     side_by_side(critic_step, actor_step);
-    double tau;
-    if (target_due(p_.target_update, &tau)) copy_into_target(i, tau);
     return {f.policy_loss, value_loss, f.entropy, actor_norm, critic_norm};
   }
 

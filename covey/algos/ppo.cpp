@@ -179,10 +179,10 @@ class Ppo final : public OnPolicyLearner {
         // side when the learner has two threads, each writing only its own sums.
         auto actor_step = [&] {
           std::optional<ProfileScope> forward(std::in_place, profile_, "update: minibatch forward");
+          auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
           if (kernels_[i]) {
-            const auto f = kernels_[i]->surrogate_forward(pick(actor_in), mask.defined() ? pick(mask) : torch::Tensor(),
-                                                      pick(actions), pick(old_log_probs), pick(adv), mb_active, clip,
-                                                      p_.entropy_coef);
+            const auto f = kernels_[i]->surrogate_forward(pick(actor_in), mb_mask, pick(actions), pick(old_log_probs),
+                                                          pick(adv), mb_active, clip, p_.entropy_coef);
             forward.reset();
             {
               ProfileScope backward(profile_, "update: backward");
@@ -195,7 +195,6 @@ class Ppo final : public OnPolicyLearner {
             sums[4] += f.clip_fraction;
             return;
           }
-          auto mb_mask = mask.defined() ? pick(mask) : torch::Tensor();
           auto dist = recurrent ? model->unroll_policy(pick(actor_in), mb_mask, actor_h0.index_select(0, idx),
                                                        pick(continues))
                                 : model->policy(pick(actor_in), mb_mask);

@@ -96,7 +96,8 @@ std::vector<Case> cases() {
       {"maa2c_spread_kernels", spread("maa2c", std::string(kA2cSmallKernels) + kModelSmall), spread_steps},
       // COMA: the counterfactual critic, its TD(lambda) targets through a truncation, the team's
       // next actions sampled after the rollout's last step.
-      {"coma_spread", spread("coma", std::string(kA2cSmallKernels) + "target_update = 1\n" + kModelSmall), spread_steps},
+      {"coma_spread", spread("coma", std::string("[algo_params]\nrollout_steps = 13\ntarget_update = 1\n") + kModelSmall),
+       spread_steps},
       {"ia2c_spread_recurrent", spread("ia2c", std::string(kA2cSmall) + "[model]\nhidden = 16\nrecurrent = true\n"),
        spread_steps},
       // A learning group beside a fixed one, with the running return scale.
