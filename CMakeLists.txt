@@ -233,7 +233,19 @@ if(COVEY_BUILD_TESTS)
     target_compile_definitions(covey_learn_tests PRIVATE
       COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
       COVEY_BINARY="$<TARGET_FILE:covey>")
-    gtest_discover_tests(covey_learn_tests DISCOVERY_TIMEOUT 120)
+    # Shards, not one process per test: loading LibTorch costs each process 0.7 CPU-seconds, which
+    # one process per test (266 of them) paid 186 times over. Each shard is one run of the program
+    # over every COVEY_LEARN_TEST_SHARDS-th test (GoogleTest's sharding); a failing shard's output
+    # names the test. One test alone: build/covey_learn_tests --gtest_filter=Suite.Name.
+    set(COVEY_LEARN_TEST_SHARDS 6)
+    math(EXPR last_shard "${COVEY_LEARN_TEST_SHARDS} - 1")
+    foreach(shard RANGE ${last_shard})
+      math(EXPR shown "${shard} + 1")
+      add_test(NAME LearnTests.Shard${shown}of${COVEY_LEARN_TEST_SHARDS}
+               COMMAND covey_learn_tests --gtest_brief=1)
+      set_tests_properties(LearnTests.Shard${shown}of${COVEY_LEARN_TEST_SHARDS} PROPERTIES
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${COVEY_LEARN_TEST_SHARDS};GTEST_SHARD_INDEX=${shard}")
+    endforeach()
     # covey report's and covey render's pages in a real browser: Debian's chromium, headless (tests/browser/).
     add_test(NAME Browser.ReportAndReplayOpenInChromiumWithoutErrorsOrRequests
              COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/browser/page_check.py $<TARGET_FILE:covey>
