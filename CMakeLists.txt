@@ -49,7 +49,7 @@ endif()
 # new dependency edge fails the build (docs/architecture.md draws the graph; a test checks the
 # include directions). Read "uses":
 #   core ← env ← comm ← envs/<family>            (never LibTorch: the simulators build fast)
-#   core, comm ← nn ← rl (+ env) ← algos, eval ← train ← apps/covey
+#   core, comm ← nn ← policy (+ env) ← rl ← algos, eval ← train ← apps/covey
 # -fno-semantic-interposition keeps calls inside a library direct, as in a static build.
 add_compile_options(-fno-semantic-interposition)
 # Env families and env wrappers (comm's observation sharing) register themselves from static
@@ -105,15 +105,17 @@ target_link_libraries(covey_envs INTERFACE covey_comm "$<LINK_LIBRARY:covey_regi
 # include LibTorch, are batched the same way.
 if(COVEY_WITH_TORCH)
   # The BLAS LibTorch itself calls (libblas.so.3, OpenBLAS's by the Makefile's packages), for the
-  # hand-written small-MLP kernels' sgemm (covey/nn/mlp_kernel.h).
+  # hand-written small-MLP kernels' sgemm (covey/rl/mlp_kernel.h).
   find_library(COVEY_BLAS NAMES blas REQUIRED)
-  covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES} ${COVEY_BLAS})
-  covey_layer(covey_rl DIRS covey/rl USES covey_env covey_nn)
+  covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES})
+  # The deployment layer: loading a trained team and acting (no optimiser, trainer or algorithm).
+  covey_layer(covey_policy DIRS covey/policy USES covey_env covey_comm covey_nn)
+  covey_layer(covey_rl DIRS covey/rl USES covey_env covey_nn covey_policy ${COVEY_BLAS})
   covey_layer(covey_algos RECURSE DIRS covey/algos USES covey_rl covey_config)
   covey_layer(covey_eval DIRS covey/eval USES covey_rl)
   covey_layer(covey_train DIRS covey/train USES covey_algos covey_eval covey_config)
   target_precompile_headers(covey_nn PRIVATE <torch/torch.h>)
-  foreach(layer covey_nn covey_rl covey_algos covey_eval covey_train)
+  foreach(layer covey_nn covey_policy covey_rl covey_algos covey_eval covey_train)
     if(NOT layer STREQUAL covey_nn)
       target_precompile_headers(${layer} REUSE_FROM covey_nn)
     endif()
@@ -187,7 +189,7 @@ if(COVEY_BUILD_PYTHON)
   if(COVEY_WITH_TORCH)
     # Trained policies (covey.load_policy): the one module that links LibTorch, imported on first use.
     pybind11_add_module(covey_python_policy MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/policy_module.cpp)
-    target_link_libraries(covey_python_policy PRIVATE covey_train covey_envs)
+    target_link_libraries(covey_python_policy PRIVATE covey_policy covey_envs)
     target_include_directories(covey_python_policy PRIVATE ${PROJECT_SOURCE_DIR})
     set_target_properties(covey_python_policy PROPERTIES OUTPUT_NAME _policy BUILD_RPATH "\$ORIGIN"
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)

@@ -14,7 +14,7 @@ torch::Tensor kernel_rows(const torch::Tensor& x, torch::ScalarType type) { retu
 bool ActorCriticKernels::supports(nn::GroupActorCritic& model) {
   const auto& o = model->options();
   return o.critic && !o.recurrent && o.share_parameters && o.action_space.is_discrete() &&
-         nn::MlpKernel::supports(model->actor()) && nn::MlpKernel::supports(model->critic());
+         rl::MlpKernel::supports(model->actor()) && rl::MlpKernel::supports(model->critic());
 }
 
 ActorCriticKernels::ActorCriticKernels(nn::GroupActorCritic& model) : actor_(model->actor()), critic_(model->critic()) {

@@ -1,5 +1,5 @@
 // ActorCriticKernels: the forward, losses and backward of an on-policy gradient step written by
-// hand, for one group's actor and critic: MLPs over sgemm (covey/nn/mlp_kernel.h) and the losses'
+// hand, for one group's actor and critic: MLPs over sgemm (covey/rl/mlp_kernel.h) and the losses'
 // gradients by hand (covey/rl/loss_kernels.h), no autograd. PPO's minibatch steps (ppo.cpp, step
 // 4) and A2C's steps (a2c.cpp, steps 3 and 4) use it. On the CPU at MPE's sizes this takes a step
 // from some forty LibTorch operations and their autograd nodes to a few passes over the data
@@ -29,7 +29,7 @@
 #include <torch/torch.h>
 
 #include "covey/nn/actor_critic.h"
-#include "covey/nn/mlp_kernel.h"
+#include "covey/rl/mlp_kernel.h"
 #include "covey/rl/loss_kernels.h"
 
 namespace covey::algos {
@@ -60,7 +60,7 @@ class ActorCriticKernels {
                                    const torch::Tensor& actions, const torch::Tensor& advantages,
                                    const torch::Tensor& active);
 
-  nn::MlpKernel actor_, critic_;
+  rl::MlpKernel actor_, critic_;
   int64_t critic_rows_ = 0;
   const float* values_ = nullptr;
   // The tensors a loss reads, kept alive until it has read them.

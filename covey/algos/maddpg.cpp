@@ -54,7 +54,7 @@
 #include "covey/algos/value_based.h"
 #include "covey/core/error.h"
 #include "covey/nn/q_critic.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 #include "covey/rl/deterministic_policy.h"
 #include "covey/rl/distributional.h"
 #include "covey/rl/losses.h"
@@ -330,7 +330,7 @@ class MaddpgFamily final : public OffPolicyLearner {
       const int g = setup_.learning_groups[i];
       torch::InferenceMode inference;
       auto& actor = nets_[i].actor;
-      auto in = actor->actor_input(rl::obs_tensor(env, g, setup_.device));
+      auto in = actor->actor_input(policy::obs_tensor(env, g, setup_.device));
       torch::Tensor actions;
       if (discrete(i)) {
         actions = rl::gumbel_softmax_hard(actor->actor_output(in), 1.0).argmax(-1);
@@ -339,7 +339,7 @@ class MaddpgFamily final : public OffPolicyLearner {
       } else {
         actions = rl::gaussian_exploration(actor->actor_output(in), nets_[i].box, nets_[i].p.exploration_std);
       }
-      rl::write_actions(env, g, actions);
+      policy::write_actions(env, g, actions);
       out.push_back(actions);
     }
     return out;

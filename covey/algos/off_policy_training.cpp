@@ -95,7 +95,7 @@ class OffPolicyTraining final : public TrainingAlgorithm {
   rl::EpisodeStats take_episode_stats() override { return envs_.take_episode_stats(); }
   int64_t pending_episodes() const override { return envs_.pending_episodes(); }
 
-  std::vector<std::shared_ptr<rl::Actor>> actors() override { return group_actors(envs_.control(), models_, device_); }
+  std::vector<std::shared_ptr<policy::Actor>> actors() override { return group_actors(envs_.control(), models_, device_); }
 
   std::string non_finite_parameter() override {
     return first_non_finite_parameter(models_, envs_.env().spec(), learning_groups_);

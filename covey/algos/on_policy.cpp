@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "covey/core/error.h"
-#include "covey/nn/adam_kernel.h"
+#include "covey/rl/adam_kernel.h"
 #include "covey/rl/losses.h"
 
 namespace covey::algos {
@@ -116,12 +116,12 @@ double OnPolicyLearner::apply_gradients(torch::optim::Optimizer& optimizer, cons
   double norm;
   {
     ProfileScope clip(profile_, "update: gradient clip");
-    norm = by_hand ? nn::clip_grad_norm_kernel(params, max_grad_norm) : rl::clip_grad_norm(params, max_grad_norm);
+    norm = by_hand ? rl::clip_grad_norm_kernel(params, max_grad_norm) : rl::clip_grad_norm(params, max_grad_norm);
   }
   ProfileScope step(profile_, "update: optimiser step");
   auto* adam = by_hand ? dynamic_cast<torch::optim::Adam*>(&optimizer) : nullptr;
   if (adam) {
-    nn::adam_step_kernel(*adam);
+    rl::adam_step_kernel(*adam);
   } else {
     optimizer.step();
   }
@@ -231,19 +231,6 @@ void OnPolicyLearner::load(torch::serialize::InputArchive& archive) {
   torch::serialize::InputArchive extra;
   archive.read("learner_state", extra);
   extra_.load(extra);
-}
-
-PolicyLoader on_policy_loader() {
-  return {"on_policy", [](const nlohmann::json&) { return true; },
-          [](const nlohmann::json& model, torch::serialize::InputArchive& archive, const EnvFactory& /*factory*/,
-             torch::Device device, const std::string& where) {
-            LoadedPolicy loaded;
-            loaded.model = nn::GroupActorCritic(nn::options_from_json(model, where));
-            loaded.model->load(archive);
-            loaded.model->to(device);
-            loaded.model->eval();
-            return loaded;
-          }};
 }
 
 }  // namespace covey::algos

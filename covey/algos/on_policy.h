@@ -25,7 +25,6 @@
 
 #include <torch/torch.h>
 
-#include "covey/algos/policy_loader.h"
 #include "covey/core/param_table.h"
 #include "covey/core/params.h"
 #include "covey/core/profile.h"
@@ -128,7 +127,7 @@ class OnPolicyLearner {
   double descend(torch::optim::Optimizer& optimizer, const torch::Tensor& loss, const std::vector<torch::Tensor>& params,
                  double max_grad_norm);
   // descend()'s last two parts, for gradients already in params' grad() (written by hand); with
-  // by_hand, the clip and an Adam step as loops over the floats (covey/nn/adam_kernel.h).
+  // by_hand, the clip and an Adam step as loops over the floats (covey/rl/adam_kernel.h).
   double apply_gradients(torch::optim::Optimizer& optimizer, const std::vector<torch::Tensor>& params,
                          double max_grad_norm, bool by_hand = false);
   // Calls first() and second(), work on networks that share no parameter and no graph (an
@@ -203,9 +202,5 @@ class StepwiseActorCritic : public OnPolicyLearner {
   int64_t rollout_steps_;
   torch::Tensor updates_;
 };
-
-// Checkpoints: a policy.json "model" entry of the family is nn::options_to_json of its
-// GroupActorCritic; the loader accepts any entry (the registry asks it last).
-PolicyLoader on_policy_loader();
 
 }  // namespace covey::algos

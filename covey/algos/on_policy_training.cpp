@@ -39,7 +39,7 @@ class OnPolicyTraining final : public TrainingAlgorithm {
   rl::EpisodeStats take_episode_stats() override { return runner_->take_episode_stats(); }
   int64_t pending_episodes() const override { return runner_->pending_episodes(); }
 
-  std::vector<std::shared_ptr<rl::Actor>> actors() override { return group_actors(control_, models_, device_); }
+  std::vector<std::shared_ptr<policy::Actor>> actors() override { return group_actors(control_, models_, device_); }
 
   std::string non_finite_parameter() override {
     return first_non_finite_parameter(models_, runner_->env().spec(), learner_->learning_groups());

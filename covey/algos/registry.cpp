@@ -94,13 +94,4 @@ const config::AlgorithmSchemaRegistrar registered([] {
 
 }  // namespace
 
-const PolicyLoader& find_policy_loader(const nlohmann::json& model, const std::string& where) {
-  // The on-policy family reads any model entry, so it is asked last.
-  static const std::vector<PolicyLoader> loaders = {networked_policy_loader(), on_policy_loader()};
-  for (const auto& l : loaders) {
-    if (l.accepts(model)) return l;
-  }
-  throw InputError(where + ": no algorithm family reads this model entry");
-}
-
 }  // namespace covey::algos

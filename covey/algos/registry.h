@@ -1,8 +1,8 @@
 // The algorithm registry: every name `algo = "..."` accepts, the config keys it reads (its
 // [algo_params] and [model] ParamDefs, generated from the family's ParamTable, with the reference
 // defaults and their sources), the keys an earlier covey named or read otherwise, and how to build
-// it for a training run; and the policy loaders, one per algorithm family, that turn a
-// checkpoint's group back into an actor (so the deployment Policy names no algorithm).
+// it for a training run. (How a checkpoint's group acts again is the policy layer's:
+// covey/policy/loader.h.)
 //
 // A config key the chosen algorithm does not read is an error (covey/config/run_config.h), so params
 // and model_params list exactly what the algorithm's code reads. Every entry's schema is
@@ -18,7 +18,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "covey/algos/policy_loader.h"
 #include "covey/algos/training_algorithm.h"
 #include "covey/config/algorithm_schema.h"
 #include "covey/core/params.h"
@@ -34,8 +33,5 @@ struct AlgorithmEntry : config::AlgorithmSchema {
 // Sorted by name.
 const std::vector<AlgorithmEntry>& algorithm_registry();
 const AlgorithmEntry& find_algorithm(const std::string& name);  // InputError listing the valid ones
-
-// The loader whose accepts() takes `model`; InputError naming `where` when none does.
-const PolicyLoader& find_policy_loader(const nlohmann::json& model, const std::string& where);
 
 }  // namespace covey::algos

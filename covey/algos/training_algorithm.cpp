@@ -2,13 +2,13 @@
 
 namespace covey::algos {
 
-std::vector<std::shared_ptr<rl::Actor>> group_actors(const std::vector<rl::GroupControl>& control,
+std::vector<std::shared_ptr<policy::Actor>> group_actors(const std::vector<rl::GroupControl>& control,
                                                      const std::vector<nn::GroupActorCritic>& models,
                                                      torch::Device device) {
-  std::vector<std::shared_ptr<rl::Actor>> out;
+  std::vector<std::shared_ptr<policy::Actor>> out;
   size_t learner = 0;
   for (const auto& c : control) {
-    out.push_back(c.learns ? rl::model_actor(models[learner++], device) : rl::scripted_actor(c.scripted));
+    out.push_back(c.learns ? policy::model_actor(models[learner++], device) : policy::scripted_actor(c.scripted));
   }
   return out;
 }

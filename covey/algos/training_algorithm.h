@@ -8,7 +8,7 @@
 // iterate() collects (one rollout, or one vector step into the replay) and updates as the family
 // does, returning the statistics named by stat_names() (none from an iteration that made no
 // update). actors() says how each spec group acts in an evaluation (scripted groups included),
-// one fresh rl::Actor per group.
+// one fresh policy::Actor per group.
 // save()/load() write every tensor (networks, optimisers, acting state) into the torch archive;
 // save_state()/load_state() the JSON the runner keeps (envs, partial returns, counters).
 #pragma once
@@ -26,7 +26,7 @@
 #include "covey/algos/off_policy.h"
 #include "covey/algos/on_policy.h"
 #include "covey/env/registry.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 #include "covey/rl/runner.h"
 
 namespace covey::algos {
@@ -51,7 +51,7 @@ class TrainingAlgorithm {
   virtual rl::EpisodeStats take_episode_stats() = 0;
   // Training episodes finished since the last take_episode_stats().
   virtual int64_t pending_episodes() const = 0;
-  virtual std::vector<std::shared_ptr<rl::Actor>> actors() = 0;
+  virtual std::vector<std::shared_ptr<policy::Actor>> actors() = 0;
   // The name of the first parameter that is not finite, or "" when all are.
   virtual std::string non_finite_parameter() = 0;
   // policy.json's "model" entry for the i-th learning group.
@@ -69,7 +69,7 @@ class TrainingAlgorithm {
 // how each spec group acts in an evaluation (the learning groups by their models, in spec order;
 // the others by their scripted policy). first_non_finite_parameter(): the first parameter of those
 // models that is not finite, named with its group ("" when all are).
-std::vector<std::shared_ptr<rl::Actor>> group_actors(const std::vector<rl::GroupControl>& control,
+std::vector<std::shared_ptr<policy::Actor>> group_actors(const std::vector<rl::GroupControl>& control,
                                                      const std::vector<nn::GroupActorCritic>& models,
                                                      torch::Device device);
 std::string first_non_finite_parameter(const std::vector<nn::GroupActorCritic>& models, const EnvSpec& spec,

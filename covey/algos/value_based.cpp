@@ -41,7 +41,7 @@
 
 #include "covey/core/error.h"
 #include "covey/nn/mixers.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 #include "covey/rl/losses.h"
 #include "covey/rl/q_learning.h"
 
@@ -225,7 +225,7 @@ class ValueBased final : public OffPolicyLearner {
     for (size_t i = 0; i < online_.size(); ++i) {
       const int g = setup_.learning_groups[i];
       torch::InferenceMode inference;
-      auto in = online_[i]->actor_input(rl::obs_tensor(env, g, setup_.device));
+      auto in = online_[i]->actor_input(policy::obs_tensor(env, g, setup_.device));
       torch::Tensor q;
       if (online_[i]->recurrent()) {
         torch::Tensor next;
@@ -234,8 +234,8 @@ class ValueBased final : public OffPolicyLearner {
       } else {
         q = online_[i]->actor_output(in);
       }
-      auto actions = rl::epsilon_greedy(q, rl::action_mask_tensor(env, g, setup_.device), epsilon_);
-      rl::write_actions(env, g, actions);
+      auto actions = rl::epsilon_greedy(q, policy::action_mask_tensor(env, g, setup_.device), epsilon_);
+      policy::write_actions(env, g, actions);
       out.push_back(actions);
     }
     return out;

@@ -477,7 +477,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& source,
         group.erase("algo_params");
       }
       // "checkpoint:<path>", a group trained in another run, names a path the config can check
-      // exists; the trainer loads it (covey/train/fixed_policy.h).
+      // exists; the trainer loads it (covey/policy/fixed_policy.h).
       std::string checkpoint;
       if (const toml::node* policy = group.get("policy"); policy && policy->is_string()) {
         const std::string text = policy->as_string()->get();

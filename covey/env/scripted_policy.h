@@ -4,7 +4,7 @@
 // act() writes the group's actions for every env of the batch; env k draws its randomness from
 // rngs[k % rngs.size()] (one generator for training; one per env, reseeded per episode, when
 // evaluating, so an episode's draws do not depend on how many envs run). The learners see a
-// scripted policy through covey/rl/actor.h's ScriptedActor.
+// scripted policy through covey/policy/actor.h's ScriptedActor.
 //
 // Built in, by name: "random" (uniform over the legal actions, or uniform in the Box) and "noop"
 // (the first legal action, or the Box point nearest 0). An env family with rule-based sides adds

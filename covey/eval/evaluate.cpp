@@ -5,7 +5,7 @@
 #include "covey/core/random.h"
 #include "covey/env/vector_env.h"
 #include "covey/eval/statistics.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
 namespace covey::eval {
 
@@ -39,7 +39,7 @@ void count_actions(VectorEnv& env, int64_t episodes, std::vector<std::vector<int
 
 }  // namespace
 
-EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<policy::Actor>>& actors,
                     const EvalOptions& options) {
   const int64_t envs = std::max<int64_t>(1, std::min(options.num_envs, options.episodes));
   if (!options.episode_seeds.empty() && static_cast<int64_t>(options.episode_seeds.size()) != options.episodes) {
@@ -54,7 +54,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr
   result.metrics.assign(spec.metrics.size(), std::vector<double>(options.episodes, 0.0));
   std::vector<FastRandom> rngs;
   for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
-  rl::EpisodeReturns returns(env);
+  policy::EpisodeReturns returns(env);
   if (actors.size() != spec.groups.size()) {
     throw InputError("evaluation: " + std::to_string(actors.size()) + " actors for the " +
                      std::to_string(spec.groups.size()) + " groups of " + spec.name);

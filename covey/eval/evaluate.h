@@ -22,7 +22,7 @@
 #include "covey/core/random.h"
 #include "covey/env/registry.h"
 #include "covey/env/vector_env.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
 namespace covey::eval {
 
@@ -55,7 +55,7 @@ struct EvalResult {
   int64_t episodes = 0;
   std::vector<std::vector<double>> group_returns;  // [group][episode]
   std::vector<std::vector<double>> metrics;        // [metric][episode]
-  // What the actors report per episode (rl::Actor::episode_metrics), after the env's.
+  // What the actors report per episode (policy::Actor::episode_metrics), after the env's.
   std::vector<MetricDef> policy_metric_specs;
   std::vector<std::vector<double>> policy_metrics;  // [metric][episode]
   // Discrete groups: how often each action was taken, over every active agent-step of the counted
@@ -64,7 +64,7 @@ struct EvalResult {
 };
 
 // actors: one per spec group, in spec order (each is start()ed, so give each evaluation its own).
-EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr<policy::Actor>>& actors,
                     const EvalOptions& options);
 
 extern const char* const kReturnDefinition;

@@ -100,7 +100,7 @@ class Recorder final : public EvalObserver {
 
 }  // namespace
 
-Replay record_replay(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+Replay record_replay(const EnvFactory& factory, const std::vector<std::shared_ptr<policy::Actor>>& actors,
                      EvalOptions options) {
   Recorder recorder(factory, options.episodes);
   options.observer = &recorder;

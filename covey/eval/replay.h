@@ -28,7 +28,7 @@
 
 #include "covey/env/registry.h"
 #include "covey/eval/evaluate.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
 namespace covey::eval {
 
@@ -39,7 +39,7 @@ struct Replay {
   EvalResult result;            // evaluate()'s, for the same episodes
 };
 
-Replay record_replay(const EnvFactory& factory, const std::vector<std::shared_ptr<rl::Actor>>& actors,
+Replay record_replay(const EnvFactory& factory, const std::vector<std::shared_ptr<policy::Actor>>& actors,
                      EvalOptions options);
 
 }  // namespace covey::eval

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "covey/core/error.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
 namespace covey::rl {
 
@@ -61,15 +61,15 @@ double TransitionReplay::Moments::stddev() const {
 
 void TransitionReplay::begin_step(const VectorEnv& env) {
   for (size_t i = 0; i < groups_.size(); ++i) {
-    groups_[i].obs[head_].copy_(obs_tensor(env, group_ids_[i], device_));
-    active_before_[i] = active_tensor(env, group_ids_[i]).to(torch::kFloat32).to(device_);
+    groups_[i].obs[head_].copy_(policy::obs_tensor(env, group_ids_[i], device_));
+    active_before_[i] = policy::active_tensor(env, group_ids_[i]).to(torch::kFloat32).to(device_);
   }
-  state_[head_].copy_(state_tensor(env, device_));
+  state_[head_].copy_(policy::state_tensor(env, device_));
 }
 
 void TransitionReplay::end_step(const VectorEnv& env, const std::vector<torch::Tensor>& actions) {
   const int64_t t = head_;
-  auto ended = episode_ended_tensor(env).to(torch::kFloat32).to(device_);  // [B]
+  auto ended = policy::episode_ended_tensor(env).to(torch::kFloat32).to(device_);  // [B]
   auto ended_rows = ended.gt(0);
   auto any_bootstrap = torch::zeros({envs_}, ended.options());
   auto team_reward = torch::zeros({envs_}, ended.options());
@@ -78,14 +78,14 @@ void TransitionReplay::end_step(const VectorEnv& env, const std::vector<torch::T
     const int id = group_ids_[i];
     g.actions[t].copy_(actions[i]);
     g.active[t].copy_(active_before_[i]);
-    auto rewards = reward_tensor(env, id).to(torch::kFloat32).to(device_);
+    auto rewards = policy::reward_tensor(env, id).to(torch::kFloat32).to(device_);
     g.rewards[t].copy_(rewards);
     reward_moments_[i].add(rewards.masked_select(active_before_[i].gt(0)));
     team_reward += rewards.sum(1);
-    g.next_obs[t].copy_(torch::where(ended_rows.view({envs_, 1, 1}), final_obs_tensor(env, id, device_),
-                                     obs_tensor(env, id, device_)));
-    auto terminated = terminated_tensor(env, id).to(torch::kFloat32).to(device_);
-    auto active_next = active_tensor(env, id).to(torch::kFloat32).to(device_);
+    g.next_obs[t].copy_(torch::where(ended_rows.view({envs_, 1, 1}), policy::final_obs_tensor(env, id, device_),
+                                     policy::obs_tensor(env, id, device_)));
+    auto terminated = policy::terminated_tensor(env, id).to(torch::kFloat32).to(device_);
+    auto active_next = policy::active_tensor(env, id).to(torch::kFloat32).to(device_);
     auto e = ended.unsqueeze(1);
     auto continues = (1.0 - e) * (1.0 - terminated) * active_next;
     auto truncated = e * (1.0 - terminated) * active_before_[i];
@@ -93,11 +93,11 @@ void TransitionReplay::end_step(const VectorEnv& env, const std::vector<torch::T
     g.bootstrap[t].copy_(continues + truncated);
     any_bootstrap = torch::maximum(any_bootstrap, g.bootstrap[t].amax(1));
     if (g.next_mask.defined()) {
-      auto mask = action_mask_tensor(env, id, device_);
+      auto mask = policy::action_mask_tensor(env, id, device_);
       g.next_mask[t].copy_(torch::where(ended_rows.view({envs_, 1, 1}), torch::ones_like(mask), mask));
     }
   }
-  next_state_[t].copy_(torch::where(ended_rows.unsqueeze(1), final_state_tensor(env, device_), state_tensor(env, device_)));
+  next_state_[t].copy_(torch::where(ended_rows.unsqueeze(1), policy::final_state_tensor(env, device_), policy::state_tensor(env, device_)));
   team_reward_[t].copy_(team_reward);
   team_moments_.add(team_reward);
   team_bootstrap_[t].copy_(1.0 - ended * (1.0 - any_bootstrap));

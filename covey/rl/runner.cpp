@@ -130,9 +130,9 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       auto& model = models[learner];
       auto& r = rollouts[learner];
       ++learner;
-      auto obs = obs_tensor(env_, static_cast<int>(g), device_);
-      auto state = state_tensor(env_, device_);
-      auto mask = action_mask_tensor(env_, static_cast<int>(g), device_);
+      auto obs = policy::obs_tensor(env_, static_cast<int>(g), device_);
+      auto state = policy::state_tensor(env_, device_);
+      auto mask = policy::action_mask_tensor(env_, static_cast<int>(g), device_);
       model->update_input_stats(obs, state);
       torch::InferenceMode inference;
       auto actor_in = model->actor_input(obs);
@@ -155,8 +155,8 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       auto actions = dist.sample();
       r.actions[t].copy_(actions);
       r.log_probs[t].copy_(dist.log_prob(actions));
-      r.active[t].copy_(active_tensor(env_, static_cast<int>(g)));
-      write_actions(env_, static_cast<int>(g), actions);
+      r.active[t].copy_(policy::active_tensor(env_, static_cast<int>(g)));
+      policy::write_actions(env_, static_cast<int>(g), actions);
     }
 
     {
@@ -165,7 +165,7 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
     }
 
     ProfileScope storing(profile_, "collect: storing");
-    auto ended = episode_ended_tensor(env_).to(torch::kFloat32).to(device_).unsqueeze(1);
+    auto ended = policy::episode_ended_tensor(env_).to(torch::kFloat32).to(device_).unsqueeze(1);
     const bool any_ended = ended.any().item<bool>();
     learner = 0;
     for (size_t g = 0; g < spec.groups.size(); ++g) {
@@ -174,15 +174,15 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       auto& r = rollouts[learner];
       ++learner;
       torch::InferenceMode inference;
-      r.rewards[t].copy_(reward_tensor(env_, static_cast<int>(g)));
-      auto terminated = terminated_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
-      auto active_next = active_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      r.rewards[t].copy_(policy::reward_tensor(env_, static_cast<int>(g)));
+      auto terminated = policy::terminated_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      auto active_next = policy::active_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
       r.continues[t].copy_((1.0 - ended) * (1.0 - terminated) * active_next);
       r.truncated[t].copy_(ended * (1.0 - terminated) * r.active[t]);
       if (any_ended) {
-        auto final_obs = final_obs_tensor(env_, static_cast<int>(g), device_);
+        auto final_obs = policy::final_obs_tensor(env_, static_cast<int>(g), device_);
         r.final_actor_in[t].copy_(model->actor_input(final_obs));
-        r.final_critic_in[t].copy_(model->critic_input(final_obs, final_state_tensor(env_, device_)));
+        r.final_critic_in[t].copy_(model->critic_input(final_obs, policy::final_state_tensor(env_, device_)));
       }
       if (model->recurrent()) {
         const size_t i = learner - 1;
@@ -197,9 +197,9 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     if (!envs_.control()[g].learns) continue;
     torch::InferenceMode inference;
-    auto obs = obs_tensor(env_, static_cast<int>(g), device_);
+    auto obs = policy::obs_tensor(env_, static_cast<int>(g), device_);
     rollouts[learner].last_actor_in.copy_(models[learner]->actor_input(obs));
-    rollouts[learner].critic_in[steps].copy_(models[learner]->critic_input(obs, state_tensor(env_, device_)));
+    rollouts[learner].critic_in[steps].copy_(models[learner]->critic_input(obs, policy::state_tensor(env_, device_)));
     if (models[learner]->recurrent()) rollouts[learner].critic_h[steps].copy_(critic_h_[learner]);
     ++learner;
   }

@@ -29,7 +29,7 @@
 #include "covey/env/scripted_policy.h"
 #include "covey/env/vector_env.h"
 #include "covey/nn/actor_critic.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 #include "covey/rl/rollout.h"
 
 namespace covey::rl {
@@ -68,7 +68,7 @@ class EpisodeTally {
   void load_json(const nlohmann::json& state, const std::string& where);  // InputError naming the field
 
  private:
-  EpisodeReturns returns_;
+  policy::EpisodeReturns returns_;
   EpisodeStats stats_;
 };
 

@@ -2,7 +2,7 @@
 
 #include "covey/algos/registry.h"
 #include "covey/core/error.h"
-#include "covey/train/fixed_policy.h"
+#include "covey/policy/fixed_policy.h"
 
 namespace covey::train {
 
@@ -41,7 +41,7 @@ std::unique_ptr<algos::TrainingAlgorithm> make_algorithm(const config::RunConfig
     const std::string& policy = config.group_policy.at(group.name);
     rl::GroupControl control;
     control.learns = policy == "learn";
-    if (!control.learns) control.scripted = make_fixed_policy(policy, learner.spec.name, group);
+    if (!control.learns) control.scripted = policy::make_fixed_policy(policy, learner.spec.name, group);
     training.control.push_back(control);
   }
   learner.model = config.model;

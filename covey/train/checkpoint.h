@@ -1,46 +1,26 @@
-// Checkpoints on disk.
-//
-// A run directory keeps its checkpoints in checkpoints/<env steps, 12 digits>/, each holding
-//   learner.pt   torch archive: every learner tensor (models, optimisers, normalisers, target
-//                critics) and torch's CPU generator state ("torch_rng")
-//   state.json   the trainer's counters and the runner's state (envs, partial returns, RNGs)
-//   policy.json  what a Policy needs to act without the trainer: the env, each group's policy
-//                and model options
-// checkpoints/best/ (same files) is the policy a run chose by validation, when it chooses one.
-// A checkpoint is written into checkpoints/.<steps>.partial/ and renamed into place when whole,
-// so a checkpoint directory with a numeric name is always complete.
+// Checkpoints on disk, the writing side; the layout and the reading side are the policy layer's
+// (covey/policy/checkpoint_files.h), named here too for the trainer's code.
 #pragma once
 
 #include <cstdint>
 #include <string>
-#include <vector>
 
-#include <nlohmann/json.hpp>
-#include <torch/torch.h>
+#include "covey/policy/checkpoint_files.h"
 
 namespace covey::train {
 
-std::string checkpoint_name(int64_t env_steps);
-// A run's checkpoints/ directory, where every checkpoint of the run lives.
-std::string checkpoints_dir(const std::string& run_dir);
-// Complete checkpoints of a run, oldest first (full paths); none -> empty.
-std::vector<std::string> list_checkpoints(const std::string& run_dir);
+using policy::best_checkpoint_dir;
+using policy::checkpoint_name;
+using policy::checkpoints_dir;
+using policy::kBestCheckpointName;
+using policy::list_checkpoints;
+using policy::read_archive;
+using policy::read_json;
+using policy::resolve_checkpoint;
+using policy::resolve_policy_checkpoint;
+
 // Deletes all but the newest `keep`.
 void prune_checkpoints(const std::string& run_dir, int64_t keep);
-// A run directory (its newest checkpoint) or a checkpoint directory -> the checkpoint directory;
-// InputError when there is none.
-std::string resolve_checkpoint(const std::string& path);
-// The policy a path names: a checkpoint directory itself, or a run's checkpoints/best/ (written by
-// train.select_policy = "best_validation"), or else its newest checkpoint.
-std::string resolve_policy_checkpoint(const std::string& path);
-// A run's checkpoints/best/ (whether or not it exists).
-std::string best_checkpoint_dir(const std::string& run_dir);
-inline constexpr const char* kBestCheckpointName = "best";
-
-// Reads with errors naming the file (InputError): a truncated or corrupt file is bad input.
-void read_archive(const std::string& file, torch::serialize::InputArchive& archive);
-nlohmann::json read_json(const std::string& file);
-
 // Renames a finished partial directory into place as checkpoints/<name>, replacing an old one.
 void commit_checkpoint(const std::string& partial_dir, const std::string& final_dir);
 

@@ -2,7 +2,7 @@
 // package's only part that links LibTorch. The covey package imports it on first use, so
 // `import covey` alone never loads LibTorch.
 //
-// A Policy (covey/train/policy.h) acts greedily on numpy observations [M, agents, obs_size]:
+// A Policy (covey/policy/policy.h) acts greedily on numpy observations [M, agents, obs_size]:
 // learned groups by their networks (a recurrent one with the hidden state the caller carries), a
 // networked team through a TeamActor the caller's state holds. Errors are ValueErrors carrying
 // covey's messages.
@@ -18,7 +18,7 @@
 
 #include "covey/core/error.h"
 #include "python/src/errors.h"
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 
 namespace py = pybind11;
 
@@ -43,15 +43,15 @@ py::array to_numpy(const torch::Tensor& t) {
 
 // A networked team acting on M envs: the caller's state for that group.
 struct TeamState {
-  std::unique_ptr<rl::TeamActor> actor;
+  std::unique_ptr<policy::TeamActor> actor;
   bool acted = false;
 };
 
 class PyPolicy {
  public:
-  explicit PyPolicy(const std::string& path) : policy_(train::Policy::load(path)) {}
+  explicit PyPolicy(const std::string& path) : policy_(policy::Policy::load(path)) {}
 
-  const train::Policy& policy() const { return policy_; }
+  const policy::Policy& policy() const { return policy_; }
   size_t group(const std::string& name) const {
     for (size_t g = 0; g < policy_.num_groups(); ++g) {
       if (policy_.group_name(g) == name) return g;
@@ -104,7 +104,7 @@ class PyPolicy {
   }
 
  private:
-  train::Policy policy_;
+  policy::Policy policy_;
 };
 
 // A networked team's step: after its first, the previous step's ends [M] (nonzero where that

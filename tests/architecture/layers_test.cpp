@@ -24,7 +24,8 @@ const std::map<std::string, std::vector<std::string>>& direct_uses() {
       {"config", {"env", "core"}},
       {"envs", {"env", "comm"}},  // each family also uses itself, and no other family
       {"nn", {"core", "comm"}},
-      {"rl", {"env", "nn"}},
+      {"policy", {"env", "comm", "nn"}},
+      {"rl", {"env", "nn", "policy"}},
       {"algos", {"rl", "config"}},
       {"eval", {"rl"}},
       {"train", {"algos", "eval", "config"}},
@@ -44,7 +45,7 @@ std::set<std::string> reachable(const std::string& layer) {
   return seen;
 }
 
-const std::set<std::string> kTorchLayers = {"nn", "rl", "algos", "eval", "train"};
+const std::set<std::string> kTorchLayers = {"nn", "policy", "rl", "algos", "eval", "train"};
 
 struct Include {
   std::string file;

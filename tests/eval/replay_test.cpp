@@ -12,8 +12,8 @@ namespace {
 TEST(EpisodeReplay, EpisodesAreEvalsEpisodesAndEveryFrameIsTheWorldAfterItsStep) {
   const EnvFactory factory("mpe/simple_tag", {});
   const EnvSpec& spec = factory.spec();
-  std::vector<std::shared_ptr<rl::Actor>> actors;
-  for (size_t g = 0; g < spec.groups.size(); ++g) actors.push_back(rl::scripted_actor(make_scripted_policy("random")));
+  std::vector<std::shared_ptr<policy::Actor>> actors;
+  for (size_t g = 0; g < spec.groups.size(); ++g) actors.push_back(policy::scripted_actor(make_scripted_policy("random")));
   EvalOptions o;
   o.episodes = 3;
   o.seed = 5;

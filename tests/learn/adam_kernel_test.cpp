@@ -1,4 +1,4 @@
-// The hand-written gradient clip and Adam step (covey/nn/adam_kernel.h) against LibTorch's: the
+// The hand-written gradient clip and Adam step (covey/rl/adam_kernel.h) against LibTorch's: the
 // same parameters, moments and norms to float rounding over several steps, clipped and not, and
 // LibTorch's own step carrying on from the state the kernel left (what a checkpoint saves).
 #include <vector>
@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "covey/nn/adam_kernel.h"
+#include "covey/rl/adam_kernel.h"
 #include "covey/rl/losses.h"
 
-namespace covey::nn {
+namespace covey::rl {
 namespace {
 
 std::vector<torch::Tensor> parameters(int64_t seed) {
@@ -64,4 +64,4 @@ TEST(AdamKernel, UnclippedNormIsReturnedAsIs) {
 }
 
 }  // namespace
-}  // namespace covey::nn
+}  // namespace covey::rl

@@ -1,4 +1,4 @@
-// Entity sets as tensors (covey/rl/acting.h): the VectorEnv's entity buffers wrapped without a
+// Entity sets as tensors (covey/policy/acting.h): the VectorEnv's entity buffers wrapped without a
 // copy, in the shapes the spec gives, and a clear error where there is no entity set to wrap.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -9,7 +9,7 @@
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
 #include "covey/env/vector_env.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
 namespace covey::rl {
 namespace {
@@ -20,7 +20,7 @@ TEST(EntityTensors, WrapTheEnvsBuffersInTheSpecsShapesWithoutACopy) {
   const EntitySpec& spec = factory.spec().groups[0].entities;
   ASSERT_TRUE(spec.enabled());
   for (int step = 0; step < 2; ++step) {
-    const EntityTensors t = entity_tensors(env, 0, torch::kCPU);
+    const policy::EntityTensors t = policy::entity_tensors(env, 0, torch::kCPU);
     const int64_t e = spec.max_entities, f = spec.feature_size();
     EXPECT_EQ(t.features.sizes(), (std::vector<int64_t>{2, 3, e, f}));
     EXPECT_EQ(t.mask.sizes(), (std::vector<int64_t>{2, 3, e}));
@@ -33,7 +33,7 @@ TEST(EntityTensors, WrapTheEnvsBuffersInTheSpecsShapesWithoutACopy) {
     EXPECT_EQ(t.mask.data_ptr<uint8_t>(), env.group(0).entity_mask.data());
     EXPECT_EQ(t.kind.data_ptr<int32_t>(), env.group(0).entity_kind.data());
     EXPECT_GT(t.mask.sum().item<int64_t>(), 0);
-    EXPECT_EQ(final_entity_tensors(env, 0, torch::kCPU).features.data_ptr<float>(),
+    EXPECT_EQ(policy::final_entity_tensors(env, 0, torch::kCPU).features.data_ptr<float>(),
               env.group(0).final_entities.data());
     env.step();
   }
@@ -43,7 +43,7 @@ TEST(EntityTensors, ABatchWithoutEntitiesOrAGroupWithoutASetIsAnInputError) {
   const EnvFactory spread("mpe/simple_spread", {{"N", "3"}});
   VectorEnv without(spread, 1, 0);
   try {
-    entity_tensors(without, 0, torch::kCPU);
+    policy::entity_tensors(without, 0, torch::kCPU);
     ADD_FAILURE() << "wrapped entity buffers that were never filled";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("made without entities"), std::string::npos) << e.what();
@@ -51,7 +51,7 @@ TEST(EntityTensors, ABatchWithoutEntitiesOrAGroupWithoutASetIsAnInputError) {
   const EnvFactory toy("toy/two_step", {});
   VectorEnv no_set(toy, 1, 0, 1, VectorEnv::SeedScheme::kPerEnv, {}, true);
   try {
-    entity_tensors(no_set, 0, torch::kCPU);
+    policy::entity_tensors(no_set, 0, torch::kCPU);
     ADD_FAILURE() << "a group without an entity set gave tensors";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("has no entity set"), std::string::npos) << e.what();

@@ -7,7 +7,7 @@
 namespace covey::eval {
 namespace {
 
-std::vector<std::shared_ptr<rl::Actor>> spread_actors(const EnvSpec& spec) {
+std::vector<std::shared_ptr<policy::Actor>> spread_actors(const EnvSpec& spec) {
   torch::manual_seed(7);
   nn::ActorCriticOptions o;
   o.num_agents = spec.groups[0].num_agents();
@@ -19,7 +19,7 @@ std::vector<std::shared_ptr<rl::Actor>> spread_actors(const EnvSpec& spec) {
   // A policy far from uniform, so greedy and stochastic actions differ.
   torch::NoGradGuard no_grad;
   for (auto& p : model->actor()->parameters()) p.normal_(0, 1);
-  return {rl::model_actor(model, torch::kCPU)};
+  return {policy::model_actor(model, torch::kCPU)};
 }
 
 void expect_same_episodes(const EvalResult& a, const EvalResult& b) {
@@ -63,7 +63,7 @@ TEST(Evaluate, SeedsChangeTheEpisodesAndGreedyDiffersFromSampling) {
 
 TEST(Evaluate, ReportFollowsTheDocumentedShape) {
   const EnvFactory factory("toy/bandit", {});
-  const auto noop = rl::scripted_actor(make_scripted_policy("noop"));  // always arm 0: return 0
+  const auto noop = policy::scripted_actor(make_scripted_policy("noop"));  // always arm 0: return 0
   EvalOptions o;
   o.episodes = 5;
   const auto report = eval_report(factory.spec(), evaluate(factory, {noop}, o), o);
@@ -96,7 +96,7 @@ TEST(Evaluate, RecurrentEpisodesDoNotDependOnTheNumberOfEnvs) {
     torch::NoGradGuard no_grad;
     for (auto& p : model->actor_parameters()) p.normal_(0, 1);
   }
-  const auto a = rl::model_actor(model, torch::kCPU);
+  const auto a = policy::model_actor(model, torch::kCPU);
   EvalOptions options;
   options.episodes = 5;
   options.num_envs = 1;

@@ -1,5 +1,5 @@
 // A group that acts by a policy another run learned ([groups.<g>] policy = "checkpoint:<path>",
-// covey/train/fixed_policy.h): it acts as that run's greedy policy does, a run trains and resumes
+// covey/policy/fixed_policy.h): it acts as that run's greedy policy does, a run trains and resumes
 // beside it, its checkpoints load again, and a path or network that does not fit is refused.
 #include <filesystem>
 
@@ -8,9 +8,9 @@
 #include "covey/config/run_config.h"
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
-#include "covey/rl/acting.h"
-#include "covey/train/fixed_policy.h"
-#include "covey/train/policy.h"
+#include "covey/policy/acting.h"
+#include "covey/policy/fixed_policy.h"
+#include "covey/policy/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -42,18 +42,18 @@ TEST_F(FixedPolicy, ACheckpointGroupActsAsThatRunsGreedyPolicy) {
   const EnvFactory factory("mpe/simple_tag", {});
   const int agent = 1;
   ASSERT_EQ(factory.spec().groups[agent].name, "agent");
-  const auto fixed = train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", factory.spec().groups[agent]);
+  const auto fixed = policy::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", factory.spec().groups[agent]);
   EXPECT_EQ(fixed->name(), "checkpoint:" + prey_run_);
-  const train::Policy loaded = train::Policy::load(prey_run_);
+  const policy::Policy loaded = policy::Policy::load(prey_run_);
   VectorEnv env(factory, 3, 9);
   std::vector<FastRandom> rngs(3);
   for (int t = 0; t < 30; ++t) {
-    const auto expected = loaded.act(agent, rl::obs_tensor(env, agent, torch::kCPU));
+    const auto expected = loaded.act(agent, policy::obs_tensor(env, agent, torch::kCPU));
     fixed->act(env, agent, rngs);
     const auto written =
         torch::from_blob(env.discrete_actions(agent), {3, 1}, torch::kInt32).to(torch::kInt64).clone();
     ASSERT_TRUE(torch::equal(written, expected)) << "step " << t;
-    rl::write_actions(env, 0, torch::zeros({3, 3}, torch::kInt64));
+    policy::write_actions(env, 0, torch::zeros({3, 3}, torch::kInt64));
     env.step();
   }
 }
@@ -70,7 +70,7 @@ TEST_F(FixedPolicy, ARunLearnsBesideALoadedGroupAndResumes) {
   const auto summary = train::train(train::load_resume_config(dir, {"train.total_env_steps=1000"}), options);
   EXPECT_EQ(summary.final_eval["env_steps"].get<int64_t>(), 1000);
   EXPECT_TRUE(summary.final_eval["groups"].contains("agent"));
-  const train::Policy again = train::Policy::load(dir);
+  const policy::Policy again = policy::Policy::load(dir);
   EXPECT_TRUE(again.learned(0));
   EXPECT_FALSE(again.learned(1));
   EXPECT_EQ(again.actors().size(), 2u);
@@ -90,13 +90,13 @@ TEST_F(FixedPolicy, APathOrNetworkThatDoesNotFitIsRefused) {
   const EnvFactory tag("mpe/simple_tag", {}), spread("mpe/simple_spread", {});
   // A group the run did not learn, and the prey's network for another env's group.
   try {
-    train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", tag.spec().groups[0]);
+    policy::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_tag", tag.spec().groups[0]);
     FAIL() << "the random pursuers were accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("did not learn group adversary"), std::string::npos) << e.what();
   }
   try {
-    train::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_spread", spread.spec().groups[0]);
+    policy::make_fixed_policy("checkpoint:" + prey_run_, "mpe/simple_spread", spread.spec().groups[0]);
     FAIL() << "simple_spread's group was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("does not fit"), std::string::npos) << e.what();

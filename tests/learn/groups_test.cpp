@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -28,7 +28,7 @@ TEST(Groups, AdversariesLearnAgainstAFixedGoodAgent) {
   EXPECT_EQ(header.find("policy_loss/agent"), std::string::npos) << header;  // the fixed group has no learner
   EXPECT_NE(header.find("eval_return/agent"), std::string::npos) << header;
   // The checkpoint holds a network for the learning group only; the evaluation plays both.
-  const auto policy = train::Policy::load(dir);
+  const auto policy = policy::Policy::load(dir);
   ASSERT_EQ(policy.num_groups(), 2u);
   EXPECT_EQ(policy.group_name(0), "adversary");
   EXPECT_TRUE(policy.learned(0));
@@ -70,7 +70,7 @@ TEST(Groups, GroupsWithDifferentActionSpacesLearnTogether) {
     }
     // ... and its own network, whose actions are its own space's (speaker Discrete(3), listener
     // Discrete(5)).
-    const auto policy = train::Policy::load(dir);
+    const auto policy = policy::Policy::load(dir);
     ASSERT_EQ(policy.num_groups(), 2u);
     const std::pair<int64_t, int64_t> sizes[] = {{3, 3}, {11, 5}};  // (obs size, actions) per group
     for (size_t g = 0; g < 2; ++g) {
@@ -90,7 +90,7 @@ TEST(Groups, BoxActionsAndIndependentNetworksPerAgent) {
     const std::string dir = temp_dir("box");
     train_toml(small(algo, "mpe/simple_spread", "[env.params]\ncontinuous_actions = true"),
                {"model.share_parameters=false", "model.input_norm=true"}, dir);
-    const auto policy = train::Policy::load(dir);
+    const auto policy = policy::Policy::load(dir);
     auto model = policy.model(0);
     ASSERT_TRUE(model) << algo;
     // One observation shown to all three agents: with one network per agent each answers with its

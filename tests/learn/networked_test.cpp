@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "covey/algos/networked/model.h"
+#include "covey/policy/networked_model.h"
 #include "covey/algos/networked/networked.h"
 #include "covey/comm/channel.h"
 #include "covey/comm/topology.h"
@@ -18,7 +18,7 @@
 #include "covey/nn/lstm.h"
 #include "covey/nn/tensor_channel.h"
 #include "covey/train/checkpoint.h"
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -222,18 +222,18 @@ std::string csv_without_timing(const std::string& path) {
 }
 
 // Loads a checkpoint's team networks into a model of the same options.
-algos::NetworkedModel load_model(const std::string& checkpoint, const algos::NetworkedModelOptions& o) {
+policy::NetworkedModel load_model(const std::string& checkpoint, const policy::NetworkedModelOptions& o) {
   torch::serialize::InputArchive archive, model;
   train::read_archive(checkpoint + "/learner.pt", archive);
   archive.read("model/vehicle", model);
-  algos::NetworkedModel m(o);
+  policy::NetworkedModel m(o);
   m->load(model);
   return m;
 }
 
 // The options of kPlatoon's team (4 vehicles, chain observations, 16 units).
-algos::NetworkedModelOptions platoon_team(algos::NetVariant variant) {
-  algos::NetworkedModelOptions o;
+policy::NetworkedModelOptions platoon_team(policy::NetVariant variant) {
+  policy::NetworkedModelOptions o;
   o.variant = variant;
   o.agents = 4;
   o.slots = 2;
@@ -254,9 +254,9 @@ void expect_consensus_of(const std::string& scope) {
               "algo_params.consensus_scope=" + scope, "train.total_env_steps=120", "train.eval_every=0",
               "train.final_eval_episodes=0"},
              dir);
-  const auto o = platoon_team(algos::NetVariant::kConsensus);
+  const auto o = platoon_team(policy::NetVariant::kConsensus);
   torch::manual_seed(4);  // the trainer seeds torch with the run's seed before building the model
-  algos::NetworkedModel initial(o);
+  policy::NetworkedModel initial(o);
   auto trained = load_model(train::list_checkpoints(dir).back(), o);
   const auto topology = comm::chain_topology(4, 1);
   nn::TensorChannel clean(ChannelConfig{}, topology, 1, 1, torch::kCPU);
@@ -290,9 +290,9 @@ TEST(Networked, SharedParametersStayEqualAcrossAgentsWhileTheyLearn) {
              {"algo=net_ia2c", "model.share_parameters=true", "train.total_env_steps=480", "train.eval_every=0",
               "train.final_eval_episodes=0"},
              dir);
-  const auto o = platoon_team(algos::NetVariant::kIa2c);
+  const auto o = platoon_team(policy::NetVariant::kIa2c);
   torch::manual_seed(4);
-  algos::NetworkedModel initial(o);
+  policy::NetworkedModel initial(o);
   auto trained = load_model(train::list_checkpoints(dir).back(), o);
   auto before = initial->named_parameters();
   bool learned = false;
@@ -355,7 +355,7 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NetworkedResume,
 
 // Evaluates a loaded kPlatoon team as its trainer's final evaluation did: the same 4 reference
 // seeds, 3 envs, the evaluation reward.
-nlohmann::json evaluate_as_the_trainer(const train::Policy& policy) {
+nlohmann::json evaluate_as_the_trainer(const policy::Policy& policy) {
   std::map<std::string, std::string> params = policy.env_params();
   params["train_reward"] = "false";
   params["reference_seeding"] = "true";
@@ -370,7 +370,7 @@ nlohmann::json evaluate_as_the_trainer(const train::Policy& policy) {
 TEST(Networked, ALoadedTeamReproducesTheTrainersEvaluationAndReportsItsActions) {
   const std::string dir = temp_dir("net_policy");
   auto summary = train_toml(kPlatoon, {"algo=neurcomm", "train.eval_every=0"}, dir);
-  const auto policy = train::Policy::load(dir);
+  const auto policy = policy::Policy::load(dir);
   ASSERT_TRUE(policy.learned(0));
   EXPECT_THROW(policy.act(0, torch::zeros({1, 4, 17})), InputError);
   auto report = evaluate_as_the_trainer(policy);
@@ -388,9 +388,9 @@ TEST(Networked, DialWithoutItsOwnActionInputIgnoresItsPreviousGreedyAction) {
   // step does not depend on the fingerprint at all.
   auto step_difference = [](bool own_action_input) {
     torch::manual_seed(3);
-    auto o = platoon_team(algos::NetVariant::kDial);
+    auto o = platoon_team(policy::NetVariant::kDial);
     o.own_action_input = own_action_input;
-    algos::NetworkedModel model(o);
+    policy::NetworkedModel model(o);
     EXPECT_EQ(model->uses_own_fingerprint(), own_action_input);
     const auto obs = torch::randn({1, o.agents, o.obs_size});
     const auto messages = torch::rand({1, o.agents, o.slots, model->message_size()});
@@ -412,7 +412,7 @@ TEST(Networked, ALoadedDialTeamKeepsItsInputsAndReproducesTheTrainersEvaluation)
   // without it (with it, the loaded networks would see a one-hot they never trained on).
   const std::string dir = temp_dir("net_dial_policy");
   auto summary = train_toml(kPlatoon, {"algo=dial", "algo_params.own_action_input=false", "train.eval_every=0"}, dir);
-  auto report = evaluate_as_the_trainer(train::Policy::load(dir));
+  auto report = evaluate_as_the_trainer(policy::Policy::load(dir));
   EXPECT_EQ(report["metrics"]["r_bar"], summary.final_eval["metrics"]["r_bar"]);
   EXPECT_EQ(report["action_histogram"], summary.final_eval["action_histogram"]);
   fs::remove_all(dir);
@@ -425,7 +425,7 @@ TEST(Networked, ATeamActorFedTheEnvsObservationsPlaysTheEvaluationsEpisodes) {
   train_toml(kPlatoon, {"algo=dial", "env.params.comm_noise=laplace", "env.params.comm_noise_scale=0.5",
                         "env.params.comm_delay=1", "train.eval_every=0", "train.final_eval_episodes=0"},
              dir);
-  const auto policy = train::Policy::load(dir);
+  const auto policy = policy::Policy::load(dir);
   ASSERT_TRUE(policy.networked(0));
   std::map<std::string, std::string> params = policy.env_params();
   params["train_reward"] = "false";
@@ -476,7 +476,7 @@ TEST(Networked, ATeamActorFedTheEnvsObservationsPlaysTheEvaluationsEpisodes) {
   actor->act(torch::zeros({3, 4, obs_size}));
   EXPECT_THROW(actor->act(torch::zeros({3, 4, obs_size})), InputError);
   EXPECT_THROW(actor->stepped(torch::zeros({2})), InputError);
-  EXPECT_THROW(train::Policy::load(dir).act(0, torch::zeros({1, 4, obs_size})), InputError);
+  EXPECT_THROW(policy::Policy::load(dir).act(0, torch::zeros({1, 4, obs_size})), InputError);
   fs::remove_all(dir);
 }
 

@@ -11,7 +11,7 @@
 #include "covey/core/error.h"
 #include "covey/train/checkpoint.h"
 #include "covey/config/run_config.h"
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -98,7 +98,7 @@ TEST(PolicySelection, KeepsTheBestValidationEvaluationAndScoresItOnTheFinalSeeds
 
   // A loaded run acts with the chosen policy: it reproduces eval.json, and the newest checkpoint
   // reproduces eval_last.json.
-  const auto score = [](const train::Policy& policy) {
+  const auto score = [](const policy::Policy& policy) {
     eval::EvalOptions o;
     o.episodes = 10;
     o.num_envs = 3;
@@ -106,10 +106,10 @@ TEST(PolicySelection, KeepsTheBestValidationEvaluationAndScoresItOnTheFinalSeeds
     const EnvFactory factory(policy.env_name(), policy.env_params());
     return nlohmann::json(eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o)["groups"]);
   };
-  const auto chosen = train::Policy::load(run);
+  const auto chosen = policy::Policy::load(run);
   EXPECT_EQ(chosen.env_steps(), best.first);
   EXPECT_EQ(score(chosen), nlohmann::json(report["groups"]));
-  EXPECT_EQ(score(train::Policy::load(train::list_checkpoints(run).back())), last["groups"]);
+  EXPECT_EQ(score(policy::Policy::load(train::list_checkpoints(run).back())), last["groups"]);
   fs::remove_all(run);
 }
 

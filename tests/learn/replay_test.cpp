@@ -14,7 +14,7 @@
 #include "covey/core/error.h"
 #include "covey/env/registry.h"
 #include "covey/env/vector_env.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 #include "covey/rl/replay.h"
 
 namespace covey::rl {
@@ -32,14 +32,14 @@ Recorded fill(VectorEnv& env, TransitionReplay& replay, int steps) {
   for (int t = 0; t < steps; ++t) {
     replay.begin_step(env);
     auto actions = torch::full({env.num_envs(), g.num_agents()}, (t * 7 + 3) % g.action_space.n(), torch::kInt64);
-    write_actions(env, 0, actions);
+    policy::write_actions(env, 0, actions);
     env.step();
     replay.end_step(env, {actions});
-    auto ended = episode_ended_tensor(env).to(torch::kFloat32).clone();
-    r.rewards.push_back(reward_tensor(env, 0).to(torch::kFloat32).clone());
+    auto ended = policy::episode_ended_tensor(env).to(torch::kFloat32).clone();
+    r.rewards.push_back(policy::reward_tensor(env, 0).to(torch::kFloat32).clone());
     r.ended.push_back(ended);
-    r.next_obs.push_back(torch::where(ended.gt(0).view({-1, 1, 1}), final_obs_tensor(env, 0, torch::kCPU),
-                                      obs_tensor(env, 0, torch::kCPU))
+    r.next_obs.push_back(torch::where(ended.gt(0).view({-1, 1, 1}), policy::final_obs_tensor(env, 0, torch::kCPU),
+                                      policy::obs_tensor(env, 0, torch::kCPU))
                              .clone());
   }
   return r;
@@ -108,7 +108,7 @@ TEST(Replay, TerminationStopsTheBootstrap) {
   for (int t = 0; t < 2; ++t) {
     replay.begin_step(env);
     auto actions = torch::ones({1, 2}, torch::kInt64);
-    write_actions(env, 0, actions);
+    policy::write_actions(env, 0, actions);
     env.step();
     replay.end_step(env, {actions});
   }

@@ -10,7 +10,7 @@
 #include "covey/env/registry.h"
 #include "covey/eval/evaluate.h"
 #include "covey/train/checkpoint.h"
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -302,7 +302,7 @@ TEST(Checkpoint, WithoutTheReplayACheckpointIsSmallAndARunStillResumes) {
 TEST(Policy, LoadedPolicyReproducesTheTrainersGreedyEvaluation) {
   const std::string dir = temp_dir("policy");
   const auto summary = train_toml(kSpread, {}, dir);
-  const auto policy = train::Policy::load(dir);
+  const auto policy = policy::Policy::load(dir);
   EXPECT_EQ(policy.env_name(), "mpe/simple_spread");
   EXPECT_EQ(policy.env_steps(), 2000);
   eval::EvalOptions o;
@@ -333,7 +333,7 @@ TEST(Checkpoint, DamagedFilesAreInputErrorsNamingTheFile) {
   const auto size = fs::file_size(learner);
   fs::resize_file(learner, size / 2);
   try {
-    train::Policy::load(dir);
+    policy::Policy::load(dir);
     FAIL() << "a truncated learner.pt loaded";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("learner.pt"), std::string::npos) << e.what();
@@ -344,12 +344,12 @@ TEST(Checkpoint, DamagedFilesAreInputErrorsNamingTheFile) {
   EXPECT_THROW(train::train(train::load_resume_config(dir, {}), options), InputError);
   { std::ofstream(ckpt + "/policy.json") << "{\"env\": "; }
   try {
-    train::Policy::load(ckpt);
+    policy::Policy::load(ckpt);
     FAIL() << "a truncated policy.json loaded";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("policy.json"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(train::Policy::load(dir + "/nowhere"), InputError);
+  EXPECT_THROW(policy::Policy::load(dir + "/nowhere"), InputError);
   fs::remove_all(dir);
 }
 
@@ -375,7 +375,7 @@ TEST(Policy, RecurrentPolicyNeedsAndAdvancesItsHiddenState) {
   train_toml(kSpread, {"model.recurrent=true", "algo_params.chunk_length=5", "train.total_env_steps=200",
                        "train.final_eval_episodes=0"},
              dir);
-  const auto policy = train::Policy::load(dir);
+  const auto policy = policy::Policy::load(dir);
   ASSERT_TRUE(policy.recurrent(0));
   auto obs = torch::randn({2, 3, 18});
   EXPECT_THROW(policy.act(0, obs), InputError);

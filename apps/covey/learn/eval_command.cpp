@@ -26,8 +26,8 @@
 #include "covey/core/files.h"
 #include "covey/eval/evaluate.h"
 #include "covey/eval/statistics.h"
-#include "covey/train/fixed_policy.h"
-#include "covey/train/policy.h"
+#include "covey/policy/fixed_policy.h"
+#include "covey/policy/policy.h"
 
 namespace covey::cli {
 
@@ -86,7 +86,7 @@ void run(const EvalCommandOptions& o) {
   std::vector<nlohmann::ordered_json> reports;
   std::string env_key;
   for (const auto& target : o.targets) {
-    const auto policy = train::Policy::load(target);
+    const auto policy = policy::Policy::load(target);
     const EnvFactory factory = trained_env(policy, overrides, target);
     const std::string key = policy.env_name() + " " + factory.params().describe();
     if (env_key.empty()) env_key = key;

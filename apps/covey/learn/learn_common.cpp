@@ -7,7 +7,7 @@
 #include "apps/covey/cli_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/train/fixed_policy.h"
+#include "covey/policy/fixed_policy.h"
 #include "covey/train/process_setup.h"
 
 #ifndef COVEY_CHARTJS
@@ -57,12 +57,12 @@ std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vect
   return names;
 }
 
-std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
+std::vector<std::shared_ptr<policy::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies) {
   const std::vector<std::string> names = fixed_policy_names(spec, policies);
-  std::vector<std::shared_ptr<rl::Actor>> actors;
+  std::vector<std::shared_ptr<policy::Actor>> actors;
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     try {
-      actors.push_back(rl::scripted_actor(train::make_fixed_policy(names[g], spec.name, spec.groups[g])));
+      actors.push_back(policy::scripted_actor(policy::make_fixed_policy(names[g], spec.name, spec.groups[g])));
     } catch (const InputError& e) {
       throw InputError("--policy " + spec.groups[g].name + "=" + names[g] + ": " + e.what());
     }
@@ -83,7 +83,7 @@ void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_gi
   options.episodes = listed;
 }
 
-EnvFactory trained_env(const train::Policy& policy, const std::map<std::string, std::string>& overrides,
+EnvFactory trained_env(const policy::Policy& policy, const std::map<std::string, std::string>& overrides,
                        const std::string& target) {
   std::map<std::string, std::string> params = policy.env_params();
   for (const auto& [key, value] : overrides) params[key] = value;

@@ -11,8 +11,8 @@
 
 #include "covey/env/registry.h"
 #include "covey/eval/evaluate.h"
-#include "covey/rl/actor.h"
-#include "covey/train/policy.h"
+#include "covey/policy/actor.h"
+#include "covey/policy/policy.h"
 #include "covey/train/trainer.h"
 
 namespace covey::cli {
@@ -26,9 +26,9 @@ train::TrainSummary run_training(const config::RunConfig& config, const train::T
 void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_given, const std::string& episode_seeds);
 
 // Every group's actor by a --policy GROUP=POLICY list (random where none is named: fixed policies
-// as covey/train/fixed_policy.h names them); InputError for a group the env does not have, one
+// as covey/policy/fixed_policy.h names them); InputError for a group the env does not have, one
 // named twice, or a policy that does not fit it.
-std::vector<std::shared_ptr<rl::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies);
+std::vector<std::shared_ptr<policy::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies);
 // The policy each group acts by under that list, in spec order ("random" where none is named);
 // the same InputErrors for the list's form and its groups.
 std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vector<std::string>& policies);
@@ -36,7 +36,7 @@ std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vect
 // The env a loaded policy acts on: its run's env and parameters with `overrides` (--param) on top,
 // which must keep the agents, observations and actions it was trained on (InputError naming
 // `target` otherwise).
-EnvFactory trained_env(const train::Policy& policy, const std::map<std::string, std::string>& overrides,
+EnvFactory trained_env(const policy::Policy& policy, const std::map<std::string, std::string>& overrides,
                        const std::string& target);
 
 // Debian's Chart.js (libjs-chart.js), which covey's pages inline; InputError naming the missing file

@@ -25,7 +25,7 @@
 #include "covey/core/error.h"
 #include "covey/core/files.h"
 #include "covey/eval/replay.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
 namespace covey::cli {
 
@@ -63,11 +63,11 @@ class ConstantAction final : public ScriptedPolicy {
   std::string name_;
 };
 
-std::vector<std::shared_ptr<rl::Actor>> constant_actors(const EnvSpec& spec, int64_t action) {
+std::vector<std::shared_ptr<policy::Actor>> constant_actors(const EnvSpec& spec, int64_t action) {
   require_constant_action(spec, action);
   const auto policy = std::make_shared<ConstantAction>(static_cast<int32_t>(action));
-  std::vector<std::shared_ptr<rl::Actor>> actors;
-  for (size_t g = 0; g < spec.groups.size(); ++g) actors.push_back(rl::scripted_actor(policy));
+  std::vector<std::shared_ptr<policy::Actor>> actors;
+  for (size_t g = 0; g < spec.groups.size(); ++g) actors.push_back(policy::scripted_actor(policy));
   return actors;
 }
 
@@ -142,10 +142,10 @@ void run(const RenderOptions& o) {
   if (o.action >= 0 && !o.policies.empty()) throw InputError("render: --action and --policy exclude each other");
 
   std::unique_ptr<EnvFactory> factory;
-  std::vector<std::shared_ptr<rl::Actor>> actors;
+  std::vector<std::shared_ptr<policy::Actor>> actors;
   std::string source;
   if (!o.target.empty()) {
-    const auto policy = train::Policy::load(o.target);
+    const auto policy = policy::Policy::load(o.target);
     if (!o.env.empty() && o.env != policy.env_name()) {
       throw InputError("render: " + o.target + " was trained on " + policy.env_name() + ", and --env names " + o.env +
                        ": a policy replays on the env it learned");

@@ -33,7 +33,7 @@
 #include <utility>
 
 #include "covey/algos/networked/networked.h"
-#include "covey/algos/networked/team.h"
+#include "covey/algos/networked/team_archive.h"
 #include "covey/comm/channel.h"
 #include "covey/comm/shared_observations.h"
 #include "covey/comm/topology.h"
@@ -41,7 +41,7 @@
 #include "covey/core/json_fields.h"
 #include "covey/nn/normalizers.h"
 #include "covey/nn/tensor_channel.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 #include "covey/rl/advantages.h"
 #include "covey/rl/losses.h"
 #include "covey/rl/runner.h"
@@ -245,7 +245,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   rl::EpisodeStats take_episode_stats() override { return tally_.take(); }
   int64_t pending_episodes() const override { return tally_.pending(); }
 
-  std::vector<std::shared_ptr<rl::Actor>> actors() override { return {team_policy(team_)}; }
+  std::vector<std::shared_ptr<policy::Actor>> actors() override { return {team_policy(team_)}; }
 
   std::string non_finite_parameter() override {
     for (const auto& p : team_->model()->named_parameters()) {
@@ -336,18 +336,18 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   void collect() {
     rollout_.clear();
     const int64_t steps = p_.rollout_steps;
-    auto obs = [&] { return rl::obs_tensor(env_, 0, setup_.device); };
+    auto obs = [&] { return policy::obs_tensor(env_, 0, setup_.device); };
     if (!carried_) carried_ = team_->forward(state_, obs(), false);
     for (int64_t t = 0; t < steps; ++t) {
       Step s;
       s.team = std::move(*carried_);
-      rl::write_actions(env_, 0, s.team.actions);
+      policy::write_actions(env_, 0, s.team.actions);
       env_.step();
       env_steps_ += env_.num_envs();
-      s.rewards = rl::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
-      auto ended = rl::episode_ended_tensor(env_);
+      s.rewards = policy::reward_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
+      auto ended = policy::episode_ended_tensor(env_);
       s.ended = ended.to(torch::kFloat32).to(setup_.device);
-      s.terminated = rl::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
+      s.terminated = policy::terminated_tensor(env_, 0).to(torch::kFloat32).to(setup_.device);
       tally_.add_step(env_, env_steps_);
       team_->advance(state_, s.team, ended, [&](int64_t k) { return episode_seed(k); });
       rollout_.push_back(std::move(s));

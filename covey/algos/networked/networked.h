@@ -1,7 +1,7 @@
 // The networked actor-critics of deeprl_network (Chu et al., ICLR 2020): net_ia2c, net_ia2c_fp,
 // consensusnet, neurcomm, commnet, dial, as registry entries (covey/algos/registry.h).
 //
-// Each agent has its own LSTM actor-critic (covey/algos/networked/model.h), all agents' copies
+// Each agent has its own LSTM actor-critic (covey/policy/networked_model.h), all agents' copies
 // stacked so that a step of the whole team is a few batched matmuls. The graph is the env's
 // communication topology (comm_topology chain, all or adjacency; with none, the chain of
 // comm_hops; range, which changes every step, is refused); what
@@ -32,10 +32,10 @@
 #include <string>
 #include <vector>
 
-#include "covey/algos/networked/model.h"
 #include "covey/algos/registry.h"
 #include "covey/comm/topology.h"
 #include "covey/core/param_table.h"
+#include "covey/policy/networked_model.h"
 
 namespace covey::algos {
 
@@ -56,7 +56,7 @@ struct NetworkedParams {
   std::string consensus_channel = "comm", consensus_scope = "lstm";
   int64_t consensus_rounds = 1;
 };
-const ParamTable<NetworkedParams>& networked_table(NetVariant variant);
+const ParamTable<NetworkedParams>& networked_table(policy::NetVariant variant);
 
 // [model] of the networked family: every agent's network sizes and whether they share weights.
 struct NetworkedModelParams {
@@ -66,14 +66,6 @@ struct NetworkedModelParams {
 const ParamTable<NetworkedModelParams>& networked_model_table();
 
 std::vector<AlgorithmEntry> networked_algorithms();
-
-// Checkpoints: a policy.json "model" entry with a "networked" key is a networked team's; the loader
-// reads its networks from the checkpoint's "model/<group>" archive and gives a TeamPolicy acting on
-// envs made by the factory (whose comm_* parameters give the graph and the channel). Its
-// team_actor(M, seed) is the deployment form: an env whose episode ended starts afresh (zero LSTM
-// state, uniform fingerprints, its channels reseeded), env k's e-th episode seeding its channels
-// from (seed, e * M + k), as `covey eval` over M envs with that seed does.
-PolicyLoader networked_policy_loader();
 
 // The spatial discount matrix W [A, A] with W[j, i] = alpha^d(i, j), d the hop distance on the
 // graph (comm::hop_distances; on a chain |i - j|), 0 between agents no path joins (alpha 1: the

@@ -1,10 +1,10 @@
-#include "covey/algos/networked/model.h"
+#include "covey/policy/networked_model.h"
 
 #include <cmath>
 
 #include "covey/core/error.h"
 
-namespace covey::algos {
+namespace covey::policy {
 
 namespace {
 const double kGain = std::sqrt(2.0);
@@ -130,4 +130,4 @@ torch::Tensor NetworkedModelImpl::value(const torch::Tensor& h, const torch::Ten
   return copies(critic_->forward(copies(in))).squeeze(-1);
 }
 
-}  // namespace covey::algos
+}  // namespace covey::policy

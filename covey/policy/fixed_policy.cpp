@@ -1,14 +1,14 @@
-#include "covey/train/fixed_policy.h"
+#include "covey/policy/fixed_policy.h"
 
 #include <algorithm>
 
 #include <torch/torch.h>
 
 #include "covey/core/error.h"
-#include "covey/rl/acting.h"
-#include "covey/train/policy.h"
+#include "covey/policy/acting.h"
+#include "covey/policy/policy.h"
 
-namespace covey::train {
+namespace covey::policy {
 
 namespace {
 
@@ -19,9 +19,9 @@ class CheckpointPolicy final : public ScriptedPolicy {
 
   void act(VectorEnv& env, int group, std::span<FastRandom> /*rngs*/) const override {
     torch::InferenceMode inference;
-    auto obs = rl::obs_tensor(env, group, torch::kCPU);
-    auto mask = rl::action_mask_tensor(env, group, torch::kCPU);
-    rl::write_actions(env, group, model_->policy(model_->actor_input(obs), mask).mode());
+    auto obs = policy::obs_tensor(env, group, torch::kCPU);
+    auto mask = policy::action_mask_tensor(env, group, torch::kCPU);
+    policy::write_actions(env, group, model_->policy(model_->actor_input(obs), mask).mode());
   }
 
  private:
@@ -69,4 +69,4 @@ std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& polic
   throw InputError(where + ": " + loaded.checkpoint() + " has no group " + group.name);
 }
 
-}  // namespace covey::train
+}  // namespace covey::policy

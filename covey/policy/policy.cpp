@@ -1,15 +1,15 @@
-#include "covey/train/policy.h"
+#include "covey/policy/policy.h"
 
 #include <algorithm>
 #include <filesystem>
 
-#include "covey/algos/registry.h"
+#include "covey/policy/loader.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
-#include "covey/train/checkpoint.h"
-#include "covey/train/fixed_policy.h"
+#include "covey/policy/checkpoint_files.h"
+#include "covey/policy/fixed_policy.h"
 
-namespace covey::train {
+namespace covey::policy {
 
 Policy Policy::load(const std::string& path, torch::Device device) {
   Policy p;
@@ -33,11 +33,11 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
     if (group.policy == "learn") {
       const nlohmann::json& model = json_field(g, "model", gw);
-      const algos::PolicyLoader& loader = algos::find_policy_loader(model, gw + ".model");
+      const policy::PolicyLoader& loader = find_policy_loader(model, gw + ".model");
       torch::serialize::InputArchive model_archive;
       try {
         archive.read("model/" + group.name, model_archive);
-        algos::LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
+        policy::LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
                                                  gw + ".model");
         group.model = loaded.model;
         group.team = loaded.team;
@@ -74,7 +74,7 @@ const Policy::Group& Policy::learned_group(size_t g) const {
   return groups_[g];
 }
 
-std::unique_ptr<rl::TeamActor> Policy::team_actor(size_t group, int64_t envs, uint64_t seed) const {
+std::unique_ptr<policy::TeamActor> Policy::team_actor(size_t group, int64_t envs, uint64_t seed) const {
   if (!networked(group)) {
     throw InputError("policy group " + std::to_string(group) + " is not a networked team: use act()");
   }
@@ -154,18 +154,18 @@ std::vector<float> Policy::act_box(size_t group, std::span<const float> obs) con
   return std::vector<float>(a.data_ptr<float>(), a.data_ptr<float>() + a.numel());
 }
 
-std::vector<std::shared_ptr<rl::Actor>> Policy::actors() const {
-  std::vector<std::shared_ptr<rl::Actor>> out;
+std::vector<std::shared_ptr<policy::Actor>> Policy::actors() const {
+  std::vector<std::shared_ptr<policy::Actor>> out;
   for (const auto& g : groups_) {
     if (g.team) {
       out.push_back(g.team);
     } else if (g.model) {
-      out.push_back(rl::model_actor(g.model, device_));
+      out.push_back(policy::model_actor(g.model, device_));
     } else {
-      out.push_back(rl::scripted_actor(g.scripted));
+      out.push_back(policy::scripted_actor(g.scripted));
     }
   }
   return out;
 }
 
-}  // namespace covey::train
+}  // namespace covey::policy

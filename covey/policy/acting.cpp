@@ -1,10 +1,10 @@
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
 #include <algorithm>
 
 #include "covey/core/error.h"
 
-namespace covey::rl {
+namespace covey::policy {
 
 namespace {
 
@@ -125,4 +125,4 @@ std::vector<double> EpisodeReturns::finish(int64_t k) {
   return out;
 }
 
-}  // namespace covey::rl
+}  // namespace covey::policy

@@ -1,18 +1,17 @@
-#include "covey/algos/networked/team.h"
+#include "covey/policy/networked_team.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
-#include "covey/algos/networked/networked.h"
 #include "covey/comm/shared_observations.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/core/spaces.h"
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
-namespace covey::algos {
+namespace covey::policy {
 
 comm::Topology make_topology(const ParamValues& env, int agents) {
   if (env.get_choice("comm_topology") == "range") {
@@ -97,7 +96,7 @@ double team_epsilon_per_step(const NetworkedTeam& team) {
 namespace {
 
 // The deployment form: acting on raw observations of M envs.
-class NetworkedTeamActor final : public rl::TeamActor {
+class NetworkedTeamActor final : public TeamActor {
  public:
   NetworkedTeamActor(std::shared_ptr<NetworkedTeam> team, int64_t envs, uint64_t seed)
       : team_(std::move(team)), envs_(envs), seed_(seed), episodes_(static_cast<size_t>(envs), 0) {
@@ -155,7 +154,7 @@ class NetworkedTeamActor final : public rl::TeamActor {
 };
 
 // Greedy (or sampled) acting in an evaluation.
-class NetworkedEvalPolicy final : public rl::TeamPolicy {
+class NetworkedEvalPolicy final : public TeamPolicy {
  public:
   explicit NetworkedEvalPolicy(std::shared_ptr<NetworkedTeam> team)
       : team_(std::move(team)), epsilon_per_step_(team_epsilon_per_step(*team_)) {}
@@ -168,19 +167,19 @@ class NetworkedEvalPolicy final : public rl::TeamPolicy {
   }
   void act(VectorEnv& env, int group, bool stochastic, std::vector<FastRandom>& rngs) override {
     torch::InferenceMode inference;
-    step_ = team_->forward(state_, rl::obs_tensor(env, group, state_.h.device()), true);
+    step_ = team_->forward(state_, obs_tensor(env, group, state_.h.device()), true);
     for (auto& s : steps_) ++s;
     if (stochastic) {
-      rl::write_sampled_actions(env, group, step_.probs, rngs);
+      write_sampled_actions(env, group, step_.probs, rngs);
       // The neighbours' critics are not consulted while evaluating; the fingerprints that follow
       // are the policy's probabilities either way.
     } else {
-      rl::write_actions(env, group, step_.actions);
+      write_actions(env, group, step_.actions);
     }
   }
   void stepped(const VectorEnv& env) override {
     torch::InferenceMode inference;
-    auto ended = rl::episode_ended_tensor(env);
+    auto ended = episode_ended_tensor(env);
     for (int64_t k = 0; k < env.num_envs(); ++k) {
       if (env.episode_ended()[k]) steps_[k] = 0;
     }
@@ -198,7 +197,7 @@ class NetworkedEvalPolicy final : public rl::TeamPolicy {
     out[0] = epsilon_per_step_ * static_cast<double>(steps_[env]);
   }
 
-  std::unique_ptr<rl::TeamActor> team_actor(int64_t envs, uint64_t seed) const override {
+  std::unique_ptr<TeamActor> team_actor(int64_t envs, uint64_t seed) const override {
     return std::make_unique<NetworkedTeamActor>(team_, envs, seed);
   }
 
@@ -214,101 +213,8 @@ class NetworkedEvalPolicy final : public rl::TeamPolicy {
 
 }  // namespace
 
-std::shared_ptr<rl::TeamPolicy> team_policy(std::shared_ptr<NetworkedTeam> team) {
+std::shared_ptr<TeamPolicy> team_policy(std::shared_ptr<NetworkedTeam> team) {
   return std::make_shared<NetworkedEvalPolicy>(std::move(team));
-}
-
-void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t) {
-  a.write(name + "/defined", torch::tensor(t.defined() ? 1 : 0));
-  if (t.defined()) a.write(name, t);
-}
-torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& name) {
-  torch::Tensor defined;
-  a.read(name + "/defined", defined);
-  if (defined.item<int64_t>() == 0) return {};
-  torch::Tensor t;
-  a.read(name, t);
-  return t;
-}
-
-// Every tensor of an ActingState (its channels save themselves).
-template <typename Archive, typename State, typename Visit>
-void visit_acting_state(Archive& archive, State& s, Visit visit) {
-  visit(archive, "h", s.h);
-  visit(archive, "c", s.c);
-  visit(archive, "h_msg", s.h_msg);
-  visit(archive, "fingerprint", s.fingerprint);
-  visit(archive, "start", s.start);
-}
-
-void save_acting_state(torch::serialize::OutputArchive& archive, const ActingState& s) {
-  visit_acting_state(archive, s, [](auto& a, const std::string& name, const torch::Tensor& x) { save_tensor(a, name, x); });
-  s.messages->save(archive, "messages");
-  s.fingerprints->save(archive, "fingerprints");
-  s.actions->save(archive, "actions");
-}
-
-void load_acting_state(torch::serialize::InputArchive& archive, ActingState& s, torch::Device device) {
-  visit_acting_state(archive, s, [&](auto& a, const std::string& name, torch::Tensor& x) {
-    x = load_tensor(a, name);
-    if (x.defined()) x = x.to(device);
-  });
-  s.messages->load(archive, "messages");
-  s.fingerprints->load(archive, "fingerprints");
-  s.actions->load(archive, "actions");
-}
-
-// Every tensor of a TeamStep, under "step/<name>".
-template <typename Archive, typename Visit>
-void visit_step(Archive& archive, TeamStep& t, Visit visit) {
-  visit(archive, "step/h0", t.h0);
-  visit(archive, "step/c0", t.c0);
-  visit(archive, "step/h_msg0", t.h_msg0);
-  visit(archive, "step/start", t.start);
-  visit(archive, "step/obs", t.obs);
-  visit(archive, "step/fp_received", t.fp_received);
-  visit(archive, "step/own_fp", t.own_fp);
-  visit(archive, "step/actions_received", t.actions_received);
-  visit(archive, "step/probs", t.probs);
-  visit(archive, "step/actions", t.actions);
-  visit(archive, "step/value", t.value);
-  visit(archive, "step/h", t.h);
-  visit(archive, "step/c", t.c);
-  visit(archive, "step/draw/noise", t.message_draw.noise);
-  visit(archive, "step/draw/arrived", t.message_draw.arrived);
-  visit(archive, "step/draw/kept", t.message_draw.kept);
-  visit(archive, "step/draw/restart", t.message_draw.restart);
-}
-
-void save_step(torch::serialize::OutputArchive& archive, TeamStep t) {
-  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { save_tensor(a, name, x); });
-  archive.write("step/messages0", torch::tensor(t.messages0 ? 1 : 0));
-  if (t.messages0) {
-    save_tensor(archive, "step/messages0/last", t.messages0->last);
-    archive.write("step/messages0/count", torch::tensor(static_cast<int64_t>(t.messages0->in_flight.size())));
-    for (size_t q = 0; q < t.messages0->in_flight.size(); ++q) {
-      archive.write("step/messages0/in_flight/" + std::to_string(q), t.messages0->in_flight[q]);
-    }
-  }
-}
-
-TeamStep load_step(torch::serialize::InputArchive& archive) {
-  TeamStep t;
-  visit_step(archive, t, [](auto& a, const std::string& name, torch::Tensor& x) { x = load_tensor(a, name); });
-  torch::Tensor has, count;
-  archive.read("step/messages0", has);
-  if (has.item<int64_t>()) {
-    nn::ChannelState m;
-    m.last = load_tensor(archive, "step/messages0/last");
-    archive.read("step/messages0/count", count);
-    for (int64_t q = 0; q < count.item<int64_t>(); ++q) {
-      torch::Tensor x;
-      archive.read("step/messages0/in_flight/" + std::to_string(q), x);
-      m.in_flight.push_back(x);
-    }
-    t.messages0 = m;
-  }
-  return t;
 }
 
 namespace {
@@ -349,4 +255,5 @@ PolicyLoader networked_policy_loader() {
           load_networked_policy};
 }
 
-}  // namespace covey::algos
+}  // namespace covey::policy
+

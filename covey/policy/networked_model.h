@@ -31,7 +31,7 @@
 #include "covey/nn/lstm.h"
 #include "covey/nn/mlp.h"
 
-namespace covey::algos {
+namespace covey::policy {
 
 enum class NetVariant { kIa2c, kFingerprint, kConsensus, kNeurComm, kCommNet, kDial };
 NetVariant parse_net_variant(const std::string& algo);  // registry name -> variant
@@ -84,4 +84,4 @@ class NetworkedModelImpl : public torch::nn::Module {
 };
 TORCH_MODULE(NetworkedModel);
 
-}  // namespace covey::algos
+}  // namespace covey::policy

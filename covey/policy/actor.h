@@ -25,7 +25,7 @@
 #include "covey/env/vector_env.h"
 #include "covey/nn/actor_critic.h"
 
-namespace covey::rl {
+namespace covey::policy {
 
 class Actor {
  public:
@@ -72,4 +72,4 @@ std::shared_ptr<Actor> scripted_actor(std::shared_ptr<const ScriptedPolicy> poli
 // (never an action of probability 0).
 void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs, std::vector<FastRandom>& rngs);
 
-}  // namespace covey::rl
+}  // namespace covey::policy

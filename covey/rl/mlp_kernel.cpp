@@ -1,4 +1,4 @@
-#include "covey/nn/mlp_kernel.h"
+#include "covey/rl/mlp_kernel.h"
 
 #include <cblas.h>
 
@@ -6,10 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace covey::nn {
+namespace covey::rl {
 namespace {
 
-constexpr float kMlpKernelNormEps = 1e-5f;  // torch::layer_norm's default, which MlpImpl uses
+constexpr float kMlpKernelNormEps = 1e-5f;  // torch::layer_norm's default, which nn::MlpImpl uses
 
 // c [m, n] = op(a) op(b), every matrix row-major and dense: a is [m, k] ([k, m] when trans_a), b is
 // [k, n] ([n, k] when trans_b). (Rows-first is the faster orientation at a minibatch's shapes on
@@ -37,7 +37,7 @@ float* kernel_grad(torch::Tensor& p) {
 
 }  // namespace
 
-bool MlpKernel::supports(const Mlp& mlp) {
+bool MlpKernel::supports(const nn::Mlp& mlp) {
   if (mlp->options().copies != 1) return false;
   for (const auto& p : mlp->parameters()) {
     if (!p.device().is_cpu() || p.scalar_type() != torch::kFloat32 || !p.is_contiguous()) return false;
@@ -45,8 +45,8 @@ bool MlpKernel::supports(const Mlp& mlp) {
   return true;
 }
 
-MlpKernel::MlpKernel(Mlp& mlp) : options_(mlp->options()), params_(mlp->parameters()) {
-  if (!supports(mlp)) throw std::invalid_argument("MlpKernel: the Mlp must be one copy of float32 CPU tensors");
+MlpKernel::MlpKernel(nn::Mlp& mlp) : options_(mlp->options()), params_(mlp->parameters()) {
+  if (!supports(mlp)) throw std::invalid_argument("MlpKernel: the nn::Mlp must be one copy of float32 CPU tensors");
   acts_.resize(static_cast<size_t>(options_.layers) + 1);
 }
 
@@ -79,7 +79,7 @@ const float* MlpKernel::forward(const float* x, int64_t rows) {
   } else {
     std::copy(x, x + rows * in, input.begin());
   }
-  const bool relu = options_.activation == Activation::kRelu;
+  const bool relu = options_.activation == nn::Activation::kRelu;
   for (int64_t l = 0; l <= options_.layers; ++l) {
     const bool last = l == options_.layers;
     const int64_t k = l == 0 ? in : hidden, m = last ? options_.out : hidden;
@@ -105,7 +105,7 @@ const float* MlpKernel::forward(const float* x, int64_t rows) {
 void MlpKernel::backward(const float* grad_out) {
   const int64_t rows = rows_, in = options_.in, hidden = options_.hidden;
   const bool norm = options_.input_layer_norm;
-  const bool relu = options_.activation == Activation::kRelu;
+  const bool relu = options_.activation == nn::Activation::kRelu;
   const size_t first_layer = norm ? 2 : 0;
   const float* g = grad_out;  // dL/d(this layer's output, before its activation), [rows, m]
   std::vector<float>* next = &grad_a_;
@@ -144,4 +144,4 @@ void MlpKernel::backward(const float* grad_out) {
   }
 }
 
-}  // namespace covey::nn
+}  // namespace covey::rl

@@ -1,11 +1,11 @@
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "covey/rl/acting.h"
+#include "covey/policy/acting.h"
 
-namespace covey::rl {
+namespace covey::policy {
 
 namespace {
 
@@ -120,4 +120,4 @@ void write_sampled_actions(VectorEnv& env, int g, const torch::Tensor& probs_in,
   }
 }
 
-}  // namespace covey::rl
+}  // namespace covey::policy

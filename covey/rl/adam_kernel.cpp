@@ -1,10 +1,10 @@
-#include "covey/nn/adam_kernel.h"
+#include "covey/rl/adam_kernel.h"
 
 #include <c10/util/string_utils.h>
 
 #include <cmath>
 
-namespace covey::nn {
+namespace covey::rl {
 
 double clip_grad_norm_kernel(const std::vector<torch::Tensor>& params, double max_norm) {
   double sum = 0;
@@ -72,4 +72,4 @@ void adam_step_kernel(torch::optim::Adam& optimizer) {
   }
 }
 
-}  // namespace covey::nn
+}  // namespace covey::rl

@@ -1,6 +1,8 @@
-// PolicyLoader: how an algorithm family turns a checkpoint's learned group back into something that
-// acts, so that the deployment Policy (covey/train/policy.h) names no algorithm. The registry
-// (covey/algos/registry.h) lists one loader per family and finds the one a model entry belongs to.
+// PolicyLoader: how a checkpoint's learned group turns back into something that acts, so that the
+// deployment Policy (covey/policy/policy.h) names no algorithm. There are two forms: a
+// GroupActorCritic (what every family but the networked one saves: an on-policy actor, a
+// value-based agent network, a MADDPG-family actor) and a networked team
+// (covey/policy/networked_team.h). find_policy_loader() picks the one a model entry belongs to.
 #pragma once
 
 #include <functional>
@@ -12,15 +14,15 @@
 
 #include "covey/env/registry.h"
 #include "covey/nn/actor_critic.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
-namespace covey::algos {
+namespace covey::policy {
 
 // A learned group as a checkpoint gives it back: a model that acts with one forward per step
 // (Policy::act serves it directly), or a stateful team with its own deployment form.
 struct LoadedPolicy {
   nn::GroupActorCritic model{nullptr};
-  std::shared_ptr<rl::TeamPolicy> team;
+  std::shared_ptr<TeamPolicy> team;
 };
 
 // accepts(model) says whether a policy.json "model" entry is this family's; load() reads its
@@ -34,4 +36,11 @@ struct PolicyLoader {
       load;
 };
 
-}  // namespace covey::algos
+// The loader whose accepts() takes `model`; InputError naming `where` when none does.
+const PolicyLoader& find_policy_loader(const nlohmann::json& model, const std::string& where);
+
+// A policy.json "model" entry that is nn::options_to_json of a GroupActorCritic; it accepts any
+// entry (find_policy_loader() asks it last).
+PolicyLoader group_actor_critic_loader();
+
+}  // namespace covey::policy

@@ -1,7 +1,8 @@
-// The networked team (internal to covey/algos/networked): the stacked per-agent networks, the
-// graph they exchange over and the channels that carry what they exchange, with the acting state
-// of B envs. The learner (learner.cpp) collects with forward() and replays a rollout from the
-// states it recorded; the evaluation and deployment forms (team_policy) act greedily with it.
+// The networked team (covey/algos/networked trains it): the stacked per-agent networks, the graph
+// they exchange over and the channels that carry what they exchange, with the acting state of B
+// envs. The learner (covey/algos/networked/learner.cpp) collects with forward() and replays a
+// rollout from the states it recorded; the evaluation and deployment forms (team_policy) act
+// greedily with it, and networked_policy_loader() reads a team back from a checkpoint.
 //
 // One step of the team, forward():
 //  1. received fingerprints (the neighbours' last policies) and messages (from the last hidden
@@ -23,15 +24,16 @@
 
 #include <torch/torch.h>
 
-#include "covey/algos/networked/model.h"
 #include "covey/comm/channel.h"
 #include "covey/comm/topology.h"
 #include "covey/core/params.h"
 #include "covey/core/random.h"
 #include "covey/nn/tensor_channel.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
+#include "covey/policy/loader.h"
+#include "covey/policy/networked_model.h"
 
-namespace covey::algos {
+namespace covey::policy {
 
 inline constexpr uint64_t kChannelStream = 0x6e65742d636f6d6dULL;  // "net-comm"
 
@@ -112,16 +114,15 @@ class NetworkedTeam {
 double team_epsilon_per_step(const NetworkedTeam& team);
 
 // Greedy (or sampled) acting in an evaluation, reporting team_epsilon_episode over a private
-// channel; its team_actor() is the deployment form (networked.h says how it seeds its channels).
-std::shared_ptr<rl::TeamPolicy> team_policy(std::shared_ptr<NetworkedTeam> team);
+// channel; its team_actor() is the deployment form (networked_policy_loader() says how it seeds its channels).
+std::shared_ptr<TeamPolicy> team_policy(std::shared_ptr<NetworkedTeam> team);
 
-// Tensors that may be undefined, and a TeamStep, in a checkpoint archive (under "step/...").
-void save_tensor(torch::serialize::OutputArchive& a, const std::string& name, const torch::Tensor& t);
-torch::Tensor load_tensor(torch::serialize::InputArchive& a, const std::string& name);
-void save_step(torch::serialize::OutputArchive& archive, TeamStep t);
-// An ActingState's tensors and channels; load_acting_state moves the tensors to `device`.
-void save_acting_state(torch::serialize::OutputArchive& archive, const ActingState& s);
-void load_acting_state(torch::serialize::InputArchive& archive, ActingState& s, torch::Device device);
-TeamStep load_step(torch::serialize::InputArchive& archive);
+// Checkpoints: a policy.json "model" entry with a "networked" key is a networked team's; the loader
+// reads its networks from the checkpoint's "model/<group>" archive and gives a TeamPolicy acting on
+// envs made by the factory (whose comm_* parameters give the graph and the channel). Its
+// team_actor(M, seed) is the deployment form: an env whose episode ended starts afresh (zero LSTM
+// state, uniform fingerprints, its channels reseeded), env k's e-th episode seeding its channels
+// from (seed, e * M + k), as `covey eval` over M envs with that seed does.
+PolicyLoader networked_policy_loader();
 
-}  // namespace covey::algos
+}  // namespace covey::policy

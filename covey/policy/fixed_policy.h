@@ -16,9 +16,9 @@
 #include "covey/env/scripted_policy.h"
 #include "covey/env/spec.h"
 
-namespace covey::train {
+namespace covey::policy {
 
 std::shared_ptr<const ScriptedPolicy> make_fixed_policy(const std::string& policy, const std::string& env,
                                                         const AgentGroup& group);
 
-}  // namespace covey::train
+}  // namespace covey::policy

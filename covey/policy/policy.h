@@ -14,8 +14,8 @@
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
 // recurrent policy. A stateful team (a networked one, covey/algos/networked) carries LSTM states,
 // fingerprints and channels: act() on it throws; team_actor(group, M, seed) gives its deployment
-// form (rl::TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
-// actors(). Each algorithm family's loader (covey/algos/policy_loader.h) reads its own groups.
+// form (policy::TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
+// actors(). Each algorithm family's loader (covey/policy/loader.h) reads its own groups.
 #pragma once
 
 #include <cstdint>
@@ -27,9 +27,9 @@
 #include <torch/torch.h>
 
 #include "covey/nn/actor_critic.h"
-#include "covey/rl/actor.h"
+#include "covey/policy/actor.h"
 
-namespace covey::train {
+namespace covey::policy {
 
 class Policy {
  public:
@@ -58,17 +58,17 @@ class Policy {
 
   bool networked(size_t group) const { return group < groups_.size() && groups_[group].team != nullptr; }
   // A team group acting on M envs; InputError for any other group.
-  std::unique_ptr<rl::TeamActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
+  std::unique_ptr<policy::TeamActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
 
   // How each group acts in an evaluation (covey eval), one fresh actor per group.
-  std::vector<std::shared_ptr<rl::Actor>> actors() const;
+  std::vector<std::shared_ptr<policy::Actor>> actors() const;
 
  private:
   struct Group {
     std::string name;
     std::string policy;  // learn | random | noop
     nn::GroupActorCritic model{nullptr};
-    std::shared_ptr<rl::TeamPolicy> team;  // a stateful team (acts through team_actor() and actors())
+    std::shared_ptr<policy::TeamPolicy> team;  // a stateful team (acts through team_actor() and actors())
     std::shared_ptr<const ScriptedPolicy> scripted;  // a group that did not learn
   };
   const Group& learned_group(size_t g) const;
@@ -83,4 +83,4 @@ class Policy {
   std::vector<Group> groups_;
 };
 
-}  // namespace covey::train
+}  // namespace covey::policy

@@ -12,7 +12,7 @@
 
 #include "covey/env/vector_env.h"
 
-namespace covey::rl {
+namespace covey::policy {
 
 torch::Tensor obs_tensor(const VectorEnv& env, int group, torch::Device device);        // [B, A, obs]
 torch::Tensor final_obs_tensor(const VectorEnv& env, int group, torch::Device device);  // [B, A, obs]
@@ -56,4 +56,4 @@ class EpisodeReturns {
   std::vector<double> partial_;
 };
 
-}  // namespace covey::rl
+}  // namespace covey::policy

@@ -1,5 +1,5 @@
 // The last two parts of a gradient step, the norm clip and Adam, written as plain loops over each
-// parameter's floats: for the hand-written kernel paths (covey/nn/mlp_kernel.h), where LibTorch's
+// parameter's floats: for the hand-written kernel paths (covey/rl/mlp_kernel.h), where LibTorch's
 // per-operation work in these two (some sixty small operations for an MLP's eight tensors) costs
 // more than their arithmetic.
 //
@@ -17,9 +17,9 @@
 
 #include <torch/torch.h>
 
-namespace covey::nn {
+namespace covey::rl {
 
 double clip_grad_norm_kernel(const std::vector<torch::Tensor>& params, double max_norm);
 void adam_step_kernel(torch::optim::Adam& optimizer);
 
-}  // namespace covey::nn
+}  // namespace covey::rl
