@@ -37,6 +37,7 @@ if(COVEY_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -68,7 +69,12 @@ function(covey_layer name)
     list(APPEND sources ${found})
   endforeach()
   add_library(${name} SHARED ${sources})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_property(GLOBAL APPEND PROPERTY COVEY_LAYERS ${name})
+  # covey::<layer>, the name an installed package gives it (cmake/CoveyInstall.cmake).
+  string(REGEX REPLACE "^covey_" "" short ${name})
+  add_library(covey::${short} ALIAS ${name})
   target_link_libraries(${name} PUBLIC ${L_USES})
   target_link_options(${name} PRIVATE LINKER:--no-undefined)
   # No <name>_EXPORTS macro (covey exports everything): the learning layers' compile lines are then
@@ -87,7 +93,7 @@ foreach(dir ${COVEY_FAMILY_DIRS})
   if(IS_DIRECTORY ${dir})
     get_filename_component(family ${dir} NAME)
     covey_layer(covey_envs_${family} DIRS covey/envs/${family} USES covey_env covey_comm)
-    list(APPEND COVEY_ENV_FAMILIES covey_envs_${family})
+    list(APPEND COVEY_ENV_FAMILIES covey::envs_${family})  # the alias: the installed package's name too
   endif()
 endforeach()
 # Every env family and the comm wrappers: what apps and tests link to have every env. LibTorch's
@@ -109,7 +115,10 @@ if(COVEY_WITH_TORCH)
   find_library(COVEY_BLAS NAMES blas REQUIRED)
   covey_layer(covey_nn DIRS covey/nn USES covey_core covey_comm ${TORCH_LIBRARIES})
   # The deployment layer: loading a trained team and acting (no optimiser, trainer or algorithm).
-  covey_layer(covey_policy DIRS covey/policy USES covey_env covey_comm covey_nn)
+  # zlib for the policy file's CRC-32 (covey/policy/policy_file.h).
+  find_package(ZLIB REQUIRED)
+  covey_layer(covey_policy DIRS covey/policy USES covey_env covey_comm covey_nn ZLIB::ZLIB)
+  target_compile_definitions(covey_policy PRIVATE COVEY_VERSION="${PROJECT_VERSION}")
   covey_layer(covey_rl DIRS covey/rl USES covey_env covey_nn covey_policy ${COVEY_BLAS})
   covey_layer(covey_algos RECURSE DIRS covey/algos USES covey_rl covey_config)
   covey_layer(covey_eval DIRS covey/eval USES covey_rl)
@@ -248,6 +257,9 @@ if(COVEY_BUILD_TESTS)
       set_tests_properties(LearnTests.Shard${shown}of${COVEY_LEARN_TEST_SHARDS} PROPERTIES
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${COVEY_LEARN_TEST_SHARDS};GTEST_SHARD_INDEX=${shard}")
     endforeach()
+    # covey as an installed package: find_package(covey) from examples/deploy, an exported team, pkg-config.
+    add_test(NAME Deploy.AnInstalledPackageBuildsTheExampleAndRunsAnExportedTeam
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/deploy/install_and_run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
     # covey report's and covey render's pages in a real browser: Debian's chromium, headless (tests/browser/).
     add_test(NAME Browser.ReportAndReplayOpenInChromiumWithoutErrorsOrRequests
              COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/browser/page_check.py $<TARGET_FILE:covey>
@@ -266,6 +278,10 @@ if(COVEY_BUILD_BENCH)
   file(GLOB COVEY_LEARN_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/learn/*.cpp)
   if(COVEY_WITH_TORCH AND COVEY_LEARN_BENCH_SOURCES)
     add_executable(covey_learn_bench ${COVEY_LEARN_BENCH_SOURCES})
-    target_link_libraries(covey_learn_bench PRIVATE covey_nn benchmark::benchmark)
+    target_link_libraries(covey_learn_bench PRIVATE covey_policy covey_envs benchmark::benchmark)
   endif()
 endif()
+
+# cmake --install: headers, the layers' libraries, the covey program and the package files
+# (find_package(covey), pkg-config); docs/deploy.md.
+include(cmake/CoveyInstall.cmake)

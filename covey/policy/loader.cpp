@@ -16,6 +16,7 @@ PolicyLoader group_actor_critic_loader() {
             loaded.model->load(archive);
             loaded.model->to(device);
             loaded.model->eval();
+            loaded.network = loaded.model.ptr();
             return loaded;
           }};
 }

@@ -23,6 +23,7 @@ namespace covey::policy {
 struct LoadedPolicy {
   nn::GroupActorCritic model{nullptr};
   std::shared_ptr<TeamPolicy> team;
+  std::shared_ptr<torch::nn::Module> network;  // the networks either acts with (what a policy file saves)
 };
 
 // accepts(model) says whether a policy.json "model" entry is this family's; load() reads its

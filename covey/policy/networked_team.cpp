@@ -244,6 +244,7 @@ LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize
   net->to(device);
   const comm::ChannelConfig channel = comm::channel_config(factory.params());
   LoadedPolicy loaded;
+  loaded.network = net.ptr();
   loaded.team = team_policy(std::make_shared<NetworkedTeam>(net, topology, channel, channel, device));
   return loaded;
 }

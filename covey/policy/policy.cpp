@@ -2,30 +2,46 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "covey/policy/loader.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/policy/checkpoint_files.h"
 #include "covey/policy/fixed_policy.h"
+#include "covey/policy/policy_file.h"
 
 namespace covey::policy {
 
 Policy Policy::load(const std::string& path, torch::Device device) {
+  torch::serialize::InputArchive archive;
+  if (looks_like_policy_file(path)) {
+    PolicyFileContents file = read_policy_file(path);
+    try {
+      archive.load_from(file.networks.data(), file.networks.size());
+    } catch (const c10::Error& e) {
+      throw InputError("policy file " + path + ": its networks are not a readable archive: " + e.what_without_backtrace());
+    }
+    return from_parts(path, std::move(file.policy), archive, device, "policy file " + path);
+  }
+  std::string checkpoint = resolve_policy_checkpoint(path);
+  const std::string manifest_file = (std::filesystem::path(checkpoint) / "policy.json").string();
+  nlohmann::json manifest = read_json(manifest_file);
+  read_archive((std::filesystem::path(checkpoint) / "learner.pt").string(), archive);
+  return from_parts(std::move(checkpoint), std::move(manifest), archive, device, manifest_file);
+}
+
+Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::serialize::InputArchive& archive,
+                          torch::Device device, const std::string& where) {
   Policy p;
-  p.checkpoint_ = resolve_policy_checkpoint(path);
+  p.checkpoint_ = std::move(source);
   p.device_ = device;
-  const std::string manifest_file = (std::filesystem::path(p.checkpoint_) / "policy.json").string();
-  const nlohmann::json manifest = read_json(manifest_file);
-  const std::string where = manifest_file;
   if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");
   p.env_name_ = json_string(json_field(manifest, "env", where), where + ".env");
   p.env_steps_ = json_integer(json_field(manifest, "env_steps", where), where + ".env_steps");
   const auto& params = json_field(manifest, "env_params", where);
   if (!params.is_object()) throw InputError(where + ".env_params must be an object");
   for (const auto& [k, v] : params.items()) p.env_params_[k] = json_string(v, where + ".env_params." + k);
-  torch::serialize::InputArchive archive;
-  read_archive((std::filesystem::path(p.checkpoint_) / "learner.pt").string(), archive);
   for (const auto& g : json_array(json_field(manifest, "groups", where), where + ".groups")) {
     Group group;
     group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
@@ -33,16 +49,17 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
     if (group.policy == "learn") {
       const nlohmann::json& model = json_field(g, "model", gw);
-      const policy::PolicyLoader& loader = find_policy_loader(model, gw + ".model");
+      const PolicyLoader& loader = find_policy_loader(model, gw + ".model");
       torch::serialize::InputArchive model_archive;
       try {
         archive.read("model/" + group.name, model_archive);
-        policy::LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
-                                                 gw + ".model");
+        LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
+                                          gw + ".model");
         group.model = loaded.model;
         group.team = loaded.team;
+        group.network = loaded.network;
       } catch (const c10::Error& e) {
-        throw InputError(p.checkpoint_ + "/learner.pt: no usable network for group '" + group.name +
+        throw InputError(p.checkpoint_ + ": no usable network for group '" + group.name +
                          "': " + e.what_without_backtrace());
       }
     } else {
@@ -59,7 +76,21 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     }
     p.groups_.push_back(std::move(group));
   }
+  p.manifest_ = std::move(manifest);
   return p;
+}
+
+void Policy::save(const std::string& file) const {
+  torch::serialize::OutputArchive archive;
+  for (const auto& g : groups_) {
+    if (!g.network) continue;
+    torch::serialize::OutputArchive network;
+    g.network->save(network);
+    archive.write("model/" + g.name, network);
+  }
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_policy_file(file, manifest_, bytes.str(), checkpoint_);
 }
 
 const Policy::Group& Policy::learned_group(size_t g) const {

@@ -1,10 +1,13 @@
 // Policy: a trained team's policies, loaded from a checkpoint, acting on raw observations with no
 // trainer, optimiser or env attached (what a deployment needs).
 //
-// Policy::load(path) takes a checkpoint directory or a run directory (its checkpoints/best/ when
-// the run chose a policy by validation, else its newest checkpoint) and
-// reads policy.json (the env's name and parameters, each group's policy and model options) and the
-// networks from learner.pt; bad or missing files are InputErrors naming the file.
+// Policy::load(path) takes an exported policy file (covey/policy/policy_file.h), a checkpoint
+// directory or a run directory (its checkpoints/best/ when the run chose a policy by validation,
+// else its newest checkpoint), and reads policy.json (the env's name and parameters, each group's
+// policy and model options) and the networks (learner.pt in a checkpoint); bad or missing files are
+// InputErrors naming the file. save(file) writes the policy file: policy.json and the learned
+// groups' networks, without the trainer's state (optimisers, replay, critics of the off-policy
+// families).
 //
 // act(group, obs) maps one env's observations of a group, [agents * obs_size] floats, to its
 // greedy actions (argmax, or the Gaussian mean clipped to the Box): ints for a Discrete group,
@@ -14,7 +17,7 @@
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
 // recurrent policy. A stateful team (a networked one, covey/algos/networked) carries LSTM states,
 // fingerprints and channels: act() on it throws; team_actor(group, M, seed) gives its deployment
-// form (policy::TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
+// form (TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
 // actors(). Each algorithm family's loader (covey/policy/loader.h) reads its own groups.
 #pragma once
 
@@ -24,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "covey/nn/actor_critic.h"
@@ -35,6 +39,9 @@ class Policy {
  public:
   static Policy load(const std::string& path, torch::Device device = torch::kCPU);
 
+  void save(const std::string& file) const;
+
+  // The checkpoint directory or policy file it was loaded from.
   const std::string& checkpoint() const { return checkpoint_; }
   const std::string& env_name() const { return env_name_; }
   const std::map<std::string, std::string>& env_params() const { return env_params_; }
@@ -58,24 +65,29 @@ class Policy {
 
   bool networked(size_t group) const { return group < groups_.size() && groups_[group].team != nullptr; }
   // A team group acting on M envs; InputError for any other group.
-  std::unique_ptr<policy::TeamActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
+  std::unique_ptr<TeamActor> team_actor(size_t group, int64_t envs, uint64_t seed = 0) const;
 
   // How each group acts in an evaluation (covey eval), one fresh actor per group.
-  std::vector<std::shared_ptr<policy::Actor>> actors() const;
+  std::vector<std::shared_ptr<Actor>> actors() const;
 
  private:
   struct Group {
     std::string name;
     std::string policy;  // learn | random | noop
     nn::GroupActorCritic model{nullptr};
-    std::shared_ptr<policy::TeamPolicy> team;  // a stateful team (acts through team_actor() and actors())
+    std::shared_ptr<TeamPolicy> team;  // a stateful team (acts through team_actor() and actors())
+    std::shared_ptr<torch::nn::Module> network;  // what save() writes: the model's or the team's
     std::shared_ptr<const ScriptedPolicy> scripted;  // a group that did not learn
   };
+  // policy.json's content and the networks' archive, from either kind of source (`where` names it).
+  static Policy from_parts(std::string source, nlohmann::json manifest, torch::serialize::InputArchive& archive,
+                           torch::Device device, const std::string& where);
   const Group& learned_group(size_t g) const;
   // One env's observations of a group as a [1, agents, obs_size] view; InputError on a wrong size.
   static torch::Tensor one_env_obs(const Group& g, std::span<const float> obs);
 
   std::string checkpoint_;
+  nlohmann::json manifest_;  // policy.json
   std::string env_name_;
   std::map<std::string, std::string> env_params_;
   int64_t env_steps_ = 0;

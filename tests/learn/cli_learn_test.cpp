@@ -79,6 +79,30 @@ TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
 // Fixed policies without a trained run: the baseline a learned team is compared with. Scripted
 // pursuers tag a scripted prey more than random ones do; unnamed groups act at random; a policy
 // that is not the group's, or a group the env lacks, is refused before anything is written.
+TEST_F(LearnCli, ExportWritesOnePolicyFileThatEvalReads) {
+  const std::string run = (dir_ / "run").string();
+  ASSERT_EQ(covey("train " + write("c.toml", std::string(kConfig)) + " --run-dir " + run + " --quiet").code, 0);
+  const std::string file = (dir_ / "team.covey").string();
+  auto r = covey("export " + run + " --out " + file);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("to " + file), std::string::npos) << r.out;
+  // Its evaluation is the run's, and lands beside the file.
+  ASSERT_EQ(covey("eval " + file + " --episodes 5").code, 0);
+  ASSERT_EQ(covey("eval " + run + " --episodes 5 --out " + (dir_ / "run.json").string()).code, 0);
+  auto report = nlohmann::json::parse(slurp(file + ".eval.json"));
+  EXPECT_EQ(report["groups"], nlohmann::json::parse(slurp(dir_ / "run.json"))["groups"]);
+
+  r = covey("export " + (dir_ / "missing").string() + " --out " + (dir_ / "x.covey").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
+  r = covey("export " + run + " --out " + dir_.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  r = covey("export " + run);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x.covey"));
+}
+
 TEST_F(LearnCli, EvalOfFixedPoliciesGivesTheScriptedBaseline) {
   const std::string scripted = (dir_ / "scripted.json").string(), random = (dir_ / "random.json").string();
   auto r = covey("eval --env mpe/simple_tag --policy adversary=scripted:chase --policy agent=scripted:flee --episodes 200 "

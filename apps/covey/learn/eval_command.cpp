@@ -1,11 +1,12 @@
-// `covey eval RUN_DIR|CHECKPOINT [...] [--episodes N] [--stochastic] [--seed S] [--num-envs E]
+// `covey eval RUN_DIR|CHECKPOINT|POLICY_FILE [...] [--episodes N] [--stochastic] [--seed S] [--num-envs E]
 // [--threads T] [--param KEY=VALUE ...] [--episode-seeds LIST] [--out FILE]`: greedy (or stochastic) evaluation of trained policies
 // (covey/eval/evaluate.h), written to eval.json.
 //
 // --episode-seeds gives each episode its reset seed directly (the reference's evaluation seeds).
 // --param KEY=VALUE overrides the trained run's env parameters where that keeps the agents,
 // observations and actions (train_reward=false, reference_seeding=true).
-// One target: the report for it, saved as <target>/eval.json unless --out says otherwise.
+// One target: the report for it, saved as <target>/eval.json (a policy file's: FILE.eval.json
+// beside it) unless --out says otherwise.
 // Several targets (runs of one config with different seeds): a report per run plus
 // "across_seeds", the mean over runs of each run's mean with a 95% Student-t interval over runs;
 // saved as ./eval.json unless --out says otherwise. The targets must share env and env parameters,
@@ -104,7 +105,11 @@ void run(const EvalCommandOptions& o) {
   std::string path = o.out;
   if (reports.size() == 1) {
     out = reports[0];
-    if (path.empty()) path = (std::filesystem::path(o.targets[0]) / "eval.json").string();
+    if (path.empty()) {
+      const std::string& target = o.targets[0];
+      path = std::filesystem::is_directory(target) ? (std::filesystem::path(target) / "eval.json").string()
+                                                   : target + ".eval.json";
+    }
     print_eval_summary(out);
   } else {
     out["env"] = reports[0]["env"];
@@ -148,7 +153,7 @@ void run(const EvalCommandOptions& o) {
 
 void add_eval_command(CLI::App& app) {
   const auto [command, options] = add_command<EvalCommandOptions>(
-      app, "eval", "evaluate trained policies (run directories or checkpoints) over seeded episodes; writes eval.json",
+      app, "eval", "evaluate trained policies (run directories, checkpoints or policy files) over seeded episodes; writes eval.json",
       run);
   command->add_option("targets", options->targets, "run directories or checkpoint directories");
   command->add_option("--env", options->env, "no targets: evaluate fixed policies on this env (see --policy)");
@@ -169,8 +174,8 @@ void add_eval_command(CLI::App& app) {
       ->check(non_negative_seed())->capture_default_str();
   command->add_option("--num-envs", options->num_envs, "envs stepped together")->capture_default_str();
   command->add_option("--threads", options->threads, "env threads")->capture_default_str();
-  command->add_option("--out", options->out, "where to write the report (default: TARGET/eval.json, or ./eval.json "
-                                             "for several targets)");
+  command->add_option("--out", options->out, "where to write the report (default: TARGET/eval.json, FILE.eval.json "
+                                             "for a policy file, or ./eval.json for several targets)");
 }
 
 }  // namespace covey::cli
