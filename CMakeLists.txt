@@ -225,7 +225,8 @@ if(COVEY_BUILD_TESTS)
     COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     COVEY_BINARY="$<TARGET_FILE:covey>")
   include(GoogleTest)
-  gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60)
+  # Labelled, so that the sanitizer build (make sanitize) runs these and nothing else.
+  gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS simulation)
   if(COVEY_BUILD_PYTHON)
     # The Python package's pytest suite (tests/python/), on Debian's python3 and python3-pytest.
     add_test(NAME Python.Pytest

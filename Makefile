@@ -3,7 +3,6 @@
 
 BUILD      ?= build
 SAN_BUILD  ?= build-sanitize
-SAN_TORCH_BUILD ?= build-sanitize-torch
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
@@ -52,16 +51,17 @@ test: configure
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# ASan + UBSan: the simulation library and its tests, then the covey program with the learning
-# code through short training runs (scripts/sanitized_training.sh). LibTorch itself is not built
-# with the sanitizers, so the learning tests stay out: their time goes to LibTorch's kernels.
+# ASan + UBSan, one build: the simulation tests, then the covey program with the learning code
+# through short training runs (scripts/sanitized_training.sh). LibTorch itself is not built with
+# the sanitizers, so the learning tests stay out: their time goes to LibTorch's kernels. One build
+# compiles the simulation library once (two builds compiled it twice: a third of CI's time), and
+# -g1 keeps the line tables a sanitizer's stack trace needs without the rest of the debug info.
 sanitize: deps
-	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_WITH_TORCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
-	cmake --build $(SAN_BUILD) -j $(JOBS)
-	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS)
-	cmake -S . -B $(SAN_TORCH_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_TESTS=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
-	cmake --build $(SAN_TORCH_BUILD) -j $(JOBS) --target covey
-	./scripts/sanitized_training.sh $(SAN_TORCH_BUILD)
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	  -DCOVEY_SANITIZE=ON -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
+	cmake --build $(SAN_BUILD) -j $(JOBS) --target covey covey_tests
+	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS) -L simulation
+	./scripts/sanitized_training.sh $(SAN_BUILD)
 
 bench: build
 	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2
@@ -80,4 +80,4 @@ check-results: build
 	./scripts/check_results.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(SAN_BUILD) $(SAN_TORCH_BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD)
