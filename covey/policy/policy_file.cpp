@@ -2,14 +2,13 @@
 
 #include <zlib.h>
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 
 #include "covey/core/error.h"
 #include "covey/core/files.h"
+#include "covey/core/utc_time.h"
 
 namespace covey::policy {
 
@@ -27,15 +26,6 @@ std::string crc32_hex(const std::string& bytes) {
   }
   char text[16];
   std::snprintf(text, sizeof text, "%08lx", static_cast<unsigned long>(crc));
-  return text;
-}
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return text;
 }
 
@@ -58,7 +48,7 @@ void write_policy_file(const std::string& file, const nlohmann::json& policy, co
   for (const auto& g : policy.at("groups")) groups.push_back({{"name", g.at("name")}, {"policy", g.at("policy")}});
   const nlohmann::json manifest = {{"format_version", kPolicyFileVersion},
                                    {"covey_version", COVEY_VERSION},
-                                   {"created", utc_now()},
+                                   {"created", utc_now("%Y-%m-%dT%H:%M:%SZ")},
                                    {"source", source},
                                    {"env", policy.at("env")},
                                    {"env_steps", policy.at("env_steps")},

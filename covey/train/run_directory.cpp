@@ -1,33 +1,20 @@
 #include "covey/train/run_directory.h"
 
-#include <ctime>
 #include <filesystem>
 
 #include "covey/core/error.h"
 #include "covey/core/files.h"
+#include "covey/core/utc_time.h"
 #include "covey/train/checkpoint.h"
 
 namespace fs = std::filesystem;
 
 namespace covey::train {
 
-namespace {
-
-std::string utc_stamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y%m%dT%H%M%SZ", &tm);
-  return buffer;
-}
-
-}  // namespace
-
 RunDirectory RunDirectory::create(const std::string& dir, const std::string& runs_root, const config::RunConfig& config) {
   std::string path = dir;
   if (path.empty()) {
-    const std::string base = (fs::path(runs_root) / (config.name + "-" + utc_stamp())).string();
+    const std::string base = (fs::path(runs_root) / (config.name + "-" + utc_now("%Y%m%dT%H%M%SZ"))).string();
     path = base;
     for (int n = 2; fs::exists(path); ++n) path = base + "-" + std::to_string(n);
   } else if (fs::exists(fs::path(path) / "metrics.csv") || !list_checkpoints(path).empty()) {
