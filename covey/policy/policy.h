@@ -15,10 +15,12 @@
 // have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
 // A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
-// recurrent policy. A stateful team (a networked one, covey/algos/networked) carries LSTM states,
+// recurrent policy. A stateful team (a networked one, covey/policy/networked_team.h) carries LSTM states,
 // fingerprints and channels: act() on it throws; team_actor(group, M, seed) gives its deployment
 // form (TeamActor: act on [M, agents, obs], then stepped(ended)), and covey eval acts through
 // actors(). Each algorithm family's loader (covey/policy/loader.h) reads its own groups.
+// Thread safety: a Policy does not change after load(), so threads may call act() and the one-env
+// forms at once, each on its own observations and hidden state; a TeamActor is one thread's.
 #pragma once
 
 #include <cstdint>
