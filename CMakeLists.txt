@@ -72,9 +72,11 @@ function(covey_layer name)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_property(GLOBAL APPEND PROPERTY COVEY_LAYERS ${name})
-  # covey::<layer>, the name an installed package gives it (cmake/CoveyInstall.cmake).
+  # covey::<layer>, the name an installed package gives it too (cmake/CoveyInstall.cmake). The
+  # layers find each other beside themselves, in the build tree as where they are installed.
   string(REGEX REPLACE "^covey_" "" short ${name})
   add_library(covey::${short} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${short} INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH ON)
   target_link_libraries(${name} PUBLIC ${L_USES})
   target_link_options(${name} PRIVATE LINKER:--no-undefined)
   # No <name>_EXPORTS macro (covey exports everything): the learning layers' compile lines are then

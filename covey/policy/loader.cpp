@@ -8,7 +8,7 @@
 namespace covey::policy {
 
 PolicyLoader group_actor_critic_loader() {
-  return {"group_actor_critic", [](const nlohmann::json&) { return true; },
+  return {[](const nlohmann::json&) { return true; },
           [](const nlohmann::json& model, torch::serialize::InputArchive& archive, const EnvFactory& /*factory*/,
              torch::Device device, const std::string& where) {
             LoadedPolicy loaded;

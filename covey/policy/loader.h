@@ -30,7 +30,6 @@ struct LoadedPolicy {
 // networks from the group's archive, acting on envs made by `factory`, on `device` (InputError
 // naming `where` for a bad entry; torch's own errors for a bad archive).
 struct PolicyLoader {
-  std::string family;
   std::function<bool(const nlohmann::json& model)> accepts;
   std::function<LoadedPolicy(const nlohmann::json& model, torch::serialize::InputArchive& archive,
                              const EnvFactory& factory, torch::Device device, const std::string& where)>

@@ -252,7 +252,7 @@ LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize
 }  // namespace
 
 PolicyLoader networked_policy_loader() {
-  return {"networked", [](const nlohmann::json& model) { return model.is_object() && model.contains("networked"); },
+  return {[](const nlohmann::json& model) { return model.is_object() && model.contains("networked"); },
           load_networked_policy};
 }
 

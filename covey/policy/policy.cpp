@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "covey/policy/loader.h"
@@ -42,6 +43,12 @@ Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::se
   const auto& params = json_field(manifest, "env_params", where);
   if (!params.is_object()) throw InputError(where + ".env_params must be an object");
   for (const auto& [k, v] : params.items()) p.env_params_[k] = json_string(v, where + ".env_params." + k);
+  // Made on first use (the loaders and the scripted sides read the env's spec), once for all groups.
+  std::optional<EnvFactory> made;
+  auto factory = [&]() -> const EnvFactory& {
+    if (!made) made.emplace(p.env_name_, p.env_params_);
+    return *made;
+  };
   for (const auto& g : json_array(json_field(manifest, "groups", where), where + ".groups")) {
     Group group;
     group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
@@ -53,8 +60,7 @@ Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::se
       torch::serialize::InputArchive model_archive;
       try {
         archive.read("model/" + group.name, model_archive);
-        LoadedPolicy loaded = loader.load(model, model_archive, EnvFactory(p.env_name_, p.env_params_), device,
-                                          gw + ".model");
+        LoadedPolicy loaded = loader.load(model, model_archive, factory(), device, gw + ".model");
         group.model = loaded.model;
         group.team = loaded.team;
         group.network = loaded.network;
@@ -64,8 +70,7 @@ Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::se
       }
     } else {
       try {
-        const EnvFactory factory(p.env_name_, p.env_params_);
-        const EnvSpec& spec = factory.spec();
+        const EnvSpec& spec = factory().spec();
         const auto it = std::find_if(spec.groups.begin(), spec.groups.end(),
                                      [&](const AgentGroup& a) { return a.name == group.name; });
         if (it == spec.groups.end()) throw InputError("env " + p.env_name_ + " has no such group");

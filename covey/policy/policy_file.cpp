@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include "covey/core/error.h"
 #include "covey/core/files.h"
@@ -16,7 +17,7 @@ namespace {
 
 constexpr const char* kMagic = "covey-policy";
 
-std::string crc32_hex(const std::string& bytes) {
+std::string crc32_hex(std::string_view bytes) {
   uLong crc = crc32(0L, Z_NULL, 0);
   // zlib takes at most 4 GiB per call; a policy is far below that, but feed it in pieces anyway.
   const size_t chunk = 1u << 30;
@@ -89,17 +90,16 @@ PolicyFileContents read_policy_file(const std::string& file) {
     out.manifest = nlohmann::json::parse(text.substr(line1 + 1, line2 - line1 - 1));
     const size_t policy_bytes = out.manifest.at("policy_bytes").get<size_t>();
     const size_t model_bytes = out.manifest.at("model_bytes").get<size_t>();
-    const std::string payload = text.substr(line2 + 1);
+    const std::string_view payload = std::string_view(text).substr(line2 + 1);
     if (payload.size() != policy_bytes + model_bytes) {
       throw InputError(where + ": truncated or padded: its manifest gives " + std::to_string(policy_bytes + model_bytes) +
                        " payload bytes, the file holds " + std::to_string(payload.size()));
     }
     const std::string crc = out.manifest.at("crc32").get<std::string>();
-    if (crc32_hex(payload) != crc) {
-      throw InputError(where + ": corrupt: the payload's CRC-32 is " + crc32_hex(payload) + ", its manifest says " + crc);
-    }
+    const std::string actual = crc32_hex(payload);
+    if (actual != crc) throw InputError(where + ": corrupt: the payload's CRC-32 is " + actual + ", its manifest says " + crc);
     out.policy = nlohmann::json::parse(payload.substr(0, policy_bytes));
-    out.networks = payload.substr(policy_bytes);
+    out.networks = std::string(payload.substr(policy_bytes));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(where + ": its manifest or policy is not valid: " + e.what());
   }
