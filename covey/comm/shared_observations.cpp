@@ -108,6 +108,8 @@ class SharedObservationEnv final : public Env {
     own_.assign(static_cast<size_t>(agents_) * d_, 0.0f);
     received_.assign(static_cast<size_t>(agents_) * k * d_, 0.0f);
     mask_.assign(static_cast<size_t>(agents_) * k, 0);
+    active_.assign(static_cast<size_t>(agents_), 0);
+    live_senders_.reserve(static_cast<size_t>(agents_) * k);
   }
 
   const EnvSpec& spec() const override { return spec_; }
@@ -191,7 +193,26 @@ class SharedObservationEnv final : public Env {
       range_limited_senders(inner_out_.positions.data(), agents_, static_cast<int>(s.position_dim), range_distance_,
                             topology_.slots, topology_.senders.data(), near_);
     }
-    channel_.transmit(own_.data(), topology_.senders.data(), topology_.slots, received_.data(), mask_.data());
+    // An inactive agent (an empty slot, or one whose flight has ended) sends and receives nothing.
+    const int32_t* senders = topology_.senders.data();
+    bool all_active = true;
+    a = 0;
+    for (size_t g = 0; g < s.groups.size(); ++g) {
+      for (uint8_t active : inner_out_.groups[g].active) active_[a++] = active;
+    }
+    for (int j = 0; j < agents_; ++j) all_active = all_active && active_[j];
+    if (!all_active) {
+      const int k = topology_.slots;
+      live_senders_.assign(topology_.senders.begin(), topology_.senders.end());
+      for (int j = 0; j < agents_; ++j) {
+        for (int m = 0; m < k; ++m) {
+          int32_t& from = live_senders_[static_cast<size_t>(j) * k + m];
+          if (!active_[j] || (from >= 0 && !active_[from])) from = -1;
+        }
+      }
+      senders = live_senders_.data();
+    }
+    channel_.transmit(own_.data(), senders, topology_.slots, received_.data(), mask_.data());
   }
 
   void write(const OutputSlot& out, bool stepped) const {
@@ -246,6 +267,8 @@ class SharedObservationEnv final : public Env {
   mutable EnvOutputs inner_out_;
   std::vector<float> own_, received_;
   std::vector<uint8_t> mask_;
+  std::vector<uint8_t> active_;         // [agents], global order, at the last share()
+  std::vector<int32_t> live_senders_;  // the senders without inactive agents
   std::vector<std::pair<double, int>> near_;
 };
 

@@ -8,7 +8,8 @@
 // agent's own observation never crosses the channel, so it is never noised. Everything else
 // (rewards, flags, global state, positions, metrics, the entity set) passes through unchanged:
 // the global state a centralised critic reads stays clean, and entities stay the agent's own
-// view. With Laplace noise and a clip bound two metrics are added: comm_epsilon_release (epsilon per release) and comm_epsilon_episode (the largest epsilon
+// view. An inactive agent sends and receives nothing (its slots' masks are 0), so its
+// observation stays all zero as the env contract asks. With Laplace noise and a clip bound two metrics are added: comm_epsilon_release (epsilon per release) and comm_epsilon_episode (the largest epsilon
 // any agent has spent this episode, under basic composition).
 //
 // All of the env's agents share one channel, in global agent order, so every group must have the

@@ -15,6 +15,10 @@
 //    *episode_end (the episode is over: reset before stepping again).
 //  - An inactive agent slot (active == 0) has a zero observation, zero reward, its flags false,
 //    and its action ignored. Every agent, active or not, has at least one legal action.
+//  - An agent may end while the episode goes on (terminated, or truncated by its own time limit):
+//    at that step it is shown active with its final observation, reward and flag; its later
+//    actions are ignored; its slot is inactive, or shows a new agent, from the next step on
+//    (VectorEnv derives who acts from this: covey/env/vector_env.h).
 //  - A group with an entity set (AgentGroup::entities) has entity outputs, which reset, step and
 //    observe write wherever they are given (non-null) and skip where they are not: a consumer
 //    that does not read entities does not pay for them. An inactive agent's entities are all zero.

@@ -46,6 +46,7 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
     b.truncated.assign(B * agents, 0);
     b.active.assign(B * agents, 0);
     b.final_active.assign(B * agents, 0);
+    b.acting.assign(B * agents, 0);
     if (group.has_action_mask) b.action_mask.assign(B * agents * group.action_space.n(), 0);
     if (group.action_space.is_discrete()) {
       b.discrete_actions.assign(B * agents, 0);
@@ -142,14 +143,20 @@ void VectorEnv::reset(uint64_t seed) {
   clear_step_outputs();
   std::fill(episode_.begin(), episode_.end(), 0);
   pool_.run(num_envs_, [this](int64_t begin, int64_t end) {
-    for (int64_t k = begin; k < end; ++k) envs_[k]->reset(episode_seed(k, 0), slots_[k]);
+    for (int64_t k = begin; k < end; ++k) {
+      envs_[k]->reset(episode_seed(k, 0), slots_[k]);
+      update_acting(k);
+    }
   });
 }
 
 nlohmann::json VectorEnv::save_state() const {
   nlohmann::json envs = nlohmann::json::array();
   for (const auto& env : envs_) envs.push_back(env->save_state());
-  return {{"env", spec_.name}, {"seed", seed_}, {"episode", episode_}, {"envs", std::move(envs)}};
+  nlohmann::json acting = nlohmann::json::array();
+  for (const Group& b : groups_) acting.push_back(b.acting);
+  return {{"env", spec_.name}, {"seed", seed_}, {"episode", episode_}, {"envs", std::move(envs)},
+          {"acting", std::move(acting)}};
 }
 
 void VectorEnv::load_state(const nlohmann::json& state) {
@@ -185,13 +192,38 @@ void VectorEnv::load_state(const nlohmann::json& state) {
     }
     envs_[0]->load_state(scratch);
   }
+  std::vector<std::vector<uint8_t>> acting;
+  if (state.contains("acting")) {
+    const auto& a = state["acting"];
+    if (!a.is_array() || a.size() != groups_.size()) {
+      throw InputError("vector env state: 'acting' must be an array of " + std::to_string(groups_.size()) +
+                       " entries (one per group)");
+    }
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const size_t n = groups_[g].acting.size();
+      if (!a[g].is_array() || a[g].size() != n) {
+        throw InputError("vector env state: acting[" + std::to_string(g) + "] must be an array of " + std::to_string(n) +
+                         " 0/1 entries");
+      }
+      std::vector<uint8_t> row(n);
+      for (size_t i = 0; i < n; ++i) {
+        if (!a[g][i].is_number_unsigned() || a[g][i].get<uint64_t>() > 1) {
+          throw InputError("vector env state: acting[" + std::to_string(g) + "][" + std::to_string(i) + "] must be 0 or 1");
+        }
+        row[i] = static_cast<uint8_t>(a[g][i].get<uint64_t>());
+      }
+      acting.push_back(std::move(row));
+    }
+  }
   seed_ = seed.get<uint64_t>();
   episode_ = episode;
   clear_step_outputs();
   for (int64_t k = 0; k < num_envs_; ++k) {
     envs_[k]->load_state(envs[k]);
     envs_[k]->observe(slots_[k]);
+    update_acting(k);
   }
+  for (size_t g = 0; g < acting.size(); ++g) groups_[g].acting = std::move(acting[g]);
 }
 
 void VectorEnv::validate() {
@@ -224,12 +256,24 @@ void VectorEnv::save_final(int64_t k) {
   copy_row(metrics_, final_metrics_, k, spec_.num_metrics());
 }
 
+void VectorEnv::update_acting(int64_t k) {
+  const bool ended = episode_ended_[k] != 0;
+  for (size_t g = 0; g < spec_.groups.size(); ++g) {
+    Group& b = groups_[g];
+    const int64_t agents = spec_.groups[g].num_agents();
+    for (int64_t i = k * agents; i < (k + 1) * agents; ++i) {
+      b.acting[i] = b.active[i] && (ended || !(b.terminated[i] || b.truncated[i])) ? 1 : 0;
+    }
+  }
+}
+
 void VectorEnv::step_env(int64_t k) {
   envs_[k]->step(action_slots_[k], slots_[k]);
   if (episode_ended_[k]) {
     save_final(k);
     envs_[k]->reset(episode_seed(k, ++episode_[k]), slots_[k]);
   }
+  update_acting(k);
 }
 
 void VectorEnv::step() {

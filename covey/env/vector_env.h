@@ -7,6 +7,7 @@
 //     terminated, truncated, active [B, A] uint8 (0/1)
 //     action_mask [B, A, n] uint8 when the group has_action_mask (else empty)
 //     final_obs [B, A, obs_size], final_active [B, A]: see auto-reset below
+//     acting [B, A] uint8: 1 where the agent acts at the next step (see agents that end below)
 //     actions the caller writes before step(): discrete_actions(g) [B, A] int32 for a Discrete
 //     group, box_actions(g) [B, A, action_size] float32 for a Box group
 //     with entities requested (the constructor's `entities`) and a group with an entity set
@@ -32,11 +33,23 @@
 // entities and metrics hold the next episode's start. Where episode_ended[k] == 0 the final_* rows of k
 // are stale and must not be read.
 //
-// Bootstrapping an agent's value target after a step (agents inactive before it have none):
-//   terminated[k, i]        -> the task ended for it: no bootstrap (target = reward).
-//   else episode_ended[k]   -> truncated (time limit): bootstrap from final_obs / final_state,
-//                              since obs already holds the next episode's start.
-//   else                    -> bootstrap from obs / state.
+// Agents that end while their episode goes on (a vehicle that arrives, crashes or reaches its own
+// time limit): the env shows such an agent once more, at the step its flight ends, active with
+// its final observation and its terminated or truncated flag; from the next step on it does not
+// act, and the env may show a new agent in its slot from the next step's outputs on. acting says
+// which agents act at the next step: after reset() and after an auto-reset, acting = active (the
+// new episode's agents); otherwise acting = active and neither terminated nor truncated. So a new
+// agent in a freed slot acts from the step after it appears, and nothing of the slot's previous
+// agent (its value bootstrap, its recurrent state) reaches it: learners read acting, not active,
+// for who acted at a step.
+//
+// Bootstrapping the value target of an agent that acted at a step:
+//   terminated[k, i]          -> the task ended for it: no bootstrap (target = reward).
+//   else episode_ended[k]     -> the episode's time limit: bootstrap from final_obs / final_state,
+//                                since obs already holds the next episode's start.
+//   else truncated[k, i]      -> its own time limit: bootstrap from obs / state (its final ones),
+//                                and it does not continue.
+//   else                      -> it goes on: bootstrap from obs / state.
 // Seeding: env k's episode e (e = 0 at reset(), then 1, 2, ... at each auto-reset) starts from
 // derive_seed(seed, k, e) (covey/core/random.h) under SeedScheme::kPerEnv (training). Under
 // SeedScheme::kPerEpisode (evaluation) it is numbered j = e * B + k and starts from
@@ -62,7 +75,7 @@ class VectorEnv {
   struct Group {
     std::vector<float> obs, final_obs;
     std::vector<double> reward;
-    std::vector<uint8_t> terminated, truncated, active, final_active, action_mask;
+    std::vector<uint8_t> terminated, truncated, active, final_active, acting, action_mask;
     std::vector<int32_t> discrete_actions;
     std::vector<float> box_actions;
     std::vector<float> entities, final_entities;
@@ -109,8 +122,9 @@ class VectorEnv {
   // Under kPerEpisode: the number j of the episode env k is running now.
   int64_t episode_number(int64_t k) const { return episode_[k] * num_envs_ + k; }
 
-  // Everything needed to continue exactly: the root seed, each env's episode counter and its
-  // saved state. load_state() validates it against this VectorEnv (same env, same count; each
+  // Everything needed to continue exactly: the root seed, each env's episode counter, its
+  // saved state and who acts next (acting; a state without it, from before it was saved, takes
+  // acting = active). load_state() validates it against this VectorEnv (same env, same count; each
   // env's own load_state validates its state), restores every env and re-observes it, so the
   // buffers hold what they held at save time (rewards, flags and final_* zeroed). On an
   // InputError nothing has changed.
@@ -125,6 +139,7 @@ class VectorEnv {
   void validate();
   void step_env(int64_t k);
   void save_final(int64_t k);
+  void update_acting(int64_t k);
   uint64_t episode_seed(int64_t k, int64_t episode) const;
   void clear_step_outputs();
 

@@ -72,12 +72,21 @@ torch::Tensor active_tensor(const VectorEnv& env, int group) {
   return wrap(env.group(group).active, {env.num_envs(), env.spec().groups[group].num_agents()}, torch::kUInt8);
 }
 
+torch::Tensor acting_tensor(const VectorEnv& env, int group) {
+  return wrap(env.group(group).acting, {env.num_envs(), env.spec().groups[group].num_agents()}, torch::kUInt8);
+}
+
 torch::Tensor reward_tensor(const VectorEnv& env, int group) {
   return wrap(env.group(group).reward, {env.num_envs(), env.spec().groups[group].num_agents()}, torch::kFloat64);
 }
 
 torch::Tensor terminated_tensor(const VectorEnv& env, int group) {
   return wrap(env.group(group).terminated, {env.num_envs(), env.spec().groups[group].num_agents()},
+              torch::kUInt8);
+}
+
+torch::Tensor truncated_tensor(const VectorEnv& env, int group) {
+  return wrap(env.group(group).truncated, {env.num_envs(), env.spec().groups[group].num_agents()},
               torch::kUInt8);
 }
 

@@ -21,8 +21,11 @@ torch::Tensor final_state_tensor(const VectorEnv& env, torch::Device device);   
 // [B, A, n] uint8, or an undefined tensor when the group has no action mask.
 torch::Tensor action_mask_tensor(const VectorEnv& env, int group, torch::Device device);
 torch::Tensor active_tensor(const VectorEnv& env, int group);                           // [B, A] uint8 (CPU)
+// Who acts at the next step (VectorEnv: agents that end while their episode goes on).
+torch::Tensor acting_tensor(const VectorEnv& env, int group);                           // [B, A] uint8 (CPU)
 torch::Tensor reward_tensor(const VectorEnv& env, int group);                           // [B, A] float64 (CPU)
 torch::Tensor terminated_tensor(const VectorEnv& env, int group);                       // [B, A] uint8 (CPU)
+torch::Tensor truncated_tensor(const VectorEnv& env, int group);                        // [B, A] uint8 (CPU)
 torch::Tensor episode_ended_tensor(const VectorEnv& env);                               // [B] uint8 (CPU)
 
 // A group's entity set (covey/env/spec.h, EntitySpec), for a VectorEnv made with entities

@@ -62,7 +62,7 @@ double TransitionReplay::Moments::stddev() const {
 void TransitionReplay::begin_step(const VectorEnv& env) {
   for (size_t i = 0; i < groups_.size(); ++i) {
     groups_[i].obs[head_].copy_(policy::obs_tensor(env, group_ids_[i], device_));
-    active_before_[i] = policy::active_tensor(env, group_ids_[i]).to(torch::kFloat32).to(device_);
+    active_before_[i] = policy::acting_tensor(env, group_ids_[i]).to(torch::kFloat32).to(device_);
   }
   state_[head_].copy_(policy::state_tensor(env, device_));
 }
@@ -85,10 +85,14 @@ void TransitionReplay::end_step(const VectorEnv& env, const std::vector<torch::T
     g.next_obs[t].copy_(torch::where(ended_rows.view({envs_, 1, 1}), policy::final_obs_tensor(env, id, device_),
                                      policy::obs_tensor(env, id, device_)));
     auto terminated = policy::terminated_tensor(env, id).to(torch::kFloat32).to(device_);
-    auto active_next = policy::active_tensor(env, id).to(torch::kFloat32).to(device_);
+    auto own_truncated = policy::truncated_tensor(env, id).to(torch::kFloat32).to(device_);
+    auto acting_next = policy::acting_tensor(env, id).to(torch::kFloat32).to(device_);
     auto e = ended.unsqueeze(1);
-    auto continues = (1.0 - e) * (1.0 - terminated) * active_next;
-    auto truncated = e * (1.0 - terminated) * active_before_[i];
+    // An agent that ended at this step does not act next (acting_next = 0); truncated (the
+    // episode's time limit, or its own while the episode goes on) it bootstraps from next_obs,
+    // which is then its final observation.
+    auto continues = (1.0 - e) * acting_next;
+    auto truncated = torch::maximum(e, own_truncated) * (1.0 - terminated) * active_before_[i];
     g.continues[t].copy_(continues);
     g.bootstrap[t].copy_(continues + truncated);
     any_bootstrap = torch::maximum(any_bootstrap, g.bootstrap[t].amax(1));
@@ -154,7 +158,7 @@ ReplayBatch TransitionReplay::gather(const torch::Tensor& slots, const torch::Te
   }
   auto gamma_m = torch::pow(torch::full({n}, gamma, f32), steps);
   // Where the window ends with its episode, a termination already gives 0; kAsTermination gives 0
-  // for a truncation too.
+  // for a truncation too (below, per agent, for an agent truncated while its episode goes on).
   if (truncation == Truncation::kAsTermination) gamma_m = gamma_m * (1.0 - ended_.index({last, e}));
   ReplayBatch out;
   for (size_t i = 0; i < groups_.size(); ++i) {
@@ -168,6 +172,8 @@ ReplayBatch TransitionReplay::gather(const torch::Tensor& slots, const torch::Te
     t.returns = returns[i];
     t.weights = weights[i];
     t.discounts = gamma_m.unsqueeze(1) * alive_last[i] * g.bootstrap.index({last, e});
+    // A bootstrapping agent that does not continue was truncated.
+    if (truncation == Truncation::kAsTermination) t.discounts = t.discounts * g.continues.index({last, e});
     out.groups.push_back(std::move(t));
   }
   out.state = state_.index({s0, e});

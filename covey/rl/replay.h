@@ -9,11 +9,13 @@
 //   actions           int64 [.., A] (Discrete) or float32 [.., A, d] (Box, as sent to the env)
 //   next_mask         uint8 [.., A, n], the legal actions after the step (all legal where the
 //                     episode ended: the env keeps no final mask); only for masked groups
-//   active            1 where the agent acted at the step (0: an inactive slot, masked out of losses)
+//   active            1 where the agent acted at the step (VectorEnv's acting before it; 0: an
+//                     inactive slot, or an agent whose flight ended before: masked out of losses)
 //   rewards           float32, the env's rewards
 //   continues         1 where the agent's next step belongs to the same episode
-//   bootstrap         1 where the agent's target bootstraps from next_obs: it goes on, or its
-//                     episode was truncated (termination and an agent that stops acting give 0)
+//   bootstrap         1 where the agent's target bootstraps from next_obs: it goes on, or it was
+//                     truncated, by its episode's time limit or by its own while the episode goes
+//                     on (VectorEnv: agents that end); a termination gives 0
 // and per team, [slots, B, ...]: state and next_state (the final state where the episode ended),
 // team_reward (the sum of every stored agent's reward: what a mixer's Q_tot learns, EPyMARL's
 // scalarisation), team_bootstrap (0 only when the episode ended with no stored agent to
@@ -29,6 +31,10 @@
 //   returns   = sum_{k<m} gamma^k alive_k r_{t+k}      weights = sum_{k<m} gamma^k alive_k
 //   discounts = gamma^m alive_{m-1} bootstrap_{t+m-1}   next_obs = next_obs_{t+m-1}
 // and for the team the same with team_reward and team_bootstrap (alive = 1 inside the window).
+// An agent whose own flight ends inside a window of n > 1 steps while the episode goes on gets
+// discounts = 0 there (alive_{m-1} = 0), as if terminated: a centralised learner bootstraps from
+// every agent's next_obs at one step, so one agent's earlier final observation has no place in
+// it. With n = 1 its truncation bootstraps exactly.
 // A target is then returns + discounts * Q(next), and `weights` lets a learner standardise
 // rewards inside the sum exactly: sum gamma^k (r_k - mu) / sigma = (returns - mu * weights) / sigma.
 // Index draws use torch's default generator, so a run's seed (and its checkpointed generator

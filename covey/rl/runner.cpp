@@ -155,7 +155,7 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       auto actions = dist.sample();
       r.actions[t].copy_(actions);
       r.log_probs[t].copy_(dist.log_prob(actions));
-      r.active[t].copy_(policy::active_tensor(env_, static_cast<int>(g)));
+      r.active[t].copy_(policy::acting_tensor(env_, static_cast<int>(g)));
       policy::write_actions(env_, static_cast<int>(g), actions);
     }
 
@@ -176,19 +176,35 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       torch::InferenceMode inference;
       r.rewards[t].copy_(policy::reward_tensor(env_, static_cast<int>(g)));
       auto terminated = policy::terminated_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
-      auto active_next = policy::active_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
-      r.continues[t].copy_((1.0 - ended) * (1.0 - terminated) * active_next);
-      r.truncated[t].copy_(ended * (1.0 - terminated) * r.active[t]);
-      if (any_ended) {
-        auto final_obs = policy::final_obs_tensor(env_, static_cast<int>(g), device_);
+      auto truncated = policy::truncated_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      auto acting_next = policy::acting_tensor(env_, static_cast<int>(g)).to(torch::kFloat32).to(device_);
+      // acting_next is 0 for an agent that ended at this step (terminated, or truncated while the
+      // episode goes on), so it continues only where it acts on in the same episode.
+      r.continues[t].copy_((1.0 - ended) * acting_next);
+      // Its bootstrap is the final observation: the episode's (final_obs) where the episode ended,
+      // its own (obs, shown once more) where only it was truncated.
+      auto own_truncation = (1.0 - ended) * truncated * r.active[t];
+      r.truncated[t].copy_(torch::maximum(ended, truncated) * (1.0 - terminated) * r.active[t]);
+      const bool any_own_truncation = own_truncation.any().item<bool>();
+      if (any_ended || any_own_truncation) {
+        auto final_obs = policy::obs_tensor(env_, static_cast<int>(g), device_);
+        auto final_state = policy::state_tensor(env_, device_);
+        if (any_ended) {
+          final_obs = torch::where(ended.unsqueeze(-1).gt(0), policy::final_obs_tensor(env_, static_cast<int>(g), device_),
+                                   final_obs);
+          final_state = torch::where(ended.gt(0), policy::final_state_tensor(env_, device_), final_state);
+        }
         r.final_actor_in[t].copy_(model->actor_input(final_obs));
-        r.final_critic_in[t].copy_(model->critic_input(final_obs, policy::final_state_tensor(env_, device_)));
+        r.final_critic_in[t].copy_(model->critic_input(final_obs, final_state));
       }
       if (model->recurrent()) {
+        // Zeroed where the agent does not go on, and where it did not act (a new agent in a freed
+        // slot starts from zero, not from what a forward pass over the empty slot left there).
         const size_t i = learner - 1;
         r.final_critic_h[t].copy_(critic_h_[i]);
-        actor_h_[i] = actor_h_[i] * r.continues[t].unsqueeze(-1);
-        critic_h_[i] = critic_h_[i] * r.continues[t].unsqueeze(-1);
+        auto keep = (r.continues[t] * r.active[t]).unsqueeze(-1);
+        actor_h_[i] = actor_h_[i] * keep;
+        critic_h_[i] = critic_h_[i] * keep;
       }
     }
   }

@@ -41,8 +41,8 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
   const std::vector<std::string> expected = {
       "cacc/catchup",      "cacc/slowdown",        "mpe/simple_adversary",        "mpe/simple_crypto",
       "mpe/simple_push",   "mpe/simple_reference", "mpe/simple_speaker_listener", "mpe/simple_spread",
-      "mpe/simple_tag",    "mpe/simple_world_comm", "rescue/grid",                "toy/bandit",
-      "toy/matrix_game",   "toy/memory",            "toy/two_step",
+      "mpe/simple_tag",    "mpe/simple_world_comm", "rescue/grid",                "toy/arrivals",
+      "toy/bandit",        "toy/matrix_game",       "toy/memory",                 "toy/two_step",
   };
   EXPECT_EQ(names, expected);
 }
@@ -50,7 +50,7 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
 TEST(EnvRegistry, ANameRegisteredTwiceIsAProgrammingError) {
   const EnvEntry again = find_env("toy/bandit");
   EXPECT_THROW(EnvRegistrar({again}), std::logic_error);
-  EXPECT_EQ(env_registry().size(), 15u);
+  EXPECT_EQ(env_registry().size(), 16u);
 }
 
 // What `covey envs` lists for every env besides its own parameters: strict_actions, then the
