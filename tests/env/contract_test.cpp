@@ -39,7 +39,8 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
   std::vector<std::string> names;
   for (const EnvEntry& entry : env_registry()) names.push_back(entry.name);
   const std::vector<std::string> expected = {
-      "cacc/catchup",      "cacc/slowdown",        "mpe/simple_adversary",        "mpe/simple_crypto",
+      "cacc/catchup",      "cacc/slowdown",        "drive/bottleneck",            "drive/intersection",
+      "drive/roundabout",  "mpe/simple_adversary", "mpe/simple_crypto",
       "mpe/simple_push",   "mpe/simple_reference", "mpe/simple_speaker_listener", "mpe/simple_spread",
       "mpe/simple_tag",    "mpe/simple_world_comm", "rescue/grid",                "toy/arrivals",
       "toy/bandit",        "toy/matrix_game",       "toy/memory",                 "toy/two_step",
@@ -50,7 +51,7 @@ TEST(EnvRegistry, ListsEveryFamilysEnvsSortedByName) {
 TEST(EnvRegistry, ANameRegisteredTwiceIsAProgrammingError) {
   const EnvEntry again = find_env("toy/bandit");
   EXPECT_THROW(EnvRegistrar({again}), std::logic_error);
-  EXPECT_EQ(env_registry().size(), 16u);
+  EXPECT_EQ(env_registry().size(), 19u);
 }
 
 // What `covey envs` lists for every env besides its own parameters: strict_actions, then the
@@ -141,6 +142,9 @@ std::vector<ContractCase> contract_cases() {
       if (spec.position_dim > 0) {
         channel["comm_topology"] = "range";
         channel["comm_range"] = "0.8";
+        // A few neighbours each: with one slot per other agent, the saved channel of tens of
+        // vehicles is millions of numbers and the state round trips take minutes.
+        if (spec.num_agents() > 8) channel["comm_slots"] = "3";
       } else {
         channel["comm_topology"] = "chain";
       }

@@ -26,7 +26,7 @@ int64_t arange_count(double stop, double step) {
   return static_cast<int64_t>(std::ceil(stop / step));
 }
 
-double cross(Vec2 o, Vec2 a, Vec2 b) {
+double cross3(Vec2 o, Vec2 a, Vec2 b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
@@ -37,11 +37,11 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> points) {
   std::vector<Vec2> hull(2 * points.size());
   size_t k = 0;
   for (const Vec2 p : points) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    while (k >= 2 && cross3(hull[k - 2], hull[k - 1], p) <= 0) --k;
     hull[k++] = p;
   }
   for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    while (k >= lower && cross3(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
     hull[k++] = points[i];
   }
   hull.resize(k > 1 ? k - 1 : k);

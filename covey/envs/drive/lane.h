@@ -40,15 +40,10 @@
 #include <span>
 #include <vector>
 
+#include "covey/envs/drive/geometry.h"
+
 namespace covey::drive {
 
-struct Vec2 {
-  double x = 0;
-  double y = 0;
-};
-inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-inline Vec2 operator*(double k, Vec2 a) { return {k * a.x, k * a.y}; }
 
 struct Box {
   Vec2 min, max;

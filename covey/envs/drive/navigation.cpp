@@ -13,8 +13,6 @@ namespace {
 // more is rejected where the navigator is made.
 constexpr int32_t kMaxCandidates = 64;
 
-double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-
 }  // namespace
 
 Routes::Routes(const DriveMap& map) {

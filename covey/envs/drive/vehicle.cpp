@@ -239,17 +239,17 @@ double speed_kmh(const VehicleState& state) {
   return kKmhPerMs * std::hypot(state.forward_speed, state.lateral_speed);
 }
 
-PlaneVector heading_vector(const VehicleState& state) {
+Vec2 heading_vector(const VehicleState& state) {
   return {std::cos(state.heading), std::sin(state.heading)};
 }
 
-std::array<PlaneVector, 4> footprint(const VehicleParams& params, const VehicleState& state) {
-  const PlaneVector f = heading_vector(state);
-  const PlaneVector left{-f.y, f.x};
+std::array<Vec2, 4> footprint(const VehicleParams& params, const VehicleState& state) {
+  const Vec2 f = heading_vector(state);
+  const Vec2 left{-f.y, f.x};
   const double hl = 0.5 * params.length;
   const double hw = 0.5 * params.width;
   auto corner = [&](double along, double across) {
-    return PlaneVector{state.x + along * f.x + across * left.x,
+    return Vec2{state.x + along * f.x + across * left.x,
                        state.y + along * f.y + across * left.y};
   };
   return {corner(hl, hw), corner(-hl, hw), corner(-hl, -hw), corner(hl, -hw)};

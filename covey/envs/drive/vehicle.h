@@ -89,6 +89,8 @@
 #include <array>
 #include <cstdint>
 
+#include "covey/envs/drive/geometry.h"
+
 namespace covey::drive {
 
 // Where MetaDrive's vehicle code differs between the version CoPO used (0.2.5) and HEAD (0.4.x,
@@ -194,19 +196,13 @@ void step(const VehicleParams& params, VehicleState& state, float steer_action,
 // substeps of these).
 void substep(const VehicleParams& params, VehicleState& state, const DriveCommand& command);
 
-// A plane vector (world frame). The vehicle's own, so the unit builds alone.
-struct PlaneVector {
-  double x = 0;
-  double y = 0;
-};
-
 // MetaDrive's speed_km_h: 3.6 * |velocity| in the plane, unsigned (sideways motion counts).
 double speed_kmh(const VehicleState& state);
 // (cos heading, sin heading): MetaDrive's heading vector, the car's nose direction.
-PlaneVector heading_vector(const VehicleState& state);
+Vec2 heading_vector(const VehicleState& state);
 // The chassis box in plan, length x width about (x, y): front-left, rear-left, rear-right,
 // front-right (counter-clockwise).
-std::array<PlaneVector, 4> footprint(const VehicleParams& params, const VehicleState& state);
+std::array<Vec2, 4> footprint(const VehicleParams& params, const VehicleState& state);
 
 // Derived figures the model uses, for tests and callers. The yaw inertia is Bullet's for the
 // chassis box (a compound shape takes its bounding box's): mass*(length^2 + width^2)/12.

@@ -350,7 +350,7 @@ TEST(DriveVehicle, ReadoutsAreMetaDrivesUnsignedSpeedHeadingVectorAndBox) {
   s.x = 1.0;
   s.y = 2.0;
   s.heading = std::numbers::pi / 2;
-  const drive::PlaneVector h = drive::heading_vector(s);
+  const drive::Vec2 h = drive::heading_vector(s);
   EXPECT_NEAR(h.x, 0.0, 1e-15);
   EXPECT_DOUBLE_EQ(h.y, 1.0);
   const auto box = drive::footprint(p, s);
