@@ -255,3 +255,50 @@ TEST(DriveEnv, VehiclesThatAllLeaveTheRoadAtOnceEndTheEpisodeAsFrozenOnesCannotR
 
 }  // namespace
 }  // namespace covey
+
+namespace covey {
+namespace {
+
+// The same scene under both versions: where their observations differ and where they do not.
+TEST(DriveEnv, TheVersionsDifferInTheShownActionTheSideProjectionAndTheLidarsTurn) {
+  DriveScene head("drive/intersection", {{"metadrive_version", "0.4"}});
+  DriveScene v025("drive/intersection", {{"metadrive_version", "0.2.5"}});
+  // The 0.2.5 car is 4.51 m long, HEAD's 4.515: the same spawn, lidar differs by the length only
+  // slightly; compare what does not depend on it.
+  const int n = head.obs_size();
+  ASSERT_EQ(v025.obs_size(), n);
+  for (int k = 0; k < 30; ++k) {
+    const float* a = head.g().obs.data() + static_cast<size_t>(k) * n;
+    const float* b = v025.g().obs.data() + static_cast<size_t>(k) * n;
+    for (int i = 0; i < 9; ++i) EXPECT_FLOAT_EQ(a[i], b[i]) << "slot " << k << " ego value " << i;
+    // Checkpoint offsets to the side: left at 0.4, right at 0.2.5, so they sum to 1 unclipped.
+    for (int i : {10, 15}) {
+      if (a[i] > 0 && a[i] < 1) {
+        EXPECT_NEAR(a[i] + b[i], 1.0f, 1e-5) << "slot " << k << " value " << i;
+      }
+    }
+    // Lidar: HEAD's beam j is 0.2.5's beam (72 - j) mod 72 (the other cars' footprints differ by
+    // 2.5 mm, so compare to that).
+    for (int j = 0; j < 72; ++j) EXPECT_NEAR(a[19 + j], b[19 + (72 - j) % 72], 2e-4) << "slot " << k << " beam " << j;
+  }
+  // After one step with steering 0.5 and throttle 0.5: 0.4 shows this step's action, 0.2.5 the
+  // previous one (none yet: 0.5 each).
+  head.act(0.5f, 0.5f);
+  v025.act(0.5f, 0.5f);
+  head.step();
+  v025.step();
+  for (int k = 0; k < 30; ++k) {
+    if (!head.g().active[k] || !v025.g().active[k]) continue;
+    const float* a = head.g().obs.data() + static_cast<size_t>(k) * n;
+    const float* b = v025.g().obs.data() + static_cast<size_t>(k) * n;
+    EXPECT_FLOAT_EQ(a[5], 0.75f);
+    EXPECT_FLOAT_EQ(a[6], 0.75f);
+    EXPECT_FLOAT_EQ(b[5], 0.5f);
+    EXPECT_FLOAT_EQ(b[6], 0.5f);
+    EXPECT_FLOAT_EQ(a[4], (0.5f / 60 + 1) / 2) << "the steering feature: the current action in both";
+    EXPECT_FLOAT_EQ(b[4], (0.5f / 60 + 1) / 2);
+  }
+}
+
+}  // namespace
+}  // namespace covey
