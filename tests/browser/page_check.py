@@ -4,8 +4,8 @@
 Usage: page_check.py COVEY_BINARY WORK_DIR [--screenshot-dir DIR] [--runs RUN_DIR ...]
 
 Trains three tiny runs of two configurations (or takes the --runs given), writes their
-`covey report`, a `covey render` replay of the first and one of random drones on the rescue
-board, then checks each page in Debian's
+`covey report`, a `covey render` replay of the first, one of random drones on the rescue
+board and one of random vehicles at the drive intersection, then checks each page in Debian's
 chromium (headless; --no-sandbox as root):
   - the page's script ran to its end (the DOM after it holds its marker and one canvas per chart);
   - the console shows no error, and the page made no network request: Chromium's net log lists
@@ -146,12 +146,14 @@ def check_page(page, screenshot, expect_canvases, shot_at=""):
     return dom.stdout
 
 
-def check_replay(page, screenshot):
+def check_replay(page, screenshot, own_charts=0):
     replay = json.loads(open(page).read().split("const REPLAY = ", 1)[1].split(";\nconst DRAWINGS", 1)[0])
     groups = len(set(a["group"] for a in replay["agents"]))
     frames = len(replay["episodes"][0]["frames"])
-    # The world, a reward chart per group and one per metric (MPE draws no curves of its own).
-    dom = check_page(page, screenshot, 1 + groups + len(replay["metric_names"]), "#frame=" + str(frames // 2))
+    # The world, a reward chart per group, one per metric and the drawing's own charts (MPE and
+    # the rescue board draw none; the drive family one).
+    dom = check_page(page, screenshot, 1 + groups + len(replay["metric_names"]) + own_charts,
+                     "#frame=" + str(frames // 2))
     if frame_shown(dom) != 0:
         fail(page + ": opened without playing, it shows frame " + str(frame_shown(dom)) + ", not 0")
     played = run(chromium_args() + ["--virtual-time-budget=5000", "--dump-dom", "file://" + page + "#play"])
@@ -197,6 +199,10 @@ def main():
     rescue = os.path.join(work, "rescue.html")
     run([covey, "render", "--env", "rescue/grid", "--param", "team_ends=false", "--out", rescue])
     check_replay(rescue, os.path.join(shots, "rescue.png"))
+    # The drive family's: random vehicles at the intersection (the map rides on the first frame).
+    drive = os.path.join(work, "drive.html")
+    run([covey, "render", "--env", "drive/intersection", "--param", "horizon=40", "--out", drive])
+    check_replay(drive, os.path.join(shots, "drive.png"), own_charts=1)
 
 
 if __name__ == "__main__":

@@ -91,6 +91,54 @@ class DriveEnv final : public Env {
   void observe(const OutputSlot& out) const override { write(out, false); }
   nlohmann::json save_state() const override { return world_.save_state(); }
   void load_state(const nlohmann::json& state) override { world_.load_state(state); }
+  // What covey render draws (covey/envs/drive/draw.js): every vehicle's pose, slot, standing and
+  // destination, the map's destinations, and with the first frame of an episode the map itself
+  // (each lane's centre line every 2 m with its width, every line box's segment and kind).
+  nlohmann::json frame() const override {
+    std::vector<DriveWorld::Shown> shown;
+    world_.vehicles(shown);
+    const DriveAssets& assets = world_.assets();
+    const RoadNetwork& net = assets.map.network;
+    std::vector<Vec2> ends;
+    for (int32_t r = 0; r < assets.routes.size(); ++r) {
+      const Road& last = net.road(assets.routes.route(r).roads.back());
+      const Vec2 end = net.lane(last.first_lane + last.lane_count - 1).end();
+      if (std::none_of(ends.begin(), ends.end(), [&](Vec2 e) { return norm(e - end) < 1e-6; })) ends.push_back(end);
+    }
+    nlohmann::json vehicles = nlohmann::json::array();
+    for (const DriveWorld::Shown& v : shown) {
+      int32_t d = 0;
+      while (d + 1 < static_cast<int32_t>(ends.size()) && norm(ends[d] - v.destination) > 1e-6) ++d;
+      vehicles.push_back({v.state.x, v.state.y, v.state.heading, v.slot, static_cast<int>(v.standing), d});
+    }
+    nlohmann::json destinations = nlohmann::json::array();
+    for (Vec2 e : ends) destinations.push_back({e.x, e.y});
+    nlohmann::json f = {{"t", world_.t()},
+                        {"length", world_.vehicle_length()},
+                        {"width", world_.vehicle_width()},
+                        {"vehicles", std::move(vehicles)},
+                        {"destinations", std::move(destinations)}};
+    if (world_.t() == 0) {
+      nlohmann::json lanes = nlohmann::json::array(), lines = nlohmann::json::array();
+      std::vector<Vec2> points;
+      for (const Lane& lane : net.lanes()) {
+        lane.polyline(2.0, 0.0, points);
+        nlohmann::json l = {lane.width()};
+        for (Vec2 p : points) {
+          l.push_back(p.x);
+          l.push_back(p.y);
+        }
+        lanes.push_back(std::move(l));
+      }
+      for (const LineSegment& line : net.line_segments()) {
+        const int kind = line.yellow ? 0 : line.type == LineType::kBroken ? 2 : 1;
+        lines.push_back({line.a.x, line.a.y, line.b.x, line.b.y, kind});
+      }
+      f["map"] = {{"lanes", std::move(lanes)}, {"lines", std::move(lines)}};
+    }
+    return f;
+  }
+
   nlohmann::json step_facts() const override {
     nlohmann::json facts = nlohmann::json::array();
     for (int k = 0; k < world_.slots(); ++k) {

@@ -330,6 +330,10 @@ void DriveWorld::step(std::span<const float> actions) {
     tally_.out_of_road += facts.out_of_road;
     tally_.max_step += !facts.arrived && !facts.crash_vehicle && !facts.out_of_road;
     v.active = false;
+    v.standing = facts.arrived         ? Standing::kArrived
+                 : facts.crash_vehicle ? Standing::kCrashed
+                 : facts.out_of_road   ? Standing::kOutOfRoad
+                                       : Standing::kOutOfSteps;
     if (facts.arrived) {
       v.in_world = false;
     } else {
@@ -430,10 +434,12 @@ void DriveWorld::write_positions(float* out) const {
 void DriveWorld::vehicles(std::vector<Shown>& out) const {
   out.clear();
   const RoadNetwork& net = assets_->map.network;
-  for (const Vehicle& v : pool_) {
-    if (!v.in_world) continue;
+  for (size_t i = 0; i < pool_.size(); ++i) {
+    const Vehicle& v = pool_[i];
+    const bool shown = std::find(shown_.begin(), shown_.end(), static_cast<int32_t>(i)) != shown_.end();
+    if (!v.in_world && !shown) continue;
     const Lane& final_lane = net.lane(navigator_.final_lane(v.nav));
-    out.push_back({v.state, v.active ? v.slot : -1, v.serial, v.active, final_lane.end()});
+    out.push_back({v.state, v.active || shown ? v.slot : -1, v.standing, final_lane.end()});
   }
 }
 
@@ -476,7 +482,8 @@ nlohmann::json DriveWorld::save_state() const {
                         {"action", {v.action[0], v.action[1]}},
                         {"previous_action", {v.previous_action[0], v.previous_action[1]}},
                         {"last_position", {v.last_position.x, v.last_position.y}},
-                        {"last_forward", {v.last_forward.x, v.last_forward.y}}});
+                        {"last_forward", {v.last_forward.x, v.last_forward.y}},
+                        {"standing", static_cast<int>(v.standing)}});
   }
   nlohmann::json facts = nlohmann::json::array();
   for (const VehicleStep& f : step_facts_) {
@@ -564,6 +571,10 @@ void DriveWorld::load_state(const nlohmann::json& s) {
       if (std::abs(a[c]) > 1 || std::abs(pa[c]) > 1) throw InputError(at + ": actions must be in [-1, 1]");
       v.action[c] = static_cast<float>(a[c]);
       v.previous_action[c] = static_cast<float>(pa[c]);
+    }
+    v.standing = static_cast<Standing>(json_int_in(vj[k], "standing", at, 0, 4));
+    if (v.active != (v.standing == Standing::kDriving)) {
+      throw InputError(at + ".standing must be 0 (driving) exactly for an active vehicle");
     }
     v.last_position = {lp[0], lp[1]};
     v.last_forward = {lf[0], lf[1]};

@@ -137,15 +137,19 @@ class DriveWorld {
   nlohmann::json save_state() const;
   void load_state(const nlohmann::json& state);
 
-  // For drawing: every vehicle in the world, with its slot (-1 while dying) and footprint.
+  // For drawing: every vehicle in the world or shown this step (an arrived one has left the
+  // world but is shown once more), with how it stands.
+  enum class Standing : uint8_t { kDriving, kArrived, kCrashed, kOutOfRoad, kOutOfSteps };
   struct Shown {
     VehicleState state;
-    int32_t slot;
-    int64_t serial;
-    bool active;
+    int32_t slot;  // its agent slot, -1 once frozen
+    Standing standing;
     Vec2 destination;
   };
   void vehicles(std::vector<Shown>& out) const;
+  const DriveAssets& assets() const { return *assets_; }
+  double vehicle_length() const { return params_.length; }
+  double vehicle_width() const { return params_.width; }
 
  private:
   struct Vehicle {
@@ -161,6 +165,7 @@ class DriveWorld {
     Vec2 last_position, last_forward;
     DriveCommand command;
     bool crashed = false;   // this step
+    Standing standing = Standing::kDriving;
   };
 
   int32_t spawn(int32_t slot_index, bool jitter, int32_t agent_slot);
