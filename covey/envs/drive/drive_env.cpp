@@ -12,6 +12,7 @@
 
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/env/entities.h"
 #include "covey/env/registry.h"
 #include "covey/envs/drive/world.h"
 
@@ -55,13 +56,15 @@ std::shared_ptr<const DriveAssets> shared_assets(const WorldConfig& c) {
 
 class DriveEnv final : public Env {
  public:
-  DriveEnv(Scenario scenario, const ParamValues& p) : world_(assets_for(scenario, p), config(scenario, p)) {
+  DriveEnv(Scenario scenario, const ParamValues& p)
+      : world_(assets_for(scenario, p), config(scenario, p)), entities_(neighbour_entities(world_)) {
     spec_.name = std::string("drive/") + scenario_name(scenario);
     AgentGroup g;
     g.name = "vehicle";
     for (int k = 0; k < world_.slots(); ++k) g.agents.push_back("vehicle_" + std::to_string(k));
     g.obs_shape = {world_.obs_size()};
     g.action_space = Space::box(-1.0, 1.0, {2});
+    if (world_.config().max_neighbours > 0) g.entities = entities_.spec();
     spec_.groups.push_back(std::move(g));
     spec_.state_shape = {static_cast<int64_t>(world_.slots()) * DriveWorld::kStatePerVehicle};
     spec_.episode_limit = 5 * static_cast<int64_t>(world_.config().horizon) + 1;
@@ -165,7 +168,23 @@ class DriveEnv final : public Env {
     c.crash_vehicle_penalty = p.get_double("crash_vehicle_penalty");
     c.driving_reward = p.get_double("driving_reward");
     c.speed_reward = p.get_double("speed_reward");
+    c.max_neighbours = p.get_bool("observe_neighbours") ? static_cast<int>(p.get_int("max_neighbours")) : 0;
+    c.neighbour_radius = p.get_double("neighbour_radius");
     return c;
+  }
+  // With observe_neighbours: entity k is the k-th nearest other active vehicle within the radius,
+  // copied from the observation's neighbour block (its present flag decides the mask).
+  static EntityLayout neighbour_entities(const DriveWorld& world) {
+    const int n = std::max(world.config().max_neighbours, 1);
+    EntityLayout layout(n, {"ahead", "left", "dv_ahead", "dv_left", "cos_heading", "sin_heading"}, {"vehicle"},
+                        "entity k: the k-th nearest other active vehicle within neighbour_radius, in the ego's frame "
+                        "(the observation's neighbour block), masked where there is none");
+    const int base = world.obs_size() - world.config().max_neighbours * DriveWorld::kNeighbourFeatures;
+    for (int k = 0; k < world.config().max_neighbours; ++k) {
+      const int32_t b = base + k * DriveWorld::kNeighbourFeatures;
+      layout.add(0, {b + 1, b + 2, b + 3, b + 4, b + 5, b + 6});
+    }
+    return layout;
   }
   static std::shared_ptr<const DriveAssets> assets_for(Scenario scenario, const ParamValues& p) {
     return shared_assets(config(scenario, p));
@@ -186,6 +205,20 @@ class DriveEnv final : public Env {
       g.terminated[k] = terminated ? 1 : 0;
       g.truncated[k] = shown && !terminated && f.max_step ? 1 : 0;
     }
+    if (g.entities) {
+      const int m = world_.config().max_neighbours, F = DriveWorld::kNeighbourFeatures - 1;
+      entities_.write_group(g, world_.slots(), n);
+      for (int k = 0; k < world_.slots(); ++k) {
+        if (!g.active[k]) continue;
+        const float* block = g.obs + static_cast<size_t>(k) * n + (n - m * DriveWorld::kNeighbourFeatures);
+        for (int e = 0; e < m; ++e) {
+          if (block[e * DriveWorld::kNeighbourFeatures] == 0.0f) {
+            entities_.hide(g.entities + static_cast<size_t>(k) * m * F, g.entity_mask + static_cast<size_t>(k) * m,
+                           g.entity_kind + static_cast<size_t>(k) * m, e);
+          }
+        }
+      }
+    }
     world_.write_state(out.state);
     if (out.positions) world_.write_positions(out.positions);
     const DriveWorld::Tally& t = world_.tally();
@@ -202,6 +235,7 @@ class DriveEnv final : public Env {
 
   EnvSpec spec_;
   DriveWorld world_;
+  EntityLayout entities_;
 };
 
 std::vector<ParamDef> drive_params(int num_agents) {
@@ -220,6 +254,11 @@ std::vector<ParamDef> drive_params(int num_agents) {
       ParamDef::real("crash_vehicle_penalty", 10, -1e6, 1e6, "subtracted on a crash"),
       ParamDef::real("driving_reward", 1, -1e6, 1e6, "per metre of progress along the route"),
       ParamDef::real("speed_reward", 0.1, -1e6, 1e6, "times speed / 80 km/h, per step"),
+      ParamDef::boolean("observe_neighbours", false,
+                        "append the nearest other vehicles to the observation and expose them as an entity set "
+                        "(not the reference's)"),
+      ParamDef::integer("max_neighbours", 8, 1, 64, "with observe_neighbours: how many"),
+      ParamDef::real("neighbour_radius", 10, 0.1, 1000, "with observe_neighbours: within how many metres"),
   };
 }
 

@@ -125,6 +125,9 @@ DriveWorld::DriveWorld(std::shared_ptr<const DriveAssets> assets, const WorldCon
   obs_.assign(static_cast<size_t>(slots()) * obs_size(), 0.0f);
   step_facts_.resize(slots());
   slot_order_.resize(assets_->slots.size());
+  if (config.max_neighbours < 0 || config.max_neighbours > 64) {
+    throw InputError("max_neighbours=" + std::to_string(config.max_neighbours) + " must be in [0, 64]");
+  }
   if (config.num_agents > static_cast<int>(assets_->slots.size())) {
     throw InputError("num_agents=" + std::to_string(config.num_agents) + " is more than the map's " +
                      std::to_string(assets_->slots.size()) + " spawn slots");
@@ -133,7 +136,7 @@ DriveWorld::DriveWorld(std::shared_ptr<const DriveAssets> assets, const WorldCon
 
 int DriveWorld::obs_size() const {
   const int ego = config_.scenario == Scenario::kBottleneck ? kBottleneckEgoSize : kEgoSize;
-  return ego + kNavigationSize + kLidarBeams;
+  return ego + kNavigationSize + kLidarBeams + config_.max_neighbours * kNeighbourFeatures;
 }
 
 int32_t DriveWorld::free_pool_entry() const {
@@ -269,6 +272,46 @@ void DriveWorld::observe_vehicle(int32_t index, float* out) const {
   double beams[kLidarBeams];
   lidar_.scan(p, f, rects_, std::span<const int32_t>(candidates_.data(), static_cast<size_t>(count)), index, beams);
   for (double x : beams) *o++ = static_cast<float>(x);
+  if (config_.max_neighbours > 0) observe_neighbours(index, o);
+}
+
+void DriveWorld::observe_neighbours(int32_t index, float* out) const {
+  const Vehicle& v = pool_[index];
+  const Vec2 p = position(v), f = forward(v), left = perp(f);
+  const double r = config_.neighbour_radius;
+  // The nearest active others first (ties: pool order), at most max_neighbours.
+  struct Near {
+    double d2;
+    int32_t i;
+  };
+  std::array<Near, 64> near;
+  int n = 0;
+  grid_.for_each_within(p, r, [&](int32_t j) {
+    if (j == index || !pool_[j].active || n >= static_cast<int>(near.size())) return;
+    near[n++] = {norm2(position(pool_[j]) - p), j};
+  });
+  std::sort(near.begin(), near.begin() + n, [](const Near& a, const Near& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.i < b.i); });
+  const double v_ms = v.state.forward_speed;
+  const Vec2 own_velocity = v_ms * f;
+  constexpr double kSpeedScale = 80 / 3.6;  // 80 km/h in m/s
+  for (int k = 0; k < config_.max_neighbours; ++k) {
+    float* o = out + k * kNeighbourFeatures;
+    if (k >= n) {
+      std::fill_n(o, kNeighbourFeatures, 0.0f);
+      continue;
+    }
+    const Vehicle& e = pool_[near[k].i];
+    const Vec2 d = position(e) - p;
+    const Vec2 e_forward = forward(e);
+    const Vec2 dv = e.state.forward_speed * e_forward - own_velocity;
+    o[0] = 1.0f;
+    o[1] = static_cast<float>(dot(d, f) / r);
+    o[2] = static_cast<float>(dot(d, left) / r);
+    o[3] = static_cast<float>(dot(dv, f) / kSpeedScale);
+    o[4] = static_cast<float>(dot(dv, left) / kSpeedScale);
+    o[5] = static_cast<float>(dot(e_forward, f));
+    o[6] = static_cast<float>(dot(e_forward, left));
+  }
 }
 
 void DriveWorld::step(std::span<const float> actions) {

@@ -68,6 +68,10 @@ struct WorldConfig {
   double crash_vehicle_penalty = 10;
   double driving_reward = 1;
   double speed_reward = 0.1;
+  // Not the reference's: the nearest other active vehicles within neighbour_radius appended to
+  // the observation (kNeighbourFeatures each), for set encoders and graph critics.
+  int max_neighbours = 0;
+  double neighbour_radius = 10;  // CoPO's mean-field neighbourhood (mf_nei_distance)
 };
 
 // What does not change between episodes: the map, its routes, spawn places and line boxes.
@@ -99,6 +103,10 @@ class DriveWorld {
   static constexpr int kBottleneckEgoSize = 14;
   static constexpr int kLidarBeams = 72;
   static constexpr int kStatePerVehicle = 11;  // COIN's 10 values and the active flag
+  // Per neighbour: present, its offset ahead and to the left / radius, its velocity relative to
+  // the ego's ahead and to the left / 80 km/h, and the cosine and sine of its heading relative to
+  // the ego's.
+  static constexpr int kNeighbourFeatures = 7;
 
   DriveWorld(std::shared_ptr<const DriveAssets> assets, const WorldConfig& config);
 
@@ -172,6 +180,7 @@ class DriveWorld {
   void localize_and_check(Vehicle& v, VehicleStep& facts);
   double reward(const Vehicle& v, const VehicleStep& facts) const;
   void observe_vehicle(int32_t index, float* out) const;
+  void observe_neighbours(int32_t index, float* out) const;
   void rebuild_rects();
   int32_t free_pool_entry() const;
   Vec2 position(const Vehicle& v) const { return {v.state.x, v.state.y}; }

@@ -302,3 +302,45 @@ TEST(DriveEnv, TheVersionsDifferInTheShownActionTheSideProjectionAndTheLidarsTur
 
 }  // namespace
 }  // namespace covey
+
+namespace covey {
+namespace {
+
+TEST(DriveEnv, ObservedNeighboursAreTheNearestOthersInTheEgosFrameAndTheEntitySet) {
+  DriveScene s("drive/intersection",
+               {{"num_agents", "2"}, {"observe_neighbours", "true"}, {"max_neighbours", "2"}, {"neighbour_radius", "20"}});
+  EXPECT_EQ(s.obs_size(), 91 + 2 * 7);
+  nlohmann::json st = s.made->save_state();
+  std::vector<nlohmann::json*> vs;
+  for (auto& v : st["vehicles"]) {
+    if (!v.is_null()) vs.push_back(&v);
+  }
+  ASSERT_EQ(vs.size(), 2u);
+  // The second vehicle 8 m straight ahead of the first, the same heading.
+  const double h = (*vs[0])["heading"].get<double>();
+  (*vs[1])["x"] = (*vs[0])["x"].get<double>() + 8 * std::cos(h);
+  (*vs[1])["y"] = (*vs[0])["y"].get<double>() + 8 * std::sin(h);
+  (*vs[1])["heading"] = h;
+  (*vs[1])["lane"] = (*vs[0])["lane"];
+  (*vs[1])["route"] = (*vs[0])["route"];
+  const int a = (*vs[0])["slot"].get<int>(), b = (*vs[1])["slot"].get<int>();
+  s.made->load_state(st);
+  s.act(0.0f, 0.0f);  // at rest: nobody moves; the step observes the edited scene
+  s.step();
+  const float* na = s.g().obs.data() + static_cast<size_t>(a) * s.obs_size() + 91;
+  const float* nb = s.g().obs.data() + static_cast<size_t>(b) * s.obs_size() + 91;
+  EXPECT_EQ(na[0], 1.0f);
+  EXPECT_NEAR(na[1], 0.4f, 1e-5) << "8 m ahead over a 20 m radius";
+  EXPECT_NEAR(na[2], 0.0f, 1e-5);
+  EXPECT_NEAR(na[5], 1.0f, 1e-6) << "the same heading";
+  EXPECT_NEAR(nb[1], -0.4f, 1e-5) << "seen from the front one: behind";
+  EXPECT_EQ(na[7], 0.0f) << "no second neighbour";
+  // The entity set: entity 0 the neighbour, entity 1 masked.
+  const auto& g = s.g();
+  EXPECT_EQ(g.entity_mask[static_cast<size_t>(a) * 2], 1);
+  EXPECT_EQ(g.entity_mask[static_cast<size_t>(a) * 2 + 1], 0);
+  EXPECT_NEAR(g.entities[static_cast<size_t>(a) * 2 * 6], 0.4f, 1e-5);
+}
+
+}  // namespace
+}  // namespace covey
