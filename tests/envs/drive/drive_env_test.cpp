@@ -344,3 +344,27 @@ TEST(DriveEnv, ObservedNeighboursAreTheNearestOthersInTheEgosFrameAndTheEntitySe
 
 }  // namespace
 }  // namespace covey
+
+namespace covey {
+namespace {
+
+// Arrival and leaving the road at once: both flags, and the reward is arrival's (its priority).
+TEST(DriveEnv, ArrivalOutranksLeavingTheRoadInTheReward) {
+  OneVehicle s;
+  nlohmann::json st = s.state();
+  auto& v = s.vehicle(st);
+  drive_place_before_arrival(v);
+  v["heading"] = v["heading"].get<double>() + M_PI / 2;  // across the lines, still within 5 m of the end
+  s.made->load_state(st);
+  s.act(0.0f, 0.0f);
+  s.step();
+  const auto facts = s.made->step_facts()["vehicles"][0];
+  EXPECT_TRUE(facts["arrive_dest"].get<bool>());
+  EXPECT_TRUE(facts["out_of_road"].get<bool>());
+  EXPECT_DOUBLE_EQ(s.g().reward[0], 10.0);
+  EXPECT_EQ(s.metric("success_rate") * s.metric("vehicles"), 1.0);
+  EXPECT_EQ(s.metric("out_of_road_rate") * s.metric("vehicles"), 1.0) << "counted in both, as CoPO counts";
+}
+
+}  // namespace
+}  // namespace covey
