@@ -10,14 +10,14 @@
 #include "covey/core/error.h"
 
 namespace covey::drive {
-namespace {
 
-// A value as a message shows it: 0.5, 60, 1e-05, nan.
-std::string number(double v) {
+std::string message_number(double v) {
   std::ostringstream out;
   out << v;
   return out.str();
 }
+
+namespace {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -58,7 +58,7 @@ double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
 
 void check_width(double width) {
   if (!(width > 0) || !std::isfinite(width)) {
-    throw InputError("drive lane: width=" + number(width) + " must be a positive number");
+    throw InputError("drive lane: width=" + message_number(width) + " must be a positive number");
   }
 }
 
@@ -105,8 +105,8 @@ Lane Lane::straight(Frame frame, Vec2 start, Vec2 end, double width, LineType le
   const double dx = end.x - start.x, dy = end.y - start.y;
   lane.length_ = std::sqrt(dx * dx + dy * dy);
   if (!(lane.length_ > 0) || !std::isfinite(lane.length_)) {
-    throw InputError("drive lane: a straight lane from (" + number(start.x) + ", " +
-                     number(start.y) + ") to (" + number(end.x) + ", " + number(end.y) +
+    throw InputError("drive lane: a straight lane from (" + message_number(start.x) + ", " +
+                     message_number(start.y) + ") to (" + message_number(end.x) + ", " + message_number(end.y) +
                      ") has no length");
   }
   lane.heading_ = std::atan2(dy, dx);
@@ -121,10 +121,10 @@ Lane Lane::arc(Frame frame, Vec2 center, double radius, double start_phase, doub
                int direction, double width, LineType left, LineType right) {
   check_width(width);
   if (!(radius > 0) || !std::isfinite(radius)) {
-    throw InputError("drive lane: arc radius=" + number(radius) + " must be a positive number");
+    throw InputError("drive lane: arc radius=" + message_number(radius) + " must be a positive number");
   }
   if (!(angle > 0) || !std::isfinite(angle)) {
-    throw InputError("drive lane: arc angle=" + number(angle) +
+    throw InputError("drive lane: arc angle=" + message_number(angle) +
                      " must be a positive number of radians");
   }
   if (direction != 1 && direction != -1) {
@@ -164,7 +164,7 @@ Lane Lane::shifted(double lateral) const {
 Lane Lane::with_radius(double radius) const {
   if (!arc_) throw std::logic_error("Lane::with_radius: only arcs have a radius");
   if (!(radius > 0) || !std::isfinite(radius)) {
-    throw InputError("drive lane: arc radius=" + number(radius) + " must be a positive number");
+    throw InputError("drive lane: arc radius=" + message_number(radius) + " must be a positive number");
   }
   Lane copy = *this;
   copy.radius_ = radius;

@@ -38,6 +38,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "covey/envs/drive/geometry.h"
@@ -73,6 +74,9 @@ struct LaneCoordinates {
   double s = 0;
   double lateral = 0;
 };
+
+// A value as an error message shows it: 0.5, 60, 1e-05, nan.
+std::string message_number(double v);
 
 // MetaDrive's wrap_to_pi, to the last bit: x mod 2*pi (Python's float modulo), then minus 2*pi
 // above pi, so the result is in (-pi, pi].

@@ -13,13 +13,6 @@
 namespace covey::drive {
 namespace {
 
-// A value as a message shows it: 0.5, 60, 1e-05, nan.
-std::string number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 // Far enough outside any map that a cell index never overflows, near enough for int64.
 constexpr double kMaxCellIndex = 1e12;
 
@@ -92,7 +85,7 @@ bool RoadNetworkBuilder::has_road(std::string_view from, std::string_view to) co
 RoadNetwork::RoadNetwork(const RoadNetworkBuilder& builder, double cell_size)
     : cell_size_(cell_size) {
   if (!(cell_size > 0) || !std::isfinite(cell_size)) {
-    throw InputError("drive road network: cell_size=" + number(cell_size) +
+    throw InputError("drive road network: cell_size=" + message_number(cell_size) +
                      " must be a positive number of metres");
   }
   const auto intern = [&](const std::string& name) {
@@ -192,7 +185,7 @@ void RoadNetwork::build_grid() {
   nx_ = cell_index(all.max.x - origin_.x, cell_size_) + 1;
   ny_ = cell_index(all.max.y - origin_.y, cell_size_) + 1;
   if (nx_ * ny_ > 50'000'000) {
-    throw InputError("drive road network: cell_size=" + number(cell_size_) + " makes a grid of " +
+    throw InputError("drive road network: cell_size=" + message_number(cell_size_) + " makes a grid of " +
                      std::to_string(nx_) + " x " + std::to_string(ny_) +
                      " cells; choose larger cells");
   }

@@ -99,6 +99,20 @@ void drive_maps_for_each_recorded_lane(const DriveMap& map, const nlohmann::json
   }
 }
 
+// What both reference lane lists record alike: kind, ends, length, line types, an arc's centre
+// and radius.
+void drive_maps_expect_same_lane(const Lane& lane, const nlohmann::json& want, double tol, const std::string& where) {
+  EXPECT_EQ(lane.is_arc(), want["type"] == "arc") << where;
+  drive_maps_expect_near(lane.start(), want["start"], tol, where + " start");
+  drive_maps_expect_near(lane.end(), want["end"], tol, where + " end");
+  EXPECT_NEAR(lane.length(), want["length"].get<double>(), tol) << where;
+  EXPECT_EQ(drive::line_type_name(lane.line(drive::kLeft)), want["line_types"][0].get<std::string>()) << where;
+  EXPECT_EQ(drive::line_type_name(lane.line(drive::kRight)), want["line_types"][1].get<std::string>()) << where;
+  if (!lane.is_arc()) return;
+  drive_maps_expect_near(lane.center(), want["center"], tol, where + " center");
+  EXPECT_NEAR(lane.radius(), want["radius"].get<double>(), tol) << where;
+}
+
 TEST(DriveMaps, EveryLaneMatchesTheReferenceLaneData) {
   const nlohmann::json& maps = drive_maps_reference().at("maps");
   for (const std::string& name : kDriveMapNames) {
@@ -107,20 +121,9 @@ TEST(DriveMaps, EveryLaneMatchesTheReferenceLaneData) {
         map, maps.at(name),
         [](const Lane& lane, const nlohmann::json& want, const std::string& where) {
           constexpr double tol = 1e-3;
-          EXPECT_EQ(lane.is_arc(), want["type"] == "arc") << where;
-          drive_maps_expect_near(lane.start(), want["start"], tol, where + " start");
-          drive_maps_expect_near(lane.end(), want["end"], tol, where + " end");
-          EXPECT_NEAR(lane.length(), want["length"].get<double>(), tol) << where;
+          drive_maps_expect_same_lane(lane, want, tol, where);
           EXPECT_NEAR(lane.width(), want["width"].get<double>(), tol) << where;
-          EXPECT_EQ(drive::line_type_name(lane.line(drive::kLeft)),
-                    want["line_types"][0].get<std::string>())
-              << where;
-          EXPECT_EQ(drive::line_type_name(lane.line(drive::kRight)),
-                    want["line_types"][1].get<std::string>())
-              << where;
           if (!lane.is_arc()) return;
-          drive_maps_expect_near(lane.center(), want["center"], tol, where + " center");
-          EXPECT_NEAR(lane.radius(), want["radius"].get<double>(), tol) << where;
           const double deg = 180 / std::numbers::pi;
           EXPECT_LT(drive_maps_angle_gap(lane.start_phase() * deg,
                                          want["start_phase_deg"].get<double>(), 360),
@@ -143,19 +146,8 @@ TEST(DriveMaps, EveryLaneMatchesMetaDriveHeadToFullPrecision) {
         map, maps.at(name).at("lanes"),
         [](const Lane& lane, const nlohmann::json& want, const std::string& where) {
           constexpr double tol = 1e-9;
-          EXPECT_EQ(lane.is_arc(), want["type"] == "arc") << where;
-          drive_maps_expect_near(lane.start(), want["start"], tol, where + " start");
-          drive_maps_expect_near(lane.end(), want["end"], tol, where + " end");
-          EXPECT_NEAR(lane.length(), want["length"].get<double>(), tol) << where;
-          EXPECT_EQ(drive::line_type_name(lane.line(drive::kLeft)),
-                    want["line_types"][0].get<std::string>())
-              << where;
-          EXPECT_EQ(drive::line_type_name(lane.line(drive::kRight)),
-                    want["line_types"][1].get<std::string>())
-              << where;
+          drive_maps_expect_same_lane(lane, want, tol, where);
           if (lane.is_arc()) {
-            drive_maps_expect_near(lane.center(), want["center"], tol, where + " center");
-            EXPECT_NEAR(lane.radius(), want["radius"].get<double>(), tol) << where;
             EXPECT_NEAR(lane.start_phase(), want["start_phase"].get<double>(), tol) << where;
             EXPECT_NEAR(lane.end_phase(), want["end_phase"].get<double>(), tol) << where;
             EXPECT_EQ(lane.direction(), want["direction"].get<int>()) << where;
