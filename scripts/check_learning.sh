@@ -58,6 +58,7 @@ scripted_checks=(
 # check  metric  ratio  at_least_metric  min  goal_metric  goal  env  params
 random_checks=(
   "iql_rescue_grid cells_explored 2.0 exploration_rate 0.5 converged 0.2 rescue/grid agents=3,share_maps=true"
+  "ippo_drive_intersection success_rate 2.0 success_rate 0.5 success_rate 0.72 drive/intersection"
 )
 seeds=(${SEEDS:-0 1 2})
 
