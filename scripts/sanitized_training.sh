@@ -111,6 +111,27 @@ train mad4pg mad4pg_simple_spread "${replay[@]}"
 # A team of two families: QMIX pursuers beside a MATD3 prey, each with its own replay, resumed.
 train qmix-matd3-tag qmix_simple_tag "${replay[@]}" --set groups.agent.policy=learn --set groups.agent.algo=matd3
 checked resume-qmix-matd3-tag train --resume "$work/qmix-matd3-tag" --set train.total_env_steps=4500 --quiet
+# Agents that come and go: the drive intersection's respawning vehicles under IPPO, and a
+# recurrent MAPPO on toy/arrivals, whose agents end by leaving and by their own time limit.
+train ippo-drive ippo_drive_intersection --set env.params.horizon=60 --set env.params.num_agents=8 \
+  --set algo_params.rollout_steps=64 --set algo_params.minibatches=4 --set model.hidden=32
+step "train mappo-arrivals-gru"
+cat >"$work/arrivals.toml" <<'TOML'
+name = "arrivals"
+algo = "mappo"
+[env]
+name = "toy/arrivals"
+num_envs = 4
+[env.params]
+slots = 3
+lifespan = 4
+[algo_params]
+rollout_steps = 20
+chunk_length = 5
+[model]
+recurrent = true
+TOML
+checked mappo-arrivals-gru train "$work/arrivals.toml" "${short[@]}" --run-dir "$work/mappo-arrivals-gru"
 # Reading runs back: the comparison table and the HTML report.
 checked compare-spread compare "$work/mappo" "$work/mappo-seed1" --format json --out "$work/compare.json"
 checked report report "$work/mappo" "$work/mappo-seed1" "$work/vdn" --out "$work/report.html"
