@@ -69,6 +69,7 @@ VectorEnv::VectorEnv(const EnvFactory& factory, int64_t num_envs, uint64_t seed,
   final_metrics_.assign(metrics_.size(), 0.0);
   positions_.assign(B * spec_.num_agents() * spec_.position_dim, 0.0f);
   episode_ended_.assign(B, 0);
+  own_truncation_.assign(B, 0);
   episode_.assign(B, 0);
 
   // Each env is made by the thread that steps it, so its memory comes from that thread's malloc
@@ -136,6 +137,7 @@ void VectorEnv::clear_step_outputs() {
   std::fill(final_state_.begin(), final_state_.end(), 0.0f);
   std::fill(final_metrics_.begin(), final_metrics_.end(), 0.0);
   std::fill(episode_ended_.begin(), episode_ended_.end(), 0);
+  any_own_truncation_ = false;
 }
 
 void VectorEnv::reset(uint64_t seed) {
@@ -258,13 +260,16 @@ void VectorEnv::save_final(int64_t k) {
 
 void VectorEnv::update_acting(int64_t k) {
   const bool ended = episode_ended_[k] != 0;
+  bool own_truncation = false;
   for (size_t g = 0; g < spec_.groups.size(); ++g) {
     Group& b = groups_[g];
     const int64_t agents = spec_.groups[g].num_agents();
     for (int64_t i = k * agents; i < (k + 1) * agents; ++i) {
       b.acting[i] = b.active[i] && (ended || !(b.terminated[i] || b.truncated[i])) ? 1 : 0;
+      own_truncation = own_truncation || (!ended && b.active[i] && b.truncated[i]);
     }
   }
+  own_truncation_[k] = own_truncation ? 1 : 0;
 }
 
 void VectorEnv::step_env(int64_t k) {
@@ -281,6 +286,7 @@ void VectorEnv::step() {
   pool_.run(num_envs_, [this](int64_t begin, int64_t end) {
     for (int64_t k = begin; k < end; ++k) step_env(k);
   });
+  any_own_truncation_ = std::any_of(own_truncation_.begin(), own_truncation_.end(), [](uint8_t x) { return x != 0; });
 }
 
 }  // namespace covey

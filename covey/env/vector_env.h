@@ -117,6 +117,9 @@ class VectorEnv {
   const std::vector<double>& final_metrics() const { return final_metrics_; }
   const std::vector<float>& positions() const { return positions_; }
   const std::vector<uint8_t>& episode_ended() const { return episode_ended_; }
+  // Whether the last step truncated some agent while its episode went on (its own time limit):
+  // learners then need the final observations the step shows (see agents that end).
+  bool any_own_truncation() const { return any_own_truncation_; }
   // Episodes env k has started since the last reset() (1 after reset()).
   int64_t episodes_started(int64_t k) const { return episode_[k] + 1; }
   // Under kPerEpisode: the number j of the episode env k is running now.
@@ -153,6 +156,8 @@ class VectorEnv {
   std::vector<std::unique_ptr<Env>> envs_;
   std::vector<Group> groups_;
   std::vector<float> state_, final_state_, positions_;
+  std::vector<uint8_t> own_truncation_;  // [B]: env k's last step truncated an agent mid-episode
+  bool any_own_truncation_ = false;
   std::vector<double> metrics_, final_metrics_;
   std::vector<uint8_t> episode_ended_;
   std::vector<int64_t> episode_;

@@ -183,10 +183,8 @@ void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vec
       r.continues[t].copy_((1.0 - ended) * acting_next);
       // Its bootstrap is the final observation: the episode's (final_obs) where the episode ended,
       // its own (obs, shown once more) where only it was truncated.
-      auto own_truncation = (1.0 - ended) * truncated * r.active[t];
       r.truncated[t].copy_(torch::maximum(ended, truncated) * (1.0 - terminated) * r.active[t]);
-      const bool any_own_truncation = own_truncation.any().item<bool>();
-      if (any_ended || any_own_truncation) {
+      if (any_ended || env_.any_own_truncation()) {
         auto final_obs = policy::obs_tensor(env_, static_cast<int>(g), device_);
         auto final_state = policy::state_tensor(env_, device_);
         if (any_ended) {

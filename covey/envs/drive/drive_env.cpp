@@ -102,12 +102,7 @@ class DriveEnv final : public Env {
     world_.vehicles(shown);
     const DriveAssets& assets = world_.assets();
     const RoadNetwork& net = assets.map.network;
-    std::vector<Vec2> ends;
-    for (int32_t r = 0; r < assets.routes.size(); ++r) {
-      const Road& last = net.road(assets.routes.route(r).roads.back());
-      const Vec2 end = net.lane(last.first_lane + last.lane_count - 1).end();
-      if (std::none_of(ends.begin(), ends.end(), [&](Vec2 e) { return norm(e - end) < 1e-6; })) ends.push_back(end);
-    }
+    const std::vector<Vec2>& ends = assets.destinations;
     nlohmann::json vehicles = nlohmann::json::array();
     for (const DriveWorld::Shown& v : shown) {
       int32_t d = 0;

@@ -32,11 +32,14 @@ Routes::Routes(const DriveMap& map) {
   }
 }
 
-Navigation Navigator::start(int32_t route, LaneId lane) const {
+Navigator::Navigator(const RoadNetwork& network, const Routes& routes) : network_(network), routes_(routes) {
   if (network_.max_lanes_per_cell() > kMaxCandidates) {
     throw std::logic_error("drive map: a grid cell lists " + std::to_string(network_.max_lanes_per_cell()) +
                            " lanes, more than the navigator's " + std::to_string(kMaxCandidates));
   }
+}
+
+Navigation Navigator::start(int32_t route, LaneId lane) const {
   Navigation n;
   n.route = route;
   n.lane = lane;

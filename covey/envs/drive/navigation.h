@@ -71,7 +71,8 @@ enum class ProjectionSide : uint8_t { kRight, kLeft };
 
 class Navigator {
  public:
-  Navigator(const RoadNetwork& network, const Routes& routes) : network_(network), routes_(routes) {}
+  // std::logic_error for a map whose grid lists more lanes in a cell than localize() holds.
+  Navigator(const RoadNetwork& network, const Routes& routes);
 
   // A vehicle starting on `lane` (of the route's first road) along route `route`.
   Navigation start(int32_t route, LaneId lane) const;

@@ -103,6 +103,12 @@ DriveAssets::DriveAssets(const WorldConfig& config) : map(build_map(config)), ro
     b.max = {std::max(b.max.x, e.max.x), std::max(b.max.y, e.max.y)};
   }
   bounds = {{b.min.x - 10, b.min.y - 10}, {b.max.x + 10, b.max.y + 10}};
+  for (int32_t r = 0; r < routes.size(); ++r) {
+    const Road& last = net.road(routes.route(r).roads.back());
+    const Vec2 end = net.lane(last.first_lane + last.lane_count - 1).end();
+    auto same = [&](Vec2 e) { return norm(e - end) < 1e-6; };
+    if (std::none_of(destinations.begin(), destinations.end(), same)) destinations.push_back(end);
+  }
   lines = std::make_unique<StaticBoxGrid>(std::move(boxes), std::move(tags), 10.0);
 }
 
@@ -411,8 +417,8 @@ void DriveWorld::step(std::span<const float> actions) {
     }
     if (count > 0 && slot >= 0) {
       const int32_t place = free[random_.integer_below(count)];
+      // The grid already holds every other vehicle, all its lidar sees (it never sees itself).
       const int32_t index = spawn(place, false, slot);
-      rebuild_rects();
       VehicleStep ignored;
       localize_and_check(pool_[index], ignored);
       observe_vehicle(index, obs_.data() + static_cast<size_t>(slot) * obs_size());

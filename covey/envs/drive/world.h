@@ -89,6 +89,7 @@ struct DriveAssets {
   std::vector<int32_t> safe_slots;   // the slots with j == 0: where vehicles respawn
   std::unique_ptr<StaticBoxGrid> lines;  // line boxes and sidewalk pieces, tagged
   Aabb bounds;                       // of every lane's surface, grown by a margin
+  std::vector<Vec2> destinations;    // the distinct ends of the routes' final lanes
 };
 
 // Per-vehicle facts of the current step, what the env reports and counts.
