@@ -229,6 +229,9 @@ if(COVEY_BUILD_TESTS)
   include(GoogleTest)
   # Labelled, so that the sanitizer build (make sanitize) runs these and nothing else.
   gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS simulation)
+  # The studies' shared runner (experiments/grid_runs.sh): resuming, and keeping results apart.
+  add_test(NAME Scripts.GridRunsTrainOnceKeepFinishedRunsAndRestoreThem
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/grid_runs_test.sh ${PROJECT_SOURCE_DIR})
   if(COVEY_BUILD_PYTHON)
     # The Python package's pytest suite (tests/python/), on Debian's python3 and python3-pytest.
     add_test(NAME Python.Pytest

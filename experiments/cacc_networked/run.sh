@@ -5,6 +5,8 @@
 #   experiments/cacc_networked/run.sh [OUT]          (default OUT: runs/cacc_networked)
 #   ROWS='slowdown-4-*' experiments/cacc_networked/run.sh     only rows matching a glob
 #   JOBS=2 SEEDS="0 1 2" STEPS=500000 COVEY=build/covey   the defaults
+#   KEEP=DIR   each finished run's results are also copied to DIR/<ID>-s<SEED>/, and runs found
+#              there are restored, not trained (experiments/grid_runs.sh)
 #
 # Resumable: a finished run (eval.json present) is skipped, an interrupted one resumes from its
 # newest checkpoint, so the grid can run in parts (by ROWS, or by stopping and starting again).

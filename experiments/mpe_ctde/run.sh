@@ -6,6 +6,8 @@
 #   experiments/mpe_ctde/run.sh [OUT]             (default OUT: runs/mpe_ctde)
 #   ROWS='a-*' experiments/mpe_ctde/run.sh        only rows matching a glob
 #   JOBS=2 SEEDS="0 1 2" STEPS=2000000 COVEY=build/covey   the defaults
+#   KEEP=DIR   each finished run's results are also copied to DIR/<ID>-s<SEED>/, and runs found
+#              there are restored, not trained (experiments/grid_runs.sh)
 #
 # Resumable: a finished run (eval.json present) is skipped, an interrupted one resumes from its
 # newest checkpoint, so the grid can run in parts. The table is rebuilt from whatever has finished.

@@ -8,6 +8,8 @@
 #   JOBS=2 SEEDS="0 1 2 3 4" COVEY=build/covey      the defaults
 #   EXTRA="env.params.explore_reward_reading=visit" every run gets these --set overrides too
 #                                                   (another reading; use another OUT)
+#   KEEP=DIR   each finished run's results are also copied to DIR/<ID>-s<SEED>/, and runs found
+#              there are restored, not trained (experiments/grid_runs.sh)
 #
 # Resumable: a finished run (eval.json present) is skipped, an interrupted one resumes from its
 # newest checkpoint. The table is rebuilt from whatever has finished. Each run trains on one
@@ -42,6 +44,8 @@ while IFS='|' read -r id agents share overrides; do
 done < "$here/grid.txt"
 
 status=0
+# The table reads each run's episodes.csv too (its learning curve and convergence).
+keep_files="eval.json metrics.csv episodes.csv"
 run_grid_jobs "$jobs_file" "$jobs" || status=$?
 
 # A uniform random team of each setting, 1000 episodes (the learning check's baseline).
