@@ -85,6 +85,10 @@ function(covey_layer name)
 endfunction()
 
 covey_layer(covey_core DIRS covey/core USES nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+# OpenSSL's libcrypto for the SHA-256 of a checkpoint's files (covey/core/sha256.h); private, so
+# that nothing built against covey needs its headers.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(covey_core PRIVATE OpenSSL::Crypto)
 covey_layer(covey_env DIRS covey/env USES covey_core)
 covey_layer(covey_comm DIRS covey/comm USES covey_env)
 # Run configs: TOML parsing and validation, without LibTorch (algorithms register their schemas).

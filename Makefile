@@ -12,8 +12,9 @@ CMAKE_ARGS ?=
 # them headless in the browser test (python3 drives it).
 # pybind11-dev, python3-dev and python3-numpy build the Python package; python3-pytest tests it,
 # python3-venv and python3-wheel test installing it with pip into a virtual environment.
-# zlib1g-dev gives the exported policy file its CRC-32.
-PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
+# zlib1g-dev gives the exported policy file its CRC-32; libssl-dev (OpenSSL's libcrypto) the
+# SHA-256 of a checkpoint's files.
+PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libssl-dev \
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium \
             pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-wheel
 

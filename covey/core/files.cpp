@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,24 +27,44 @@ std::string temporary_path_for(const std::string& path) {
   return (p.parent_path() / name).string();
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temp = temporary_path_for(path);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temp);
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(temp.c_str());
-      throw std::runtime_error("cannot write " + temp);
-    }
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)), temp_(temporary_path_for(path_)) {
+  file_ = std::fopen(temp_.c_str(), "wb");
+  if (!file_) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (file_) {
+    std::fclose(file_);
+    std::remove(temp_.c_str());
+  }
+}
+
+void AtomicFileWriter::append(const void* data, size_t bytes) noexcept {
+  if (error_ != 0 || bytes == 0) return;
+  if (std::fwrite(data, 1, bytes, file_) != bytes) error_ = errno != 0 ? errno : EIO;
+}
+
+void AtomicFileWriter::commit() {
+  if (error_ == 0 && std::fflush(file_) != 0) error_ = errno != 0 ? errno : EIO;
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (error_ == 0 && closed != 0) error_ = errno != 0 ? errno : EIO;
+  if (error_ != 0) {
+    std::remove(temp_.c_str());
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(error_));
   }
   std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
+  std::filesystem::rename(temp_, path_, ec);
   if (ec) {
-    std::remove(temp.c_str());
-    throw std::runtime_error("cannot rename " + temp + " to " + path + ": " + ec.message());
+    std::remove(temp_.c_str());
+    throw std::runtime_error("cannot rename " + temp_ + " to " + path_ + ": " + ec.message());
   }
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  AtomicFileWriter out(path);
+  out.append(content.data(), content.size());
+  out.commit();
 }
 
 std::string read_file(const std::string& path) {

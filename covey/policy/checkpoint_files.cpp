@@ -1,11 +1,14 @@
 #include "covey/policy/checkpoint_files.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
 #include "covey/core/error.h"
 #include "covey/core/files.h"
+#include "covey/core/json_fields.h"
+#include "covey/core/sha256.h"
 
 namespace fs = std::filesystem;
 
@@ -36,7 +39,10 @@ std::vector<std::string> list_checkpoints(const std::string& run_dir) {
 
 std::string resolve_checkpoint(const std::string& path) {
   std::error_code ec;
-  if (fs::is_regular_file(fs::path(path) / "policy.json", ec)) return path;
+  if (fs::is_regular_file(fs::path(path) / "policy.json", ec) ||
+      fs::is_regular_file(fs::path(path) / kFilesManifestName, ec)) {
+    return path;
+  }
   if (!fs::is_directory(path, ec)) throw InputError("checkpoint " + path + ": no such directory");
   auto all = list_checkpoints(path);
   if (all.empty()) throw InputError(path + " holds no checkpoint (expected a run directory with checkpoints/ or a checkpoint directory)");
@@ -50,8 +56,96 @@ std::string best_checkpoint_dir(const std::string& run_dir) {
 std::string resolve_policy_checkpoint(const std::string& path) {
   std::error_code ec;
   const std::string best = best_checkpoint_dir(path);
-  if (fs::is_regular_file(fs::path(best) / "policy.json", ec)) return best;
+  if (fs::is_regular_file(fs::path(best) / "policy.json", ec) ||
+      fs::is_regular_file(fs::path(best) / kFilesManifestName, ec)) {
+    return best;
+  }
   return resolve_checkpoint(path);
+}
+
+namespace {
+
+bool is_sha256_hex(const std::string& s) {
+  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
+}  // namespace
+
+bool verify_checkpoint(const std::string& dir) {
+  const fs::path manifest_path = fs::path(dir) / kFilesManifestName;
+  std::error_code ec;
+  if (!fs::exists(manifest_path, ec)) {
+    static std::atomic<bool> warned{false};
+    if (!warned.exchange(true)) {
+      std::fprintf(stderr, "warning: checkpoint %s has no %s (an earlier covey wrote it): its files are not verified\n",
+                   dir.c_str(), kFilesManifestName);
+    }
+    return false;
+  }
+  const std::string where = manifest_path.string();
+  const nlohmann::json manifest = read_json(where);
+  if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");
+  const int64_t format = json_integer(json_field(manifest, "format", where), where + ".format");
+  if (format != 1) throw InputError(where + ".format: " + std::to_string(format) + " is not one this covey reads (1)");
+  const nlohmann::json& files = json_field(manifest, "files", where);
+  if (!files.is_object()) throw InputError(where + ".files must be an object");
+  for (const char* name : kCheckpointFiles) {
+    const std::string entry_path = where + ".files." + name;
+    const nlohmann::json& entry = json_field(files, name, where + ".files");
+    if (!entry.is_object()) throw InputError(entry_path + " must be an object");
+    const int64_t bytes = json_integer(json_field(entry, "bytes", entry_path), entry_path + ".bytes");
+    const std::string sha256 = json_string(json_field(entry, "sha256", entry_path), entry_path + ".sha256");
+    if (bytes < 0) throw InputError(entry_path + ".bytes: " + std::to_string(bytes) + " is negative");
+    if (!is_sha256_hex(sha256)) throw InputError(entry_path + ".sha256: \"" + sha256 + "\" is not 64 lowercase hex digits");
+    const fs::path file = fs::path(dir) / name;
+    if (!fs::is_regular_file(file, ec)) throw InputError("checkpoint file " + file.string() + " is missing");
+    const auto size = fs::file_size(file, ec);
+    if (ec) throw InputError("checkpoint file " + file.string() + " cannot be read: " + ec.message());
+    if (size != static_cast<uintmax_t>(bytes)) {
+      throw InputError("checkpoint file " + file.string() + " is " +
+                       (size < static_cast<uintmax_t>(bytes) ? "truncated" : "longer than written") + ": " +
+                       std::to_string(size) + " bytes, " + kFilesManifestName + " records " + std::to_string(bytes));
+    }
+    FileDigest digest;
+    try {
+      digest = digest_file(file.string());
+    } catch (const std::runtime_error& e) {
+      throw InputError("checkpoint file " + file.string() + ": " + e.what());
+    }
+    if (digest.sha256 != sha256) {
+      throw InputError("checkpoint file " + file.string() + " is corrupt: its SHA-256 is not the one " +
+                       kFilesManifestName + " records");
+    }
+  }
+  return true;
+}
+
+std::string newest_intact_checkpoint(const std::string& run_dir, const std::string& except) {
+  auto all = list_checkpoints(run_dir);
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    if (fs::path(*it) == fs::path(except)) continue;
+    try {
+      verify_checkpoint(*it);
+      return *it;
+    } catch (const InputError&) {
+    }
+  }
+  return "";
+}
+
+void verify_resolved_checkpoint(const std::string& path, const std::string& checkpoint) {
+  try {
+    verify_checkpoint(checkpoint);
+  } catch (const InputError& e) {
+    std::error_code ec;
+    if (fs::equivalent(path, checkpoint, ec)) throw;
+    const std::string intact = newest_intact_checkpoint(path, checkpoint);
+    throw InputError(std::string(e.what()) + "; " +
+                     (intact.empty() ? path + " has no intact checkpoint"
+                                     : "the newest intact checkpoint of " + path + " is " + intact + " (name it to use it)"));
+  }
 }
 
 void read_archive(const std::string& file, torch::serialize::InputArchive& archive) {

@@ -26,6 +26,7 @@ Policy Policy::load(const std::string& path, torch::Device device) {
     return from_parts(path, std::move(file.policy), archive, device, "policy file " + path);
   }
   std::string checkpoint = resolve_policy_checkpoint(path);
+  verify_resolved_checkpoint(path, checkpoint);
   const std::string manifest_file = (std::filesystem::path(checkpoint) / "policy.json").string();
   nlohmann::json manifest = read_json(manifest_file);
   read_archive((std::filesystem::path(checkpoint) / "learner.pt").string(), archive);

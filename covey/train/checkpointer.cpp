@@ -1,7 +1,10 @@
 #include "covey/train/checkpointer.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <stdexcept>
+#include <vector>
 
 #include <ATen/CPUGeneratorImpl.h>
 
@@ -13,6 +16,15 @@
 namespace fs = std::filesystem;
 
 namespace covey::train {
+namespace {
+
+// LibTorch's errors carry a C++ backtrace in what(); the message alone is what a user reads.
+std::string error_message(const std::exception& e) {
+  if (const auto* c = dynamic_cast<const c10::Error*>(&e)) return c->what_without_backtrace();
+  return e.what();
+}
+
+}  // namespace
 
 Checkpointer::Checkpointer(std::string run_dir, const config::RunConfig& config, const EnvSpec& spec,
                            algos::TrainingAlgorithm& algorithm)
@@ -30,28 +42,66 @@ void Checkpointer::write_periodic(const LoopState& state) {
 std::string Checkpointer::write(const std::string& name, const LoopState& state) {
   const fs::path dir = checkpoints_dir(run_dir_);
   const fs::path partial = dir / ("." + name + ".partial");
-  fs::remove_all(partial);
-  fs::create_directories(partial);
-  torch::serialize::OutputArchive archive;
-  algorithm_.save(archive);
-  {
-    auto generator = at::detail::getDefaultCPUGenerator();
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    archive.write("torch_rng", generator.get_state());
+  try {
+    fs::remove_all(partial);
+    fs::create_directories(partial);
+    torch::serialize::OutputArchive archive;
+    algorithm_.save(archive);
+    {
+      auto generator = at::detail::getDefaultCPUGenerator();
+      std::lock_guard<std::mutex> lock(generator.mutex());
+      archive.write("torch_rng", generator.get_state());
+    }
+    // Through covey's writer: LibTorch's own file writer aborts the program when a write fails.
+    AtomicFileWriter learner((partial / "learner.pt").string());
+    archive.save_to([&learner](const void* data, size_t bytes) {
+      learner.append(data, bytes);
+      return bytes;
+    });
+    learner.commit();
+    const nlohmann::json saved = {{"format", 1},
+                                  {"env_steps", algorithm_.env_steps()},
+                                  {"counters", state.to_json()},
+                                  {"runner", algorithm_.save_state()}};
+    write_file_atomically((partial / "state.json").string(), saved.dump() + "\n");
+    write_file_atomically((partial / "policy.json").string(), policy_description().dump(2) + "\n");
+    write_files_manifest(partial.string());
+    commit_checkpoint(partial.string(), (dir / name).string());
+  } catch (const std::exception& e) {
+    // A full disk (or any failed write) leaves the checkpoints written before intact; the run
+    // stops here rather than train on with nothing to resume from.
+    std::error_code ec;
+    fs::remove_all(partial, ec);
+    throw std::runtime_error(
+        "could not write checkpoint " + (dir / name).string() + ": " + error_message(e) + "; " +
+        (latest_.empty() ? "the run has no checkpoint to resume from"
+                         : "the last good checkpoint is " + latest_ + " (covey train --resume " + run_dir_ +
+                               " continues from it)"));
   }
-  archive.save_to((partial / "learner.pt").string());
-  const nlohmann::json saved = {{"format", 1},
-                                {"env_steps", algorithm_.env_steps()},
-                                {"counters", state.to_json()},
-                                {"runner", algorithm_.save_state()}};
-  write_file_atomically((partial / "state.json").string(), saved.dump() + "\n");
-  write_file_atomically((partial / "policy.json").string(), manifest().dump(2) + "\n");
-  commit_checkpoint(partial.string(), (dir / name).string());
   return (dir / name).string();
 }
 
 LoopState Checkpointer::restore_newest() {
-  const std::string checkpoint = resolve_checkpoint(run_dir_);
+  const auto all = list_checkpoints(run_dir_);
+  if (all.empty()) resolve_checkpoint(run_dir_);  // throws its InputError: no checkpoint
+  // The newest intact checkpoint: a newer one cut short or altered (a full disk, a copy that
+  // stopped) is passed over with a warning, never read.
+  std::string checkpoint;
+  std::vector<std::string> corrupt;
+  for (auto it = all.rbegin(); it != all.rend() && checkpoint.empty(); ++it) {
+    try {
+      verify_checkpoint(*it);
+      checkpoint = *it;
+    } catch (const InputError& e) {
+      corrupt.push_back(e.what());
+    }
+  }
+  if (checkpoint.empty()) {
+    std::string message = "--resume " + run_dir_ + ": no intact checkpoint";
+    for (const auto& c : corrupt) message += "; " + c;
+    throw InputError(message);
+  }
+  for (const auto& c : corrupt) std::fprintf(stderr, "warning: %s; resuming from %s\n", c.c_str(), checkpoint.c_str());
   torch::serialize::InputArchive archive;
   read_archive((fs::path(checkpoint) / "learner.pt").string(), archive);
   const std::string state_file = (fs::path(checkpoint) / "state.json").string();
@@ -76,6 +126,7 @@ LoopState Checkpointer::restore_newest() {
 }
 
 LoopState Checkpointer::load_learner(const std::string& checkpoint) {
+  verify_checkpoint(checkpoint);
   torch::serialize::InputArchive archive;
   read_archive((fs::path(checkpoint) / "learner.pt").string(), archive);
   algorithm_.load(archive);
@@ -85,7 +136,7 @@ LoopState Checkpointer::load_learner(const std::string& checkpoint) {
   return recorded;
 }
 
-nlohmann::json Checkpointer::manifest() const {
+nlohmann::json Checkpointer::policy_description() const {
   nlohmann::json groups = nlohmann::json::array();
   size_t learner = 0;
   for (const auto& g : spec_.groups) {

@@ -30,11 +30,13 @@ class Checkpointer {
   // checkpoints/<env-steps>/, which becomes latest(); then all but the newest
   // train.keep_checkpoints are deleted.
   void write_periodic(const LoopState& state);
-  // checkpoints/<name>/ (such as best); returns its path.
+  // checkpoints/<name>/ (such as best); returns its path. A failed write (a full disk) removes what
+  // it wrote and throws std::runtime_error naming the checkpoint and the last good one.
   std::string write(const std::string& name, const LoopState& state);
 
-  // Resume: the run's newest checkpoint restores the learner, torch's generator, the runner and
-  // the loop state. InputError when there is none or it does not fit this configuration.
+  // Resume: the run's newest intact checkpoint restores the learner, torch's generator, the runner
+  // and the loop state; newer ones that fail verify_checkpoint() are passed over, each with a
+  // warning on stderr. InputError when none is intact or it does not fit this configuration.
   LoopState restore_newest();
   // The learner alone of a checkpoint (its generator and runner stay as they are), and the loop
   // state it recorded: for evaluating checkpoints/best/ once training is over.
@@ -43,7 +45,7 @@ class Checkpointer {
   const std::string& latest() const { return latest_; }
 
  private:
-  nlohmann::json manifest() const;  // policy.json
+  nlohmann::json policy_description() const;  // policy.json
 
   std::string run_dir_;
   const config::RunConfig& config_;

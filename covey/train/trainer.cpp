@@ -138,8 +138,10 @@ TrainSummary train(config::RunConfig config, const TrainOptions& options) {
     }
     progress.update(steps, total, state, last);
     if (steps >= state.next_checkpoint || last) {
-      checkpointer.write_periodic(state);
+      // Advanced first, so that a run resumed from this checkpoint writes its next one where an
+      // uninterrupted run does (not again at the first iteration past this one).
       state.next_checkpoint = next_boundary(state.next_checkpoint, steps, checkpoint_every);
+      checkpointer.write_periodic(state);
     }
     if (stop != StopReason::kBudget) break;
   }

@@ -245,9 +245,10 @@ TEST_F(LearnCli, TrainRefusesAKeyTheAlgorithmDoesNotRead) {
 // Run directories written before [model] held every family's networks and before the networked
 // family's keys took the on-policy names (covey at commit 9e6747b, tests/data/legacy_runs: dial
 // with update_epochs 2, clip_ratio 0.2 and reward_norm 900; ippo, whose config.toml lists
-// model.critic_agent_id, which only a centralised critic reads). Each resumes with one warning
-// and evaluates; its policy acts as when it was trained.
-TEST_F(LearnCli, RunsWrittenBeforeTheRenamesResumeWithOneWarningAndEvaluate) {
+// model.critic_agent_id, which only a centralised critic reads). Each resumes with two warnings
+// (its keys, and its checkpoint without files.json, read unverified) and evaluates; its policy acts
+// as when it was trained.
+TEST_F(LearnCli, RunsWrittenBeforeTheRenamesResumeWithTheirWarningsAndEvaluate) {
   struct Legacy {
     const char* name;
     int64_t steps, more;
@@ -270,8 +271,10 @@ TEST_F(LearnCli, RunsWrittenBeforeTheRenamesResumeWithOneWarningAndEvaluate) {
     EXPECT_NE(r.out.find("env steps: " + std::to_string(l.more)), std::string::npos) << r.out;
     size_t warnings = 0;
     for (size_t at = r.err.find("warning:"); at != std::string::npos; at = r.err.find("warning:", at + 1)) ++warnings;
-    EXPECT_EQ(warnings, 1u) << r.err;
+    EXPECT_EQ(warnings, 2u) << r.err;
     EXPECT_NE(r.err.find(l.warned), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("has no files.json (an earlier covey wrote it): its files are not verified"), std::string::npos)
+        << r.err;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "covey/core/error.h"
+#include "covey/eval/evaluate.h"
 #include "covey/train/checkpoint.h"
 #include "covey/config/run_config.h"
 #include "covey/policy/policy.h"

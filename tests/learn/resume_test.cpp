@@ -106,6 +106,13 @@ TEST_P(Resume, ResumedRunWritesTheSameRowsAsAnUninterruptedOne) {
   const auto b = without_timing(rows(read_text(parts + "/metrics.csv")));
   ASSERT_EQ(a.size(), 11u);  // header + rows at 200, 400, ..., 2000
   EXPECT_EQ(a, b);
+  // Its checkpoints are where the uninterrupted run's are.
+  const auto names = [](const std::string& run) {
+    std::vector<std::string> out;
+    for (const auto& c : train::list_checkpoints(run)) out.push_back(fs::path(c).filename().string());
+    return out;
+  };
+  EXPECT_EQ(names(whole), names(parts));
   // The final evaluations agree too (their checkpoint paths name the two run directories).
   auto eval_whole = nlohmann::json::parse(read_text(whole + "/eval.json"));
   auto eval_parts = nlohmann::json::parse(read_text(parts + "/eval.json"));
@@ -330,8 +337,8 @@ TEST(Checkpoint, DamagedFilesAreInputErrorsNamingTheFile) {
   train_toml(kSpread, {"train.total_env_steps=400", "train.final_eval_episodes=0"}, dir);
   const std::string ckpt = train::list_checkpoints(dir).back();
   const std::string learner = ckpt + "/learner.pt";
-  const auto size = fs::file_size(learner);
-  fs::resize_file(learner, size / 2);
+  const std::string intact = read_text(learner);
+  fs::resize_file(learner, intact.size() / 2);
   try {
     policy::Policy::load(dir);
     FAIL() << "a truncated learner.pt loaded";
@@ -342,6 +349,7 @@ TEST(Checkpoint, DamagedFilesAreInputErrorsNamingTheFile) {
   options.run_dir = dir;
   options.resume = true;
   EXPECT_THROW(train::train(train::load_resume_config(dir, {}), options), InputError);
+  { std::ofstream(learner, std::ios::binary | std::ios::trunc) << intact; }
   { std::ofstream(ckpt + "/policy.json") << "{\"env\": "; }
   try {
     policy::Policy::load(ckpt);
