@@ -12,6 +12,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -668,20 +669,22 @@ TEST_P(EnvContract, AStateSavedMidEpisodeContinuesTheSameEpisode) {
 // by NaN, every array one element longer and one shorter (recursing into each array's first and
 // last elements), and states that are not objects.
 
-struct Corruption {
-  std::string what;    // for messages: "NaN at entities[0].p_pos[1]"
-  std::string field;   // the innermost key on the path, which the error must name ("" for none)
-  nlohmann::json state;
-};
+// A corruption is visited as (what, field, state): `what` for messages ("NaN at
+// entities[0].p_pos[1]"), `field` the innermost key on the path, which the error must name ("" for
+// none), and the corrupted state. The corruptions are made one at a time in a single working copy,
+// each undone before the next: a copy of the whole state per corruption made the drive scenarios'
+// states (dozens of vehicles) the slowest test of the suite.
+using CorruptionVisitor = std::function<void(const std::string& what, const std::string& field, const nlohmann::json& state)>;
 
-void corrupt(const nlohmann::json& whole, const nlohmann::json::json_pointer& at, const std::string& path,
-             const std::string& field, std::vector<Corruption>& out) {
-  const nlohmann::json& v = whole.at(at);
+void corrupt(nlohmann::json& whole, const nlohmann::json::json_pointer& at, const std::string& path,
+             const std::string& field, const CorruptionVisitor& visit) {
   auto with = [&](const std::string& what, nlohmann::json value) {
-    nlohmann::json s = whole;
-    s.at(at) = std::move(value);
-    out.push_back({what + " at " + path, field, std::move(s)});
+    nlohmann::json& slot = whole.at(at);
+    std::swap(slot, value);
+    visit(what + " at " + path, field, whole);
+    std::swap(whole.at(at), value);
   };
+  const nlohmann::json& v = whole.at(at);
   if (v.is_number()) {
     with("NaN", std::numeric_limits<double>::quiet_NaN());
     with("a string", "x");
@@ -693,42 +696,44 @@ void corrupt(const nlohmann::json& whole, const nlohmann::json::json_pointer& at
     with("a string", "x");
     nlohmann::json longer = v;
     longer.push_back(v.empty() ? nlohmann::json(0) : v.back());
-    with("one element more", longer);
-    if (!v.empty()) {
-      nlohmann::json shorter = v;
-      shorter.erase(shorter.size() - 1);
-      with("one element less", shorter);
-      std::set<size_t> ends = {0, v.size() - 1};
-      for (size_t k : ends) corrupt(whole, at / k, path + "[" + std::to_string(k) + "]", field, out);
+    with("one element more", std::move(longer));
+    const size_t size = whole.at(at).size();
+    if (size > 0) {
+      nlohmann::json shorter = whole.at(at);
+      shorter.erase(size - 1);
+      with("one element less", std::move(shorter));
+      std::set<size_t> ends = {0, size - 1};
+      for (size_t k : ends) corrupt(whole, at / k, path + "[" + std::to_string(k) + "]", field, visit);
     }
   } else if (v.is_object()) {
     if (!path.empty()) with("a string", "x");
-    for (auto it = v.begin(); it != v.end(); ++it) {
-      corrupt(whole, at / it.key(), path.empty() ? it.key() : path + "." + it.key(), it.key(), out);
-    }
+    std::vector<std::string> keys;
+    for (auto it = whole.at(at).begin(); it != whole.at(at).end(); ++it) keys.push_back(it.key());
+    for (const auto& key : keys) corrupt(whole, at / key, path.empty() ? key : path + "." + key, key, visit);
   }
 }
 
-std::vector<Corruption> corruptions(const nlohmann::json& good) {
-  std::vector<Corruption> out = {{"a string for the state", "", "x"},
-                                 {"a number for the state", "", 3},
-                                 {"an array for the state", "", nlohmann::json::array({good})}};
-  corrupt(good, nlohmann::json::json_pointer(), "", "", out);
-  return out;
+// Every field of `good` replaced by a value of the wrong type, every number by NaN, every array
+// one element longer and one shorter (recursing into each array's first and last elements), and
+// states that are not objects.
+void for_each_corruption(const nlohmann::json& good, const CorruptionVisitor& visit) {
+  visit("a string for the state", "", "x");
+  visit("a number for the state", "", 3);
+  visit("an array for the state", "", nlohmann::json::array({good}));
+  nlohmann::json working = good;
+  corrupt(working, nlohmann::json::json_pointer(), "", "", visit);
 }
 
 // Each top-level field removed: an optional one may be, so a removal is either rejected, changing
 // nothing, or accepted. (The message need not name the field: a wrapper's state without its own
 // part reads as the wrapped env's.)
-std::vector<Corruption> removals(const nlohmann::json& good) {
-  std::vector<Corruption> out;
-  if (!good.is_object()) return out;
+void for_each_removal(const nlohmann::json& good, const CorruptionVisitor& visit) {
+  if (!good.is_object()) return;
   for (auto it = good.begin(); it != good.end(); ++it) {
     nlohmann::json s = good;
     s.erase(it.key());
-    out.push_back({"without " + it.key(), "", std::move(s)});
+    visit("without " + it.key(), "", s);
   }
-  return out;
 }
 
 TEST_P(EnvContract, ABadStateIsRejectedAndLeavesTheEnvUnchanged) {
@@ -742,24 +747,28 @@ TEST_P(EnvContract, ABadStateIsRejectedAndLeavesTheEnvUnchanged) {
   const nlohmann::json good = nlohmann::json::parse(elsewhere.state());
   const std::string before = env.state();
   int rejected = 0;
-  auto attempt = [&](const Corruption& c, bool must_reject) {
+  auto attempt = [&](bool must_reject, const std::string& what, const std::string& field, const nlohmann::json& state) {
     try {
-      env.env->load_state(c.state);
+      env.env->load_state(state);
     } catch (const InputError& e) {
       ++rejected;
       const std::string message = e.what();
-      EXPECT_NE(message.find(c.field), std::string::npos) << c.what << ": the error does not name " << c.field << ": " << message;
-      EXPECT_EQ(env.state(), before) << c.what << ": a rejected load changed the env";
+      EXPECT_NE(message.find(field), std::string::npos) << what << ": the error does not name " << field << ": " << message;
+      EXPECT_EQ(env.state(), before) << what << ": a rejected load changed the env";
       return;
     } catch (const std::exception& e) {
-      ADD_FAILURE() << c.what << ": threw " << e.what() << ", not an InputError";
+      ADD_FAILURE() << what << ": threw " << e.what() << ", not an InputError";
       return;
     }
-    if (must_reject) ADD_FAILURE() << c.what << ": accepted";
+    if (must_reject) ADD_FAILURE() << what << ": accepted";
     env.env->load_state(nlohmann::json::parse(before));  // an optional field's removal was accepted
   };
-  for (const Corruption& c : corruptions(good)) attempt(c, true);
-  for (const Corruption& c : removals(good)) attempt(c, false);
+  for_each_corruption(good, [&](const std::string& what, const std::string& field, const nlohmann::json& state) {
+    attempt(true, what, field, state);
+  });
+  for_each_removal(good, [&](const std::string& what, const std::string& field, const nlohmann::json& state) {
+    attempt(false, what, field, state);
+  });
   EXPECT_GT(rejected, 3);
   // Unchanged means the next steps equal those of an env that never saw a bad state.
   env.random = FastRandom(6);
