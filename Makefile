@@ -3,6 +3,8 @@
 
 BUILD      ?= build
 SAN_BUILD  ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 30
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
@@ -18,7 +20,7 @@ PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium \
             pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-wheel
 
-.PHONY: all deps configure build demo test sanitize bench check-learning check-results clean
+.PHONY: all deps configure build demo test sanitize fuzz bench check-learning check-results clean
 
 all: build
 
@@ -63,6 +65,18 @@ sanitize: deps
 	cmake --build $(SAN_BUILD) -j $(JOBS) --target covey covey_tests
 	cd $(SAN_BUILD) && ctest --output-on-failure -j $(JOBS) -L simulation
 	./scripts/sanitized_training.sh $(SAN_BUILD)
+
+# The fuzz harnesses (fuzz/): clang's libFuzzer with ASan and UBSan over the simulation and config
+# layers (no LibTorch), each run FUZZ_SECONDS (scripts/fuzz.sh; docs/fuzzing.md).
+fuzz: deps
+	@command -v clang++ > /dev/null && [ -n "$$(ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a 2>/dev/null)" ] || { \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q clang libclang-rt-dev; \
+	  else echo "make fuzz needs clang and libFuzzer: sudo apt-get install -y clang libclang-rt-dev"; exit 1; fi; }
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOVEY_BUILD_FUZZ=ON -DCOVEY_WITH_TORCH=OFF -DCOVEY_BUILD_TESTS=OFF \
+	  -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target covey_fuzzers
+	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 bench: build
 	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2

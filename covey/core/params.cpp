@@ -172,7 +172,9 @@ ParamValues resolve_params(const std::string& owner, const std::vector<ParamDef>
   std::vector<std::string> names;
   for (const auto& d : defs) names.push_back(d.name);
   for (const auto& [key, text] : given) {
-    auto def = std::find_if(defs.begin(), defs.end(), [&](const ParamDef& d) { return d.name == key; });
+    // A copy: clang 14 cannot capture a structured binding in a lambda.
+    const std::string& name = key;
+    auto def = std::find_if(defs.begin(), defs.end(), [&name](const ParamDef& d) { return d.name == name; });
     if (def == defs.end()) {
       std::string msg = owner + ": unknown parameter '" + key + "'";
       const std::string near = nearest_name(key, names);

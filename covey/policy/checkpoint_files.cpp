@@ -4,11 +4,11 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 
 #include "covey/core/error.h"
 #include "covey/core/files.h"
-#include "covey/core/json_fields.h"
-#include "covey/core/sha256.h"
+#include "covey/core/file_manifest.h"
 
 namespace fs = std::filesystem;
 
@@ -65,18 +65,16 @@ std::string resolve_policy_checkpoint(const std::string& path) {
 
 namespace {
 
-bool is_sha256_hex(const std::string& s) {
-  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
-           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-         });
+const std::vector<std::string>& checkpoint_file_names() {
+  static const std::vector<std::string> names(std::begin(kCheckpointFiles), std::end(kCheckpointFiles));
+  return names;
 }
 
 }  // namespace
 
 bool verify_checkpoint(const std::string& dir) {
-  const fs::path manifest_path = fs::path(dir) / kFilesManifestName;
   std::error_code ec;
-  if (!fs::exists(manifest_path, ec)) {
+  if (!fs::exists(fs::path(dir) / kFilesManifestName, ec)) {
     static std::atomic<bool> warned{false};
     if (!warned.exchange(true)) {
       std::fprintf(stderr, "warning: checkpoint %s has no %s (an earlier covey wrote it): its files are not verified\n",
@@ -84,41 +82,7 @@ bool verify_checkpoint(const std::string& dir) {
     }
     return false;
   }
-  const std::string where = manifest_path.string();
-  const nlohmann::json manifest = read_json(where);
-  if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");
-  const int64_t format = json_integer(json_field(manifest, "format", where), where + ".format");
-  if (format != 1) throw InputError(where + ".format: " + std::to_string(format) + " is not one this covey reads (1)");
-  const nlohmann::json& files = json_field(manifest, "files", where);
-  if (!files.is_object()) throw InputError(where + ".files must be an object");
-  for (const char* name : kCheckpointFiles) {
-    const std::string entry_path = where + ".files." + name;
-    const nlohmann::json& entry = json_field(files, name, where + ".files");
-    if (!entry.is_object()) throw InputError(entry_path + " must be an object");
-    const int64_t bytes = json_integer(json_field(entry, "bytes", entry_path), entry_path + ".bytes");
-    const std::string sha256 = json_string(json_field(entry, "sha256", entry_path), entry_path + ".sha256");
-    if (bytes < 0) throw InputError(entry_path + ".bytes: " + std::to_string(bytes) + " is negative");
-    if (!is_sha256_hex(sha256)) throw InputError(entry_path + ".sha256: \"" + sha256 + "\" is not 64 lowercase hex digits");
-    const fs::path file = fs::path(dir) / name;
-    if (!fs::is_regular_file(file, ec)) throw InputError("checkpoint file " + file.string() + " is missing");
-    const auto size = fs::file_size(file, ec);
-    if (ec) throw InputError("checkpoint file " + file.string() + " cannot be read: " + ec.message());
-    if (size != static_cast<uintmax_t>(bytes)) {
-      throw InputError("checkpoint file " + file.string() + " is " +
-                       (size < static_cast<uintmax_t>(bytes) ? "truncated" : "longer than written") + ": " +
-                       std::to_string(size) + " bytes, " + kFilesManifestName + " records " + std::to_string(bytes));
-    }
-    FileDigest digest;
-    try {
-      digest = digest_file(file.string());
-    } catch (const std::runtime_error& e) {
-      throw InputError("checkpoint file " + file.string() + ": " + e.what());
-    }
-    if (digest.sha256 != sha256) {
-      throw InputError("checkpoint file " + file.string() + " is corrupt: its SHA-256 is not the one " +
-                       kFilesManifestName + " records");
-    }
-  }
+  verify_file_manifest(dir, checkpoint_file_names(), kFilesManifestName, "checkpoint file");
   return true;
 }
 

@@ -1,11 +1,10 @@
 #include "covey/train/checkpoint.h"
 
 #include <filesystem>
+#include <iterator>
+#include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "covey/core/files.h"
-#include "covey/core/sha256.h"
+#include "covey/core/file_manifest.h"
 
 namespace fs = std::filesystem;
 
@@ -17,13 +16,8 @@ void prune_checkpoints(const std::string& run_dir, int64_t keep) {
 }
 
 void write_files_manifest(const std::string& dir) {
-  nlohmann::json files = nlohmann::json::object();
-  for (const char* name : kCheckpointFiles) {
-    const FileDigest d = digest_file((fs::path(dir) / name).string());
-    files[name] = {{"bytes", d.bytes}, {"sha256", d.sha256}};
-  }
-  const nlohmann::json manifest = {{"format", 1}, {"files", files}};
-  write_file_atomically((fs::path(dir) / kFilesManifestName).string(), manifest.dump(2) + "\n");
+  write_file_manifest(dir, std::vector<std::string>(std::begin(kCheckpointFiles), std::end(kCheckpointFiles)),
+                      kFilesManifestName);
 }
 
 void commit_checkpoint(const std::string& partial_dir, const std::string& final_dir) {
