@@ -15,43 +15,16 @@
 #include "covey/env/registry.h"
 #include "fuzz/fuzz_support.h"
 
-namespace {
-
-struct Target {
-  std::string name;
-  std::unique_ptr<covey::EnvFactory> factory;
-  std::unique_ptr<covey::Env> env;
-  nlohmann::json start;  // loaded before each input: an input's outcome depends on it alone
-};
-
-std::vector<Target>& targets() {
-  static std::vector<Target> all;
-  return all;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  for (const covey::EnvEntry& entry : covey::env_registry()) {
-    Target t;
-    t.name = entry.name;
-    t.factory = std::make_unique<covey::EnvFactory>(entry.name, std::map<std::string, std::string>{});
-    t.env = t.factory->make();
-    covey::EnvOutputs out(t.factory->spec());
-    t.env->reset(1, out.slot);
-    t.start = t.env->save_state();
-    targets().push_back(std::move(t));
-  }
+  auto& targets = covey::fuzz::env_targets();
   if (covey::fuzz::writing_seeds()) {
-    for (size_t i = 0; i < targets().size(); ++i) {
-      Target& t = targets()[i];
+    for (size_t i = 0; i < targets.size(); ++i) {
       for (uint64_t seed : {2, 3}) {
-        covey::EnvOutputs out(t.factory->spec());
-        auto env = t.factory->make();
+        covey::EnvOutputs out(targets[i].factory->spec());
+        auto env = targets[i].factory->make();
         env->reset(seed, out.slot);
-        std::string name = t.name + "-" + std::to_string(seed);
-        for (char& c : name) c = (c == '/') ? '_' : c;
-        covey::fuzz::write_seed(name, std::string(1, static_cast<char>(i)) + env->save_state().dump());
+        covey::fuzz::write_seed(targets[i].file_name + "-" + std::to_string(seed),
+                                std::string(1, static_cast<char>(i)) + env->save_state().dump());
       }
     }
   }
@@ -60,7 +33,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  Target& t = targets()[data[0] % targets().size()];
+  covey::fuzz::EnvTarget& t = covey::fuzz::env_target(data[0]);
   const nlohmann::json state = nlohmann::json::parse(data + 1, data + size, nullptr, /*allow_exceptions=*/false);
   if (state.is_discarded()) return 0;  // not JSON: the JSON parser's business, before any env's
   t.env->load_state(t.start);

@@ -22,6 +22,27 @@ void write_seed(const std::string& name, const std::string& bytes) {
   write_file_atomically((std::filesystem::path(dir) / name).string(), bytes);
 }
 
+std::vector<EnvTarget>& env_targets() {
+  static std::vector<EnvTarget> all = [] {
+    std::vector<EnvTarget> out;
+    for (const EnvEntry& entry : env_registry()) {
+      EnvTarget t;
+      t.name = t.file_name = entry.name;
+      for (char& c : t.file_name) c = (c == '/') ? '_' : c;
+      t.factory = std::make_unique<EnvFactory>(entry.name, std::map<std::string, std::string>{});
+      t.env = t.factory->make();
+      EnvOutputs out_buffers(t.factory->spec());
+      t.env->reset(1, out_buffers.slot);
+      t.start = t.env->save_state();
+      out.push_back(std::move(t));
+    }
+    return out;
+  }();
+  return all;
+}
+
+EnvTarget& env_target(uint8_t first_byte) { return env_targets()[first_byte % env_targets().size()]; }
+
 std::string source_dir() { return COVEY_SOURCE_DIR; }
 
 }  // namespace covey::fuzz

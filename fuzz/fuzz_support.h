@@ -8,7 +8,14 @@
 // input that changed the env, an accepted one that does not round-trip) calls contract_broken().
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "covey/env/env.h"
+#include "covey/env/registry.h"
 
 namespace covey::fuzz {
 
@@ -19,6 +26,19 @@ namespace covey::fuzz {
 // LLVMFuzzerInitialize writes its seeds there (scripts/fuzz.sh starts each corpus from them).
 bool writing_seeds();
 void write_seed(const std::string& name, const std::string& bytes);
+
+// Every registered env with its defaults, made once, and the state it starts from (reset with
+// seed 1): a harness loads `start` before each input, so that an input's outcome depends on that
+// input alone. The env harnesses pick one by an input's first byte.
+struct EnvTarget {
+  std::string name;
+  std::string file_name;  // the name with '/' as '_', for seed files
+  std::unique_ptr<EnvFactory> factory;
+  std::unique_ptr<Env> env;
+  nlohmann::json start;
+};
+std::vector<EnvTarget>& env_targets();
+EnvTarget& env_target(uint8_t first_byte);
 
 // The project's source directory, as the build configured it (for seeds made of its files).
 std::string source_dir();

@@ -17,37 +17,12 @@
 #include "covey/env/registry.h"
 #include "fuzz/fuzz_support.h"
 
-namespace {
-
-struct Target {
-  std::string name;
-  std::unique_ptr<covey::EnvFactory> factory;
-  std::unique_ptr<covey::Env> env;
-  nlohmann::json start;
-};
-
-std::vector<Target>& targets() {
-  static std::vector<Target> all;
-  return all;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  for (const covey::EnvEntry& entry : covey::env_registry()) {
-    Target t;
-    t.name = entry.name;
-    t.factory = std::make_unique<covey::EnvFactory>(entry.name, std::map<std::string, std::string>{});
-    t.env = t.factory->make();
-    covey::EnvOutputs out(t.factory->spec());
-    t.env->reset(1, out.slot);
-    t.start = t.env->save_state();
-    targets().push_back(std::move(t));
-  }
+  auto& targets = covey::fuzz::env_targets();
   if (covey::fuzz::writing_seeds()) {
     // Two steps of each env's first actions (0 or the low bound), as objects and as arrays.
-    for (size_t i = 0; i < targets().size(); ++i) {
-      const covey::EnvSpec& spec = targets()[i].factory->spec();
+    for (size_t i = 0; i < targets.size(); ++i) {
+      const covey::EnvSpec& spec = targets[i].factory->spec();
       nlohmann::json by_name = nlohmann::json::object(), in_order = nlohmann::json::array();
       for (const auto& group : spec.groups) {
         for (const auto& agent : group.agents) {
@@ -57,8 +32,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
           in_order.push_back(a);
         }
       }
-      std::string name = targets()[i].name;
-      for (char& c : name) c = (c == '/') ? '_' : c;
+      const std::string& name = targets[i].file_name;
       const std::string prefix(1, static_cast<char>(i));
       covey::fuzz::write_seed(name + "-named", prefix + nlohmann::json{{"steps", {by_name, by_name}}}.dump());
       covey::fuzz::write_seed(name + "-ordered", prefix + nlohmann::json{{"steps", {in_order, in_order}}}.dump());
@@ -69,7 +43,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  Target& t = targets()[data[0] % targets().size()];
+  covey::fuzz::EnvTarget& t = covey::fuzz::env_target(data[0]);
   const nlohmann::json file = nlohmann::json::parse(data + 1, data + size, nullptr, /*allow_exceptions=*/false);
   if (file.is_discarded()) return 0;
   const covey::EnvSpec& spec = t.factory->spec();
