@@ -39,7 +39,7 @@ void verify_file_manifest(const std::string& dir, const std::vector<std::string>
   nlohmann::json manifest;
   try {
     manifest = nlohmann::json::parse(read_file(where));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400 (found by fuzz_file_manifest)
     throw InputError(label + " " + where + " is corrupt or truncated: " + e.what());
   }
   if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");

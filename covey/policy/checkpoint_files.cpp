@@ -126,7 +126,7 @@ nlohmann::json read_json(const std::string& file) {
   const std::string text = read_file(file);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
     throw InputError("checkpoint file " + file + " is corrupt or truncated: " + e.what());
   }
 }

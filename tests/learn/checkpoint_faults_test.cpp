@@ -157,6 +157,11 @@ TEST(CheckpointFaults, EachDamageIsFoundBeforeTheFileIsRead) {
   };
   std::string e = damaged("files.json", [](const std::string& f) { fs::resize_file(f, 10); });
   EXPECT_TRUE(mentions(e, copy + "/files.json is corrupt or truncated")) << e;
+  // A number no double holds is the JSON parser's out_of_range, not its parse_error (fuzz_file_manifest found it).
+  e = damaged("files.json", [](const std::string& f) { std::ofstream(f, std::ios::trunc) << "6e955"; });
+  EXPECT_TRUE(mentions(e, copy + "/files.json is corrupt or truncated")) << e;
+  e = damaged("state.json", [](const std::string& f) { std::ofstream(f, std::ios::trunc) << "[1e400]"; });
+  EXPECT_TRUE(mentions(e, "state.json is")) << e;
   e = rewritten([](nlohmann::json& j) { j["format"] = 2; });
   EXPECT_TRUE(mentions(e, "files.json.format: 2 is not one this covey reads")) << e;
   e = rewritten([](nlohmann::json& j) { j["files"]["learner.pt"]["sha256"] = "../../etc"; });
