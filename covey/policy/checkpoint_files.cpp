@@ -37,12 +37,20 @@ std::vector<std::string> list_checkpoints(const std::string& run_dir) {
   return out;
 }
 
+namespace {
+
+// A checkpoint directory, whole or damaged (a damaged one is named as such when it is read).
+bool is_checkpoint_dir(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(path) / "policy.json", ec) ||
+         fs::is_regular_file(fs::path(path) / kFilesManifestName, ec);
+}
+
+}  // namespace
+
 std::string resolve_checkpoint(const std::string& path) {
   std::error_code ec;
-  if (fs::is_regular_file(fs::path(path) / "policy.json", ec) ||
-      fs::is_regular_file(fs::path(path) / kFilesManifestName, ec)) {
-    return path;
-  }
+  if (is_checkpoint_dir(path)) return path;
   if (!fs::is_directory(path, ec)) throw InputError("checkpoint " + path + ": no such directory");
   auto all = list_checkpoints(path);
   if (all.empty()) throw InputError(path + " holds no checkpoint (expected a run directory with checkpoints/ or a checkpoint directory)");
@@ -54,23 +62,15 @@ std::string best_checkpoint_dir(const std::string& run_dir) {
 }
 
 std::string resolve_policy_checkpoint(const std::string& path) {
-  std::error_code ec;
   const std::string best = best_checkpoint_dir(path);
-  if (fs::is_regular_file(fs::path(best) / "policy.json", ec) ||
-      fs::is_regular_file(fs::path(best) / kFilesManifestName, ec)) {
-    return best;
-  }
+  if (is_checkpoint_dir(best)) return best;
   return resolve_checkpoint(path);
 }
-
-namespace {
 
 const std::vector<std::string>& checkpoint_file_names() {
   static const std::vector<std::string> names(std::begin(kCheckpointFiles), std::end(kCheckpointFiles));
   return names;
 }
-
-}  // namespace
 
 bool verify_checkpoint(const std::string& dir) {
   std::error_code ec;

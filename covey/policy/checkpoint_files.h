@@ -41,6 +41,8 @@ inline constexpr const char* kBestCheckpointName = "best";
 inline constexpr const char* kFilesManifestName = "files.json";
 // The files a checkpoint holds besides files.json, each listed there.
 inline constexpr const char* kCheckpointFiles[] = {"learner.pt", "state.json", "policy.json"};
+// The same, as the file manifest's writer and reader take them.
+const std::vector<std::string>& checkpoint_file_names();
 
 // InputError naming the checkpoint's file and what is wrong with it (missing, truncated, altered)
 // when its files are not those files.json records, or when files.json is unreadable. A checkpoint

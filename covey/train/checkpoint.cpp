@@ -1,8 +1,6 @@
 #include "covey/train/checkpoint.h"
 
 #include <filesystem>
-#include <iterator>
-#include <vector>
 
 #include "covey/core/file_manifest.h"
 
@@ -16,8 +14,7 @@ void prune_checkpoints(const std::string& run_dir, int64_t keep) {
 }
 
 void write_files_manifest(const std::string& dir) {
-  write_file_manifest(dir, std::vector<std::string>(std::begin(kCheckpointFiles), std::end(kCheckpointFiles)),
-                      kFilesManifestName);
+  write_file_manifest(dir, policy::checkpoint_file_names(), kFilesManifestName);
 }
 
 void commit_checkpoint(const std::string& partial_dir, const std::string& final_dir) {
