@@ -149,8 +149,9 @@ if(COVEY_WITH_TORCH)
       target_precompile_headers(${layer} REUSE_FROM covey_nn)
     endif()
     set_target_properties(${layer} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-    # LibTorch's headers trip these warnings; they are not ours to fix.
-    target_compile_options(${layer} PUBLIC -Wno-unused-parameter -Wno-maybe-uninitialized)
+    # LibTorch's headers trip these warnings; they are not ours to fix (clang has no
+    # maybe-uninitialized: the sanitizer build is clang's).
+    target_compile_options(${layer} PUBLIC -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   endforeach()
 endif()
 
@@ -250,6 +251,9 @@ if(COVEY_BUILD_TESTS)
   # The studies' shared runner (experiments/grid_runs.sh): resuming, and keeping results apart.
   add_test(NAME Scripts.GridRunsTrainOnceKeepFinishedRunsAndRestoreThem
            COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/grid_runs_test.sh ${PROJECT_SOURCE_DIR})
+  # make soak's watcher (scripts/soak.sh): sampling, counting checkpoints, failing on growth.
+  add_test(NAME Scripts.SoakPassesFlatMemoryAndFailsGrowthOrADeadRun
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/soak_test.sh ${PROJECT_SOURCE_DIR})
   if(COVEY_BUILD_PYTHON)
     # The Python package's pytest suite (tests/python/), on Debian's python3 and python3-pytest.
     add_test(NAME Python.Pytest
@@ -320,6 +324,15 @@ if(COVEY_BUILD_FUZZ)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     add_dependencies(covey_fuzzers fuzz_${name})
   endforeach()
+  # The checkpoint's JSON readers in the learning layers are written without LibTorch, so the
+  # checkpoint harness compiles them in (this build has no LibTorch).
+  find_package(ZLIB REQUIRED)
+  target_sources(fuzz_checkpoint_json PRIVATE
+    ${PROJECT_SOURCE_DIR}/covey/train/loop_state.cpp ${PROJECT_SOURCE_DIR}/covey/nn/model_options.cpp
+    ${PROJECT_SOURCE_DIR}/covey/policy/networked_options.cpp ${PROJECT_SOURCE_DIR}/covey/policy/policy_manifest.cpp
+    ${PROJECT_SOURCE_DIR}/covey/policy/policy_file.cpp)
+  target_link_libraries(fuzz_checkpoint_json PRIVATE ZLIB::ZLIB)
+  target_compile_definitions(fuzz_checkpoint_json PRIVATE COVEY_VERSION="${PROJECT_VERSION}")
 endif()
 
 # cmake --install: headers, the layers' libraries, the covey program and the package files

@@ -20,7 +20,7 @@ PACKAGES := g++ cmake make pkg-config libtomlplusplus-dev libcli11-dev nlohmann-
             libgtest-dev libbenchmark-dev libopenblas-dev libtorch-dev libjs-chart.js python3 chromium \
             pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-wheel
 
-.PHONY: all deps configure build demo test sanitize fuzz bench check-learning check-results clean
+.PHONY: all deps configure build demo test sanitize fuzz soak bench check-learning check-results clean
 
 all: build
 
@@ -77,6 +77,11 @@ fuzz: deps
 	  -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target covey_fuzzers
 	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# An hour of MAPPO on simple_spread and of NetIA2C on a CACC platoon side by side, resident memory
+# and open files sampled every minute; fails when either grows after warm-up (scripts/soak.sh).
+soak: build
+	./scripts/soak.sh $(BUILD)
 
 bench: build
 	$(BUILD)/covey bench env --env mpe/simple_spread --threads 2

@@ -1,6 +1,7 @@
 #include "covey/core/json_fields.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -35,7 +36,19 @@ double json_number(const nlohmann::json& value, const std::string& path) {
 
 int64_t json_integer(const nlohmann::json& value, const std::string& path) {
   if (!value.is_number_integer()) throw InputError(path + " must be an integer, got " + value.dump());
+  if (value.is_number_unsigned() && value.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX)) {
+    throw InputError(path + " = " + value.dump() + " is past the largest integer covey reads");
+  }
   return value.get<int64_t>();
+}
+
+int64_t json_integer_in(const nlohmann::json& value, int64_t min, int64_t max, const std::string& path) {
+  const int64_t v = json_integer(value, path);
+  if (v < min || v > max) {
+    throw InputError(path + " = " + std::to_string(v) + " is outside [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
+  }
+  return v;
 }
 
 std::string json_string(const nlohmann::json& value, const std::string& path) {

@@ -4,6 +4,7 @@
 // InputError when the field is missing, of the wrong type, of the wrong length, or not finite.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ const nlohmann::json* json_optional_field(const nlohmann::json& object, const st
                                           const std::string& path);
 double json_number(const nlohmann::json& value, const std::string& path);
 int64_t json_integer(const nlohmann::json& value, const std::string& path);
+// An integer within [min, max]; the message gives the range.
+int64_t json_integer_in(const nlohmann::json& value, int64_t min, int64_t max, const std::string& path);
 std::string json_string(const nlohmann::json& value, const std::string& path);
 bool json_bool(const nlohmann::json& value, const std::string& path);
 // An array of exactly `size` finite numbers (any size when size < 0).

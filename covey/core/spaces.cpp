@@ -22,6 +22,21 @@ std::string shape_to_string(const std::vector<int64_t>& shape) {
   return s.str();
 }
 
+namespace {
+
+// A Box shape's element count; InputError for a negative dimension or a count no int64 holds (a
+// shape read from a file: a policy.json's action space).
+int64_t checked_shape_size(const std::vector<int64_t>& shape) {
+  int64_t n = 1;
+  for (int64_t d : shape) {
+    if (d < 0) throw InputError("Box shape " + shape_to_string(shape) + " has a negative dimension");
+    if (__builtin_mul_overflow(n, d, &n)) throw InputError("Box shape " + shape_to_string(shape) + " has too many elements");
+  }
+  return n;
+}
+
+}  // namespace
+
 Space Space::discrete(int64_t n) {
   if (n < 1) throw InputError("Discrete space needs n >= 1, got " + std::to_string(n));
   Space s;
@@ -31,16 +46,12 @@ Space Space::discrete(int64_t n) {
 }
 
 Space Space::box(float low, float high, std::vector<int64_t> shape) {
-  const int64_t count = shape_size(shape);
-  if (count < 0) throw InputError("Box shape " + shape_to_string(shape) + " is negative");
+  const int64_t count = checked_shape_size(shape);
   return box(std::vector<float>(count, low), std::vector<float>(count, high), std::move(shape));
 }
 
 Space Space::box(std::vector<float> low, std::vector<float> high, std::vector<int64_t> shape) {
-  for (int64_t d : shape) {
-    if (d < 0) throw InputError("Box shape " + shape_to_string(shape) + " has a negative dimension");
-  }
-  const auto count = static_cast<size_t>(shape_size(shape));
+  const auto count = static_cast<size_t>(checked_shape_size(shape));
   if (low.size() != count || high.size() != count) {
     throw InputError("Box bounds have " + std::to_string(low.size()) + "/" + std::to_string(high.size()) +
                      " elements, shape " + shape_to_string(shape) + " needs " + std::to_string(count));

@@ -37,39 +37,10 @@
 #include "covey/nn/distributions.h"
 #include "covey/nn/gru.h"
 #include "covey/nn/mlp.h"
+#include "covey/nn/model_options.h"
 #include "covey/nn/normalizers.h"
 
 namespace covey::nn {
-
-struct ActorCriticOptions {
-  int64_t num_agents = 1;
-  int64_t obs_size = 1;
-  int64_t state_size = 0;
-  Space action_space = Space::discrete(2);
-  int64_t hidden = 64;
-  int64_t layers = 2;
-  Activation activation = Activation::kRelu;
-  bool input_layer_norm = true;
-  bool share_parameters = true;
-  bool agent_id = false;          // append the agent's one-hot to the actor's input
-  bool centralised_critic = false;  // critic reads the global state instead of the observation
-  bool critic_agent_id = true;    // centralised critic: append the agent's one-hot to the state
-  double init_log_std = -0.6931471805599453;  // Box actions: log(0.5)
-  bool input_norm = false;
-  bool value_norm = true;
-  bool recurrent = false;
-  // false: no critic at all (a value-based learner's agent network, whose actor outputs are its
-  // Q-values); value() and critic_parameters() then have nothing to give.
-  bool critic = true;
-  // Box actions only: the actor's output passes through tanh, mapped onto the Box's bounds,
-  // low + (high - low) (tanh(y) + 1) / 2 (a deterministic policy's action: MADDPG, DDPG, MATD3).
-  bool bounded = false;
-};
-
-// The options as JSON (a checkpoint's policy.json) and back; from_json throws InputError naming
-// the bad field.
-nlohmann::json options_to_json(const ActorCriticOptions& options);
-ActorCriticOptions options_from_json(const nlohmann::json& json, const std::string& where);
 
 class GroupActorCriticImpl : public torch::nn::Module {
  public:

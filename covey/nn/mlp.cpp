@@ -6,12 +6,6 @@
 
 namespace covey::nn {
 
-Activation parse_activation(const std::string& name) {
-  if (name == "relu") return Activation::kRelu;
-  if (name == "tanh") return Activation::kTanh;
-  throw InputError("activation '" + name + "' is not one of relu|tanh");
-}
-
 StackedLinearImpl::StackedLinearImpl(int64_t copies, int64_t in, int64_t out, double gain) {
   torch::NoGradGuard no_grad;
   auto weight = torch::empty({copies, in, out});

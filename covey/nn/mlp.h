@@ -16,10 +16,9 @@
 
 #include <torch/torch.h>
 
-namespace covey::nn {
+#include "covey/nn/model_options.h"
 
-enum class Activation { kRelu, kTanh };
-Activation parse_activation(const std::string& name);  // "relu" | "tanh"
+namespace covey::nn {
 
 struct MlpOptions {
   int64_t in = 0;

@@ -13,28 +13,6 @@ torch::Tensor copies(const torch::Tensor& x) { return x.transpose(0, 1); }
 torch::Tensor flat_slots(const torch::Tensor& x) { return x.flatten(2); }  // [B, A, K, d] -> [B, A, K*d]
 }  // namespace
 
-NetVariant parse_net_variant(const std::string& algo) {
-  if (algo == "net_ia2c") return NetVariant::kIa2c;
-  if (algo == "net_ia2c_fp") return NetVariant::kFingerprint;
-  if (algo == "consensusnet") return NetVariant::kConsensus;
-  if (algo == "neurcomm") return NetVariant::kNeurComm;
-  if (algo == "commnet") return NetVariant::kCommNet;
-  if (algo == "dial") return NetVariant::kDial;
-  throw InputError("'" + algo + "' is not a networked algorithm");
-}
-
-const char* net_variant_name(NetVariant v) {
-  switch (v) {
-    case NetVariant::kIa2c: return "net_ia2c";
-    case NetVariant::kFingerprint: return "net_ia2c_fp";
-    case NetVariant::kConsensus: return "consensusnet";
-    case NetVariant::kNeurComm: return "neurcomm";
-    case NetVariant::kCommNet: return "commnet";
-    case NetVariant::kDial: return "dial";
-  }
-  return "?";
-}
-
 NetworkedModelImpl::NetworkedModelImpl(const NetworkedModelOptions& o) : options_(o) {
   const int64_t a = o.agents, k = o.slots;
   obs_fc_ = register_module("obs_fc", nn::StackedLinear(a, o.obs_size, o.fc, kGain));

@@ -30,25 +30,9 @@
 
 #include "covey/nn/lstm.h"
 #include "covey/nn/mlp.h"
+#include "covey/policy/networked_options.h"
 
 namespace covey::policy {
-
-enum class NetVariant { kIa2c, kFingerprint, kConsensus, kNeurComm, kCommNet, kDial };
-NetVariant parse_net_variant(const std::string& algo);  // registry name -> variant
-const char* net_variant_name(NetVariant v);
-
-struct NetworkedModelOptions {
-  NetVariant variant = NetVariant::kIa2c;
-  int64_t agents = 1;
-  int64_t slots = 0;    // K neighbour slots
-  int64_t obs_size = 1;
-  int64_t actions = 2;
-  int64_t fc = 64;      // num_fc
-  int64_t hidden = 64;  // num_lstm
-  // dial: the one-hot of the agent's own previous greedy action (argmax of its fingerprint) joins
-  // the LSTM's input, as in the reference. Off, the greedy action no longer feeds itself back.
-  bool own_action_input = true;
-};
 
 class NetworkedModelImpl : public torch::nn::Module {
  public:

@@ -221,16 +221,7 @@ namespace {
 
 LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize::InputArchive& archive,
                                    const EnvFactory& factory, torch::Device device, const std::string& where) {
-  auto integer = [&](const char* key) { return json_integer(json_field(model, key, where), where + "." + key); };
-  NetworkedModelOptions o;
-  o.variant = parse_net_variant(json_string(json_field(model, "networked", where), where + ".networked"));
-  o.agents = integer("agents");
-  o.slots = integer("slots");
-  o.obs_size = integer("obs_size");
-  o.actions = integer("actions");
-  o.fc = integer("fc");
-  o.hidden = integer("hidden");
-  o.own_action_input = json_bool(json_field(model, "own_action_input", where), where + ".own_action_input");
+  const NetworkedModelOptions o = networked_options_from_json(model, where);
   const EnvSpec& spec = factory.spec();
   if (spec.groups.size() != 1 || spec.groups[0].num_agents() != o.agents || spec.groups[0].obs_size() != o.obs_size) {
     throw InputError(where + ": the team (" + std::to_string(o.agents) + " agents observing " +
@@ -252,8 +243,7 @@ LoadedPolicy load_networked_policy(const nlohmann::json& model, torch::serialize
 }  // namespace
 
 PolicyLoader networked_policy_loader() {
-  return {[](const nlohmann::json& model) { return model.is_object() && model.contains("networked"); },
-          load_networked_policy};
+  return {is_networked_model, load_networked_policy};
 }
 
 }  // namespace covey::policy

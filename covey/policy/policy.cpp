@@ -11,6 +11,7 @@
 #include "covey/policy/checkpoint_files.h"
 #include "covey/policy/fixed_policy.h"
 #include "covey/policy/policy_file.h"
+#include "covey/policy/policy_manifest.h"
 
 namespace covey::policy {
 
@@ -38,25 +39,23 @@ Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::se
   Policy p;
   p.checkpoint_ = std::move(source);
   p.device_ = device;
-  if (!manifest.is_object()) throw InputError(where + ": must be a JSON object");
-  p.env_name_ = json_string(json_field(manifest, "env", where), where + ".env");
-  p.env_steps_ = json_integer(json_field(manifest, "env_steps", where), where + ".env_steps");
-  const auto& params = json_field(manifest, "env_params", where);
-  if (!params.is_object()) throw InputError(where + ".env_params must be an object");
-  for (const auto& [k, v] : params.items()) p.env_params_[k] = json_string(v, where + ".env_params." + k);
+  PolicyManifest parsed = parse_policy_manifest(manifest, where);
+  p.env_name_ = std::move(parsed.env);
+  p.env_steps_ = parsed.env_steps;
+  p.env_params_ = std::move(parsed.env_params);
   // Made on first use (the loaders and the scripted sides read the env's spec), once for all groups.
   std::optional<EnvFactory> made;
   auto factory = [&]() -> const EnvFactory& {
     if (!made) made.emplace(p.env_name_, p.env_params_);
     return *made;
   };
-  for (const auto& g : json_array(json_field(manifest, "groups", where), where + ".groups")) {
+  for (const auto& entry : parsed.groups) {
     Group group;
-    group.name = json_string(json_field(g, "name", where + ".groups[]"), where + ".groups[].name");
+    group.name = entry.name;
+    group.policy = entry.policy;
     const std::string gw = where + ".groups." + group.name;
-    group.policy = json_string(json_field(g, "policy", gw), gw + ".policy");
     if (group.policy == "learn") {
-      const nlohmann::json& model = json_field(g, "model", gw);
+      const nlohmann::json& model = entry.model;
       const PolicyLoader& loader = find_policy_loader(model, gw + ".model");
       torch::serialize::InputArchive model_archive;
       try {

@@ -62,14 +62,16 @@ void write_policy_file(const std::string& file, const nlohmann::json& policy, co
 }
 
 PolicyFileContents read_policy_file(const std::string& file) {
-  const std::string text = read_file(file);
-  const std::string where = "policy file " + file;
+  return parse_policy_file(read_file(file), "policy file " + file);
+}
+
+PolicyFileContents parse_policy_file(std::string_view text, const std::string& where) {
   const size_t line1 = text.find('\n');
   const std::string magic = std::string(kMagic) + " ";
   if (line1 == std::string::npos || text.compare(0, magic.size(), magic) != 0) {
     throw InputError(where + ": not a covey policy file (it must start with '" + magic + "<version>')");
   }
-  const std::string version_text = text.substr(magic.size(), line1 - magic.size());
+  const std::string version_text(text.substr(magic.size(), line1 - magic.size()));
   int version = 0;
   try {
     size_t used = 0;
@@ -90,10 +92,11 @@ PolicyFileContents read_policy_file(const std::string& file) {
     out.manifest = nlohmann::json::parse(text.substr(line1 + 1, line2 - line1 - 1));
     const size_t policy_bytes = out.manifest.at("policy_bytes").get<size_t>();
     const size_t model_bytes = out.manifest.at("model_bytes").get<size_t>();
-    const std::string_view payload = std::string_view(text).substr(line2 + 1);
-    if (payload.size() != policy_bytes + model_bytes) {
-      throw InputError(where + ": truncated or padded: its manifest gives " + std::to_string(policy_bytes + model_bytes) +
-                       " payload bytes, the file holds " + std::to_string(payload.size()));
+    const std::string_view payload = text.substr(line2 + 1);
+    // (Compared without adding them: sizes from a corrupt manifest could wrap around.)
+    if (policy_bytes > payload.size() || model_bytes != payload.size() - policy_bytes) {
+      throw InputError(where + ": truncated or padded: its manifest gives " + std::to_string(policy_bytes) + " + " +
+                       std::to_string(model_bytes) + " payload bytes, the file holds " + std::to_string(payload.size()));
     }
     const std::string crc = out.manifest.at("crc32").get<std::string>();
     const std::string actual = crc32_hex(payload);

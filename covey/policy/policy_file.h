@@ -16,6 +16,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,8 @@ struct PolicyFileContents {
 };
 
 PolicyFileContents read_policy_file(const std::string& file);
+// The same from the file's bytes; `where` names it in errors ("policy file team.covey").
+PolicyFileContents parse_policy_file(std::string_view bytes, const std::string& where);
 // `source` is the checkpoint the policy came from (recorded in the manifest).
 void write_policy_file(const std::string& file, const nlohmann::json& policy, const std::string& networks,
                        const std::string& source);

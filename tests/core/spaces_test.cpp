@@ -60,6 +60,18 @@ TEST(Space, BoxRejectsInvalidBounds) {
   EXPECT_THROW(Space::box(0.0f, 1.0f, {-2}), InputError);
 }
 
+TEST(Space, BoxRejectsAShapeNoIntegerCounts) {
+  // A shape read from a damaged file: its element count must not overflow before it is checked.
+  const int64_t big = int64_t{1} << 40;
+  try {
+    Space::box(std::vector<float>{0.0f}, std::vector<float>{1.0f}, {big, big});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too many elements"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Space::box(0.0f, 1.0f, {big, big}), InputError);
+}
+
 TEST(Space, EqualityComparesKindAndBounds) {
   EXPECT_EQ(Space::discrete(3), Space::discrete(3));
   EXPECT_FALSE(Space::discrete(3) == Space::discrete(4));

@@ -255,10 +255,7 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   }
 
   nlohmann::json model_json(size_t) override {
-    const auto& o = team_->model()->options();
-    return {{"networked", net_variant_name(o.variant)}, {"agents", o.agents}, {"slots", o.slots},
-            {"obs_size", o.obs_size}, {"actions", o.actions}, {"fc", o.fc}, {"hidden", o.hidden},
-            {"own_action_input", o.own_action_input}};
+    return policy::networked_options_to_json(team_->model()->options());
   }
 
   void save(torch::serialize::OutputArchive& archive) override {
