@@ -96,6 +96,9 @@ function(covey_layer name)
   # No <name>_EXPORTS macro (covey exports everything): the learning layers' compile lines are then
   # identical, so they share one precompiled LibTorch header.
   set_target_properties(${name} PROPERTIES DEFINE_SYMBOL "")
+  # Unity batches of 8 files: the heavy headers (LibTorch's, nlohmann-json's, toml++'s) are parsed
+  # once per batch instead of once per file (below: what that saved on the learning layers).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
 
 covey_layer(covey_core DIRS covey/core USES nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
@@ -148,7 +151,6 @@ if(COVEY_WITH_TORCH)
     if(NOT layer STREQUAL covey_nn)
       target_precompile_headers(${layer} REUSE_FROM covey_nn)
     endif()
-    set_target_properties(${layer} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     # LibTorch's headers trip these warnings; they are not ours to fix (clang has no
     # maybe-uninitialized: the sanitizer build is clang's).
     target_compile_options(${layer} PUBLIC -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
@@ -238,6 +240,9 @@ if(COVEY_BUILD_TESTS)
   list(FILTER COVEY_LEARN_TEST_SOURCES INCLUDE REGEX "tests/(nn|rl|algos|train|eval|learn)/")
   list(FILTER COVEY_TEST_SOURCES EXCLUDE REGEX "tests/(nn|rl|algos|train|eval|learn)/")
   add_executable(covey_tests ${COVEY_TEST_SOURCES})
+  # Batches of 8, as the learning layers: GoogleTest's and nlohmann-json's headers are then parsed
+  # once per batch, not once per file.
+  set_target_properties(covey_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   target_link_libraries(covey_tests PRIVATE covey_env covey_comm covey_config covey_envs GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first.
   add_dependencies(covey_tests covey)

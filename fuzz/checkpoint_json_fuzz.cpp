@@ -12,12 +12,9 @@
 // policy file's CRC-32 stand before it.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <filesystem>
 #include <iterator>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -33,11 +30,6 @@
 namespace {
 
 using covey::fuzz::contract_broken;
-
-std::string& directory() {
-  static std::string dir;
-  return dir;
-}
 
 // A model entry's JSON after one more read and write (the entry as covey would save it again).
 nlohmann::json model_round_trip(const nlohmann::json& model, const std::string& where) {
@@ -72,7 +64,7 @@ void check_policy_file(std::string_view bytes) {
   } catch (const covey::InputError&) {
     return;  // a sound file around a policy.json the Policy would refuse
   }
-  const std::string path = directory() + "/team.covey";
+  const std::string path = covey::fuzz::scratch_dir("checkpoint") + "/team.covey";
   covey::policy::write_policy_file(path, file.policy, file.networks, "fuzz");
   const covey::policy::PolicyFileContents back = covey::policy::read_policy_file(path);
   if (back.policy != file.policy || back.networks != file.networks) contract_broken("policy file does not round-trip");
@@ -91,12 +83,7 @@ nlohmann::json sample_policy(const std::string& env, const nlohmann::json& model
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  directory() = (std::filesystem::temp_directory_path() / ("covey-fuzz-checkpoint-" + std::to_string(getpid()))).string();
-  std::filesystem::create_directories(directory());
-  std::atexit([] {
-    std::error_code ec;
-    std::filesystem::remove_all(directory(), ec);
-  });
+  covey::fuzz::scratch_dir("checkpoint");  // made before the first input, removed at exit
   if (!covey::fuzz::writing_seeds()) return 0;
   covey::train::LoopState counters = covey::train::LoopState::starting(50'000, 100'000, 1'000'000);
   counters.stat_sums = {{"policy_loss", -0.25}, {"entropy", 1.5}};
@@ -123,7 +110,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (size_t i = 0; i < std::size(policies); ++i) {
     covey::fuzz::write_seed("policy-" + std::to_string(i), std::string(1, '\1') + policies[i].dump(2));
   }
-  const std::string path = directory() + "/seed.covey";
+  const std::string path = covey::fuzz::scratch_dir("checkpoint") + "/seed.covey";
   covey::policy::write_policy_file(path, policies[0], std::string("PK\x03\x04 covey archive bytes", 24), "run/checkpoints/000000102400");
   covey::fuzz::write_seed("policy-file", std::string(1, '\2') + covey::read_file(path));
   return 0;

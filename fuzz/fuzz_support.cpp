@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <unistd.h>
 
 #include "covey/core/files.h"
 
@@ -20,6 +21,22 @@ void write_seed(const std::string& name, const std::string& bytes) {
   if (!dir) return;
   std::filesystem::create_directories(dir);
   write_file_atomically((std::filesystem::path(dir) / name).string(), bytes);
+}
+
+const std::string& scratch_dir(const std::string& name) {
+  // Never destroyed: the exit handler that removes the directory runs after static destructors.
+  static const std::string* dir = [&] {
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("covey-fuzz-" + name + "-" + std::to_string(getpid()));
+    std::filesystem::create_directories(path);
+    auto* made = new std::string(path.string());
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(*dir, ec);
+    });
+    return made;
+  }();
+  return *dir;
 }
 
 std::vector<EnvTarget>& env_targets() {

@@ -27,6 +27,11 @@ namespace covey::fuzz {
 bool writing_seeds();
 void write_seed(const std::string& name, const std::string& bytes);
 
+// A directory for the harness's files, made on the first call (under the system's temporary
+// directory, named for `name` and the process) and removed when the process exits; later calls
+// return the same one whatever their `name`.
+const std::string& scratch_dir(const std::string& name);
+
 // Every registered env with its defaults, made once, and the state it starts from (reset with
 // seed 1): a harness loads `start` before each input, so that an input's outcome depends on that
 // input alone. The env harnesses pick one by an input's first byte.

@@ -2,18 +2,31 @@
 // reading the recorded reference episodes (tests/data/mpe/*.json, schema in each file).
 #pragma once
 
-#include <map>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "covey/core/error.h"
 #include "covey/env/env.h"
 #include "covey/env/registry.h"
 
 namespace covey::testing {
+
+// The message of the InputError that f() throws, or "" when it throws none (another exception
+// fails the test that called it).
+inline std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 inline std::string data_path(const std::string& relative) {
   // Built with filesystem::path: string + literal here trips GCC 12's array-bounds false positive.

@@ -18,16 +18,19 @@
 
 namespace covey {
 
+// One group's prepared action batches. (Outside the anonymous namespace: VectorEnvBench::State
+// holds them, and a unity build would otherwise give State a field of internal linkage.)
+struct VectorEnvBenchActions {
+  std::vector<std::vector<int32_t>> discrete;  // [batch][B * agents]
+  std::vector<std::vector<float>> box;         // [batch][B * agents * dim]
+};
+using PreparedActions = VectorEnvBenchActions;
+
 namespace {
 
 // Enough distinct batches that a step never sees the same actions as the one before, few enough
 // to stay in cache.
 constexpr int kActionBatches = 8;
-
-struct PreparedActions {
-  std::vector<std::vector<int32_t>> discrete;  // [batch][B * agents]
-  std::vector<std::vector<float>> box;         // [batch][B * agents * dim]
-};
 
 std::vector<PreparedActions> prepare_actions(const EnvSpec& spec, int64_t num_envs, uint64_t seed) {
   FastRandom random(derive_seed(seed, 0xBE4C));

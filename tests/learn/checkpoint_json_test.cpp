@@ -17,20 +17,10 @@
 #include "covey/policy/policy_file.h"
 #include "covey/policy/policy_manifest.h"
 #include "covey/train/loop_state.h"
+#include "tests/test_support.h"
 
 namespace covey::testing {
 namespace {
-
-// The InputError's message of f(), or "" when it throws none.
-template <typename F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(CheckpointJson, LoopCountersRoundTripAndRefuseNegativeOrHugeCounters) {
   train::LoopState state = train::LoopState::starting(50, 100, 1000);
@@ -46,16 +36,16 @@ TEST(CheckpointJson, LoopCountersRoundTripAndRefuseNegativeOrHugeCounters) {
   // A next_log of -9e18 made the interval arithmetic step 9e18 / every times (a hang).
   nlohmann::json bad = state.to_json();
   bad["next_log"] = -9'000'000'000'000'000'000LL;
-  EXPECT_NE(input_error([&] { train::LoopState().from_json(bad, "state.json.counters"); })
+  EXPECT_NE(input_error_of([&] { train::LoopState().from_json(bad, "state.json.counters"); })
                 .find("state.json.counters.next_log"),
             std::string::npos);
   bad = state.to_json();
   bad["train_seconds"] = -1.0;
-  EXPECT_NE(input_error([&] { train::LoopState().from_json(bad, "c"); }).find("c.train_seconds"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { train::LoopState().from_json(bad, "c"); }).find("c.train_seconds"), std::string::npos);
   bad = state.to_json();
   bad["next_eval"] = -1;  // never evaluates: valid
-  EXPECT_EQ(input_error([&] { train::LoopState().from_json(bad, "c"); }), "");
-  EXPECT_NE(input_error([&] { train::LoopState().from_json(nlohmann::json::array(), "c"); }), "");
+  EXPECT_EQ(input_error_of([&] { train::LoopState().from_json(bad, "c"); }), "");
+  EXPECT_NE(input_error_of([&] { train::LoopState().from_json(nlohmann::json::array(), "c"); }), "");
 }
 
 TEST(CheckpointJson, NextBoundaryIsTheFirstMultiplePastTheSteps) {
@@ -76,17 +66,17 @@ TEST(CheckpointJson, ActorCriticModelEntriesRoundTripAndAreBounded) {
 
   nlohmann::json bad = j;
   bad["hidden"] = int64_t{1} << 40;  // a network of 2^40 units per layer: refused before any allocation
-  EXPECT_NE(input_error([&] { nn::options_from_json(bad, "groups.agent.model"); }).find("groups.agent.model.hidden"),
+  EXPECT_NE(input_error_of([&] { nn::options_from_json(bad, "groups.agent.model"); }).find("groups.agent.model.hidden"),
             std::string::npos);
   bad = j;
   bad["layers"] = 1000;
-  EXPECT_NE(input_error([&] { nn::options_from_json(bad, "m"); }).find("m.layers"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { nn::options_from_json(bad, "m"); }).find("m.layers"), std::string::npos);
   bad = j;
   bad["action_space"]["shape"] = {int64_t{1} << 40, int64_t{1} << 40};
-  EXPECT_NE(input_error([&] { nn::options_from_json(bad, "m"); }).find("m.action_space"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { nn::options_from_json(bad, "m"); }).find("m.action_space"), std::string::npos);
   bad = j;
   bad["num_agents"] = nlohmann::json(std::numeric_limits<uint64_t>::max());  // no int64_t holds it
-  EXPECT_NE(input_error([&] { nn::options_from_json(bad, "m"); }).find("m.num_agents"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { nn::options_from_json(bad, "m"); }).find("m.num_agents"), std::string::npos);
 }
 
 TEST(CheckpointJson, NetworkedModelEntriesRoundTripAndNameTheirField) {
@@ -103,10 +93,10 @@ TEST(CheckpointJson, NetworkedModelEntriesRoundTripAndNameTheirField) {
 
   nlohmann::json bad = j;
   bad["networked"] = "qmix";
-  EXPECT_NE(input_error([&] { policy::networked_options_from_json(bad, "m"); }).find("m.networked"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { policy::networked_options_from_json(bad, "m"); }).find("m.networked"), std::string::npos);
   bad = j;
   bad["fc"] = 0;
-  EXPECT_NE(input_error([&] { policy::networked_options_from_json(bad, "m"); }).find("m.fc"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { policy::networked_options_from_json(bad, "m"); }).find("m.fc"), std::string::npos);
 }
 
 TEST(CheckpointJson, PolicyManifestChecksItsGroupsAndTheirModels) {
@@ -127,17 +117,17 @@ TEST(CheckpointJson, PolicyManifestChecksItsGroupsAndTheirModels) {
 
   nlohmann::json bad = policy;
   bad["groups"][1]["name"] = "adversary";
-  EXPECT_NE(input_error([&] { policy::parse_policy_manifest(bad, "p"); }).find("listed twice"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("listed twice"), std::string::npos);
   bad = policy;
   bad["groups"][0]["model"]["obs_size"] = 0;
-  EXPECT_NE(input_error([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.groups.adversary.model.obs_size"),
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.groups.adversary.model.obs_size"),
             std::string::npos);
   bad = policy;
   bad["groups"][0].erase("model");
-  EXPECT_NE(input_error([&] { policy::parse_policy_manifest(bad, "p"); }).find("model"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("model"), std::string::npos);
   bad = policy;
   bad["env_steps"] = -1;
-  EXPECT_NE(input_error([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.env_steps"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.env_steps"), std::string::npos);
 }
 
 TEST(CheckpointJson, APolicyFileWhoseSizesWrapAroundIsRefused) {
@@ -147,7 +137,7 @@ TEST(CheckpointJson, APolicyFileWhoseSizesWrapAroundIsRefused) {
   const nlohmann::json manifest = {{"policy_bytes", std::numeric_limits<uint64_t>::max()}, {"model_bytes", 6},
                                    {"crc32", "00000000"}};
   const std::string file = "covey-policy 1\n" + manifest.dump() + "\n" + payload;
-  EXPECT_NE(input_error([&] { policy::parse_policy_file(file, "policy file team.covey"); }).find("truncated or padded"),
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_file(file, "policy file team.covey"); }).find("truncated or padded"),
             std::string::npos);
 }
 

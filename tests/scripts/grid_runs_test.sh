@@ -8,10 +8,8 @@
 # usage: tests/scripts/grid_runs_test.sh SOURCE_DIR
 set -uo pipefail
 src=${1:?usage: grid_runs_test.sh SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1 ($2)"; failures=$((failures + 1)); fi; }
+# shellcheck source=tests/scripts/checks.sh
+source "$src/tests/scripts/checks.sh"
 
 cat > "$work/covey" <<'FAKE'
 #!/usr/bin/env bash
@@ -78,5 +76,4 @@ rc=$?
 check "a run missing one of the kept files is not kept in part, and fails the grid" \
   '[ $rc -ne 0 ] && [ ! -e "$work/kept/row-s2" ] && [ ! -e "$work/kept/row-s2.partial" ] && grep -q "could not keep row seed 2" "$work/keep_fail.log"'
 
-[ "$failures" = 0 ] || { echo "$failures check(s) failed"; exit 1; }
-echo "all checks passed"
+checks_done

@@ -7,10 +7,8 @@
 # usage: tests/scripts/soak_test.sh SOURCE_DIR
 set -uo pipefail
 src=${1:?usage: soak_test.sh SOURCE_DIR}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1 ($2)"; failures=$((failures + 1)); fi; }
+# shellcheck source=tests/scripts/checks.sh
+source "$src/tests/scripts/checks.sh"
 
 mkdir -p "$work/build"
 cat > "$work/build/covey" <<'FAKE'
@@ -56,4 +54,4 @@ check "warm-up as long as the soak exits 2" '[ $status = 2 ] && grep -q WARMUP_S
 (cd "$src" && SAMPLE_SECONDS=x scripts/soak.sh "$work/build" "$work/bad") > "$work/bad.log" 2>&1; status=$?
 check "a bad sample interval exits 2 naming it" '[ $status = 2 ] && grep -q "sample seconds" "$work/bad.log"'
 
-[ $failures = 0 ] || { echo "$failures failed"; exit 1; }
+checks_done

@@ -181,7 +181,7 @@ class Goal final : public ObservationPolicy {
   }
 };
 
-const ScriptedPolicyRegistrar registered({
+const ScriptedPolicyRegistrar registered_scripted_policies({
     {"chase", "head straight for the nearest good agent", "mpe/simple_tag", "adversary",
      [] { return std::make_shared<Chase>(); }},
     {"flee", "move away from the adversaries (1 / distance each), staying inside |x|, |y| <= 0.7",

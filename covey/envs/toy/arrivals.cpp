@@ -155,7 +155,7 @@ class Arrivals final : public Env {
   int64_t t_ = 0, parity_ = 0, next_serial_ = 0;
 };
 
-const EnvRegistrar registered({
+const EnvRegistrar registered_arrivals({
     {"toy/arrivals", "agents that come and go while the episode goes on (ended flights, reused slots)",
      {ParamDef::integer("slots", 2, 1, 64, "agent slots"),
       ParamDef::integer("steps", 8, 1, 100000, "steps per episode"),

@@ -19,7 +19,6 @@ using drive::OrientedRect;
 using drive::Vec2;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = std::numbers::pi;
 
 OrientedRect geo_rect(double x, double y, double heading, double half_length, double half_width) {
   return OrientedRect::from_heading({x, y}, heading, half_length, half_width);
@@ -60,7 +59,7 @@ TEST(DriveGeometry, CornersRunCounterClockwiseFromFrontLeft) {
   EXPECT_EQ(c[1], (Vec2{-1.0, 3.0}));
   EXPECT_EQ(c[2], (Vec2{-1.0, 1.0}));
   EXPECT_EQ(c[3], (Vec2{3.0, 1.0}));
-  const drive::Aabb b = geo_rect(0.0, 0.0, kPi / 2, 2.0, 1.0).bounds();
+  const drive::Aabb b = geo_rect(0.0, 0.0, std::numbers::pi / 2, 2.0, 1.0).bounds();
   EXPECT_NEAR(b.lo.x, -1.0, 1e-15);
   EXPECT_NEAR(b.hi.y, 2.0, 1e-15);
 }
@@ -86,8 +85,8 @@ TEST(DriveGeometry, OneInsideTheOtherOverlapsBothWays) {
 TEST(DriveGeometry, ASquareTurned45DegreesMeetsAnEdgeWithItsCorner) {
   const OrientedRect a = geo_box(0.0, 0.0, 1.0, 1.0);
   // Its corner points at a's right edge from 1 + sqrt(2) away.
-  EXPECT_TRUE(drive::overlap(a, geo_rect(1.0 + std::sqrt(2.0) - 1e-6, 0.0, kPi / 4, 1.0, 1.0)));
-  EXPECT_FALSE(drive::overlap(a, geo_rect(1.0 + std::sqrt(2.0) + 1e-6, 0.0, kPi / 4, 1.0, 1.0)));
+  EXPECT_TRUE(drive::overlap(a, geo_rect(1.0 + std::sqrt(2.0) - 1e-6, 0.0, std::numbers::pi / 4, 1.0, 1.0)));
+  EXPECT_FALSE(drive::overlap(a, geo_rect(1.0 + std::sqrt(2.0) + 1e-6, 0.0, std::numbers::pi / 4, 1.0, 1.0)));
 }
 
 TEST(DriveGeometry, SeparationAlongEachOfTheFourAxesIsFound) {
@@ -97,16 +96,16 @@ TEST(DriveGeometry, SeparationAlongEachOfTheFourAxesIsFound) {
   // Rectangles turned 45 degrees 0.1 m off a's corner (2, 1): their bounds overlap a's, and only
   // their own axis (nose toward the corner) or side (flank toward it) separates them.
   const double off = std::sqrt(0.5);
-  const OrientedRect nose = geo_rect(2.0 + 1.1 * off, 1.0 + 1.1 * off, kPi / 4, 1.0, 0.3);
-  const OrientedRect flank = geo_rect(2.0 + 0.4 * off, 1.0 + 0.4 * off, -kPi / 4, 1.0, 0.3);
+  const OrientedRect nose = geo_rect(2.0 + 1.1 * off, 1.0 + 1.1 * off, std::numbers::pi / 4, 1.0, 0.3);
+  const OrientedRect flank = geo_rect(2.0 + 0.4 * off, 1.0 + 0.4 * off, -std::numbers::pi / 4, 1.0, 0.3);
   for (const OrientedRect& b : {nose, flank}) {
     EXPECT_TRUE(drive::overlap(a.bounds(), b.bounds()));
     EXPECT_FALSE(drive::overlap(a, b));
     EXPECT_FALSE(drive::overlap(b, a));
   }
   // 0.2 m nearer, they reach the corner.
-  EXPECT_TRUE(drive::overlap(a, geo_rect(2.0 + 0.9 * off, 1.0 + 0.9 * off, kPi / 4, 1.0, 0.3)));
-  EXPECT_TRUE(drive::overlap(a, geo_rect(2.0 + 0.2 * off, 1.0 + 0.2 * off, -kPi / 4, 1.0, 0.3)));
+  EXPECT_TRUE(drive::overlap(a, geo_rect(2.0 + 0.9 * off, 1.0 + 0.9 * off, std::numbers::pi / 4, 1.0, 0.3)));
+  EXPECT_TRUE(drive::overlap(a, geo_rect(2.0 + 0.2 * off, 1.0 + 0.2 * off, -std::numbers::pi / 4, 1.0, 0.3)));
 }
 
 TEST(DriveGeometry, OverlapAgreesWithAnEdgeCrossingReferenceOnRandomPairs) {
@@ -114,10 +113,10 @@ TEST(DriveGeometry, OverlapAgreesWithAnEdgeCrossingReferenceOnRandomPairs) {
   int overlapping = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const OrientedRect a =
-        geo_rect(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-kPi, kPi),
+        geo_rect(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-std::numbers::pi, std::numbers::pi),
                  random.uniform(0.05, 3), random.uniform(0.05, 2));
     const OrientedRect b =
-        geo_rect(random.uniform(-6, 6), random.uniform(-6, 6), random.uniform(-kPi, kPi),
+        geo_rect(random.uniform(-6, 6), random.uniform(-6, 6), random.uniform(-std::numbers::pi, std::numbers::pi),
                  random.uniform(0.05, 3), random.uniform(0.05, 2));
     const bool expected = geo_reference_overlap(a, b);
     ASSERT_EQ(drive::overlap(a, b), expected) << "trial " << trial;
@@ -160,9 +159,9 @@ TEST(DriveGeometry, AFootprintTouchesALineBoxOnlyWhenItReachesTheLineOrItsThickn
   EXPECT_FALSE(drive::overlaps_thick_segment(geo_box(4.0 + hl + 1e-9, 2.0, hl, hw), a, b, t));
   EXPECT_TRUE(drive::overlaps_thick_segment(geo_box(4.0 + hl - 1e-9, 2.0, hl, hw), a, b, t));
   // A footprint turned across a diagonal line.
-  EXPECT_TRUE(drive::overlaps_thick_segment(geo_rect(5.0, 5.0, kPi / 2, hl, hw), {0.0, 0.0},
+  EXPECT_TRUE(drive::overlaps_thick_segment(geo_rect(5.0, 5.0, std::numbers::pi / 2, hl, hw), {0.0, 0.0},
                                             {10.0, 10.0}, t));
-  EXPECT_FALSE(drive::overlaps_thick_segment(geo_rect(5.0, 9.0, kPi / 4, hl, hw), {0.0, 0.0},
+  EXPECT_FALSE(drive::overlaps_thick_segment(geo_rect(5.0, 9.0, std::numbers::pi / 4, hl, hw), {0.0, 0.0},
                                              {10.0, 10.0}, t));
 }
 
@@ -170,7 +169,7 @@ TEST(DriveGeometry, ChordBoxesAtABendLeaveTheOuterWedgeOpen) {
   // Two 4 m chords meeting at (0, 0) with a 30 degree bend, as consecutive lane-line pieces.
   const Vec2 p0{-4.0, 0.0};
   const Vec2 p1{0.0, 0.0};
-  const Vec2 p2 = 4.0 * drive::unit_vector(kPi / 6);
+  const Vec2 p2 = 4.0 * drive::unit_vector(std::numbers::pi / 6);
   const double t = 0.0375;
   // A speck just outside the joint on the outer (right) side lies in neither box.
   const OrientedRect speck = geo_box(0.004, -0.036, 0.0005, 0.0005);
@@ -198,7 +197,7 @@ TEST(DriveGeometry, ARayFromInsideIsAtDistanceZero) {
 }
 
 TEST(DriveGeometry, ARayMeetsATurnedSquareAtItsCorner) {
-  const OrientedRect r = geo_rect(5.0, 0.0, kPi / 4, 1.0, 1.0);
+  const OrientedRect r = geo_rect(5.0, 0.0, std::numbers::pi / 4, 1.0, 1.0);
   EXPECT_NEAR(drive::ray_distance({0.0, 0.0}, {1.0, 0.0}, r), 5.0 - std::sqrt(2.0), 1e-14);
   // Into its lower-left face, the line x + y = 5 - sqrt(2), from below.
   EXPECT_NEAR(drive::ray_distance({4.0, -5.0}, {0.0, 1.0}, r), 6.0 - std::sqrt(2.0), 1e-14);

@@ -23,7 +23,6 @@ using drive::BeamTurn;
 using drive::OrientedRect;
 using drive::Vec2;
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kLength025 = 4.51;
 constexpr double kLengthHead = 4.515;
 constexpr double kWidth = 1.852;
@@ -141,7 +140,7 @@ OrientedRect lidar_grazing(FastRandom& random, const drive::BeamTable& table, Ve
   const Vec2 corner = origin + random.uniform(0.5, 45.0) * table.direction(forward, k);
   const double hl = random.uniform(0.2, 3.0);
   const double hw = random.uniform(0.2, 1.5);
-  const Vec2 axis = drive::unit_vector(random.uniform(-kPi, kPi));
+  const Vec2 axis = drive::unit_vector(random.uniform(-std::numbers::pi, std::numbers::pi));
   const double sl = random.next_double() < 0.5 ? 1.0 : -1.0;
   const double sw = random.next_double() < 0.5 ? 1.0 : -1.0;
   return {corner - sl * hl * axis - sw * hw * drive::perp(axis), axis, hl, hw};
@@ -153,16 +152,16 @@ std::vector<OrientedRect> lidar_random_scene(FastRandom& random, const drive::Be
   const int n = 1 + static_cast<int>(random.integer_below(40));
   std::vector<OrientedRect> rects;
   const Vec2 ego{random.uniform(-60, 60), random.uniform(-60, 60)};
-  const double ego_heading = random.uniform(-kPi, kPi);
+  const double ego_heading = random.uniform(-std::numbers::pi, std::numbers::pi);
   rects.push_back(lidar_car(ego.x, ego.y, ego_heading));
   for (int i = 1; i < n; ++i) {
     if (kind == 0) {
       rects.push_back(
-          lidar_car(random.uniform(-75, 75), random.uniform(-75, 75), random.uniform(-kPi, kPi)));
+          lidar_car(random.uniform(-75, 75), random.uniform(-75, 75), random.uniform(-std::numbers::pi, std::numbers::pi)));
     } else if (kind == 1) {
       const Vec2 c = ego + Vec2{random.uniform(-9, 9), random.uniform(-9, 9)};
       rects.push_back(OrientedRect::from_heading(
-          c, random.uniform(-kPi, kPi), random.uniform(0.05, 4.0), random.uniform(0.05, 2.0)));
+          c, random.uniform(-std::numbers::pi, std::numbers::pi), random.uniform(0.05, 4.0), random.uniform(0.05, 2.0)));
     } else {
       rects.push_back(lidar_grazing(random, table, ego, rects[0].axis));
     }
@@ -273,7 +272,7 @@ TEST(DriveLidar, DetectorGridWalkEqualsBruteForce) {
   // Polyline lanes of 4 m chords along random arcs, as lane edges are built.
   for (int lane = 0; lane < 40; ++lane) {
     Vec2 p{random.uniform(-80, 80), random.uniform(-80, 80)};
-    double heading = random.uniform(-kPi, kPi);
+    double heading = random.uniform(-std::numbers::pi, std::numbers::pi);
     const double bend = random.uniform(-0.15, 0.15);
     const uint32_t tag = 1u << random.integer_below(4);
     for (int s = 0; s < 30; ++s) {
@@ -295,7 +294,7 @@ TEST(DriveLidar, DetectorGridWalkEqualsBruteForce) {
       std::vector<double> brute(fan.beams);
       for (int q = 0; q < 400; ++q) {
         const Vec2 origin{random.uniform(-100, 100), random.uniform(-100, 100)};
-        const Vec2 forward = drive::unit_vector(random.uniform(-kPi, kPi));
+        const Vec2 forward = drive::unit_vector(random.uniform(-std::numbers::pi, std::numbers::pi));
         detector.detect(lines, origin, forward, grid.data());
         detector.detect_brute_force(lines, origin, forward, brute.data());
         ASSERT_EQ(grid, brute) << "query " << q;

@@ -21,11 +21,10 @@ using drive::Aabb;
 using drive::OrientedRect;
 using drive::Vec2;
 
-constexpr double kPi = std::numbers::pi;
 
 OrientedRect grid_random_rect(FastRandom& random, double spread, double max_half) {
   return OrientedRect::from_heading(
-      {random.uniform(-spread, spread), random.uniform(-spread, spread)}, random.uniform(-kPi, kPi),
+      {random.uniform(-spread, spread), random.uniform(-spread, spread)}, random.uniform(-std::numbers::pi, std::numbers::pi),
       random.uniform(0.01, max_half), random.uniform(0.01, max_half / 2));
 }
 
@@ -130,7 +129,7 @@ drive::StaticBoxGrid grid_random_lines(FastRandom& random, int count, double spr
   std::vector<uint32_t> tags;
   for (int i = 0; i < count; ++i) {
     const Vec2 a{random.uniform(-spread, spread), random.uniform(-spread, spread)};
-    const Vec2 b = a + random.uniform(0.5, 4.0) * drive::unit_vector(random.uniform(-kPi, kPi));
+    const Vec2 b = a + random.uniform(0.5, 4.0) * drive::unit_vector(random.uniform(-std::numbers::pi, std::numbers::pi));
     // Some boxes are wide, as sidewalk pieces are.
     boxes.push_back(drive::segment_box(a, b, random.next_double() < 0.1 ? 1.5 : 0.0375));
     tags.push_back(1u << random.integer_below(4));
@@ -165,7 +164,7 @@ TEST(DriveGrid, FootprintContactsEqualTheBruteForceTags) {
   for (int q = 0; q < 5000; ++q) {
     const OrientedRect car =
         OrientedRect::from_heading({random.uniform(-45, 45), random.uniform(-45, 45)},
-                                   random.uniform(-kPi, kPi), 4.515 / 2, 1.852 / 2);
+                                   random.uniform(-std::numbers::pi, std::numbers::pi), 4.515 / 2, 1.852 / 2);
     const uint32_t mask = q % 3 == 0 ? ~0u : static_cast<uint32_t>(random.integer_below(16));
     uint32_t expected = 0;
     for (int i = 0; i < lines.size(); ++i) {
@@ -186,17 +185,17 @@ TEST(DriveGrid, StaticRayWalkFindsTheBruteForceNearestBox) {
   for (int q = 0; q < 8000; ++q) {
     // Origins on and off the map; axis-parallel directions and ones through cell corners too.
     Vec2 o{random.uniform(-90, 90), random.uniform(-90, 90)};
-    Vec2 dir = drive::unit_vector(random.uniform(-kPi, kPi));
+    Vec2 dir = drive::unit_vector(random.uniform(-std::numbers::pi, std::numbers::pi));
     if (q % 7 == 0)
-      dir = drive::unit_vector(kPi / 2 * static_cast<double>(random.integer_below(4)));
+      dir = drive::unit_vector(std::numbers::pi / 2 * static_cast<double>(random.integer_below(4)));
     if (q % 11 == 0)
-      dir = drive::unit_vector(kPi / 4 + kPi / 2 * static_cast<double>(random.integer_below(4)));
+      dir = drive::unit_vector(std::numbers::pi / 4 + std::numbers::pi / 2 * static_cast<double>(random.integer_below(4)));
     if (q % 13 == 0) {
       // Diagonally through grid corners, from a point before one.
       const drive::GridLayout& g = lines.layout();
       const Vec2 corner = g.lo + g.cell * Vec2{static_cast<double>(random.integer_below(g.nx)),
                                                static_cast<double>(random.integer_below(g.ny))};
-      dir = drive::unit_vector(kPi / 4 + kPi / 2 * static_cast<double>(random.integer_below(4)));
+      dir = drive::unit_vector(std::numbers::pi / 4 + std::numbers::pi / 2 * static_cast<double>(random.integer_below(4)));
       o = corner - random.uniform(0.0, 20.0) * dir;
     }
     const double range = random.uniform(1.0, 80.0);

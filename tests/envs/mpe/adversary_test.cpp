@@ -10,36 +10,36 @@
 namespace covey::testing::mpe {
 namespace {
 
-const char* kEnv = "mpe/simple_adversary";
+const char* kAdversaryEnv = "mpe/simple_adversary";
 
 TEST(SimpleAdversary, SpacesAsTheReference) {
   const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
-  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0", "agent_1"}, 10, d, b}});
-  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 12, d, b}, {"agent", {"agent_0", "agent_1", "agent_2"}, 14, d, b}},
+  expect_groups(kAdversaryEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0", "agent_1"}, 10, d, b}});
+  expect_groups(kAdversaryEnv, {{"adversary", {"adversary_0"}, 12, d, b}, {"agent", {"agent_0", "agent_1", "agent_2"}, 14, d, b}},
                 {{"N", "3"}});
 }
 
 // landmark_1 at (0.5, 0.5): the adversary 0.75 from it, agent_0 0.25, agent_1 0.125.
-nlohmann::json hand_built(const std::string& goal) {
+nlohmann::json hand_built_adversary(const std::string& goal) {
   return state_of({entity("adversary_0", 0.5, -0.25, 0.5, 0.5), entity("agent_0", 0.25, 0.5),
                    entity("agent_1", 0.5, 0.625), entity("landmark_0", -0.5, -0.5), entity("landmark_1", 0.5, 0.5)},
                   goal);
 }
 
 TEST(SimpleAdversary, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built("landmark_1"));
+  SingleEnv env(kAdversaryEnv, {});
+  load(env, hand_built_adversary("landmark_1"));
   // Adversary: landmarks relative, other agents relative; no velocity, no goal.
   expect_obs(env.obs("adversary_0"), {-1, -0.25, 0, 0.75, -0.25, 0.75, 0, 0.875}, "adversary_0");
   // Good agent: the goal relative first, then landmarks and other agents (adversary first).
   expect_obs(env.obs("agent_0"), {0.25, 0, -0.75, -1, 0.25, 0, 0.25, -0.75, 0.25, 0.125}, "agent_0");
-  load(env, hand_built("landmark_0"));
+  load(env, hand_built_adversary("landmark_0"));
   expect_obs(env.obs("agent_1"), {-1, -1.125, -1, -1.125, 0, -0.125, 0, -0.875, -0.25, -0.125}, "agent_1");
 }
 
 TEST(SimpleAdversary, RewardDependsOnTheGoal) {
-  SingleEnv env(kEnv, {});
-  auto state = hand_built("landmark_1");
+  SingleEnv env(kAdversaryEnv, {});
+  auto state = hand_built_adversary("landmark_1");
   state["entities"][0]["p_vel"] = {0.0, 0.0};
   load(env, state);
   step_all(env);
@@ -60,8 +60,8 @@ TEST(SimpleAdversary, RewardDependsOnTheGoal) {
 }
 
 TEST(SimpleAdversary, GoalSavedByName) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built("landmark_1"));
+  SingleEnv env(kAdversaryEnv, {});
+  load(env, hand_built_adversary("landmark_1"));
   EXPECT_EQ(env.env->save_state()["goal"], "landmark_1");
   // Reset draws the goal uniformly: over a few seeds both landmarks occur.
   std::set<std::string> goals;
@@ -72,7 +72,7 @@ TEST(SimpleAdversary, GoalSavedByName) {
   EXPECT_EQ(goals, (std::set<std::string>{"landmark_0", "landmark_1"}));
 }
 
-TEST(SimpleAdversary, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
+TEST(SimpleAdversary, BadStatesRejected) { expect_bad_states_rejected(kAdversaryEnv, true); }
 
 }  // namespace
 }  // namespace covey::testing::mpe

@@ -16,14 +16,14 @@ namespace {
 using covey::mpe::SimpleCrypto;
 using covey::mpe::World;
 
-const char* kEnv = "mpe/simple_crypto";
+const char* kCryptoEnv = "mpe/simple_crypto";
 
 TEST(SimpleCrypto, SpacesAsTheReference) {
   const Space d = Space::discrete(4), b = Space::box(0, 1, {4});
-  expect_groups(kEnv, {{"eve", {"eve_0"}, 4, d, b}, {"bob", {"bob_0"}, 8, d, b}, {"alice", {"alice_0"}, 8, d, b}});
+  expect_groups(kCryptoEnv, {{"eve", {"eve_0"}, 4, d, b}, {"bob", {"bob_0"}, 8, d, b}, {"alice", {"alice_0"}, 8, d, b}});
 }
 
-nlohmann::json hand_built(const std::string& goal, const std::string& key) {
+nlohmann::json hand_built_crypto(const std::string& goal, const std::string& key) {
   auto eve = entity("eve_0", 0.5, 0.5);
   auto bob = entity("bob_0", -0.5, 0.25);
   auto alice = entity("alice_0", 0.25, -0.75);
@@ -36,19 +36,19 @@ nlohmann::json hand_built(const std::string& goal, const std::string& key) {
 }
 
 TEST(SimpleCrypto, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built("landmark_1", "landmark_0"));
+  SingleEnv env(kCryptoEnv, {});
+  load(env, hand_built_crypto("landmark_1", "landmark_0"));
   expect_obs(env.obs("alice_0"), {0, 1, 0, 0, 1, 0, 0, 0}, "alice_0: message, key");
   expect_obs(env.obs("bob_0"), {1, 0, 0, 0, 0.25, 0.5, 0, 1}, "bob_0: key, alice's word");
   expect_obs(env.obs("eve_0"), {0.25, 0.5, 0, 1}, "eve_0: alice's word");
-  load(env, hand_built("landmark_0", "landmark_1"));
+  load(env, hand_built_crypto("landmark_0", "landmark_1"));
   expect_obs(env.obs("alice_0"), {1, 0, 0, 0, 0, 1, 0, 0}, "alice_0 with the choices swapped");
   expect_obs(env.obs("bob_0"), {0, 1, 0, 0, 0.25, 0.5, 0, 1}, "bob_0 with the choices swapped");
 }
 
 TEST(SimpleCrypto, RewardsDiscrete) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built("landmark_1", "landmark_0"));
+  SingleEnv env(kCryptoEnv, {});
+  load(env, hand_built_crypto("landmark_1", "landmark_0"));
   // eve guesses the message (word 1), bob does not (word 2): |e2 - e1|^2 = 2.
   env.step({{"eve_0", 1}, {"bob_0", 2}, {"alice_0", 0}});
   EXPECT_EQ(env.reward("eve_0"), 0.0);
@@ -69,8 +69,8 @@ TEST(SimpleCrypto, RewardsDiscrete) {
 }
 
 TEST(SimpleCrypto, RewardsContinuousSkipSilentListeners) {
-  SingleEnv env(kEnv, {{"continuous_actions", "true"}});
-  load(env, hand_built("landmark_1", "landmark_0"));
+  SingleEnv env(kCryptoEnv, {{"continuous_actions", "true"}});
+  load(env, hand_built_crypto("landmark_1", "landmark_0"));
   // An all-zero word counts as no answer: eve's term is skipped.
   const std::vector<float> quiet(4, 0.0f);
   env.step({{"eve_0", quiet}, {"bob_0", {0.5f, 0.75f, 0.0f, 0.0f}}, {"alice_0", quiet}});
@@ -103,10 +103,10 @@ TEST(SimpleCrypto, ResetDrawsGoalThenKeyThenPositions) {
   EXPECT_EQ(world.py[4], ScriptedRandom::uniform_of(9, -1, 1));
 }
 
-TEST(SimpleCrypto, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
+TEST(SimpleCrypto, BadStatesRejected) { expect_bad_states_rejected(kCryptoEnv, true); }
 
 TEST(SimpleCrypto, BadKeyRejected) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kCryptoEnv, {});
   env.reset(4);
   const nlohmann::json good = env.env->save_state();
   env.reset(5);

@@ -9,23 +9,23 @@
 namespace covey::testing::mpe {
 namespace {
 
-const char* kEnv = "mpe/simple_push";
+const char* kPushEnv = "mpe/simple_push";
 
 TEST(SimplePush, SpacesAsTheReference) {
   const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
-  expect_groups(kEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0"}, 19, d, b}});
+  expect_groups(kPushEnv, {{"adversary", {"adversary_0"}, 8, d, b}, {"agent", {"agent_0"}, 19, d, b}});
 }
 
 // landmark_1 at (0.5, 0.5): agent_0 0.25 from it, the adversary 0.75.
-nlohmann::json hand_built(const std::string& goal) {
+nlohmann::json hand_built_push(const std::string& goal) {
   return state_of({entity("adversary_0", -0.25, 0.5, 0.25, -0.5), entity("agent_0", 0.5, 0.25, -0.125, 0.75),
                    entity("landmark_0", -0.5, -0.5), entity("landmark_1", 0.5, 0.5)},
                   goal);
 }
 
 TEST(SimplePush, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built("landmark_1"));
+  SingleEnv env(kPushEnv, {});
+  load(env, hand_built_push("landmark_1"));
   expect_obs(env.obs("adversary_0"), {0.25, -0.5, -0.25, -1, 0.75, 0, 0.75, -0.25}, "adversary_0");
   // p_vel, goal relative, own colour (0.25 + 0.5 in channel goal + 1), landmarks relative,
   // landmark colours (0.1 + 0.8 in channel k + 1), the adversary relative.
@@ -33,14 +33,14 @@ TEST(SimplePush, ObservationLayout) {
   expect_obs(env.obs("agent_0"),
              {-0.125, 0.75, 0, 0.25, 0.25, 0.25, 0.75, -1, -0.75, 0, 0.25, 0.1, hi, 0.1, 0.1, 0.1, hi, -0.75, 0.25},
              "agent_0");
-  load(env, hand_built("landmark_0"));
+  load(env, hand_built_push("landmark_0"));
   const auto obs = env.obs("agent_0");
   expect_obs({obs.begin() + 2, obs.begin() + 7}, {-1, -0.75, 0.25, 0.75, 0.25}, "agent_0 with goal landmark_0");
 }
 
 TEST(SimplePush, RewardDependsOnTheGoal) {
-  SingleEnv env(kEnv, {});
-  auto state = hand_built("landmark_1");
+  SingleEnv env(kPushEnv, {});
+  auto state = hand_built_push("landmark_1");
   for (auto& e : state["entities"]) e["p_vel"] = {0.0, 0.0};
   load(env, state);
   step_all(env);
@@ -58,7 +58,7 @@ TEST(SimplePush, RewardDependsOnTheGoal) {
 }
 
 TEST(SimplePush, ContactForceIsEqualAndOpposite) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kPushEnv, {});
   // The agents (size 0.05 each) overlap: d = sqrt(0.03^2 + 0.04^2) = 0.05 < 0.1.
   load(env, state_of({entity("adversary_0", 0.2, 0.1), entity("agent_0", 0.23, 0.14), entity("landmark_0", 0.2, 0.1),
                       entity("landmark_1", 0.5, 0.5)},
@@ -74,7 +74,7 @@ TEST(SimplePush, ContactForceIsEqualAndOpposite) {
   EXPECT_EQ(env.outputs.metrics[2], 1.0) << "one contact step";
 }
 
-TEST(SimplePush, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
+TEST(SimplePush, BadStatesRejected) { expect_bad_states_rejected(kPushEnv, true); }
 
 }  // namespace
 }  // namespace covey::testing::mpe

@@ -17,7 +17,7 @@ namespace {
 using covey::mpe::SimpleReference;
 using covey::mpe::World;
 
-const char* kEnv = "mpe/simple_reference";
+const char* kReferenceEnv = "mpe/simple_reference";
 
 std::vector<double> one_hot(int hot, int size) {
   std::vector<double> v(size, 0.0);
@@ -32,12 +32,12 @@ std::vector<double> concat(std::vector<std::vector<double>> parts) {
 }
 
 TEST(SimpleReference, SpacesAsTheReference) {
-  expect_groups(kEnv, {{"agent", {"agent_0", "agent_1"}, 21, Space::discrete(50), Space::box(0, 1, {15})}});
+  expect_groups(kReferenceEnv, {{"agent", {"agent_0", "agent_1"}, 21, Space::discrete(50), Space::box(0, 1, {15})}});
 }
 
 // Landmarks L0 (0.5, 0.5), L1 (-0.75, -0.25), L2 (0, 1). agent_0 sees L2's colour, so agent_1
 // must reach L2 (1.25 away); agent_1 sees L0's, which agent_0 must reach (0.625 away).
-nlohmann::json hand_built(bool moving) {
+nlohmann::json hand_built_reference(bool moving) {
   auto a0 = entity("agent_0", 0.125, 0, moving ? 0.5 : 0, moving ? -0.25 : 0);
   auto a1 = entity("agent_1", -0.75, 0, 0, moving ? 0.125 : 0);
   a0["c"] = one_hot(2, 10);
@@ -49,15 +49,15 @@ nlohmann::json hand_built(bool moving) {
 }
 
 TEST(SimpleReference, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built(true));
+  SingleEnv env(kReferenceEnv, {});
+  load(env, hand_built_reference(true));
   // p_vel, landmarks relative, goal_b's colour, the other agent's c.
   expect_obs(env.obs("agent_0"),
              concat({{0.5, -0.25, 0.375, 0.5, -0.875, -0.25, -0.125, 1}, {0.25, 0.25, 0.75}, one_hot(7, 10)}),
              "agent_0");
   expect_obs(env.obs("agent_1"),
              concat({{0, 0.125, 1.25, 0.5, 0, -0.25, 0.75, 1}, {0.75, 0.25, 0.25}, one_hot(2, 10)}), "agent_1");
-  auto state = hand_built(true);
+  auto state = hand_built_reference(true);
   state["goals"]["agent_0"] = "landmark_1";
   load(env, state);
   const auto obs = env.obs("agent_0");
@@ -65,22 +65,22 @@ TEST(SimpleReference, ObservationLayout) {
 }
 
 TEST(SimpleReference, RewardMixesOwnAndMeanDistance) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built(false));
+  SingleEnv env(kReferenceEnv, {});
+  load(env, hand_built_reference(false));
   step_all(env);  // no move; positions stay
   // local: agent_0 -1.25, agent_1 -0.625; global (mean) -0.9375; reward 0.5 g + 0.5 l.
   EXPECT_EQ(env.reward("agent_0"), -0.9375 * 0.5 + -1.25 * 0.5);
   EXPECT_EQ(env.reward("agent_1"), -0.9375 * 0.5 + -0.625 * 0.5);
   EXPECT_EQ(env.outputs.metrics, (std::vector<double>{0.9375, 0}));
 
-  SingleEnv local(kEnv, {{"local_ratio", "0.2"}});
-  load(local, hand_built(false));
+  SingleEnv local(kReferenceEnv, {{"local_ratio", "0.2"}});
+  load(local, hand_built_reference(false));
   step_all(local);
   EXPECT_EQ(local.reward("agent_0"), -0.9375 * (1 - 0.2) + -1.25 * 0.2);
   EXPECT_EQ(local.reward("agent_1"), -0.9375 * (1 - 0.2) + -0.625 * 0.2);
 
   // agent_1 onto L2: agent_0's goal is reached.
-  auto state = hand_built(false);
+  auto state = hand_built_reference(false);
   state["entities"][1]["p_pos"] = {0.0, 1.0};
   load(env, state);
   step_all(env);
@@ -89,8 +89,8 @@ TEST(SimpleReference, RewardMixesOwnAndMeanDistance) {
 }
 
 TEST(SimpleReference, ActionsMoveAndSpeak) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built(false));
+  SingleEnv env(kReferenceEnv, {});
+  load(env, hand_built_reference(false));
   // Discrete: move = a % 5 (2: right), word = a / 5.
   env.step({{"agent_0", 5 * 3 + 2}, {"agent_1", 5 * 9 + 0}});
   const auto s = env.env->save_state()["entities"];
@@ -101,8 +101,8 @@ TEST(SimpleReference, ActionsMoveAndSpeak) {
   obs = env.obs("agent_0");
   expect_obs({obs.begin() + 11, obs.end()}, one_hot(9, 10), "agent_0 hears word 9");
 
-  SingleEnv box(kEnv, {{"continuous_actions", "true"}});
-  load(box, hand_built(false));
+  SingleEnv box(kReferenceEnv, {{"continuous_actions", "true"}});
+  load(box, hand_built_reference(false));
   std::vector<float> a0(15, 0.0f), a1(15, 0.0f);
   a0[5] = 0.25f;
   a0[14] = 0.75f;
@@ -130,7 +130,7 @@ TEST(SimpleReference, ResetDrawsGoalsThenPositions) {
   EXPECT_EQ(world.py[4], ScriptedRandom::uniform_of(9, -1, 1));
 
   // Over seeds every landmark becomes a goal.
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kReferenceEnv, {});
   std::set<std::string> seen;
   for (uint64_t seed = 0; seed < 40; ++seed) {
     env.reset(seed);
@@ -139,10 +139,10 @@ TEST(SimpleReference, ResetDrawsGoalsThenPositions) {
   EXPECT_EQ(seen, (std::set<std::string>{"landmark_0", "landmark_1", "landmark_2"}));
 }
 
-TEST(SimpleReference, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
+TEST(SimpleReference, BadStatesRejected) { expect_bad_states_rejected(kReferenceEnv, false); }
 
 TEST(SimpleReference, BadGoalsRejected) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kReferenceEnv, {});
   env.reset(4);
   const nlohmann::json good = env.env->save_state();
   env.reset(5);

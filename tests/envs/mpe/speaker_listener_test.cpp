@@ -10,15 +10,15 @@
 namespace covey::testing::mpe {
 namespace {
 
-const char* kEnv = "mpe/simple_speaker_listener";
+const char* kSpeakerListenerEnv = "mpe/simple_speaker_listener";
 
 TEST(SimpleSpeakerListener, SpacesAsTheReference) {
   // The speaker cannot move: one word of 3 (Discrete) or c alone (Box).
-  expect_groups(kEnv, {{"speaker", {"speaker_0"}, 3, Space::discrete(3), Space::box(0, 1, {3})},
+  expect_groups(kSpeakerListenerEnv, {{"speaker", {"speaker_0"}, 3, Space::discrete(3), Space::box(0, 1, {3})},
                        {"listener", {"listener_0"}, 11, Space::discrete(5), Space::box(0, 1, {5})}});
 }
 
-nlohmann::json hand_built(const std::string& goal) {
+nlohmann::json hand_built_speaker_listener(const std::string& goal) {
   auto speaker = entity("speaker_0", -0.5, 0.75);
   speaker["c"] = {0.5, 0.25, 0.0};
   auto listener = entity("listener_0", 0.25, 0.5, 0.125, -0.25);
@@ -29,10 +29,10 @@ nlohmann::json hand_built(const std::string& goal) {
 }
 
 TEST(SimpleSpeakerListener, ObservationLayout) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kSpeakerListenerEnv, {});
   const std::vector<std::vector<double>> colours = {{0.65, 0.15, 0.15}, {0.15, 0.65, 0.15}, {0.15, 0.15, 0.65}};
   for (int k = 0; k < 3; ++k) {
-    load(env, hand_built("landmark_" + std::to_string(k)));
+    load(env, hand_built_speaker_listener("landmark_" + std::to_string(k)));
     expect_obs(env.obs("speaker_0"), colours[k], "speaker_0 with goal landmark_" + std::to_string(k));
   }
   // p_vel, landmarks relative, the speaker's c.
@@ -41,8 +41,8 @@ TEST(SimpleSpeakerListener, ObservationLayout) {
 }
 
 TEST(SimpleSpeakerListener, RewardIsMinusSquaredDistance) {
-  SingleEnv env(kEnv, {});
-  auto state = hand_built("landmark_2");
+  SingleEnv env(kSpeakerListenerEnv, {});
+  auto state = hand_built_speaker_listener("landmark_2");
   state["entities"][1]["p_vel"] = {0.0, 0.0};
   load(env, state);
   env.step({{"speaker_0", 1}, {"listener_0", 0}});
@@ -63,8 +63,8 @@ TEST(SimpleSpeakerListener, RewardIsMinusSquaredDistance) {
 }
 
 TEST(SimpleSpeakerListener, ContinuousWordIsTakenRaw) {
-  SingleEnv env(kEnv, {{"continuous_actions", "true"}});
-  auto state = hand_built("landmark_0");
+  SingleEnv env(kSpeakerListenerEnv, {{"continuous_actions", "true"}});
+  auto state = hand_built_speaker_listener("landmark_0");
   state["entities"][1]["p_vel"] = {0.0, 0.0};
   load(env, state);
   env.step({{"speaker_0", {0.25, 0.5, 0.75}}, {"listener_0", {0.0, 0.0, 1.0, 0.0, 0.0}}});
@@ -75,7 +75,7 @@ TEST(SimpleSpeakerListener, ContinuousWordIsTakenRaw) {
   expect_obs(env.obs("speaker_0"), {0.65, 0.15, 0.15}, "speaker_0");
 }
 
-TEST(SimpleSpeakerListener, BadStatesRejected) { expect_bad_states_rejected(kEnv, true); }
+TEST(SimpleSpeakerListener, BadStatesRejected) { expect_bad_states_rejected(kSpeakerListenerEnv, true); }
 
 }  // namespace
 }  // namespace covey::testing::mpe

@@ -10,18 +10,18 @@
 namespace covey::testing::mpe {
 namespace {
 
-const char* kEnv = "mpe/simple_spread";
+const char* kSpreadEnv = "mpe/simple_spread";
 
 TEST(SimpleSpread, SpacesAsTheReference) {
   const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
-  expect_groups(kEnv, {{"agent", {"agent_0", "agent_1", "agent_2"}, 18, d, b}});
-  EXPECT_EQ(SingleEnv(kEnv, {}).env->spec().episode_limit, 25);
-  SingleEnv five(kEnv, {{"N", "5"}});
+  expect_groups(kSpreadEnv, {{"agent", {"agent_0", "agent_1", "agent_2"}, 18, d, b}});
+  EXPECT_EQ(SingleEnv(kSpreadEnv, {}).env->spec().episode_limit, 25);
+  SingleEnv five(kSpreadEnv, {{"N", "5"}});
   EXPECT_EQ(five.env->spec().groups[0].obs_size(), 30);
 }
 
 // agent_0 and agent_1 overlap (0.25 apart, sizes 0.15 each); agent_2 is alone.
-nlohmann::json hand_built() {
+nlohmann::json hand_built_spread() {
   auto a0 = entity("agent_0", 0, 0, 0.5, -0.25);
   auto a1 = entity("agent_1", 0.25, 0);
   auto a2 = entity("agent_2", 1, 1);
@@ -31,8 +31,8 @@ nlohmann::json hand_built() {
 }
 
 TEST(SimpleSpread, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built());
+  SingleEnv env(kSpreadEnv, {});
+  load(env, hand_built_spread());
   // p_vel, p_pos, landmarks relative, other agents relative, other agents' c.
   expect_obs(env.obs("agent_0"),
              {0.5, -0.25, 0, 0, 0, 0.5, 1, 0.75, -0.75, 0, 0.25, 0, 1, 1, 0.5, 0.75, 0, 0}, "agent_0");
@@ -41,8 +41,8 @@ TEST(SimpleSpread, ObservationLayout) {
 }
 
 TEST(SimpleSpread, RewardMixesCoverageAndCollisions) {
-  SingleEnv env(kEnv, {});
-  auto state = hand_built();
+  SingleEnv env(kSpreadEnv, {});
+  auto state = hand_built_spread();
   state["entities"][0]["p_vel"] = {0.0, 0.0};  // zero velocities: a no-op step keeps positions
   load(env, state);
   step_all(env);
@@ -53,14 +53,14 @@ TEST(SimpleSpread, RewardMixesCoverageAndCollisions) {
   EXPECT_DOUBLE_EQ(env.reward("agent_2"), -0.75);
   // Metrics: one colliding pair, no landmark within 0.1, nearest distances summing to 1.5.
   EXPECT_EQ(env.outputs.metrics, (std::vector<double>{1, 0, 1.5}));
-  SingleEnv local(kEnv, {{"local_ratio", "1"}});
+  SingleEnv local(kSpreadEnv, {{"local_ratio", "1"}});
   load(local, state);
   step_all(local);
   EXPECT_DOUBLE_EQ(local.reward("agent_2"), 0.0);
 }
 
 TEST(SimpleSpread, ContactForceIsEqualAndOpposite) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kSpreadEnv, {});
   // agent_0 and agent_1 overlap on a diagonal: d = sqrt(0.125^2 + 0.25^2) < 0.3.
   load(env, state_of({entity("agent_0", 0, 0), entity("agent_1", 0.125, 0.25), entity("agent_2", -1, -1),
                       entity("landmark_0", 0, 0.5), entity("landmark_1", 1, 0.75), entity("landmark_2", -0.75, 0)}));
@@ -80,7 +80,7 @@ TEST(SimpleSpread, ContactForceIsEqualAndOpposite) {
   EXPECT_EQ(s[0]["p_pos"], nlohmann::json({0.0, 0.0}));
 }
 
-TEST(SimpleSpread, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
+TEST(SimpleSpread, BadStatesRejected) { expect_bad_states_rejected(kSpreadEnv, false); }
 
 }  // namespace
 }  // namespace covey::testing::mpe

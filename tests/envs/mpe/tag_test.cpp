@@ -10,28 +10,28 @@
 namespace covey::testing::mpe {
 namespace {
 
-const char* kEnv = "mpe/simple_tag";
+const char* kTagEnv = "mpe/simple_tag";
 
 TEST(SimpleTag, SpacesAsTheReference) {
   const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
-  expect_groups(kEnv, {{"adversary", {"adversary_0", "adversary_1", "adversary_2"}, 16, d, b},
+  expect_groups(kTagEnv, {{"adversary", {"adversary_0", "adversary_1", "adversary_2"}, 16, d, b},
                        {"agent", {"agent_0"}, 14, d, b}});
   // Two good agents: each also sees the other's velocity.
-  SingleEnv two(kEnv, {{"num_good", "2"}, {"num_obstacles", "1"}});
+  SingleEnv two(kTagEnv, {{"num_good", "2"}, {"num_obstacles", "1"}});
   EXPECT_EQ(two.env->spec().groups[0].obs_size(), 4 + 2 + 8 + 4);
   EXPECT_EQ(two.env->spec().groups[1].obs_size(), 4 + 2 + 8 + 2);
 }
 
 // agent_0 near the right edge, touched by adversary_0 and adversary_1; adversary_2 far away.
-nlohmann::json hand_built(double agent_x, double agent_y) {
+nlohmann::json hand_built_tag(double agent_x, double agent_y) {
   return state_of({entity("adversary_0", agent_x, agent_y + 0.0625), entity("adversary_1", agent_x - 0.0625, agent_y),
                    entity("adversary_2", -0.5, -0.75, 0.25, 0.5), entity("agent_0", agent_x, agent_y, -0.5, 0.125),
                    entity("landmark_0", -0.5, 0.5), entity("landmark_1", 0.5, -0.5)});
 }
 
 TEST(SimpleTag, ObservationLayout) {
-  SingleEnv env(kEnv, {});
-  load(env, hand_built(0.9375, 0));
+  SingleEnv env(kTagEnv, {});
+  load(env, hand_built_tag(0.9375, 0));
   // p_vel, p_pos, obstacles relative, other agents relative, other good agents' p_vel.
   expect_obs(env.obs("adversary_2"),
              {0.25, 0.5, -0.5, -0.75, 0, 1.25, 1, 0.25, 1.4375, 0.8125, 1.375, 0.75, 1.4375, 0.75, -0.5, 0.125},
@@ -42,8 +42,8 @@ TEST(SimpleTag, ObservationLayout) {
 }
 
 TEST(SimpleTag, RewardCountsTagsAndBoundary) {
-  SingleEnv env(kEnv, {});
-  auto state = hand_built(0.9375, 0);
+  SingleEnv env(kTagEnv, {});
+  auto state = hand_built_tag(0.9375, 0);
   for (auto& e : state["entities"]) e["p_vel"] = {0.0, 0.0};
   load(env, state);
   step_all(env);
@@ -66,7 +66,7 @@ TEST(SimpleTag, BoundaryPenalty) {
   EXPECT_EQ(covey::mpe::boundary_penalty(3.0), 10.0);
 }
 
-TEST(SimpleTag, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
+TEST(SimpleTag, BadStatesRejected) { expect_bad_states_rejected(kTagEnv, false); }
 
 }  // namespace
 }  // namespace covey::testing::mpe

@@ -15,15 +15,15 @@ namespace {
 using covey::mpe::SimpleWorldComm;
 using covey::mpe::World;
 
-const char* kEnv = "mpe/simple_world_comm";
+const char* kWorldCommEnv = "mpe/simple_world_comm";
 
 TEST(SimpleWorldComm, SpacesAsTheReference) {
   const Space d = Space::discrete(5), b = Space::box(0, 1, {5});
-  expect_groups(kEnv, {{"leadadversary", {"leadadversary_0"}, 34, Space::discrete(20), Space::box(0, 1, {9})},
+  expect_groups(kWorldCommEnv, {{"leadadversary", {"leadadversary_0"}, 34, Space::discrete(20), Space::box(0, 1, {9})},
                        {"adversary", {"adversary_0", "adversary_1", "adversary_2"}, 34, d, b},
                        {"agent", {"agent_0", "agent_1"}, 28, d, b}});
   // 3 good, 2 adversaries, 2 obstacles, 1 food, 1 forest: 4 landmarks, 5 agents.
-  SingleEnv other(kEnv, {{"num_good", "3"}, {"num_adversaries", "2"}, {"num_obstacles", "2"}, {"num_food", "1"},
+  SingleEnv other(kWorldCommEnv, {{"num_good", "3"}, {"num_adversaries", "2"}, {"num_obstacles", "2"}, {"num_food", "1"},
                          {"num_forests", "1"}});
   const EnvSpec& spec = other.env->spec();
   EXPECT_EQ(spec.groups[1].agents, (std::vector<std::string>{"adversary_0"}));
@@ -45,7 +45,7 @@ nlohmann::json forest_state() {
 }
 
 TEST(SimpleWorldComm, ForestsHideAgentsExceptFromTheLeader) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kWorldCommEnv, {});
   load(env, forest_state());
   // Adversaries: p_vel, p_pos, landmarks, others (leader, adversaries, good), good velocities,
   // in_forest, the leader's word. adversary_0 (forest_0) sees only agent_0, who shares it.
@@ -95,7 +95,7 @@ nlohmann::json reward_state() {
 }
 
 TEST(SimpleWorldComm, Rewards) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kWorldCommEnv, {});
   load(env, reward_state());
   step_all(env);
   // Good: -5 per touching adversary, -2 * boundary penalty per axis, +2 per food touched, -0.05 *
@@ -126,7 +126,7 @@ TEST(SimpleWorldComm, Rewards) {
 }
 
 TEST(SimpleWorldComm, OnlyTheLeaderSpeaksToTheAdversaries) {
-  SingleEnv env(kEnv, {});
+  SingleEnv env(kWorldCommEnv, {});
   load(env, forest_state());
   // The leader's Discrete(20): move = a % 5 (4: up), word = a / 5.
   env.step({{"leadadversary_0", 5 * 2 + 4}, {"adversary_0", 0}, {"adversary_1", 0}, {"adversary_2", 0},
@@ -156,7 +156,7 @@ TEST(SimpleWorldComm, ResetDrawsLandmarksThenFoodAndForestsAgain) {
   EXPECT_EQ(world.py[10], ScriptedRandom::uniform_of(29, -0.9, 0.9)) << "forest_1";
 }
 
-TEST(SimpleWorldComm, BadStatesRejected) { expect_bad_states_rejected(kEnv, false); }
+TEST(SimpleWorldComm, BadStatesRejected) { expect_bad_states_rejected(kWorldCommEnv, false); }
 
 }  // namespace
 }  // namespace covey::testing::mpe
