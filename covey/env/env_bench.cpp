@@ -24,7 +24,6 @@ struct VectorEnvBenchActions {
   std::vector<std::vector<int32_t>> discrete;  // [batch][B * agents]
   std::vector<std::vector<float>> box;         // [batch][B * agents * dim]
 };
-using PreparedActions = VectorEnvBenchActions;
 
 namespace {
 
@@ -32,9 +31,9 @@ namespace {
 // to stay in cache.
 constexpr int kActionBatches = 8;
 
-std::vector<PreparedActions> prepare_actions(const EnvSpec& spec, int64_t num_envs, uint64_t seed) {
+std::vector<VectorEnvBenchActions> prepare_actions(const EnvSpec& spec, int64_t num_envs, uint64_t seed) {
   FastRandom random(derive_seed(seed, 0xBE4C));
-  std::vector<PreparedActions> groups(spec.groups.size());
+  std::vector<VectorEnvBenchActions> groups(spec.groups.size());
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     const AgentGroup& group = spec.groups[g];
     const Space& space = group.action_space;
@@ -59,7 +58,7 @@ std::vector<PreparedActions> prepare_actions(const EnvSpec& spec, int64_t num_en
 }
 
 // Writes prepared batch i into the env's action buffers.
-void load_actions(VectorEnv& venv, const std::vector<PreparedActions>& prepared, int i) {
+void load_actions(VectorEnv& venv, const std::vector<VectorEnvBenchActions>& prepared, int i) {
   const EnvSpec& spec = venv.spec();
   for (size_t g = 0; g < spec.groups.size(); ++g) {
     const AgentGroup& group = spec.groups[g];
@@ -89,7 +88,7 @@ struct VectorEnvBench::State {
   State(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed)
       : venv(factory, num_envs, seed, threads), prepared(prepare_actions(venv.spec(), num_envs, seed)) {}
   VectorEnv venv;
-  std::vector<PreparedActions> prepared;
+  std::vector<VectorEnvBenchActions> prepared;
   int64_t next_batch = 0;
 };
 
