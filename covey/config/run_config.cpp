@@ -64,6 +64,10 @@ const std::vector<ParamDef>& train_params() {
                      "stop once a greedy evaluation's mean return (over the learning groups) reaches this, "
                      "confirmed on the final evaluation's episodes when it had fewer; unset: train the whole budget"),
       ParamDef::integer("torch_threads", 0, 0, 1024, "threads for LibTorch's updates (0: one per core)"),
+      ParamDef::choice("blas_kernels", "openblas", {"openblas", "avx512"},
+                       "the kernels OpenBLAS computes products with: its own pick for the CPU, or its AVX-512 "
+                       "ones where the CPU has AVX-512 (faster on AMD Zen 4, which Debian's OpenBLAS does not "
+                       "recognise); they round differently, so a policy records it and covey eval uses it too"),
       ParamDef::integer("learner_threads", 1, 1, 2,
                         "threads an update runs its independent networks on: 2 takes each minibatch's actor "
                         "and critic steps side by side (the PPO and A2C families); the results are the same "

@@ -43,6 +43,7 @@ Policy Policy::from_parts(std::string source, nlohmann::json manifest, torch::se
   p.env_name_ = std::move(parsed.env);
   p.env_steps_ = parsed.env_steps;
   p.env_params_ = std::move(parsed.env_params);
+  p.blas_kernels_ = std::move(parsed.blas_kernels);
   // Made on first use (the loaders and the scripted sides read the env's spec), once for all groups.
   std::optional<EnvFactory> made;
   auto factory = [&]() -> const EnvFactory& {

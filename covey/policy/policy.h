@@ -48,6 +48,9 @@ class Policy {
   const std::string& env_name() const { return env_name_; }
   const std::map<std::string, std::string>& env_params() const { return env_params_; }
   int64_t env_steps() const { return env_steps_; }
+  // The BLAS kernels it was trained with, "openblas" or "avx512" (covey/train/process_setup.h): a
+  // program that evaluates it selects them first to reproduce the run's own evaluations exactly.
+  const std::string& blas_kernels() const { return blas_kernels_; }
   size_t num_groups() const { return groups_.size(); }
   const std::string& group_name(size_t g) const { return groups_[g].name; }
   bool learned(size_t g) const { return groups_[g].model || groups_[g].team; }
@@ -93,6 +96,7 @@ class Policy {
   std::string env_name_;
   std::map<std::string, std::string> env_params_;
   int64_t env_steps_ = 0;
+  std::string blas_kernels_ = "openblas";
   torch::Device device_ = torch::kCPU;
   std::vector<Group> groups_;
 };

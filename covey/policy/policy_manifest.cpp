@@ -34,6 +34,12 @@ PolicyManifest parse_policy_manifest(const nlohmann::json& manifest, const std::
     }
     m.groups.push_back(std::move(group));
   }
+  if (manifest.contains("blas_kernels")) {
+    m.blas_kernels = json_string(manifest["blas_kernels"], where + ".blas_kernels");
+    if (m.blas_kernels != "openblas" && m.blas_kernels != "avx512") {
+      throw InputError(where + ".blas_kernels = '" + m.blas_kernels + "' must be \"openblas\" or \"avx512\"");
+    }
+  }
   return m;
 }
 

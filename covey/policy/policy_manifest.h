@@ -1,7 +1,8 @@
 // PolicyManifest: a checkpoint's policy.json (and a policy file's copy of it) as covey reads it
-// before any network: the env and its parameters, the env-steps trained, and each group with the
+// before any network: the env and its parameters, the env-steps trained, each group with the
 // policy that acts for it ("learn" or a scripted policy's name) and, when it learned, its model
-// entry. Without LibTorch, so that the checkpoint harness (fuzz/) parses it as covey does.
+// entry, and the BLAS kernels it was trained with (train.blas_kernels, covey/train/process_setup.h;
+// absent: "openblas"). Without LibTorch, so that the checkpoint harness (fuzz/) parses it as covey does.
 //
 // parse_policy_manifest() validates the structure and every learned group's model entry (a
 // networked team's, covey/policy/networked_options.h, or an actor-critic's,
@@ -29,6 +30,7 @@ struct PolicyManifest {
   int64_t env_steps = 0;
   std::map<std::string, std::string> env_params;
   std::vector<Group> groups;
+  std::string blas_kernels = "openblas";  // or "avx512"
 };
 
 PolicyManifest parse_policy_manifest(const nlohmann::json& manifest, const std::string& where);

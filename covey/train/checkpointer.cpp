@@ -147,8 +147,13 @@ nlohmann::json Checkpointer::policy_description() const {
   }
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : config_.env_params) params[k] = v;
-  return {{"format", 1}, {"env", config_.env_name}, {"env_params", params}, {"algo", config_.algo},
-          {"env_steps", algorithm_.env_steps()}, {"groups", groups}};
+  nlohmann::json description = {{"format", 1}, {"env", config_.env_name}, {"env_params", params}, {"algo", config_.algo},
+                                 {"env_steps", algorithm_.env_steps()}, {"groups", groups}};
+  // Only where it is not the default, so that the policies of every other run stay as they were.
+  if (const std::string kernels = config_.train.get_choice("blas_kernels"); kernels != "openblas") {
+    description["blas_kernels"] = kernels;
+  }
+  return description;
 }
 
 }  // namespace covey::train

@@ -114,6 +114,10 @@ TEST(CheckpointJson, PolicyManifestChecksItsGroupsAndTheirModels) {
   ASSERT_EQ(m.groups.size(), 2u);
   EXPECT_EQ(m.groups[0].model, model);
   EXPECT_TRUE(m.groups[1].model.is_null());
+  EXPECT_EQ(m.blas_kernels, "openblas");  // absent: the default
+  nlohmann::json avx512 = policy;
+  avx512["blas_kernels"] = "avx512";
+  EXPECT_EQ(policy::parse_policy_manifest(avx512, "p").blas_kernels, "avx512");
 
   nlohmann::json bad = policy;
   bad["groups"][1]["name"] = "adversary";
@@ -128,6 +132,10 @@ TEST(CheckpointJson, PolicyManifestChecksItsGroupsAndTheirModels) {
   bad = policy;
   bad["env_steps"] = -1;
   EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.env_steps"), std::string::npos);
+  bad = policy;
+  bad["blas_kernels"] = "sse2";
+  EXPECT_NE(input_error_of([&] { policy::parse_policy_manifest(bad, "p"); }).find("p.blas_kernels = 'sse2'"),
+            std::string::npos);
 }
 
 TEST(CheckpointJson, APolicyFileWhoseSizesWrapAroundIsRefused) {

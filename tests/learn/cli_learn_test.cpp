@@ -76,6 +76,31 @@ TEST_F(LearnCli, TrainWritesARunAndEvalReadsIt) {
   EXPECT_FALSE(fs::exists(dir_ / "mixed.json"));
 }
 
+// train.blas_kernels = "avx512": the run says which kernels ran, its policy records the setting,
+// and covey eval selects it again, so that it gives the run's own final evaluation back.
+TEST_F(LearnCli, AnAvx512RunRecordsItsKernelsAndEvalUsesThemAgain) {
+  const std::string config = write("c.toml", std::string(kConfig));
+  const std::string run = (dir_ / "run").string();
+  auto r = covey("train " + config + " --set train.blas_kernels=avx512 --run-dir " + run + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("blas_kernels = avx512: "), std::string::npos) << r.out;
+  const auto policy = nlohmann::json::parse(slurp(fs::path(run) / "checkpoints" / "000000000400" / "policy.json"));
+  EXPECT_EQ(policy["blas_kernels"], "avx512");
+  r = covey("eval " + run + " --episodes 10 --out " + (dir_ / "e.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("blas_kernels = avx512: "), std::string::npos) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "e.json"))["groups"],
+            nlohmann::json::parse(slurp(fs::path(run) / "eval.json"))["groups"]);
+
+  const std::string plain = (dir_ / "plain").string();
+  r = covey("train " + config + " --run-dir " + plain + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("blas_kernels"), std::string::npos) << "the default says nothing: " << r.out;
+  EXPECT_FALSE(nlohmann::json::parse(slurp(fs::path(plain) / "checkpoints" / "000000000400" / "policy.json"))
+                   .contains("blas_kernels"));
+  EXPECT_EQ(covey("train " + config + " --set train.blas_kernels=sse2 --run-dir " + (dir_ / "bad").string()).code, 2);
+}
+
 // Fixed policies without a trained run: the baseline a learned team is compared with. Scripted
 // pursuers tag a scripted prey more than random ones do; unnamed groups act at random; a policy
 // that is not the group's, or a group the env lacks, is refused before anything is written.

@@ -88,6 +88,7 @@ void run(const EvalCommandOptions& o) {
   std::string env_key;
   for (const auto& target : o.targets) {
     const auto policy = policy::Policy::load(target);
+    use_blas_kernels(policy.blas_kernels());
     const EnvFactory factory = trained_env(policy, overrides, target);
     const std::string key = policy.env_name() + " " + factory.params().describe();
     if (env_key.empty()) env_key = key;

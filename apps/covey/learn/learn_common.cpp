@@ -29,8 +29,17 @@ std::string script_safe(std::string json) {
   return json;
 }
 
+void use_blas_kernels(const std::string& kernels) {
+  const std::string in_use = train::select_blas_kernels(kernels);
+  if (kernels == "openblas") return;
+  std::printf("blas_kernels = %s: %s\n", kernels.c_str(),
+              in_use.empty() ? "the BLAS is not a runtime-dispatching OpenBLAS and keeps its kernels"
+                             : ("OpenBLAS runs its " + in_use + " kernels").c_str());
+}
+
 train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options) {
   train::set_torch_threads(config.train.get_int("torch_threads"));
+  use_blas_kernels(config.train.get_choice("blas_kernels"));
   return train::train(config, options);
 }
 

@@ -17,9 +17,14 @@
 
 namespace covey::cli {
 
-// train::train() with LibTorch's threads set to the run's train.torch_threads first: a
-// process-wide setting, so the program makes it, not the library.
+// train::train() with LibTorch's threads and OpenBLAS's kernels set by the run's
+// train.torch_threads and train.blas_kernels first: process-wide settings, so the program makes
+// them, not the library.
 train::TrainSummary run_training(const config::RunConfig& config, const train::TrainOptions& options);
+// Selects OpenBLAS's kernels by a train.blas_kernels value (covey/train/process_setup.h), as a
+// run's training or a loaded policy's (Policy::blas_kernels()) asks, and says which ones run
+// when the value is not the default.
+void use_blas_kernels(const std::string& kernels);
 
 // An evaluation's episodes by --episodes and --episode-seeds: the listed seeds, when given, fix
 // them and must agree with an --episodes the user gave (InputError otherwise).

@@ -146,6 +146,7 @@ void run(const RenderOptions& o) {
   std::string source;
   if (!o.target.empty()) {
     const auto policy = policy::Policy::load(o.target);
+    use_blas_kernels(policy.blas_kernels());
     if (!o.env.empty() && o.env != policy.env_name()) {
       throw InputError("render: " + o.target + " was trained on " + policy.env_name() + ", and --env names " + o.env +
                        ": a policy replays on the env it learned");
