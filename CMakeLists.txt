@@ -156,6 +156,15 @@ if(COVEY_WITH_TORCH)
     target_compile_options(${layer} PUBLIC -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   endforeach()
 endif()
+# A program that includes LibTorch takes the layers' precompiled header too. GCC uses a header
+# only under the options it was made with, and it compiles a program as -fPIE, the libraries as
+# -fPIC; -fPIC code links into a program as well, so the program compiles as the libraries do.
+# (Its own header cost 34 CPU-seconds per program; covey's two batches without one, 30 more.)
+function(covey_use_torch_pch target)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+  target_compile_options(${target} PRIVATE -fPIC)
+  target_precompile_headers(${target} REUSE_FROM covey_nn)
+endfunction()
 
 file(GLOB_RECURSE COVEY_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/covey/*.cpp)
 if(NOT COVEY_WITH_TORCH)
@@ -192,6 +201,7 @@ if(COVEY_WITH_TORCH)
   target_link_libraries(covey PRIVATE covey_train)
   target_compile_definitions(covey PRIVATE COVEY_WITH_TORCH=1)
   set_target_properties(covey PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  covey_use_torch_pch(covey)
 endif()
 
 # The Python package (docs/python.md): python/covey/*.py and the native module _envs, assembled in
@@ -222,6 +232,7 @@ if(COVEY_BUILD_PYTHON)
     # Trained policies (covey.load_policy): the one module that links LibTorch, imported on first use.
     pybind11_add_module(covey_python_policy MODULE NO_EXTRAS ${PROJECT_SOURCE_DIR}/python/src/policy_module.cpp)
     target_link_libraries(covey_python_policy PRIVATE covey_policy covey_envs)
+    target_precompile_headers(covey_python_policy REUSE_FROM covey_nn)
     target_include_directories(covey_python_policy PRIVATE ${PROJECT_SOURCE_DIR})
     set_target_properties(covey_python_policy PROPERTIES OUTPUT_NAME _policy BUILD_RPATH "\$ORIGIN"
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/covey)
@@ -244,12 +255,25 @@ if(COVEY_BUILD_TESTS)
   # once per batch, not once per file.
   set_target_properties(covey_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   target_link_libraries(covey_tests PRIVATE covey_env covey_comm covey_config covey_envs GTest::gtest GTest::gtest_main)
-  # The CLI tests run the covey program, so it must be built first.
-  add_dependencies(covey_tests covey)
+  # The CLI tests run the covey program, so it must be built first. Under the sanitizers they run
+  # covey_sim instead: the program's own sources without the learning commands, hence without
+  # LibTorch. Each of the tests' hundreds of runs of the full program loads LibTorch under ASan
+  # and has LeakSanitizer scan its heap at exit, 1.8 s a run: more than half the time of the
+  # sanitized simulation tests. The learning commands run sanitized in scripts/sanitized_training.sh.
+  set(COVEY_TESTED_PROGRAM covey)
+  if(COVEY_SANITIZE AND COVEY_WITH_TORCH)
+    set(COVEY_SIM_APP_SOURCES ${COVEY_APP_SOURCES})
+    list(FILTER COVEY_SIM_APP_SOURCES EXCLUDE REGEX "apps/covey/learn/|generated/")
+    add_executable(covey_sim ${COVEY_SIM_APP_SOURCES})
+    target_link_libraries(covey_sim PRIVATE covey_env covey_comm covey_envs CLI11::CLI11)
+    target_include_directories(covey_sim PRIVATE ${PROJECT_SOURCE_DIR})
+    set(COVEY_TESTED_PROGRAM covey_sim)
+  endif()
+  add_dependencies(covey_tests ${COVEY_TESTED_PROGRAM})
   target_compile_definitions(covey_tests PRIVATE
     COVEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COVEY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    COVEY_BINARY="$<TARGET_FILE:covey>")
+    COVEY_BINARY="$<TARGET_FILE:${COVEY_TESTED_PROGRAM}>")
   include(GoogleTest)
   # Labelled, so that the sanitizer build (make sanitize) runs these and nothing else.
   gtest_discover_tests(covey_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS simulation)
@@ -270,8 +294,7 @@ if(COVEY_BUILD_TESTS)
     add_executable(covey_learn_tests ${COVEY_LEARN_TEST_SOURCES}
       ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
     target_link_libraries(covey_learn_tests PRIVATE covey_train covey_envs GTest::gtest GTest::gtest_main)
-    # Its own header: an executable compiles as -fPIE, the libraries as -fPIC.
-    target_precompile_headers(covey_learn_tests PRIVATE <torch/torch.h>)
+    covey_use_torch_pch(covey_learn_tests)
     set_target_properties(covey_learn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     add_dependencies(covey_learn_tests covey)
     target_compile_definitions(covey_learn_tests PRIVATE
@@ -312,6 +335,7 @@ if(COVEY_BUILD_BENCH)
   if(COVEY_WITH_TORCH AND COVEY_LEARN_BENCH_SOURCES)
     add_executable(covey_learn_bench ${COVEY_LEARN_BENCH_SOURCES})
     target_link_libraries(covey_learn_bench PRIVATE covey_policy covey_envs benchmark::benchmark)
+    covey_use_torch_pch(covey_learn_bench)
   endif()
 endif()
 

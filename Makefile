@@ -67,7 +67,7 @@ sanitize: deps
 	./scripts/sanitized_training.sh $(SAN_BUILD)
 
 # The fuzz harnesses (fuzz/): clang's libFuzzer with ASan and UBSan over the simulation and config
-# layers (no LibTorch), each run FUZZ_SECONDS (scripts/fuzz.sh; docs/fuzzing.md).
+# layers (no LibTorch), each run FUZZ_SECONDS, JOBS of them at a time (scripts/fuzz.sh; docs/fuzzing.md).
 fuzz: deps
 	@command -v clang++ > /dev/null && [ -n "$$(ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a 2>/dev/null)" ] || { \
 	  if [ "$$(id -u)" = 0 ]; then apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q clang libclang-rt-dev; \
@@ -76,7 +76,7 @@ fuzz: deps
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOVEY_BUILD_FUZZ=ON -DCOVEY_WITH_TORCH=OFF -DCOVEY_BUILD_TESTS=OFF \
 	  -DCOVEY_BUILD_BENCH=OFF -DCOVEY_BUILD_PYTHON=OFF $(CMAKE_ARGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target covey_fuzzers
-	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+	FUZZ_JOBS=$(JOBS) ./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 # An hour of MAPPO on simple_spread and of NetIA2C on a CACC platoon side by side, resident memory
 # and open files sampled every minute; fails when either grows after warm-up (scripts/soak.sh).
