@@ -264,6 +264,11 @@ if(COVEY_BUILD_TESTS)
   # Batches of 8, as the learning layers: GoogleTest's and nlohmann-json's headers are then parsed
   # once per batch, not once per file.
   set_target_properties(covey_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # Under the sanitizers the tests' own code compiles at -O1 (one batch: 89 CPU-seconds at -O2, 42
+  # at -O1); the code they test keeps its -O2.
+  if(COVEY_SANITIZE)
+    target_compile_options(covey_tests PRIVATE -O1)
+  endif()
   target_link_libraries(covey_tests PRIVATE covey_env covey_comm covey_config covey_envs GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first. Under the sanitizers they run
   # covey_sim instead: the program's own sources without the learning commands, hence without

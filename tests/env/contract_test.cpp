@@ -151,6 +151,13 @@ std::vector<ContractCase> contract_cases() {
         // A few neighbours each: with one slot per other agent, the saved channel of tens of
         // vehicles is millions of numbers and the state round trips take minutes.
         if (spec.num_agents() > 8) channel["comm_slots"] = "3";
+        // The channel also keeps a link per ordered pair of agents, each with its delay queue:
+        // 41 vehicles' saved channel is 617k numbers, and its round trips took 25 s a test
+        // (minutes under the sanitizers). The channel's contract needs no more than a few
+        // neighbours; a scenario that sets its vehicle count runs this case with 8.
+        const bool sets_vehicles = std::any_of(entry.params.begin(), entry.params.end(),
+                                               [](const ParamDef& p) { return p.name == "num_agents"; });
+        if (spec.num_agents() > 8 && sets_vehicles) channel["num_agents"] = "8";
       } else {
         channel["comm_topology"] = "chain";
       }
