@@ -132,14 +132,15 @@ target_link_libraries(covey_envs INTERFACE covey_comm "$<LINK_LIBRARY:covey_regi
 # code once per batch instead of once per file (a clean build of the learning code took 264
 # CPU-seconds instead of 537). The learning tests and the covey program, whose learning commands
 # include LibTorch, are batched the same way.
-# Under the sanitizers the learning code compiles at -O1: the sanitizer build is CI's largest step,
-# and its LibTorch code is most of it (one unity batch of covey_algos: 93 CPU-seconds at -O2, 60 at
-# -O1), while the sanitized training runs spend their time in LibTorch's own kernels. The
-# simulation code keeps -O2: its sanitized tests run for minutes. The targets that share the
-# precompiled header all take the same level, so that each compiles as the header was made.
-set(COVEY_TORCH_SANITIZE_OPT "")
+# Under the sanitizers the learning code and the tests' own code compile at -O1: the sanitizer
+# build is CI's largest step, and they are most of it (one unity batch of covey_algos: 93
+# CPU-seconds at -O2, 60 at -O1; of covey_tests: 89 and 42), while the sanitized training runs
+# spend their time in LibTorch's own kernels. The simulation code keeps -O2: its sanitized tests
+# run for minutes. The targets that share the precompiled header all take the same level, so that
+# each compiles as the header was made.
+set(COVEY_SANITIZE_LIGHT_OPT "")
 if(COVEY_SANITIZE)
-  set(COVEY_TORCH_SANITIZE_OPT -O1)
+  set(COVEY_SANITIZE_LIGHT_OPT -O1)
 endif()
 if(COVEY_WITH_TORCH)
   # The BLAS LibTorch itself calls (libblas.so.3, OpenBLAS's by the Makefile's packages), for the
@@ -163,7 +164,7 @@ if(COVEY_WITH_TORCH)
     # LibTorch's headers trip these warnings; they are not ours to fix (clang has no
     # maybe-uninitialized: the sanitizer build is clang's).
     target_compile_options(${layer} PUBLIC -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
-    target_compile_options(${layer} PRIVATE ${COVEY_TORCH_SANITIZE_OPT})
+    target_compile_options(${layer} PRIVATE ${COVEY_SANITIZE_LIGHT_OPT})
   endforeach()
 endif()
 # A program that includes LibTorch takes the layers' precompiled header too. GCC uses a header
@@ -172,7 +173,7 @@ endif()
 # (Its own header cost 34 CPU-seconds per program; covey's two batches without one, 30 more.)
 function(covey_use_torch_pch target)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-  target_compile_options(${target} PRIVATE -fPIC ${COVEY_TORCH_SANITIZE_OPT})
+  target_compile_options(${target} PRIVATE -fPIC ${COVEY_SANITIZE_LIGHT_OPT})
   target_precompile_headers(${target} REUSE_FROM covey_nn)
 endfunction()
 
@@ -264,11 +265,8 @@ if(COVEY_BUILD_TESTS)
   # Batches of 8, as the learning layers: GoogleTest's and nlohmann-json's headers are then parsed
   # once per batch, not once per file.
   set_target_properties(covey_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  # Under the sanitizers the tests' own code compiles at -O1 (one batch: 89 CPU-seconds at -O2, 42
-  # at -O1); the code they test keeps its -O2.
-  if(COVEY_SANITIZE)
-    target_compile_options(covey_tests PRIVATE -O1)
-  endif()
+  # Under the sanitizers the tests' own code compiles at -O1, the code they test at -O2 (above).
+  target_compile_options(covey_tests PRIVATE ${COVEY_SANITIZE_LIGHT_OPT})
   target_link_libraries(covey_tests PRIVATE covey_env covey_comm covey_config covey_envs GTest::gtest GTest::gtest_main)
   # The CLI tests run the covey program, so it must be built first. Under the sanitizers they run
   # covey_sim instead: the program's own sources without the learning commands, hence without

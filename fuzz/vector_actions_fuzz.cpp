@@ -29,13 +29,16 @@ namespace {
 
 constexpr int kMaxSteps = 8;
 
-// Bytes of one step of every group's actions for a batch of `num_envs`.
+// Bytes of one step of a group's actions for a batch of `num_envs` (4 per int32 or float32 value).
+size_t group_step_bytes(const covey::AgentGroup& group, int64_t num_envs) {
+  const size_t per_agent = group.action_space.is_discrete() ? 1 : static_cast<size_t>(group.action_size());
+  return static_cast<size_t>(num_envs) * group.agents.size() * per_agent * 4;
+}
+
+// Bytes of one step of every group's actions.
 size_t step_bytes(const covey::EnvSpec& spec, int64_t num_envs) {
   size_t n = 0;
-  for (const auto& group : spec.groups) {
-    const size_t per_agent = group.action_space.is_discrete() ? 1 : static_cast<size_t>(group.action_size());
-    n += static_cast<size_t>(num_envs) * group.agents.size() * per_agent * 4;
-  }
+  for (const auto& group : spec.groups) n += group_step_bytes(group, num_envs);
   return n;
 }
 
@@ -105,14 +108,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const uint8_t* p = in;
     for (size_t g = 0; g < spec.groups.size(); ++g) {
       const auto& group = spec.groups[g];
-      const size_t count = static_cast<size_t>(num_envs) * group.agents.size() *
-                           (group.action_space.is_discrete() ? 1 : static_cast<size_t>(group.action_size()));
+      const size_t bytes = group_step_bytes(group, num_envs);
       if (group.action_space.is_discrete()) {
-        std::memcpy(v.discrete_actions(static_cast<int>(g)), p, count * 4);
+        std::memcpy(v.discrete_actions(static_cast<int>(g)), p, bytes);
       } else {
-        std::memcpy(v.box_actions(static_cast<int>(g)), p, count * 4);
+        std::memcpy(v.box_actions(static_cast<int>(g)), p, bytes);
       }
-      p += count * 4;
+      p += bytes;
     }
     const Outputs before = outputs_of(v);
     try {
