@@ -12,6 +12,8 @@
 //  4. `epochs` passes over the batch in `minibatches` random minibatches of rows. Per minibatch:
 //     clipped surrogate  L_pi = -mean(min(rho * A, clip(rho, 1 - eps, 1 + eps) * A)),
 //     entropy bonus      L_pi -= entropy_coef * mean(H),
+//     KL penalty         L_pi += beta * mean(KL(pi_old || pi)), only with kl_coef > 0: RLlib's PPO,
+//                        beta starting at kl_coef, pi_old the acting policy of each row,
 //     value loss         max(huber(R - V), huber(R - V_clipped)), V_clipped = V_old +
 //                        clip(V - V_old, -eps, eps), on ValueNorm-normalised returns,
 //     each mean taken over active agent-steps; actor and critic are separate networks with
@@ -20,6 +22,8 @@
 //     With kernel_steps, a group that supports it computes each step's forward, losses and
 //     gradients with hand-written kernels instead of LibTorch's autograd (actor_critic_kernels.h):
 //     the same functions to float rounding, in a fraction of the time.
+//  5. With the KL penalty: beta *= 1.5 when the last epoch's mean KL exceeded 2 kl_target, beta *= 0.5
+//     when it stayed under kl_target / 2 (RLlib's update_kl). beta is learner state, saved with it.
 #include <cmath>
 #include <optional>
 
@@ -51,6 +55,12 @@ const ParamTable<PpoParams>& ppo_table() {
           .real("value_coef", &P::value_coef, 1.0, 0.0, 100.0, "value loss weight (config.py: value_loss_coef 1)")
           .real("max_grad_norm", &P::max_grad_norm, 10.0, 0.0, 1e9,
                 "gradient norm clip, 0 = off (config.py: max_grad_norm 10)")
+          .real("kl_coef", &P::kl_coef, 0.0, 0.0, 1e6,
+                "initial weight of the adaptive KL penalty, 0 = none (the on-policy reference has none; "
+                "RLlib's PPO, which CoPO's IPPO runs: kl_coeff 0.2); a group with it steps through "
+                "LibTorch's autograd")
+          .real("kl_target", &P::kl_target, 0.01, 1e-9, 1e6,
+                "the KL the penalty's weight is adapted toward (RLlib's PPO: kl_target 0.01)")
           .boolean("clip_value", &P::clip_value, true, "clipped value loss (config.py: use_clipped_value_loss True)")
           .real("huber_delta", &P::huber_delta, 10.0, 0.0, 1e9,
                 "Huber loss delta for the value loss, 0 = squared error (config.py: huber_delta 10; "
@@ -100,8 +110,13 @@ class Ppo final : public OnPolicyLearner {
           m->actor_parameters(), torch::optim::AdamOptions(p_.lr).eps(p_.adam_eps)));
       critic_optimizers_.push_back(std::make_unique<torch::optim::Adam>(
           m->critic_parameters(), torch::optim::AdamOptions(p_.critic_lr).eps(p_.adam_eps)));
-      kernels_.push_back(p_.kernel_steps && ActorCriticKernels::supports(m) ? std::make_unique<ActorCriticKernels>(m)
-                                                                         : nullptr);
+      kernels_.push_back(p_.kernel_steps && p_.kl_coef == 0.0 && ActorCriticKernels::supports(m)
+                             ? std::make_unique<ActorCriticKernels>(m)
+                             : nullptr);
+      if (p_.kl_coef > 0.0) {
+        kl_coefs_.push_back(extra_.register_buffer("kl_coef/" + group_name(kl_coefs_.size()),
+                                                   torch::full({}, p_.kl_coef, torch::kFloat64)));
+      }
     }
   }
 
@@ -110,8 +125,12 @@ class Ppo final : public OnPolicyLearner {
   int64_t gradient_steps_per_update() const override { return p_.epochs * p_.minibatches; }
 
   std::vector<std::string> stat_names() const override {
-    return per_group({"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "actor_grad_norm",
-                      "critic_grad_norm"});
+    auto names = per_group({"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "actor_grad_norm",
+                            "critic_grad_norm"});
+    if (p_.kl_coef > 0.0) {
+      for (auto& name : per_group({"kl", "kl_coef"})) names.push_back(std::move(name));
+    }
+    return names;
   }
 
   std::map<std::string, double> update(std::vector<rl::GroupRollout>& rollouts) override {
@@ -166,10 +185,21 @@ class Ppo final : public OnPolicyLearner {
     }
     const int64_t rows = actor_in.size(batch_dim);
     const int64_t minibatches = std::min<int64_t>(p_.minibatches, rows);
+    // The KL penalty's reference: the policy before this update's first step is the one that acted.
+    const bool kl_penalty = p_.kl_coef > 0.0;
+    torch::Tensor old_dist;
+    if (kl_penalty) {
+      torch::NoGradGuard no_grad;
+      old_dist = (recurrent ? model->unroll_policy(actor_in, mask, actor_h0, continues) : model->policy(actor_in, mask))
+                     .parameters();
+    }
+    const double beta = kl_penalty ? kl_coefs_[i].item<double>() : 0.0;
 
     double sums[7] = {0, 0, 0, 0, 0, 0, 0};
+    double last_epoch_kl = 0.0;
     int64_t count = 0;
     for (int64_t epoch = 0; epoch < p_.epochs; ++epoch) {
+      if (epoch == p_.epochs - 1) last_epoch_kl = 0.0;
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
@@ -202,9 +232,15 @@ class Ppo final : public OnPolicyLearner {
           auto mb_old = pick(old_log_probs);
           auto entropy = rl::masked_mean(dist.entropy(), mb_active);
           auto policy_loss = ppo_policy_loss(log_probs, mb_old, pick(adv), mb_active, clip);
+          auto actor_loss = policy_loss - p_.entropy_coef * entropy;
+          if (kl_penalty) {
+            auto kl = rl::masked_mean(nn::ActionDistribution::from_parameters(pick(old_dist), dist.discrete()).kl(dist),
+                                      mb_active);
+            actor_loss = actor_loss + beta * kl;
+            last_epoch_kl += kl.item<double>();
+          }
           forward.reset();
-          sums[5] += descend(*actor_optimizers_[i], policy_loss - p_.entropy_coef * entropy,
-                             model->actor_parameters(), p_.max_grad_norm);
+          sums[5] += descend(*actor_optimizers_[i], actor_loss, model->actor_parameters(), p_.max_grad_norm);
 
           ProfileScope statistics(profile_, "update: statistics");
           torch::NoGradGuard no_grad;
@@ -252,10 +288,21 @@ class Ppo final : public OnPolicyLearner {
     const char* names[7] = {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
                             "actor_grad_norm", "critic_grad_norm"};
     for (int s = 0; s < 7; ++s) stats[std::string(names[s]) + "/" + group_name(i)] = sums[s] / count;
+    if (kl_penalty) {
+      // 5: RLlib's update_kl on the last epoch's mean.
+      const double kl = last_epoch_kl / minibatches;
+      double next = beta;
+      if (kl > 2.0 * p_.kl_target) next *= 1.5;
+      else if (kl < 0.5 * p_.kl_target) next *= 0.5;
+      kl_coefs_[i].fill_(next);
+      stats["kl/" + group_name(i)] = kl;
+      stats["kl_coef/" + group_name(i)] = beta;
+    }
   }
 
   const PpoParams p_;
   std::vector<std::unique_ptr<ActorCriticKernels>> kernels_;  // per group; null where LibTorch's autograd steps
+  std::vector<torch::Tensor> kl_coefs_;  // per group with the KL penalty: beta, a buffer of extra_
 };
 
 }  // namespace

@@ -13,7 +13,7 @@ namespace covey::algos {
 struct PpoParams {
   double lr, critic_lr, adam_eps, gamma, gae_lambda;
   int64_t rollout_steps, epochs, minibatches;
-  double clip, entropy_coef, value_coef, max_grad_norm;
+  double clip, entropy_coef, value_coef, max_grad_norm, kl_coef, kl_target;
   bool clip_value;
   double huber_delta;
   bool value_norm, normalize_advantages;

@@ -49,4 +49,32 @@ torch::Tensor ActionDistribution::entropy() const {
   return (log_std_.expand_as(mean_) + 0.5 * (1.0 + std::log(2.0 * M_PI))).sum(-1);
 }
 
+torch::Tensor ActionDistribution::parameters() const {
+  if (discrete_) return log_probs_;
+  return torch::cat({mean_, log_std_.expand_as(mean_)}, -1);
+}
+
+ActionDistribution ActionDistribution::from_parameters(const torch::Tensor& parameters, bool discrete) {
+  ActionDistribution d;
+  d.discrete_ = discrete;
+  if (discrete) {
+    d.log_probs_ = parameters;
+    return d;
+  }
+  const auto halves = parameters.chunk(2, -1);
+  d.mean_ = halves[0];
+  d.log_std_ = halves[1];
+  return d;
+}
+
+torch::Tensor ActionDistribution::kl(const ActionDistribution& other) const {
+  TORCH_CHECK(discrete_ == other.discrete_, "kl() between a categorical and a Gaussian distribution");
+  if (discrete_) return (log_probs_.exp() * (log_probs_ - other.log_probs_)).sum(-1);
+  // Per dimension: log(s_q / s_p) + (s_p^2 + (m_p - m_q)^2) / (2 s_q^2) - 1/2.
+  const auto log_std_p = log_std_.expand_as(mean_), log_std_q = other.log_std_.expand_as(other.mean_);
+  const auto var_ratio = torch::exp(2.0 * (log_std_p - log_std_q));
+  const auto diff = (mean_ - other.mean_) * torch::exp(-log_std_q);
+  return (log_std_q - log_std_p + 0.5 * (var_ratio + diff * diff) - 0.5).sum(-1);
+}
+
 }  // namespace covey::nn

@@ -1,10 +1,8 @@
 // The learners beyond one Discrete group: fixed and learning groups side by side, groups with
 // different action spaces, Box actions, agents without parameter sharing, and the reward
 // normalisations.
-#include <algorithm>
 #include <filesystem>
 #include <map>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -37,25 +35,6 @@ TEST(Groups, AdversariesLearnAgainstAFixedGoodAgent) {
   std::filesystem::remove_all(dir);
 }
 
-// The metrics.csv column `name`, one value per row ("" where the row has none).
-std::vector<std::string> column(const std::string& run, const std::string& name) {
-  std::stringstream in(read_text(run + "/metrics.csv"));
-  std::string line, cell;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
-  const auto at = std::find(header.begin(), header.end(), name);
-  if (at == header.end()) return {};
-  std::vector<std::string> values;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    for (std::stringstream s(line); std::getline(s, cell, ',');) cells.push_back(cell);
-    const auto c = static_cast<size_t>(at - header.begin());
-    values.push_back(c < cells.size() ? cells[c] : "");
-  }
-  return values;
-}
-
 TEST(Groups, GroupsWithDifferentActionSpacesLearnTogether) {
   for (const char* algo : {"ippo", "maa2c"}) {
     const std::string dir = temp_dir("speaker_listener");
@@ -64,7 +43,7 @@ TEST(Groups, GroupsWithDifferentActionSpacesLearnTogether) {
     // Both groups are updated in every update: each has its critic's (squared) error in every
     // row, never 0 for a critic that was fitted ...
     for (const char* group : {"speaker", "listener"}) {
-      const auto losses = column(dir, std::string("value_loss/") + group);
+      const auto losses = metrics_column(dir, std::string("value_loss/") + group);
       ASSERT_EQ(losses.size(), 2u) << algo << " " << group;
       for (const auto& v : losses) EXPECT_GT(v.empty() ? 0.0 : std::stod(v), 0.0) << algo << " " << group;
     }
@@ -120,7 +99,7 @@ TEST(Groups, RewardNormalisationRemovesTheRewardScale) {
                {"algo_params.reward_norm=" + norm, "algo_params.value_norm=false", "train.final_eval_episodes=0"},
                dir);
     std::vector<double> losses;
-    for (const auto& v : column(dir, "value_loss/agent")) losses.push_back(std::stod(v));
+    for (const auto& v : metrics_column(dir, "value_loss/agent")) losses.push_back(std::stod(v));
     std::filesystem::remove_all(dir);
     return losses;
   };

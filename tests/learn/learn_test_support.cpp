@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,24 @@ std::string read_text(const std::string& path) {
 
 double agent_return(const train::TrainSummary& summary) {
   return summary.final_eval["groups"]["agent"]["return_mean"].get<double>();
+}
+
+std::vector<std::string> metrics_column(const std::string& run, const std::string& name) {
+  std::stringstream in(read_text(run + "/metrics.csv"));
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+  const auto at = std::find(header.begin(), header.end(), name);
+  if (at == header.end()) return {};
+  std::vector<std::string> values;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream s(line); std::getline(s, cell, ',');) cells.push_back(cell);
+    const auto c = static_cast<size_t>(at - header.begin());
+    values.push_back(c < cells.size() ? cells[c] : "");
+  }
+  return values;
 }
 
 std::string train_input_error(const std::string& toml, const std::vector<std::string>& overrides) {

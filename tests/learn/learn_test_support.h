@@ -22,6 +22,10 @@ train::TrainSummary train_toml(const std::string& toml, const std::vector<std::s
 
 std::string read_text(const std::string& path);
 
+// The column `name` of run/metrics.csv, one cell per row ("" where a row has none; nothing when
+// the header lacks it).
+std::vector<std::string> metrics_column(const std::string& run, const std::string& name);
+
 // The final evaluation's mean return of group "agent" (the toy envs' only group).
 double agent_return(const train::TrainSummary& summary);
 

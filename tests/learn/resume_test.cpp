@@ -135,6 +135,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ResumeCase{"mappo", kPpoParams, {}},
                       ResumeCase{"mappo", kPpoParams, {"model.recurrent=true", "algo_params.chunk_length=5"}},
                       ResumeCase{"maa2c", "rollout_steps = 25\n", {"model.recurrent=true"}},
+                      // PPO's adaptive KL penalty: its weight is learner state.
+                      ResumeCase{"ippo", kPpoParams, {"algo_params.kl_coef=0.2", "env.params.continuous_actions=true"}},
                       // COMA's own critic, its target and the return statistics.
                       ResumeCase{"coma", "rollout_steps = 25\n", {}},
                       // Off-policy: the replay buffer, the target networks and the update debt.
