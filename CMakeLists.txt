@@ -367,7 +367,7 @@ if(COVEY_BUILD_FUZZ)
     add_dependencies(covey_fuzzers fuzz_${name})
   endforeach()
   # The checkpoint's JSON readers in the learning layers are written without LibTorch, so the
-  # checkpoint harness compiles them in (this build has no LibTorch).
+  # checkpoint and runner harnesses compile them in (this build has no LibTorch).
   find_package(ZLIB REQUIRED)
   target_sources(fuzz_checkpoint_json PRIVATE
     ${PROJECT_SOURCE_DIR}/covey/train/loop_state.cpp ${PROJECT_SOURCE_DIR}/covey/nn/model_options.cpp
@@ -375,6 +375,8 @@ if(COVEY_BUILD_FUZZ)
     ${PROJECT_SOURCE_DIR}/covey/policy/policy_file.cpp)
   target_link_libraries(fuzz_checkpoint_json PRIVATE ZLIB::ZLIB)
   target_compile_definitions(fuzz_checkpoint_json PRIVATE COVEY_VERSION="${PROJECT_VERSION}")
+  # The runner's part of state.json: the env side every training family shares, without LibTorch.
+  target_sources(fuzz_runner_state PRIVATE ${PROJECT_SOURCE_DIR}/covey/rl/training_envs.cpp)
 endif()
 
 # cmake --install: headers, the layers' libraries, the covey program and the package files

@@ -139,13 +139,7 @@ void Channel::load_state(const nlohmann::json& state) {
   for (size_t k = 0; k < links.size(); ++k) {
     const std::string at = "channel.links[" + std::to_string(k) + "]";
     const auto& l = links[k];
-    const auto& r = json_field(l, "random", at);
-    std::array<uint64_t, 4> random{};
-    if (!r.is_array() || r.size() != random.size() ||
-        !std::all_of(r.begin(), r.end(), [](const nlohmann::json& v) { return v.is_number_unsigned(); })) {
-      throw InputError(at + ".random must be 4 unsigned 64-bit integers, got " + r.dump());
-    }
-    for (size_t i = 0; i < random.size(); ++i) random[i] = r[i].get<uint64_t>();
+    const auto random = json_random_state(json_field(l, "random", at), at + ".random");
     const auto queue = json_numbers(json_field(l, "queue", at), at + ".queue", static_cast<long>(loaded[k].queue.size()));
     const auto sent_at = json_numbers(json_field(l, "sent_at", at), at + ".sent_at", static_cast<long>(loaded[k].sent_at.size()));
     const auto last = json_numbers(json_field(l, "last", at), at + ".last", size_);

@@ -51,6 +51,21 @@ int64_t json_integer_in(const nlohmann::json& value, int64_t min, int64_t max, c
   return v;
 }
 
+std::array<uint64_t, 4> json_random_state(const nlohmann::json& value, const std::string& path) {
+  std::array<uint64_t, 4> words{};
+  if (!value.is_array() || value.size() != words.size()) {
+    throw InputError(path + " must be 4 unsigned 64-bit integers, got " + value.dump());
+  }
+  for (size_t i = 0; i < words.size(); ++i) {
+    if (!value[i].is_number_unsigned()) {
+      throw InputError(path + "[" + std::to_string(i) + "] must be an unsigned 64-bit integer, got " + value[i].dump());
+    }
+    words[i] = value[i].get<uint64_t>();
+  }
+  if (words == std::array<uint64_t, 4>{}) throw InputError(path + " must not be all zero");
+  return words;
+}
+
 std::string json_string(const nlohmann::json& value, const std::string& path) {
   if (!value.is_string()) throw InputError(path + " must be a string, got " + value.dump());
   return value.get<std::string>();

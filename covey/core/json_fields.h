@@ -4,6 +4,7 @@
 // InputError when the field is missing, of the wrong type, of the wrong length, or not finite.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ bool json_bool(const nlohmann::json& value, const std::string& path);
 // An array of exactly `size` finite numbers (any size when size < 0).
 std::vector<double> json_numbers(const nlohmann::json& value, const std::string& path, long size = -1);
 const nlohmann::json& json_array(const nlohmann::json& value, const std::string& path);
+// A saved FastRandom state: 4 unsigned 64-bit integers, not all zero (xoshiro256's one state
+// that never leaves itself, which no seeded generator reaches).
+std::array<uint64_t, 4> json_random_state(const nlohmann::json& value, const std::string& path);
 
 // Parses a whole file; InputError naming the file on a read or parse error.
 nlohmann::json read_json_file(const std::string& filename);

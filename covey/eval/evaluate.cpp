@@ -3,6 +3,7 @@
 #include "covey/core/error.h"
 
 #include "covey/core/random.h"
+#include "covey/env/episode_returns.h"
 #include "covey/env/vector_env.h"
 #include "covey/eval/statistics.h"
 #include "covey/policy/acting.h"
@@ -54,7 +55,7 @@ EvalResult evaluate(const EnvFactory& factory, const std::vector<std::shared_ptr
   result.metrics.assign(spec.metrics.size(), std::vector<double>(options.episodes, 0.0));
   std::vector<FastRandom> rngs;
   for (int64_t k = 0; k < envs; ++k) rngs.emplace_back(sampling_seed(options.seed, env.episode_number(k)));
-  policy::EpisodeReturns returns(env);
+  EpisodeReturns returns(env);
   if (actors.size() != spec.groups.size()) {
     throw InputError("evaluation: " + std::to_string(actors.size()) + " actors for the " +
                      std::to_string(spec.groups.size()) + " groups of " + spec.name);

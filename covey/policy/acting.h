@@ -1,4 +1,4 @@
-// Acting on a VectorEnv: its batch buffers as tensors, actions written back, episode returns.
+// Acting on a VectorEnv: its batch buffers as tensors, actions written back.
 //
 // The env's buffers live on the CPU; obs_tensor() and friends wrap them without a copy
 // (torch::from_blob) and move them to `device` (a no-op on the CPU). The wrapped tensors alias the
@@ -40,23 +40,5 @@ EntityTensors final_entity_tensors(const VectorEnv& env, int group, torch::Devic
 // Writes a group's actions (int64 [B, A] for Discrete, float [B, A, d] for Box, any device) into
 // the env's action buffer.
 void write_actions(VectorEnv& env, int group, const torch::Tensor& actions);
-
-// Every env's episode returns so far, in covey's return definition: an agent's return is the sum
-// of its rewards over the episode, a group's return the mean over its agents.
-class EpisodeReturns {
- public:
-  explicit EpisodeReturns(const VectorEnv& env);
-  void add_step(const VectorEnv& env);  // adds the rewards of the step just taken, every env
-  // Env k's group returns (one per spec group) of the episode so far; restarts k's episode.
-  std::vector<double> finish(int64_t k);
-  // Per-agent partial returns [B, total agents] (global agent order), to save and restore them.
-  const std::vector<double>& partial() const { return partial_; }
-  void set_partial(std::vector<double> partial) { partial_ = std::move(partial); }
-
- private:
-  std::vector<int64_t> group_sizes_;
-  int64_t agents_;
-  std::vector<double> partial_;
-};
 
 }  // namespace covey::policy

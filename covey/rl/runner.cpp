@@ -2,119 +2,13 @@
 
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
+#include "covey/policy/acting.h"
 
 namespace covey::rl {
-
-TrainingEnvs::TrainingEnvs(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
-                           std::vector<GroupControl> control)
-    : env_(factory, num_envs, seed, threads),
-      control_(std::move(control)),
-      fixed_rng_(derive_seed(seed, 0x6669786564ULL)),  // "fixed"
-      tally_(env_) {}
-
-void TrainingEnvs::act_scripted(int group) {
-  control_[group].scripted->act(env_, group, std::span<FastRandom>(&fixed_rng_, 1));
-}
-
-void TrainingEnvs::step() {
-  env_.step();
-  env_steps_ += env_.num_envs();
-  tally_.add_step(env_, env_steps_);
-}
-
-void TrainingEnvs::save_json(nlohmann::json& out) const {
-  out["env"] = env_.save_state();
-  out["env_steps"] = env_steps_;
-  out["fixed_rng"] = fixed_rng_.state();
-  tally_.save_json(out);
-}
-
-void TrainingEnvs::load_json(const nlohmann::json& state, const std::string& where) {
-  const auto rng = json_array(json_field(state, "fixed_rng", where), where + ".fixed_rng");
-  if (rng.size() != 4) throw InputError(where + ".fixed_rng must hold 4 integers");
-  std::array<uint64_t, 4> rng_state{};
-  for (size_t i = 0; i < 4; ++i) {
-    if (!rng[i].is_number_unsigned()) throw InputError(where + ".fixed_rng must hold 4 non-negative integers");
-    rng_state[i] = rng[i].get<uint64_t>();
-  }
-  const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
-  tally_.load_json(state, where);
-  env_.load_state(json_field(state, "env", where));
-  fixed_rng_.set_state(rng_state);
-  env_steps_ = steps;
-}
 
 OnPolicyRunner::OnPolicyRunner(const EnvFactory& factory, int64_t num_envs, int threads, uint64_t seed,
                                std::vector<GroupControl> control, torch::Device device)
     : envs_(factory, num_envs, threads, seed, std::move(control)), env_(envs_.env()), device_(device) {}
-
-EpisodeTally::EpisodeTally(const VectorEnv& env) : returns_(env) {
-  stats_.return_sum.assign(env.spec().groups.size(), 0.0);
-  stats_.metric_sum.assign(static_cast<size_t>(env.spec().num_metrics()), 0.0);
-}
-
-void EpisodeTally::add_step(const VectorEnv& env, int64_t env_steps) {
-  returns_.add_step(env);
-  const int64_t metrics = env.spec().num_metrics();
-  for (int64_t k = 0; k < env.num_envs(); ++k) {
-    if (!env.episode_ended()[k]) continue;
-    const auto group_returns = returns_.finish(k);
-    stats_.records.push_back(static_cast<double>(env_steps));
-    for (size_t g = 0; g < group_returns.size(); ++g) {
-      stats_.return_sum[g] += group_returns[g];
-      stats_.records.push_back(group_returns[g]);
-    }
-    for (int64_t m = 0; m < metrics; ++m) {
-      const double v = env.final_metrics()[k * metrics + m];
-      stats_.metric_sum[m] += v;
-      stats_.records.push_back(v);
-    }
-    ++stats_.episodes;
-  }
-}
-
-EpisodeStats EpisodeTally::take() {
-  EpisodeStats out = stats_;
-  stats_.episodes = 0;
-  std::fill(stats_.return_sum.begin(), stats_.return_sum.end(), 0.0);
-  std::fill(stats_.metric_sum.begin(), stats_.metric_sum.end(), 0.0);
-  stats_.records.clear();
-  return out;
-}
-
-void EpisodeTally::save_json(nlohmann::json& out) const {
-  // Episode statistics not yet taken are part of the state: a resumed run's next log row must
-  // count the same episodes.
-  out["partial_returns"] = returns_.partial();
-  out["pending_episodes"] = stats_.episodes;
-  out["pending_return_sum"] = stats_.return_sum;
-  out["pending_metric_sum"] = stats_.metric_sum;
-  out["pending_records"] = stats_.records;
-}
-
-void EpisodeTally::load_json(const nlohmann::json& state, const std::string& where) {
-  const auto partial = json_numbers(json_field(state, "partial_returns", where), where + ".partial_returns",
-                                    static_cast<long>(returns_.partial().size()));
-  const int64_t episodes = json_integer(json_field(state, "pending_episodes", where), where + ".pending_episodes");
-  const auto return_sum = json_numbers(json_field(state, "pending_return_sum", where), where + ".pending_return_sum",
-                                       static_cast<long>(stats_.return_sum.size()));
-  const auto metric_sum = json_numbers(json_field(state, "pending_metric_sum", where), where + ".pending_metric_sum",
-                                       static_cast<long>(stats_.metric_sum.size()));
-  // Checkpoints written before episode records existed have none: their pending episodes are
-  // counted but not listed.
-  std::vector<double> records;
-  if (state.contains("pending_records")) {
-    if (episodes < 0) throw InputError(where + ".pending_episodes must be >= 0");
-    records = json_numbers(state["pending_records"], where + ".pending_records",
-                           static_cast<long>(episodes * (1 + static_cast<int64_t>(stats_.return_sum.size()) +
-                                                          static_cast<int64_t>(stats_.metric_sum.size()))));
-  }
-  returns_.set_partial(partial);
-  stats_.records = std::move(records);
-  stats_.episodes = episodes;
-  stats_.return_sum = return_sum;
-  stats_.metric_sum = metric_sum;
-}
 
 void OnPolicyRunner::collect(std::vector<nn::GroupActorCritic>& models, std::vector<GroupRollout>& rollouts) {
   const auto& spec = env_.spec();

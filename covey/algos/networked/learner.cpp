@@ -303,17 +303,13 @@ class NetworkedTraining final : public algos::TrainingAlgorithm {
   }
 
   nlohmann::json save_state() const override {
-    nlohmann::json out = {{"env", env_.save_state()}, {"env_steps", env_steps_}};
-    tally_.save_json(out);
+    nlohmann::json out;
+    rl::save_envs_and_tally(env_, tally_, env_steps_, out);
     return out;
   }
 
   void load_state(const nlohmann::json& state) override {
-    const std::string where = "runner state";
-    const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
-    tally_.load_json(state, where);
-    env_.load_state(json_field(state, "env", where));
-    env_steps_ = steps;
+    rl::load_envs_and_tally(state, "runner state", env_, tally_, env_steps_);
   }
 
  private:

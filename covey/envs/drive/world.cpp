@@ -560,14 +560,7 @@ void DriveWorld::load_state(const nlohmann::json& s) {
   const int64_t t = json_int_in(s, "t", w, 0, big);
   const int64_t next_serial = json_int_in(s, "next_serial", w, 0, big);
   const bool over = json_bool(json_field(s, "over", w), w + ".over");
-  const auto& rj = json_array(json_field(s, "random", w), w + ".random");
-  if (rj.size() != 4) throw InputError("state.random must hold 4 integers");
-  std::array<uint64_t, 4> r{};
-  for (size_t i = 0; i < 4; ++i) {
-    if (!rj[i].is_number_unsigned()) throw InputError("state.random[" + std::to_string(i) + "] must be an unsigned integer");
-    r[i] = rj[i].get<uint64_t>();
-  }
-  if (r[0] == 0 && r[1] == 0 && r[2] == 0 && r[3] == 0) throw InputError("state.random must not be all zero");
+  const auto r = json_random_state(json_field(s, "random", w), w + ".random");
   const auto& tj = json_field(s, "tally", w);
   Tally tally;
   tally.vehicles = json_int_in(tj, "vehicles", w + ".tally", 0, big);
