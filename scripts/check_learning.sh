@@ -59,6 +59,8 @@ scripted_checks=(
 random_checks=(
   "iql_rescue_grid cells_explored 2.0 exploration_rate 0.5 converged 0.2 rescue/grid agents=3,share_maps=true"
   "ippo_drive_intersection success_rate 2.0 success_rate 0.5 success_rate 0.72 drive/intersection"
+  "ippo_drive_roundabout success_rate 2.0 success_rate 0.475 success_rate 0.69 drive/roundabout"
+  "ippo_drive_bottleneck success_rate 2.0 success_rate 0.16 success_rate 0.23 drive/bottleneck"
 )
 seeds=(${SEEDS:-0 1 2})
 
