@@ -199,7 +199,7 @@ class Ppo final : public OnPolicyLearner {
     double last_epoch_kl = 0.0;
     int64_t count = 0;
     for (int64_t epoch = 0; epoch < p_.epochs; ++epoch) {
-      if (epoch == p_.epochs - 1) last_epoch_kl = 0.0;
+      const bool last_epoch = epoch == p_.epochs - 1;
       auto perm = torch::randperm(rows, torch::TensorOptions().dtype(torch::kInt64).device(actor_in.device()));
       for (int64_t m = 0; m < minibatches; ++m) {
         auto idx = perm.slice(0, rows * m / minibatches, rows * (m + 1) / minibatches);
@@ -237,7 +237,7 @@ class Ppo final : public OnPolicyLearner {
             auto kl = rl::masked_mean(nn::ActionDistribution::from_parameters(pick(old_dist), dist.discrete()).kl(dist),
                                       mb_active);
             actor_loss = actor_loss + beta * kl;
-            last_epoch_kl += kl.item<double>();
+            if (last_epoch) last_epoch_kl += kl.item<double>();
           }
           forward.reset();
           sums[5] += descend(*actor_optimizers_[i], actor_loss, model->actor_parameters(), p_.max_grad_norm);

@@ -1,5 +1,7 @@
 #include "covey/rl/training_envs.h"
 
+#include <limits>
+
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 
@@ -30,8 +32,8 @@ void save_envs_and_tally(const VectorEnv& env, const EpisodeTally& tally, int64_
 
 void load_envs_and_tally(const nlohmann::json& state, const std::string& where, VectorEnv& env, EpisodeTally& tally,
                          int64_t& env_steps) {
-  const int64_t steps = json_integer(json_field(state, "env_steps", where), where + ".env_steps");
-  if (steps < 0) throw InputError(where + ".env_steps must be >= 0, got " + std::to_string(steps));
+  const int64_t steps =
+      json_integer_in(json_field(state, "env_steps", where), 0, std::numeric_limits<int64_t>::max(), where + ".env_steps");
   // The tally is read into a copy, committed only once the envs have read theirs (each reader
   // keeps its object unchanged when it throws).
   EpisodeTally loaded = tally;
