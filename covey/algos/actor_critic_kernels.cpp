@@ -13,7 +13,7 @@ torch::Tensor kernel_rows(const torch::Tensor& x, torch::ScalarType type) { retu
 
 bool ActorCriticKernels::supports(nn::GroupActorCritic& model) {
   const auto& o = model->options();
-  return o.critic && !o.recurrent && o.share_parameters && o.action_space.is_discrete() &&
+  return o.critic && !o.recurrent && o.share_parameters && o.action_space.is_discrete() && !o.encoder.enabled() &&
          rl::MlpKernel::supports(model->actor()) && rl::MlpKernel::supports(model->critic());
 }
 

@@ -8,7 +8,8 @@
 // same.
 //
 // Contract: supports(model) says whether a group's networks can take this path: feed-forward,
-// one network for every agent (shared parameters), Discrete actions, float32 on the CPU. Inputs
+// one network for every agent (shared parameters), Discrete actions, no set encoder, float32 on
+// the CPU. Inputs
 // are rows in any leading shape ([n, 1, ...] or [T, B, A, ...]), dense, with one row per
 // agent-step. An actor forward computes its loss and figures from the actor's current parameters;
 // actor_backward() then writes d(policy_loss - entropy_coef * entropy)/dtheta into every actor

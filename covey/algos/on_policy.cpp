@@ -46,6 +46,7 @@ const ParamTable<OnPolicyModelParams>& on_policy_model_table(bool centralised_cr
         .boolean("recurrent", &M::recurrent, d.recurrent,
                  "MLP -> GRU -> head actor and critic with hidden states carried across steps "
                  "(MAPPO use_recurrent_policy)");
+    add_encoder_rows(t);
     return t;
   };
   static const ParamTable<OnPolicyModelParams> local = make(false), centralised = make(true);
@@ -70,6 +71,20 @@ nn::ActorCriticOptions for_group(nn::ActorCriticOptions model, const EnvSpec& sp
   model.obs_size = group.obs_size();
   model.state_size = spec.state_size();
   model.action_space = group.action_space;
+  if (model.encoder.enabled()) {
+    const EntitySpec& set = group.entities;
+    if (!group.has_entities() || group.obs_shape != std::vector<int64_t>{set.max_entities, set.feature_size() + 2}) {
+      throw InputError("model.encoder = \"" + model.encoder.kind + "\" reads group " + group.name + "'s entity set, " +
+                       (group.has_entities() ? "but the group observes its flat observation: set [env.params] "
+                                               "observation = \"entities\""
+                                             : std::string("but ") + spec.name + " gives the group none"));
+    }
+    model.encoder.entities = set.max_entities;
+    model.encoder.features = set.feature_size();
+    model.encoder.kinds = static_cast<int64_t>(set.kinds.size());
+    // Entity sets whose first kind is "self" hold the agent in slot 0 (every env's layout does).
+    model.encoder.self_slot = !set.kinds.empty() && set.kinds[0] == "self";
+  }
   return model;
 }
 

@@ -25,6 +25,7 @@
 
 #include <torch/torch.h>
 
+#include "covey/core/error.h"
 #include "covey/core/param_table.h"
 #include "covey/core/params.h"
 #include "covey/core/profile.h"
@@ -67,6 +68,10 @@ struct OnPolicyModelParams {
   double init_log_std = -0.6931471805599453;  // log(0.5)
   bool input_norm = false;
   bool recurrent = false;
+  std::string encoder = "none";
+  int64_t encoder_embed = 64;
+  std::string encoder_attention = "scalar";
+  int64_t encoder_heads = 1;
 };
 // critic_agent_id is a row only with a centralised critic: a local critic reads no state to
 // append the id to.
@@ -74,8 +79,26 @@ const ParamTable<OnPolicyModelParams>& on_policy_model_table(bool centralised_cr
 // The networks' options from a resolved [model] (value_norm is the algorithm's choice).
 nn::ActorCriticOptions on_policy_model(const ParamValues& model, bool centralised_critic, bool value_norm);
 
+// The [model] rows of a set encoder (covey/nn/set_encoder.h; docs/encoders.md), for every family
+// whose networks are GroupActorCritics: encoder, encoder_embed, encoder_attention, encoder_heads.
+template <class ModelParams>
+void add_encoder_rows(ParamTable<ModelParams>& t) {
+  using M = ModelParams;
+  const M d;
+  t.choice("encoder", &M::encoder, d.encoder, {"none", "concat", "mean", "are", "gat"},
+           "a set encoder before the actor (and a local critic), reading the packed entity set (env "
+           "parameter observation = \"entities\"): concatenation, mean embedding, ARE, graph attention")
+      .integer("encoder_embed", &M::encoder_embed, d.encoder_embed, 1, 65536,
+               "the encoder's embedding width (e^f, e^c; the paper gives none: the hidden width's default)")
+      .choice("encoder_attention", &M::encoder_attention, d.encoder_attention, {"scalar", "vector"},
+              "ARE: one attention weight per entity, or one per embedding feature")
+      .integer("encoder_heads", &M::encoder_heads, d.encoder_heads, 1, 64,
+               "GAT: attention heads, each encoder_embed / heads wide");
+}
+
 // What every family's [model] struct shares (hidden, layers, activation, layer_norm,
-// share_parameters, agent_id), copied into the networks' options.
+// share_parameters, agent_id, the encoder), copied into the networks' options; InputError when
+// the GAT heads do not divide the embedding.
 template <class ModelParams>
 void set_network_body(const ModelParams& m, nn::ActorCriticOptions& o) {
   o.hidden = m.hidden;
@@ -84,8 +107,18 @@ void set_network_body(const ModelParams& m, nn::ActorCriticOptions& o) {
   o.input_layer_norm = m.layer_norm;
   o.share_parameters = m.share_parameters;
   o.agent_id = m.agent_id;
+  o.encoder.kind = m.encoder;
+  o.encoder.embed = m.encoder_embed;
+  o.encoder.vector_attention = m.encoder_attention == "vector";
+  o.encoder.heads = m.encoder_heads;
+  if (o.encoder.enabled() && m.encoder_embed % m.encoder_heads != 0) {
+    throw InputError("model.encoder_heads = " + std::to_string(m.encoder_heads) + " does not divide encoder_embed = " +
+                     std::to_string(m.encoder_embed));
+  }
 }
-// `model` with one group's sizes and spaces (its agents, observation, action space, the state).
+// `model` with one group's sizes and spaces (its agents, observation, action space, the state)
+// and, with a set encoder, its entity set's sizes; InputError naming the group when the encoder
+// has no packed entity set to read (the env parameter observation = "entities").
 nn::ActorCriticOptions for_group(nn::ActorCriticOptions model, const EnvSpec& spec, const AgentGroup& group);
 
 // reward_norm, shared by PPO and A2C: "none", "standardise" (EPyMARL's standardise_rewards:

@@ -108,18 +108,21 @@ const ParamTable<ValueBasedParams>& value_based_table(Mixer mixer) {
 
 const ParamTable<AgentNetworkParams>& agent_network_table() {
   using M = AgentNetworkParams;
-  static const auto table =
-      ParamTable<M>()
-          .integer("hidden", &M::hidden, 64, 1, 65536, "units per hidden layer (EPyMARL hidden_dim 64)")
-          .integer("layers", &M::layers, 2, 0, 64, "hidden layers (EPyMARL's feed-forward agent: 2)")
-          .choice("activation", &M::activation, "relu", {"relu", "tanh"}, "hidden activation (EPyMARL: ReLU)")
-          .boolean("layer_norm", &M::layer_norm, false, "LayerNorm on the network inputs (EPyMARL: none)")
-          .boolean("share_parameters", &M::share_parameters, true,
-                   "one network for every agent of a group (EPyMARL agent parameter sharing)")
-          .boolean("agent_id", &M::agent_id, true, "append the agent's one-hot id (EPyMARL obs_agent_id True)")
-          .boolean("recurrent", &M::recurrent, false,
-                   "iql, vdn, qmix: MLP -> GRU -> head agent network trained on whole episodes (EPyMARL's "
-                   "rnn agent, its default; covey's default is the feed-forward agent, MPE being fully observed)");
+  static const auto table = [] {
+    ParamTable<M> t;
+    t.integer("hidden", &M::hidden, 64, 1, 65536, "units per hidden layer (EPyMARL hidden_dim 64)")
+        .integer("layers", &M::layers, 2, 0, 64, "hidden layers (EPyMARL's feed-forward agent: 2)")
+        .choice("activation", &M::activation, "relu", {"relu", "tanh"}, "hidden activation (EPyMARL: ReLU)")
+        .boolean("layer_norm", &M::layer_norm, false, "LayerNorm on the network inputs (EPyMARL: none)")
+        .boolean("share_parameters", &M::share_parameters, true,
+                 "one network for every agent of a group (EPyMARL agent parameter sharing)")
+        .boolean("agent_id", &M::agent_id, true, "append the agent's one-hot id (EPyMARL obs_agent_id True)")
+        .boolean("recurrent", &M::recurrent, false,
+                 "iql, vdn, qmix: MLP -> GRU -> head agent network trained on whole episodes (EPyMARL's "
+                 "rnn agent, its default; covey's default is the feed-forward agent, MPE being fully observed)");
+    add_encoder_rows(t);
+    return t;
+  }();
   return table;
 }
 

@@ -42,6 +42,10 @@ struct AgentNetworkParams {
   bool share_parameters = true;
   bool agent_id = true;
   bool recurrent = false;  // value-based learners only: trained on whole episodes
+  std::string encoder = "none";
+  int64_t encoder_embed = 64;
+  std::string encoder_attention = "scalar";
+  int64_t encoder_heads = 1;
 };
 const ParamTable<AgentNetworkParams>& agent_network_table();
 

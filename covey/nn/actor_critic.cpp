@@ -11,11 +11,38 @@ namespace covey::nn {
 
 namespace {
 int64_t copies_of(const ActorCriticOptions& o) { return o.share_parameters ? 1 : o.num_agents; }
+
+SetEncoderOptions encoder_options(const ActorCriticOptions& o) {
+  const EntityEncoderOptions& e = o.encoder;
+  if (o.agent_id || o.input_norm) {
+    throw InputError(std::string("model: a set encoder (") + e.kind + ") cannot be combined with " +
+                     (o.agent_id ? "agent_id" : "input_norm") +
+                     ": it would tie the network to one team size and entity layout");
+  }
+  SetEncoderOptions s;
+  s.kind = parse_set_encoder(e.kind);
+  s.max_entities = e.entities;
+  s.features = e.features;
+  s.kinds = e.kinds;
+  s.self_slot = e.self_slot;
+  s.embed = e.embed;
+  s.hidden = o.hidden;
+  s.vector_attention = e.vector_attention;
+  s.heads = e.heads;
+  s.copies = copies_of(o);
+  s.activation = o.activation;
+  return s;
+}
 }  // namespace
 
 GroupActorCriticImpl::GroupActorCriticImpl(const ActorCriticOptions& options) : options_(options) {
   const int64_t id = options.num_agents;
-  const int64_t actor_in = options.obs_size + (options.agent_id ? id : 0);
+  SetEncoderOptions encoder;
+  int64_t actor_in = options.obs_size + (options.agent_id ? id : 0);
+  if (options.encoder.enabled()) {
+    encoder = encoder_options(options);
+    actor_in = set_encoder_out_size(encoder);
+  }
   const int64_t critic_in = options.centralised_critic
                                 ? options.state_size + (options.critic_agent_id ? id : 0)
                                 : actor_in;
@@ -62,6 +89,12 @@ GroupActorCriticImpl::GroupActorCriticImpl(const ActorCriticOptions& options) : 
     }
   }
   if (options.value_norm) value_norm_ = register_module("value_norm", ValueNorm());
+  if (options.encoder.enabled()) {
+    actor_encoder_ = register_module("actor_encoder", SetEncoder(encoder));
+    if (options.critic && !options.centralised_critic) {
+      critic_encoder_ = register_module("critic_encoder", SetEncoder(encoder));
+    }
+  }
 }
 
 torch::Tensor GroupActorCriticImpl::with_agent_id(const torch::Tensor& x) const {
@@ -113,10 +146,18 @@ torch::Tensor GroupActorCriticImpl::as_rows(const torch::Tensor& x) const {
   return x.reshape(rows);
 }
 
-torch::Tensor GroupActorCriticImpl::run(Mlp& body, StackedGru& gru, StackedLinear& head, const torch::Tensor& x,
-                                        const torch::Tensor& h, torch::Tensor* h_out) {
+torch::Tensor GroupActorCriticImpl::run(SetEncoder& encoder, Mlp& body, StackedGru& gru, StackedLinear& head,
+                                        const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
   const int64_t rows = x.size(0), agents = x.size(1);
-  auto y = body->forward(to_copies(x));
+  auto in = to_copies(x);
+  if (encoder) {
+    // The packed rows [C, N, E * (F + 2)]: F features, the mask bit, the kind index.
+    const int64_t f = options_.encoder.features;
+    auto set = in.reshape({in.size(0), in.size(1), options_.encoder.entities, f + 2});
+    in = encoder->forward(set.narrow(-1, 0, f), set.select(-1, f + 1).round().to(torch::kLong),
+                          set.select(-1, f) > 0.5);
+  }
+  auto y = body->forward(in);
   if (!options_.recurrent) return from_copies(y, rows, agents);
   y = options_.activation == Activation::kRelu ? torch::relu(y) : torch::tanh(y);
   auto h_next = gru->forward(y, to_copies(h));
@@ -126,7 +167,7 @@ torch::Tensor GroupActorCriticImpl::run(Mlp& body, StackedGru& gru, StackedLinea
 
 torch::Tensor GroupActorCriticImpl::actor_out(const torch::Tensor& actor_in, const torch::Tensor& h,
                                               torch::Tensor* h_out) {
-  auto y = run(actor_, actor_gru_, actor_head_, actor_in, h, h_out);
+  auto y = run(actor_encoder_, actor_, actor_gru_, actor_head_, actor_in, h, h_out);
   if (!options_.bounded || options_.action_space.is_discrete()) return y;
   const auto& space = options_.action_space;
   auto low = torch::tensor(space.low(), y.options()), high = torch::tensor(space.high(), y.options());
@@ -146,7 +187,7 @@ ActionDistribution GroupActorCriticImpl::policy(const torch::Tensor& actor_in, c
 
 torch::Tensor GroupActorCriticImpl::value(const torch::Tensor& critic_in, const torch::Tensor& h, torch::Tensor* h_out) {
   if (!options_.critic) throw std::logic_error("value() on a network built without a critic");
-  return run(critic_, critic_gru_, critic_head_, critic_in, h, h_out).squeeze(-1);
+  return run(critic_encoder_, critic_, critic_gru_, critic_head_, critic_in, h, h_out).squeeze(-1);
 }
 
 namespace {
@@ -182,7 +223,7 @@ torch::Tensor GroupActorCriticImpl::unroll_value(const torch::Tensor& critic_in,
                                                  const torch::Tensor& continues) {
   if (!options_.critic) throw std::logic_error("unroll_value() on a network built without a critic");
   return unroll(critic_in, h0, continues, [&](const torch::Tensor& x, const torch::Tensor& h, torch::Tensor* h_out) {
-    return run(critic_, critic_gru_, critic_head_, x, h, h_out);
+    return run(critic_encoder_, critic_, critic_gru_, critic_head_, x, h, h_out);
   }).squeeze(-1);
 }
 
@@ -213,6 +254,9 @@ torch::Tensor GroupActorCriticImpl::values(const torch::Tensor& value_out) const
 
 std::vector<torch::Tensor> GroupActorCriticImpl::actor_parameters() {
   auto p = actor_->parameters();
+  if (actor_encoder_) {
+    for (auto& t : actor_encoder_->parameters()) p.push_back(t);
+  }
   if (options_.recurrent) {
     for (auto& t : actor_gru_->parameters()) p.push_back(t);
     for (auto& t : actor_head_->parameters()) p.push_back(t);
@@ -224,6 +268,9 @@ std::vector<torch::Tensor> GroupActorCriticImpl::actor_parameters() {
 std::vector<torch::Tensor> GroupActorCriticImpl::critic_parameters() {
   if (!options_.critic) return {};
   auto p = critic_->parameters();
+  if (critic_encoder_) {
+    for (auto& t : critic_encoder_->parameters()) p.push_back(t);
+  }
   if (options_.recurrent) {
     for (auto& t : critic_gru_->parameters()) p.push_back(t);
     for (auto& t : critic_head_->parameters()) p.push_back(t);

@@ -20,6 +20,11 @@
 //
 // bounded: a Box group's actor output (its Gaussian's mean) lies inside the Box, squashed by tanh.
 //
+// encoder: the actor, and a local critic, read the group's packed entity set (obs [M, A, E * (F +
+// 2)], covey/env/entity_observations.h) through a set encoder each (covey/nn/set_encoder.h) whose
+// output is their MLP's input (the paper's shared decoder). Not with agent_id or input_norm: an
+// id or statistics over the packed rows would tie the network to one team size and layout.
+//
 // recurrent: actor and critic are MLP -> GRU -> linear head (MAPPO's recurrent policy); their
 // hidden states, [M, A, hidden] each, are carried by the caller: policy() and value() take the
 // state before the step and write the state after it to *h_out. A state starts at zero and is
@@ -39,6 +44,7 @@
 #include "covey/nn/mlp.h"
 #include "covey/nn/model_options.h"
 #include "covey/nn/normalizers.h"
+#include "covey/nn/set_encoder.h"
 
 namespace covey::nn {
 
@@ -63,7 +69,7 @@ class GroupActorCriticImpl : public torch::nn::Module {
   // A bounded Box actor's output before the tanh (what a squashed-Gaussian policy samples around;
   // covey/rl/soft_actor_critic.h), and its log-std [C, d]. Feed-forward networks only.
   torch::Tensor actor_unsquashed_output(const torch::Tensor& actor_in) {
-    return run(actor_, actor_gru_, actor_head_, actor_in, {}, nullptr);
+    return run(actor_encoder_, actor_, actor_gru_, actor_head_, actor_in, {}, nullptr);
   }
   const torch::Tensor& log_std() const { return log_std_; }
   ActionDistribution unroll_policy(const torch::Tensor& actor_in, const torch::Tensor& action_mask,
@@ -84,6 +90,7 @@ class GroupActorCriticImpl : public torch::nn::Module {
 
   Mlp& actor() { return actor_; }
   Mlp& critic() { return critic_; }
+  bool has_encoder() const { return options_.encoder.enabled(); }
   std::vector<torch::Tensor> actor_parameters();   // actor body and log-std
   std::vector<torch::Tensor> critic_parameters();
 
@@ -97,14 +104,16 @@ class GroupActorCriticImpl : public torch::nn::Module {
 
  private:
   torch::Tensor with_agent_id(const torch::Tensor& x) const;
-  // Body, then (recurrent) activation, GRU and head, on the copies layout; returns the output.
-  torch::Tensor run(Mlp& body, StackedGru& gru, StackedLinear& head, const torch::Tensor& x,
+  // (Encoder,) body, then (recurrent) activation, GRU and head, on the copies layout; returns the
+  // output.
+  torch::Tensor run(SetEncoder& encoder, Mlp& body, StackedGru& gru, StackedLinear& head, const torch::Tensor& x,
                     const torch::Tensor& h, torch::Tensor* h_out);
   torch::Tensor actor_out(const torch::Tensor& actor_in, const torch::Tensor& h, torch::Tensor* h_out);
   ActionDistribution distribution(const torch::Tensor& out, const torch::Tensor& action_mask) const;
 
   ActorCriticOptions options_;
   Mlp actor_{nullptr}, critic_{nullptr};
+  SetEncoder actor_encoder_{nullptr}, critic_encoder_{nullptr};  // with options.encoder only
   StackedGru actor_gru_{nullptr}, critic_gru_{nullptr};
   StackedLinear actor_head_{nullptr}, critic_head_{nullptr};
   torch::Tensor log_std_;  // [C, d] for Box actions

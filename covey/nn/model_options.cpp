@@ -23,7 +23,7 @@ nlohmann::json options_to_json(const ActorCriticOptions& o) {
     space = {{"type", "Box"}, {"low", o.action_space.low()}, {"high", o.action_space.high()},
              {"shape", o.action_space.shape()}};
   }
-  return {{"num_agents", o.num_agents},
+  nlohmann::json j = {{"num_agents", o.num_agents},
           {"obs_size", o.obs_size},
           {"state_size", o.state_size},
           {"action_space", space},
@@ -41,7 +41,46 @@ nlohmann::json options_to_json(const ActorCriticOptions& o) {
           {"recurrent", o.recurrent},
           {"critic", o.critic},
           {"bounded", o.bounded}};
+  if (o.encoder.enabled()) {
+    const EntityEncoderOptions& e = o.encoder;
+    j["encoder"] = {{"kind", e.kind},         {"entities", e.entities}, {"features", e.features},
+                    {"kinds", e.kinds},       {"self_slot", e.self_slot}, {"embed", e.embed},
+                    {"vector_attention", e.vector_attention}, {"heads", e.heads}};
+  }
+  return j;
 }
+
+namespace {
+
+EntityEncoderOptions encoder_from_json(const nlohmann::json& j, const std::string& where, int64_t obs_size) {
+  auto get_int = [&](const char* key, int64_t min) {
+    return json_integer_in(json_field(j, key, where), min, kMaxModelSize, where + "." + key);
+  };
+  auto get_bool = [&](const char* key) { return json_bool(json_field(j, key, where), where + "." + key); };
+  EntityEncoderOptions e;
+  e.kind = json_string(json_field(j, "kind", where), where + ".kind");
+  if (e.kind != "concat" && e.kind != "mean" && e.kind != "are" && e.kind != "gat") {
+    throw InputError(where + ".kind '" + e.kind + "' is not one of concat|mean|are|gat");
+  }
+  e.entities = get_int("entities", 1);
+  e.features = get_int("features", 1);
+  e.kinds = get_int("kinds", 1);
+  e.self_slot = get_bool("self_slot");
+  e.embed = get_int("embed", 1);
+  e.vector_attention = get_bool("vector_attention");
+  e.heads = get_int("heads", 1);
+  if (e.embed % e.heads != 0) {
+    throw InputError(where + ".heads " + std::to_string(e.heads) + " does not divide embed " + std::to_string(e.embed));
+  }
+  if (e.entities * (e.features + 2) != obs_size) {
+    throw InputError(where + ": " + std::to_string(e.entities) + " entities of " + std::to_string(e.features) +
+                     " features pack into " + std::to_string(e.entities * (e.features + 2)) +
+                     " observation values, but obs_size is " + std::to_string(obs_size));
+  }
+  return e;
+}
+
+}  // namespace
 
 ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string& where) {
   auto get_int = [&](const char* key, int64_t min, int64_t max = kMaxModelSize) {
@@ -66,6 +105,9 @@ ActorCriticOptions options_from_json(const nlohmann::json& j, const std::string&
   o.recurrent = json_optional_field(j, "recurrent", where) ? get_bool("recurrent") : false;
   o.critic = json_optional_field(j, "critic", where) ? get_bool("critic") : true;  // older checkpoints have one
   o.bounded = json_optional_field(j, "bounded", where) ? get_bool("bounded") : false;
+  if (json_optional_field(j, "encoder", where)) {
+    o.encoder = encoder_from_json(json_field(j, "encoder", where), where + ".encoder", o.obs_size);
+  }
   const auto& space = json_field(j, "action_space", where);
   const std::string sw = where + ".action_space";
   const std::string type = json_string(json_field(space, "type", sw), sw + ".type");

@@ -4,7 +4,8 @@
 //
 // options_from_json() validates every field, naming it after `where`: sizes within
 // [1, kMaxModelSize] (state_size and layers from 0; layers at most kMaxModelLayers), a Discrete
-// or Box action space; a valid entry reads back what options_to_json() wrote.
+// or Box action space, an encoder whose set fills obs_size exactly; a valid entry reads back what
+// options_to_json() wrote. An entry without "encoder" (every checkpoint before encoders) has none.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +26,21 @@ const char* activation_name(Activation a);
 // loader allocate a network of terabytes before the archive says it does not fit.
 inline constexpr int64_t kMaxModelSize = 1 << 20;
 inline constexpr int64_t kMaxModelLayers = 64;
+
+// A set encoder (covey/nn/set_encoder.h) in front of the actor and of a local critic: each reads
+// the group's packed entity set, obs_size = entities * (features + 2) (the env parameter
+// observation = "entities", covey/env/entity_observations.h), and feeds its output to the MLP.
+struct EntityEncoderOptions {
+  std::string kind = "none";  // none | concat | mean | are | gat
+  int64_t entities = 0;       // E
+  int64_t features = 0;       // F
+  int64_t kinds = 1;          // K
+  bool self_slot = true;      // entity 0 is the agent itself
+  int64_t embed = 64;
+  bool vector_attention = false;
+  int64_t heads = 1;
+  bool enabled() const { return kind != "none"; }
+};
 
 struct ActorCriticOptions {
   int64_t num_agents = 1;
@@ -49,6 +65,7 @@ struct ActorCriticOptions {
   // Box actions only: the actor's output passes through tanh, mapped onto the Box's bounds,
   // low + (high - low) (tanh(y) + 1) / 2 (a deterministic policy's action: MADDPG, DDPG, MATD3).
   bool bounded = false;
+  EntityEncoderOptions encoder{};
 };
 
 // The options as JSON (a checkpoint's policy.json) and back; from_json throws InputError naming

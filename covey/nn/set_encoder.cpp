@@ -105,13 +105,13 @@ SetEncoderImpl::SetEncoderImpl(const SetEncoderOptions& options) : options_(opti
   }
 }
 
-int64_t SetEncoderImpl::entity_size() const {
-  return options_.features + (options_.kinds > 1 ? options_.kinds : 0);
+int64_t set_encoder_out_size(const SetEncoderOptions& o) {
+  if (o.kind != SetEncoderKind::kConcat) return o.embed;
+  return o.max_entities * (o.features + (o.kinds > 1 ? o.kinds : 0) + 1);
 }
 
-int64_t SetEncoderImpl::out_size() const {
-  if (options_.kind == SetEncoderKind::kConcat) return options_.max_entities * (entity_size() + 1);
-  return options_.embed;
+int64_t SetEncoderImpl::entity_size() const {
+  return options_.features + (options_.kinds > 1 ? options_.kinds : 0);
 }
 
 torch::Tensor SetEncoderImpl::entity_inputs(const torch::Tensor& features, const torch::Tensor& kind,

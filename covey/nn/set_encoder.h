@@ -5,7 +5,7 @@
 //   concat  the padded set as it is: every slot's features, its kind's one-hot and its mask bit,
 //           masked slots zero; E * (F + K + 1) outputs. Order-dependent; the baseline.
 //   mean    mean embedding: y = mean over visible j of E^f(x_j); an empty set gives 0.
-//   are     the Attentive Relational Encoder (../shared/reference/are_joint_ops.md §2, eqs 1-9):
+//   are     the Attentive Relational Encoder (the ARE paper, §3.2, equations 1-9):
 //             e^f_j = E^f(x_j), e^c_j = E^c(x_j)                       (shared over the set)
 //             ebar_ij = mean of e^c_k over k in G_i \ {i, j}          (0 when that set is empty)
 //             e^a_ij = E^a([e^c_i, e^c_j, ebar_ij])                  (concatenation)
@@ -62,11 +62,15 @@ struct SetEncoderOptions {
   Activation activation = Activation::kRelu;
 };
 
+// An encoder's output width, without building one: E * (F + K + 1) for concat (K counted when it
+// is above 1), embed otherwise.
+int64_t set_encoder_out_size(const SetEncoderOptions& options);
+
 class SetEncoderImpl : public torch::nn::Module {
  public:
   explicit SetEncoderImpl(const SetEncoderOptions& options);
   const SetEncoderOptions& options() const { return options_; }
-  int64_t out_size() const;
+  int64_t out_size() const { return set_encoder_out_size(options_); }
   // An entity's input width: F, plus K for the kind's one-hot when K > 1.
   int64_t entity_size() const;
 

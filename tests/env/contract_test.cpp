@@ -60,11 +60,11 @@ TEST(EnvRegistry, ANameRegisteredTwiceIsAProgrammingError) {
 TEST(EnvRegistry, FrameworkParametersAreStrictActionsThenEveryWrappers) {
   std::vector<std::string> wrappers;
   for (const EnvWrapperEntry& w : env_wrappers()) wrappers.push_back(w.name);
-  EXPECT_EQ(wrappers, std::vector<std::string>{"shared_observations"});
+  EXPECT_EQ(wrappers, (std::vector<std::string>{"entity_observations", "shared_observations"}));
   std::vector<std::string> names;
   for (const ParamDef& p : framework_params()) names.push_back(p.name);
   const std::vector<std::string> expected = {
-      "strict_actions", "comm_topology", "comm_adjacency", "comm_hops",  "comm_range", "comm_slots",    "comm_noise",
+      "strict_actions", "observation", "comm_topology", "comm_adjacency", "comm_hops",  "comm_range", "comm_slots",    "comm_noise",
       "comm_noise_scale", "comm_epsilon", "comm_clip",     "comm_delay", "comm_drop",  "comm_drop_fill",
   };
   EXPECT_EQ(names, expected);
@@ -126,6 +126,18 @@ const std::vector<ContractCase> kExtraCases = {
       {"comm_noise", "laplace"}, {"comm_noise_scale", "0.4"}},
      "four_drones_neighbours_lossy_maps"},
     {"toy/bandit", {{"agents", "3"}, {"arms", "4"}, {"best_arm", "2"}}, "three_agents_four_arms"},
+    // Entity sets as the observation: two groups with sets (simple_tag), drones hidden out of
+    // range (rescue), neighbours only and no self slot (drive), and shared between neighbours.
+    {"mpe/simple_tag", {{"observation", "entities"}}, "entity_observations"},
+    {"rescue/grid",
+     {{"agents", "3"}, {"comm_radius", "2"}, {"observe_neighbours", "true"}, {"observation", "entities"}},
+     "entity_observations"},
+    {"drive/roundabout",
+     {{"observe_neighbours", "true"}, {"max_neighbours", "3"}, {"num_agents", "6"}, {"horizon", "40"},
+      {"observation", "entities"}},
+     "entity_observations_neighbours"},
+    {"mpe/simple_spread", {{"observation", "entities"}, {"comm_topology", "chain"}, {"comm_delay", "1"}},
+     "entity_observations_shared"},
     {"toy/matrix_game", {{"game", "non_monotonic"}}, "non_monotonic"},
 };
 
@@ -971,6 +983,32 @@ TEST_P(EnvContract, EntitiesAreWrittenOnlyWhenAskedForAndChangeNothingElse) {
     with.step();
     without.step();
     ASSERT_TRUE(testing::same_outputs(with, without, /*entities=*/false)) << "step " << step;
+  }
+}
+
+// A set encoder takes slot 0 for the agent itself wherever a set's first kind is "self"
+// (covey/algos/on_policy.cpp, for_group): every active agent's slot 0 then holds a visible self.
+TEST_P(EnvContract, AnEntitySetWhoseFirstKindIsSelfHoldsTheAgentInSlotZero) {
+  VectorEnv env(*factory_, 2, 43, 1, VectorEnv::SeedScheme::kPerEnv, {}, true);
+  const EnvSpec& s = spec();
+  FastRandom random(13);
+  for (int64_t step = 0; step < std::min<int64_t>(episode_steps(), 30); ++step) {
+    for (size_t g = 0; g < s.groups.size(); ++g) {
+      const EntitySpec& set = s.groups[g].entities;
+      if (!set.enabled() || set.kinds.empty() || set.kinds[0] != "self") continue;
+      const auto& b = env.group(static_cast<int>(g));
+      for (size_t a = 0; a < b.active.size(); ++a) {
+        if (!b.active[a]) continue;
+        const size_t slot0 = a * static_cast<size_t>(set.max_entities);
+        ASSERT_EQ(b.entity_mask[slot0], 1) << s.groups[g].name << " agent " << a << " step " << step;
+        ASSERT_EQ(b.entity_kind[slot0], 0) << s.groups[g].name << " agent " << a << " step " << step;
+        for (int64_t e = 1; e < set.max_entities; ++e) {
+          ASSERT_NE(b.entity_mask[slot0 + e] ? b.entity_kind[slot0 + e] : 1, 0) << "a second self at slot " << e;
+        }
+      }
+    }
+    draw_batch_actions(env, random);
+    env.step();
   }
 }
 

@@ -133,6 +133,8 @@ const char* kReplayParams =
 INSTANTIATE_TEST_SUITE_P(
     Models, Resume,
     ::testing::Values(ResumeCase{"mappo", kPpoParams, {}},
+                      // An ARE set encoder before the actor and the local critic.
+                      ResumeCase{"ippo", kPpoParams, {"env.params.observation=entities", "model.encoder=are"}},
                       ResumeCase{"mappo", kPpoParams, {"model.recurrent=true", "algo_params.chunk_length=5"}},
                       ResumeCase{"maa2c", "rollout_steps = 25\n", {"model.recurrent=true"}},
                       // PPO's adaptive KL penalty: its weight is learner state.
@@ -148,6 +150,12 @@ INSTANTIATE_TEST_SUITE_P(
                       ResumeCase{"maddpg", kReplayParams, {"env.params.continuous_actions=true"}},
                       ResumeCase{"matd3", kReplayParams, {}},
                       ResumeCase{"masac", kReplayParams, {"env.params.continuous_actions=true"}},
+                      // Set encoders before a QMIX agent network and a soft actor.
+                      ResumeCase{"qmix", kReplayParams,
+                                 {"env.params.observation=entities", "model.encoder=mean", "model.agent_id=false"}},
+                      ResumeCase{"masac", kReplayParams,
+                                 {"env.params.continuous_actions=true", "env.params.observation=entities",
+                                  "model.encoder=gat", "model.encoder_heads=2", "model.agent_id=false"}},
                       ResumeCase{"mad4pg", kReplayParams, {"env.params.continuous_actions=true", "algo_params.v_min=-30"}},
                       // A mixed team: MADDPG pursuers beside a DDPG prey with its own learning rate.
                       ResumeCase{"maddpg", kReplayParams,
