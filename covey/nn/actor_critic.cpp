@@ -97,6 +97,11 @@ GroupActorCriticImpl::GroupActorCriticImpl(const ActorCriticOptions& options) : 
   }
 }
 
+bool GroupActorCriticImpl::reads_any_team_size() const {
+  return options_.encoder.enabled() && options_.encoder.kind != "concat" && options_.share_parameters &&
+         !options_.agent_id;
+}
+
 torch::Tensor GroupActorCriticImpl::with_agent_id(const torch::Tensor& x) const {
   const int64_t m = x.size(0), n = options_.num_agents;
   auto eye = torch::eye(n, x.options()).unsqueeze(0).expand({m, n, n});
@@ -152,8 +157,9 @@ torch::Tensor GroupActorCriticImpl::run(SetEncoder& encoder, Mlp& body, StackedG
   auto in = to_copies(x);
   if (encoder) {
     // The packed rows [C, N, E * (F + 2)]: F features, the mask bit, the kind index.
+    // Any number of entities where the encoder reads any (reads_any_team_size()).
     const int64_t f = options_.encoder.features;
-    auto set = in.reshape({in.size(0), in.size(1), options_.encoder.entities, f + 2});
+    auto set = in.reshape({in.size(0), in.size(1), -1, f + 2});
     in = encoder->forward(set.narrow(-1, 0, f), set.select(-1, f + 1).round().to(torch::kLong),
                           set.select(-1, f) > 0.5);
   }

@@ -91,6 +91,10 @@ class GroupActorCriticImpl : public torch::nn::Module {
   Mlp& actor() { return actor_; }
   Mlp& critic() { return critic_; }
   bool has_encoder() const { return options_.encoder.enabled(); }
+  // Whether the actor reads teams and entity sets of any size: a set encoder other than concat,
+  // one network for every agent, no agent id. Its observations are then [M, A', E' * (F + 2)]
+  // for any A' and E' >= 1 (the packed sets of another team size); otherwise the trained sizes.
+  bool reads_any_team_size() const;
   std::vector<torch::Tensor> actor_parameters();   // actor body and log-std
   std::vector<torch::Tensor> critic_parameters();
 

@@ -117,15 +117,18 @@ int64_t SetEncoderImpl::entity_size() const {
 torch::Tensor SetEncoderImpl::entity_inputs(const torch::Tensor& features, const torch::Tensor& kind,
                                             const torch::Tensor& mask) const {
   const auto& o = options_;
-  const bool shapes_ok = features.dim() == 4 && features.size(0) == o.copies && features.size(2) == o.max_entities &&
+  // Concatenation reads exactly max_entities slots; the others any number.
+  const bool concat = o.kind == SetEncoderKind::kConcat;
+  const bool shapes_ok = features.dim() == 4 && features.size(0) == o.copies &&
+                         (concat ? features.size(2) == o.max_entities : features.size(2) >= 1) &&
                          features.size(3) == o.features && kind.sizes() == features.sizes().slice(0, 3) &&
                          mask.sizes() == kind.sizes();
   if (!shapes_ok) {
+    const std::string slots = concat ? std::to_string(o.max_entities) : "E";
     throw InputError("set encoder (" + std::string(set_encoder_name(o.kind)) + "): expected features [" +
-                     std::to_string(o.copies) + ", N, " + std::to_string(o.max_entities) + ", " +
-                     std::to_string(o.features) + "] with kind and mask [" + std::to_string(o.copies) + ", N, " +
-                     std::to_string(o.max_entities) + "], got features " + shape_text(features) + ", kind " +
-                     shape_text(kind) + ", mask " + shape_text(mask));
+                     std::to_string(o.copies) + ", N, " + slots + ", " + std::to_string(o.features) +
+                     "] with kind and mask [" + std::to_string(o.copies) + ", N, " + slots + "], got features " +
+                     shape_text(features) + ", kind " + shape_text(kind) + ", mask " + shape_text(mask));
   }
   auto shown = mask.to(torch::kBool).unsqueeze(-1);
   // where(), not a product: a masked slot may hold NaN or garbage, and 0 * NaN is NaN.

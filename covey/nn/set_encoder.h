@@ -27,8 +27,8 @@
 // With self_slot, entity 0 is the agent itself, i in the equations; without one (a set of
 // neighbours only, as the drive envs'), e^c_i and z_i are 0 and G_i is the visible entities. A
 // set with no visible entity (an inactive agent) encodes to 0, finite. The weights of mean, are
-// and gat do not depend on E, so an encoder trained on one set size runs on any other (its
-// state_dict loads into an encoder built with another max_entities).
+// and gat do not depend on E, and they read sets of any size E >= 1 (max_entities is the size
+// they were built for); concat reads exactly max_entities slots.
 //
 // Each encoder MLP (E^f, E^c, E^a, mean's E^f) is one hidden layer of `hidden` units, `activation`,
 // then linear; the paper gives no sizes, and this is the smallest form that is not linear.

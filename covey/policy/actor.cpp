@@ -20,10 +20,9 @@ class ModelActor final : public Actor {
  public:
   ModelActor(nn::GroupActorCritic model, torch::Device device) : model_(std::move(model)), device_(device) {}
 
-  void start(const VectorEnv& env, uint64_t /*seed*/) override {
-    hidden_ = model_->recurrent() ? torch::zeros({env.num_envs(), model_->options().num_agents, model_->hidden_size()},
-                                                 torch::TensorOptions().device(device_))
-                                  : torch::Tensor();
+  void start(const VectorEnv& /*env*/, uint64_t /*seed*/) override {
+    started_ = true;
+    hidden_ = torch::Tensor();  // zeros at the first act(), sized by the env's group
   }
 
   void act(VectorEnv& env, int g, bool stochastic, std::vector<FastRandom>& rngs) override {
@@ -31,7 +30,10 @@ class ModelActor final : public Actor {
     auto obs = obs_tensor(env, g, device_);
     auto mask = action_mask_tensor(env, g, device_);
     torch::Tensor next;
-    if (model_->recurrent() && !hidden_.defined()) throw std::logic_error("model actor: act() before start()");
+    if (model_->recurrent() && !started_) throw std::logic_error("model actor: act() before start()");
+    if (model_->recurrent() && !hidden_.defined()) {
+      hidden_ = torch::zeros({obs.size(0), obs.size(1), model_->hidden_size()}, torch::TensorOptions().device(device_));
+    }
     auto dist = model_->recurrent() ? model_->policy(model_->actor_input(obs), mask, hidden_, &next)
                                     : model_->policy(model_->actor_input(obs), mask);
     if (model_->recurrent()) hidden_ = next;
@@ -69,6 +71,7 @@ class ModelActor final : public Actor {
   nn::GroupActorCritic model_;
   torch::Device device_;
   torch::Tensor hidden_;  // [B, A, H], a recurrent model's state for the coming step
+  bool started_ = false;
 };
 
 class ScriptedActor final : public Actor {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "covey/policy/loader.h"
+#include "covey/env/registry.h"
 #include "covey/core/error.h"
 #include "covey/core/json_fields.h"
 #include "covey/policy/checkpoint_files.h"
@@ -118,10 +119,50 @@ std::unique_ptr<policy::TeamActor> Policy::team_actor(size_t group, int64_t envs
   return groups_[group].team->team_actor(envs, seed);
 }
 
-torch::Tensor Policy::initial_hidden(size_t group, int64_t rows) const {
+torch::Tensor Policy::initial_hidden(size_t group, int64_t rows, int64_t agents) const {
   const Group& g = learned_group(group);
-  return torch::zeros({rows, g.model->options().num_agents, g.model->hidden_size()},
+  return torch::zeros({rows, agents > 0 ? agents : g.model->options().num_agents, g.model->hidden_size()},
                       torch::TensorOptions().device(device_));
+}
+
+std::string Policy::unfit_reason(const EnvSpec& env) const {
+  if (env.groups.size() != groups_.size()) {
+    return env.name + " has " + std::to_string(env.groups.size()) + " groups here, the policy " +
+           std::to_string(groups_.size());
+  }
+  const EnvSpec trained = EnvFactory(env_name_, env_params_).spec();
+  for (size_t i = 0; i < groups_.size(); ++i) {
+    const Group& g = groups_[i];
+    const AgentGroup& now = env.groups[i];
+    const AgentGroup& then = trained.groups[i];
+    const std::string name = "group " + g.name;
+    if (now.name != g.name || now.action_space != then.action_space || now.has_action_mask != then.has_action_mask) {
+      return name + "'s actions differ from the trained env's";
+    }
+    if (now.num_agents() == then.num_agents() && now.obs_shape == then.obs_shape) continue;
+    const std::string sizes = " (trained: " + std::to_string(then.num_agents()) + " agents observing " +
+                              std::to_string(then.obs_size()) + " values each; here " +
+                              std::to_string(now.num_agents()) + " observing " + std::to_string(now.obs_size()) + ")";
+    if (g.team) return name + " is a networked team, whose networks are one per agent" + sizes;
+    if (!g.model) return name + " plays " + g.policy + ", made for the trained team" + sizes;
+    const auto& o = g.model->options();
+    if (!o.encoder.enabled()) {
+      return name + " reads a flat observation, whose size is the trained team's" + sizes +
+             "; a set encoder ([model] encoder with [env.params] observation = \"entities\") reads any";
+    }
+    if (!g.model->reads_any_team_size()) {
+      return name + "'s network is tied to the trained team" + sizes + ": " +
+             (o.encoder.kind == "concat" ? "concatenation reads a fixed number of entities"
+                                         : "it has one network per agent (share_parameters = false)");
+    }
+    const EntitySpec& set = now.entities;
+    if (!set.enabled() || now.obs_shape != std::vector<int64_t>{set.max_entities, set.feature_size() + 2} ||
+        set.feature_size() != o.encoder.features || static_cast<int64_t>(set.kinds.size()) != o.encoder.kinds) {
+      return name + " must observe packed entity sets of " + std::to_string(o.encoder.features) + " features and " +
+             std::to_string(o.encoder.kinds) + " kinds, as in training" + sizes;
+    }
+  }
+  return "";
 }
 
 torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::Tensor& action_mask,
@@ -132,9 +173,19 @@ torch::Tensor Policy::act(size_t group, const torch::Tensor& obs, const torch::T
     throw InputError("group '" + g.name + "' has a recurrent policy: act() needs its hidden state [M, " +
                      std::to_string(o.num_agents) + ", " + std::to_string(o.hidden) + "] (initial_hidden())");
   }
-  if (obs.dim() != 3 || obs.size(1) != o.num_agents || obs.size(2) != o.obs_size) {
-    throw InputError("group '" + g.name + "': observations must be [M, " + std::to_string(o.num_agents) + ", " +
-                     std::to_string(o.obs_size) + "]");
+  const int64_t packed_row = o.encoder.features + 2;
+  const bool fits = g.model->reads_any_team_size()
+                        ? obs.dim() == 3 && obs.size(1) >= 1 && obs.size(2) >= packed_row && obs.size(2) % packed_row == 0
+                        : obs.dim() == 3 && obs.size(1) == o.num_agents && obs.size(2) == o.obs_size;
+  if (!fits) {
+    throw InputError("group '" + g.name + "': observations must be [M, " +
+                     (g.model->reads_any_team_size()
+                          ? "agents, entities x " + std::to_string(packed_row) + "] (packed entity sets)"
+                          : std::to_string(o.num_agents) + ", " + std::to_string(o.obs_size) + "]"));
+  }
+  if (o.recurrent && hidden->size(1) != obs.size(1)) {
+    throw InputError("group '" + g.name + "': the hidden state is for " + std::to_string(hidden->size(1)) +
+                     " agents, the observations for " + std::to_string(obs.size(1)));
   }
   if (!torch::isfinite(obs).all().item<bool>()) throw InputError("group '" + g.name + "': observations are not finite");
   torch::InferenceMode inference;

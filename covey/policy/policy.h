@@ -12,7 +12,9 @@
 // act(group, obs) maps one env's observations of a group, [agents * obs_size] floats, to its
 // greedy actions (argmax, or the Gaussian mean clipped to the Box): ints for a Discrete group,
 // [agents * action_size] floats for a Box group. Groups that did not learn (policy random or noop)
-// have no network: act() on them throws. The batched form takes [M, agents, obs] tensors.
+// have no network: act() on them throws. The batched form takes [M, agents, obs] tensors; for a
+// network that reads any team size (a set encoder over packed entity sets, docs/encoders.md) it
+// takes another team's [M, agents', entities' * (features + 2)] too.
 // A recurrent policy keeps a hidden state per env: start it with initial_hidden(group, M), pass
 // it to every act(), and zero its rows where an episode starts; the single-env forms refuse a
 // recurrent policy. A stateful team (a networked one, covey/policy/networked_team.h) carries LSTM states,
@@ -66,7 +68,14 @@ class Policy {
   // A learned group's network (InputError for a team or a group that did not learn).
   nn::GroupActorCritic model(size_t group) const { return learned_group(group).model; }
   bool recurrent(size_t group) const { return groups_[group].model && groups_[group].model->recurrent(); }
-  torch::Tensor initial_hidden(size_t group, int64_t rows) const;  // zeros [rows, agents, hidden]
+  // zeros [rows, agents, hidden]; agents 0: the trained team's count.
+  torch::Tensor initial_hidden(size_t group, int64_t rows, int64_t agents = 0) const;
+
+  // Why this policy cannot act in `env` (the trained env with other parameters), or "" when it
+  // can: the same groups with the same action spaces, each group with its trained agents and
+  // observation size, or a learned group whose network reads any team size
+  // (GroupActorCritic::reads_any_team_size) observing packed entity sets of its feature size.
+  std::string unfit_reason(const EnvSpec& env) const;
 
   bool networked(size_t group) const { return group < groups_.size() && groups_[group].team != nullptr; }
   // A team group acting on M envs; InputError for any other group.

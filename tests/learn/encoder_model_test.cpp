@@ -2,7 +2,9 @@
 // and a local critic read the packed entity set through an encoder each, independent of the
 // order of the other entities; the model entry of policy.json carries the encoder and is
 // validated; a config that names an encoder without a packed set is refused naming the group;
-// a trained policy loads and evaluates as the trainer's did.
+// a trained policy loads and evaluates as the trainer's did, and on other team sizes where its
+// networks read any (refused, with the reason, where they do not).
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@
 #include "covey/nn/actor_critic.h"
 #include "covey/nn/model_options.h"
 #include "covey/policy/policy.h"
+#include "tests/cli_support.h"
 #include "tests/learn/learn_test_support.h"
 
 namespace covey::testing {
@@ -154,6 +157,59 @@ TEST(EncoderModel, ATrainedPolicyLoadsAndEvaluatesAsTheTrainersDid) {
   const auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, policy.actors(), o), o);
   EXPECT_EQ(report["groups"].dump(), summary.final_eval["groups"].dump());
   fs::remove_all(dir);
+}
+
+TEST(EncoderModel, APolicyThatReadsAnyTeamSizeActsInALargerTeam) {
+  const std::string dir = temp_dir("encoder_sizes");
+  train_toml(kSpreadAre, {}, dir);
+  const auto policy = policy::Policy::load(dir);
+  const EnvFactory six("mpe/simple_spread", {{"N", "6"}, {"observation", "entities"}});
+  EXPECT_EQ(policy.unfit_reason(six.spec()), "");
+  eval::EvalOptions o;
+  o.episodes = 4;
+  o.num_envs = 2;
+  const auto report = eval::eval_report(six.spec(), eval::evaluate(six, policy.actors(), o), o);
+  EXPECT_TRUE(std::isfinite(report["groups"]["agent"]["return_mean"].get<double>()));
+  // 6 agents, 12 entities (self, 6 landmarks, 5 others) of 6 features: [M, 6, 12 * 8].
+  auto actions = policy.act(0, torch::zeros({2, 6, 96}));
+  EXPECT_EQ(actions.sizes(), (std::vector<int64_t>{2, 6}));
+  EXPECT_THROW(policy.act(0, torch::zeros({2, 6, 95})), InputError);
+  // Still flat: the packed observation is what the encoder reads.
+  EXPECT_NE(policy.unfit_reason(EnvFactory("mpe/simple_spread", {{"N", "6"}}).spec())
+                .find("must observe packed entity sets of 6 features and 3 kinds"),
+            std::string::npos);
+  fs::remove_all(dir);
+  // Networks tied to the trained team say why.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> tied = {
+      {{"env.params.observation=flat", "model.encoder=none"}, "reads a flat observation"},
+      {{"model.encoder=concat"}, "concatenation reads a fixed number of entities"},
+      {{"model.share_parameters=false"}, "one network per agent"}};
+  for (const auto& [overrides, says] : tied) {
+    const std::string run = temp_dir("encoder_tied");
+    train_toml(kSpreadAre, overrides, run);
+    const std::string why = policy::Policy::load(run).unfit_reason(six.spec());
+    EXPECT_NE(why.find(says), std::string::npos) << why;
+    EXPECT_NE(why.find("trained: 3 agents"), std::string::npos) << why;
+    fs::remove_all(run);
+  }
+}
+
+class EncoderCli : public CliTest {};
+
+TEST_F(EncoderCli, EvalTakesAnotherTeamSizeWhereThePolicyReadsAny) {
+  auto path = [&](const std::string& name) { return (dir_ / name).string(); };
+  const std::string config = write("are.toml", std::string(kSpreadAre)), run = path("run");
+  ASSERT_EQ(covey("train " + config + " --run-dir " + run + " --quiet").code, 0);
+  auto r = covey("eval " + run + " --param N=5 --episodes 4 --out " + path("five.json"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(covey("train " + config + " --run-dir " + path("flat") +
+                  " --set env.params.observation=flat --set model.encoder=none --quiet")
+                .code,
+            0);
+  r = covey("eval " + path("flat") + " --param N=5 --episodes 4 --out " + path("flat.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("group agent reads a flat observation"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("flat.json")));
 }
 
 }  // namespace

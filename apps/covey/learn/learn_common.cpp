@@ -98,11 +98,12 @@ EnvFactory trained_env(const policy::Policy& policy, const std::map<std::string,
   for (const auto& [key, value] : overrides) params[key] = value;
   EnvFactory factory(policy.env_name(), params);
   if (!overrides.empty()) {
-    const EnvFactory trained(policy.env_name(), policy.env_params());
-    if (!same_agent_interface(factory.spec(), trained.spec())) {
+    const std::string why = policy.unfit_reason(factory.spec());
+    if (!why.empty()) {
       throw InputError("--param: the overridden env's agents, observations or actions differ from those " + target +
-                       " was trained on; only parameters that keep them (such as train_reward or "
-                       "reference_seeding) can change for evaluation");
+                       " was trained on: " + why +
+                       ". Only parameters that keep them (such as train_reward or reference_seeding) can change "
+                       "for evaluation, or the team size for a policy that reads any (docs/encoders.md)");
     }
   }
   return factory;
