@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `make check-learning`: the learning thresholds of the on-policy and off-policy families on MPE
-# and of the rescue study's DQN team, each on 3 seeds.
+# `make check-learning`: the learning thresholds of the on-policy and off-policy families on MPE,
+# of the rescue study's DQN team, of the drive scenarios and of a set encoder on another team
+# size, each on 3 seeds.
 #
 # Each check trains configs/<check>.toml with one seed into runs/check-learning/<check>-seed<S>/,
 # evaluating greedily over 1000 episodes every 100k env-steps and stopping once that evaluation
@@ -61,6 +62,13 @@ random_checks=(
   "ippo_drive_intersection success_rate 2.0 success_rate 0.5 success_rate 0.72 drive/intersection"
   "ippo_drive_roundabout success_rate 2.0 success_rate 0.475 success_rate 0.69 drive/roundabout"
   "ippo_drive_bottleneck success_rate 2.0 success_rate 0.16 success_rate 0.23 drive/bottleneck"
+)
+# Checks on another team size: CHECK's config is trained as it is, and its final policy,
+# evaluated unchanged with PARAMS (covey eval --param, 1000 episodes), must beat a uniform random
+# team there (covey eval --env ENV with PARAMS): GROUP's return higher, the 95% intervals apart.
+# check  group  env  params
+size_checks=(
+  "mappo_are_simple_spread agent mpe/simple_spread N=6"
 )
 seeds=(${SEEDS:-0 1 2})
 
@@ -221,6 +229,16 @@ for check in "${random_checks[@]}"; do
     run_as_shipped "$name" "$seed" &
   done
 done
+for check in "${size_checks[@]}"; do
+  read -r name group env params <<<"$check"
+  selected "$name" || continue
+  baseline "$name-$params" "$env" "$params" "$group=random" ||
+    { echo "check_learning.sh: the random baseline of $name failed" >&2; exit 1; }
+  for seed in "${seeds[@]}"; do
+    while [[ $(jobs -rp | wc -l) -ge $jobs ]]; do wait -n; done
+    run_as_shipped "$name" "$seed" &
+  done
+done
 wait
 
 # evaluated NAME SEED DIR: true when the run has its final evaluation, else prints the failure.
@@ -268,6 +286,25 @@ for check in "${random_checks[@]}"; do
       "$at_least" "$least" "$goal_metric" "$goal")"
     [[ $verdict == PASS ]] || failures=$((failures + 1))
     printf '  %-30s seed %s  %s %8s %s  %s\n' "$name" "$seed" "$metric" "$reached" "$detail" "$verdict"
+  done
+done
+for check in "${size_checks[@]}"; do
+  read -r name group env params <<<"$check"
+  selected "$name" || continue
+  for seed in "${seeds[@]}"; do
+    dir="$root/$name-seed$seed"
+    evaluated "$name" "$seed" "$dir" || { failures=$((failures + 1)); continue; }
+    other="$dir/eval-$params.json"
+    if [[ ! -f $other ]]; then
+      p_args=()
+      for p in ${params//,/ }; do p_args+=(--param "$p"); done
+      "$covey" eval "$dir" "${p_args[@]}" --episodes 1000 --out "$other.tmp" >/dev/null && mv "$other.tmp" "$other"
+    fi
+    read -r reached verdict steps detail <<<"$(scripted_score "$other" "$root/$name-$params-scripted.json" "$group" \
+      1.0 - -)"
+    [[ $verdict == PASS ]] || failures=$((failures + 1))
+    printf '  %-30s seed %s  %s at %s %8s %s  (a random team there, intervals apart)  %s\n' \
+      "$name" "$seed" "$group" "$params" "$reached" "${detail/scripted/random}" "$verdict"
   done
 done
 if [[ $failures -gt 0 ]]; then

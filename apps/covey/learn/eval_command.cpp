@@ -166,7 +166,8 @@ void add_eval_command(CLI::App& app) {
       ->each([given = &options->episodes_given](const std::string&) { *given = true; });
   add_param_option(command, options->params,
                    "env parameter overriding the trained run's, KEY=VALUE (repeatable): for evaluation-only "
-                   "settings such as train_reward=false or reference_seeding=true");
+                   "settings such as train_reward=false or reference_seeding=true, or another team size (N=6) "
+                   "for a policy that reads any");
   command->add_option("--episode-seeds", options->episode_seeds,
                       "reset seeds of the episodes, FIRST:END:STEP (END exclusive) or a comma list; with an "
                       "env's reference_seeding=true these are the reference's seeds (CACC: 2000:2500:10)");

@@ -202,7 +202,7 @@ void add_render_command(CLI::App& app) {
       ->each([given = &options->episodes_given](const std::string&) { *given = true; });
   add_param_option(command, options->params,
                    "env parameter, KEY=VALUE (repeatable); over a trained run's only those that keep its agents, "
-                   "observations and actions");
+                   "observations and actions, or another team size for a policy that reads any");
   command->add_option("--episode-seeds", options->episode_seeds,
                       "reset seeds of the episodes, FIRST:END:STEP (END exclusive) or a comma list, as covey eval");
   command->add_flag("--stochastic", options->stochastic, "sample actions instead of taking the greedy one");
