@@ -1,4 +1,5 @@
 // Every shipped config in configs/ is valid and named for what it trains.
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -18,10 +19,16 @@ TEST(ShippedConfigs, EveryConfigParsesAndMatchesItsName) {
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(c.name, stem);
     // <algo>_<env>, the env without its family (mappo_simple_spread), or with it where the env's
-    // own name says little (iql_rescue_grid).
+    // own name says little (iql_rescue_grid); with a set encoder, its name after the algorithm's
+    // (mappo_are_simple_spread).
     const std::string family = c.env_name.substr(0, c.env_name.find('/'));
     const std::string task = c.env_name.substr(c.env_name.find('/') + 1);
-    EXPECT_TRUE(stem == c.algo + "_" + task || stem == c.algo + "_" + family + "_" + task) << stem;
+    const auto& defs = c.model.defs();
+    const bool has_encoder =
+        std::any_of(defs.begin(), defs.end(), [](const ParamDef& d) { return d.name == "encoder"; });
+    const std::string encoder = has_encoder ? c.model.get_choice("encoder") : "none";
+    const std::string algo = encoder == "none" ? c.algo : c.algo + "_" + encoder;
+    EXPECT_TRUE(stem == algo + "_" + task || stem == algo + "_" + family + "_" + task) << stem;
     ++count;
   }
   EXPECT_GE(count, 16);
