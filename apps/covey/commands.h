@@ -23,6 +23,7 @@ void add_compare_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_robustness_command(CLI::App& app);
 void add_bench_train_command(CLI::App& bench);
 #endif
 

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   covey::cli::add_report_command(app);
   covey::cli::add_render_command(app);
   covey::cli::add_export_command(app);
+  covey::cli::add_robustness_command(app);
 #endif
   try {
     app.parse(argc, argv);

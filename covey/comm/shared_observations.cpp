@@ -98,7 +98,14 @@ class SharedObservationEnv final : public Env {
     }
     const int k = topology_.slots;
     spec_ = inner_spec;
-    for (auto& g : spec_.groups) g.obs_shape = {static_cast<int64_t>(d_) * (1 + k) + k};
+    for (auto& g : spec_.groups) {
+      g.obs_shape = {static_cast<int64_t>(d_) * (1 + k) + k};
+      // A received copy is measured as the receiver's own observation (the groups that share
+      // observations have one size); the slot masks are structure.
+      const std::vector<float> own = g.obs_scale;
+      for (int m = 0; m < k; ++m) g.obs_scale.insert(g.obs_scale.end(), own.begin(), own.end());
+      g.obs_scale.insert(g.obs_scale.end(), static_cast<size_t>(k), 0.0f);
+    }
     private_ = std::isfinite(channel_.epsilon_per_release());
     if (private_) {
       spec_.metrics.push_back({"comm_epsilon_release", "epsilon of one release of an agent's observation"});

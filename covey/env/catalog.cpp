@@ -37,6 +37,7 @@ nlohmann::ordered_json env_catalog_json(const EnvEntry& entry, const EnvSpec& sp
     nlohmann::ordered_json group = {{"name", g.name},
                                     {"agents", g.agents},
                                     {"obs_shape", g.obs_shape},
+                                    {"obs_scale", g.obs_scale},
                                     {"action_space", space_json(g.action_space)},
                                     {"has_action_mask", g.has_action_mask}};
     // Only a group with an entity set has the key (docs/architecture.md, Entity sets).
@@ -53,6 +54,7 @@ nlohmann::ordered_json env_catalog_json(const EnvEntry& entry, const EnvSpec& sp
   out["episode_limit"] = spec.episode_limit;
   out["metrics"] = nlohmann::ordered_json::array();
   for (const auto& m : spec.metrics) out["metrics"].push_back({{"name", m.name}, {"doc", m.doc}});
+  out["safety"] = {{"unsafe_metrics", spec.safety.unsafe_metrics}, {"doc", spec.safety.doc}};
   out["parameters"] = nlohmann::ordered_json::array();
   for (const auto& p : all_env_params(entry)) {
     nlohmann::ordered_json param = {

@@ -32,6 +32,21 @@ void EntityLayout::add(int kind, const std::vector<int32_t>& sources) {
   source_.insert(source_.end(), sources.begin(), sources.end());
 }
 
+EntitySpec EntityLayout::spec_with_scales(const std::vector<float>& obs_scale) const {
+  if (static_cast<int32_t>(obs_scale.size()) < reads()) {
+    throw std::logic_error("entity layout: the observation scale is shorter than the elements the layout reads");
+  }
+  EntitySpec spec = spec_;
+  const int64_t F = spec_.feature_size();
+  spec.feature_scale.assign(static_cast<size_t>(F), 0.0f);
+  for (size_t i = 0; i < source_.size(); ++i) {
+    if (source_[i] < 0) continue;
+    float& scale = spec.feature_scale[i % static_cast<size_t>(F)];
+    scale = std::max(scale, obs_scale[static_cast<size_t>(source_[i])]);
+  }
+  return spec;
+}
+
 int32_t EntityLayout::reads() const {
   int32_t most = 0;
   for (int32_t s : source_) most = std::max(most, s + 1);

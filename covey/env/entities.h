@@ -32,6 +32,9 @@ class EntityLayout {
   void add(int kind, const std::vector<int32_t>& sources);
 
   const EntitySpec& spec() const { return spec_; }
+  // The spec with each feature's scale: the largest obs_scale of the elements it copies in any
+  // slot (0 for a feature no slot reads). obs_scale is the group's, [obs_size].
+  EntitySpec spec_with_scales(const std::vector<float>& obs_scale) const;
   int64_t declared() const { return static_cast<int64_t>(kind_.size()); }
   // The largest source index plus one: the layout reads obs[0, reads()) (a check for env tests).
   int32_t reads() const;

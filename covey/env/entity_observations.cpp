@@ -26,6 +26,12 @@ class EntityObservationEnv final : public Env {
     for (auto& g : spec_.groups) {
       if (!g.has_entities()) continue;
       g.obs_shape = {g.entities.max_entities, g.entities.feature_size() + kEntityExtraColumns};
+      // Each row: its features' scales, 0 for the mask and the kind (structure).
+      g.obs_scale.clear();
+      for (int64_t e = 0; e < g.entities.max_entities; ++e) {
+        g.obs_scale.insert(g.obs_scale.end(), g.entities.feature_scale.begin(), g.entities.feature_scale.end());
+        g.obs_scale.insert(g.obs_scale.end(), static_cast<size_t>(kEntityExtraColumns), 0.0f);
+      }
       any = true;
     }
     if (!any) {

@@ -33,6 +33,9 @@ struct EntitySpec {
   std::vector<std::string> features;  // F names, the feature layout ("dx", "dy", "vx", ...)
   std::vector<std::string> kinds;     // entity kinds, indexed by the entity_kind output
   std::string doc;                    // which entity sits in which slot, in one sentence or two
+  // Each feature's scale, [F]: that of the observation element it copies (AgentGroup::obs_scale;
+  // EntityLayout::spec_with_scales fills it).
+  std::vector<float> feature_scale;
 
   bool enabled() const { return max_entities > 0; }
   int64_t feature_size() const { return static_cast<int64_t>(features.size()); }
@@ -46,6 +49,11 @@ struct AgentGroup {
   // Discrete action spaces only: the env writes a [agents, n] 0/1 mask of legal actions.
   bool has_action_mask = false;
   EntitySpec entities{};  // absent (max_entities 0) unless the env exposes an entity set
+  // The typical magnitude of each observation element, [obs_size]: what a perturbation of
+  // relative size rho is scaled by (covey robustness: delta ~ U[-rho s, rho s] per element). 0 for
+  // an element that is structure rather than a measurement (a mask bit, a kind). Every env
+  // declares it (the contract test checks its size and that no value is negative).
+  std::vector<float> obs_scale{};
 
   int64_t num_agents() const { return static_cast<int64_t>(agents.size()); }
   int64_t obs_size() const { return shape_size(obs_shape); }
@@ -79,6 +87,15 @@ std::vector<MetricDef> metrics_by_enum(Enum count, std::initializer_list<std::pa
   return metrics;
 }
 
+// What makes an episode unsafe, for covey robustness: any of `unsafe_metrics` above 0 at the
+// episode's end (a collision, a crash). An env where no such rule makes sense (where collisions
+// are the task, as simple_tag's catches) leaves it empty and says why in `doc`.
+struct SafetySpec {
+  std::vector<std::string> unsafe_metrics;
+  std::string doc;
+  bool defined() const { return !unsafe_metrics.empty(); }
+};
+
 struct EnvSpec {
   std::string name;  // registry name, "mpe/simple_spread"
   std::vector<AgentGroup> groups;
@@ -88,6 +105,7 @@ struct EnvSpec {
   // When > 0 the env writes each agent's position, [num_agents, position_dim] in global agent
   // order (spatial communication topologies use them).
   int64_t position_dim = 0;
+  SafetySpec safety{};
 
   int64_t num_agents() const;
   int64_t state_size() const { return shape_size(state_shape); }

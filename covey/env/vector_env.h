@@ -111,6 +111,10 @@ class VectorEnv {
   const Group& group(int g) const { return groups_[g]; }
   int32_t* discrete_actions(int g) { return groups_[g].discrete_actions.data(); }
   float* box_actions(int g) { return groups_[g].box_actions.data(); }
+  // Group g's observation buffer, writable: for a layer between the envs and their actors that
+  // changes what the actors see (covey robustness's perturbed observations). The envs' own state
+  // is untouched, and the next step() overwrites the buffer.
+  float* observations(int g) { return groups_[g].obs.data(); }
   const std::vector<float>& state() const { return state_; }
   const std::vector<float>& final_state() const { return final_state_; }
   const std::vector<double>& metrics() const { return metrics_; }

@@ -538,6 +538,10 @@ TEST_P(EnvContract, SpecIsConsistent) {
       EXPECT_EQ(static_cast<int64_t>(g.action_space.low().size()), g.action_space.size()) << g.name;
       EXPECT_EQ(static_cast<int64_t>(g.action_space.high().size()), g.action_space.size()) << g.name;
     }
+    // Every element's scale for covey robustness, finite and not negative, some above 0.
+    ASSERT_EQ(static_cast<int64_t>(g.obs_scale.size()), g.obs_size()) << g.name << ": one obs_scale an element";
+    for (float v : g.obs_scale) EXPECT_TRUE(std::isfinite(v) && v >= 0) << g.name << " obs_scale " << v;
+    EXPECT_TRUE(std::any_of(g.obs_scale.begin(), g.obs_scale.end(), [](float v) { return v > 0; })) << g.name;
     const EntitySpec& e = g.entities;
     EXPECT_GE(e.max_entities, 0) << g.name;
     if (e.enabled()) {
@@ -547,6 +551,8 @@ TEST_P(EnvContract, SpecIsConsistent) {
       std::set<std::string> names(e.features.begin(), e.features.end()), kinds(e.kinds.begin(), e.kinds.end());
       EXPECT_EQ(names.size(), e.features.size()) << g.name << ": a feature name twice";
       EXPECT_EQ(kinds.size(), e.kinds.size()) << g.name << ": a kind twice";
+      ASSERT_EQ(static_cast<int64_t>(e.feature_scale.size()), e.feature_size()) << g.name << ": one scale a feature";
+      for (float v : e.feature_scale) EXPECT_TRUE(std::isfinite(v) && v >= 0) << g.name << " feature_scale " << v;
     } else {
       EXPECT_TRUE(e.features.empty() && e.kinds.empty()) << g.name << ": features or kinds without entities";
     }
@@ -559,6 +565,9 @@ TEST_P(EnvContract, SpecIsConsistent) {
     EXPECT_FALSE(m.doc.empty()) << m.name;
     EXPECT_TRUE(metrics.insert(m.name).second) << "metric " << m.name << " twice";
   }
+  // A safety rule names episode metrics the env reports; an env without one says why.
+  EXPECT_FALSE(s.safety.doc.empty()) << "the safety rule (or its absence) is documented";
+  for (const std::string& m : s.safety.unsafe_metrics) EXPECT_TRUE(metrics.count(m)) << "unsafe metric " << m;
   for (const ParamDef& p : find_env(s.name).params) {
     for (const ParamDef& f : framework_params()) EXPECT_NE(p.name, f.name) << "an env parameter hides a framework one";
   }

@@ -93,9 +93,12 @@ class CaccEnv final : public Env {
     g.name = "vehicle";
     for (int i = 0; i < n_; ++i) g.agents.push_back("vehicle_" + std::to_string(i));
     g.obs_shape = {kObsSize};
+    // The reference's observation is normalised (each term divided by its typical size): 1 each.
+    g.obs_scale.assign(kObsSize, 1.0f);
     g.action_space = Space::discrete(kNumActions);
-    g.entities = entities_.spec();
+    g.entities = entities_.spec_with_scales(g.obs_scale);
     spec_.groups.push_back(std::move(g));
+    spec_.safety = {{"collision"}, "no vehicle collided (a headway under 1 m) during the episode"};
     spec_.state_shape = {static_cast<int64_t>(n_) * kObsSize};
     spec_.episode_limit = kEpisodeSteps;
     spec_.metrics = metrics_by_enum(kNumMetrics, {

@@ -63,9 +63,12 @@ class DriveEnv final : public Env {
     g.name = "vehicle";
     for (int k = 0; k < world_.slots(); ++k) g.agents.push_back("vehicle_" + std::to_string(k));
     g.obs_shape = {world_.obs_size()};
+    // MetaDrive's observation is normalised to about [0, 1] element by element: 1 each.
+    g.obs_scale.assign(static_cast<size_t>(world_.obs_size()), 1.0f);
     g.action_space = Space::box(-1.0, 1.0, {2});
-    if (world_.config().max_neighbours > 0) g.entities = entities_.spec();
+    if (world_.config().max_neighbours > 0) g.entities = entities_.spec_with_scales(g.obs_scale);
     spec_.groups.push_back(std::move(g));
+    spec_.safety = {{"crash_rate", "out_of_road_rate"}, "no vehicle crashed or left the road during the episode"};
     spec_.state_shape = {static_cast<int64_t>(world_.slots()) * DriveWorld::kStatePerVehicle};
     spec_.episode_limit = 5 * static_cast<int64_t>(world_.config().horizon) + 1;
     spec_.position_dim = 2;

@@ -38,7 +38,11 @@ EnvSpec build_spec(const std::string& name, const World& world, bool continuous,
       for (const auto& g : spec.groups) {
         if (g.name == group) throw std::logic_error("MPE agents of group " + group + " are not contiguous");
       }
-      spec.groups.push_back({group, {}, {obs_sizes[i]}, space, false});
+      AgentGroup g;
+      g.name = group;
+      g.obs_shape = {obs_sizes[i]};
+      g.action_space = space;
+      spec.groups.push_back(std::move(g));
     }
     AgentGroup& g = spec.groups.back();
     if (g.obs_shape[0] != obs_sizes[i] || !(g.action_space == space)) {
@@ -47,6 +51,9 @@ EnvSpec build_spec(const std::string& name, const World& world, bool continuous,
     g.agents.push_back(world.names[i]);
     state_size += obs_sizes[i];
   }
+  // MPE's world is in its own units throughout (positions about [-1, 1], speeds below 1.3,
+  // communication one-hot or in [0, 1], colours in [0, 1]): 1 is every element's scale.
+  for (AgentGroup& g : spec.groups) g.obs_scale.assign(static_cast<size_t>(g.obs_size()), 1.0f);
   spec.state_shape = {state_size};
   return spec;
 }

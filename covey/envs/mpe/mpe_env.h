@@ -63,6 +63,7 @@ class MpeEnv final : public Env {
     std::vector<int> obs_sizes;
     for (int i = 0; i < world_.num_agents; ++i) obs_sizes.push_back(scenario_.obs_size(world_, i));
     spec_ = build_spec(name, world_, continuous_, max_cycles_, obs_sizes, scenario_.metrics());
+    spec_.safety = Scenario::safety();
     int first = 0;
     for (AgentGroup& g : spec_.groups) {
       group_agents_.push_back(static_cast<int>(g.num_agents()));
@@ -72,7 +73,7 @@ class MpeEnv final : public Env {
         // Agents of a group share an observation layout, so its first agent's entity layout is
         // every member's.
         layouts_.push_back(scenario_.entity_layout(world_, first));
-        g.entities = layouts_.back().spec();
+        g.entities = layouts_.back().spec_with_scales(g.obs_scale);
       }
       first += static_cast<int>(g.num_agents());
     }

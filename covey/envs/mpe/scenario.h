@@ -56,6 +56,8 @@ concept MpeScenario = requires(S& s, const S& cs, World& w, const World& cw, Ran
   // The colour the reference renders each entity with (reset_world's entity.color, RGB in [0, 1];
   // a 4-channel colour drops its fourth, as pygame's opaque surface does), [entities, 3].
   cs.colours(cw, values);
+  // What makes an episode unsafe (ScenarioDefaults: nothing).
+  { S::safety() } -> std::same_as<SafetySpec>;
   // Hidden choices (a goal landmark, by name) into a saved state, and back: InputError naming
   // the field on bad input, the scenario unchanged.
   cs.save_hidden(out);
@@ -66,6 +68,10 @@ concept MpeScenario = requires(S& s, const S& cs, World& w, const World& cw, Ran
 // agent's own alone, and no hidden choices.
 struct ScenarioDefaults {
   static std::vector<ParamDef> params() { return {}; }
+  // covey robustness's safety rule (covey/env/spec.h): none unless the scenario gives one.
+  static SafetySpec safety() {
+    return {{}, "none: this task's contacts are its purpose (catches, pushes) or carry no cost"};
+  }
   double local_ratio() const { return -1; }
   double global_reward(const World&) const { return 0; }
   void save_hidden(nlohmann::json&) const {}

@@ -28,6 +28,7 @@ namespace covey::mpe {
 class SimpleReference {
  public:
   enum Metric { kGoalDist, kGoalsReached, kNumMetrics };
+  static SafetySpec safety() { return {{}, "none: its agents and landmarks do not collide (the reference's collide False)"}; }
 
   static std::vector<ParamDef> params() {
     return {ParamDef::real("local_ratio", 0.5, 0.0, 1.0, "weight of each agent's own reward against the mean one")};

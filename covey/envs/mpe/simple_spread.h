@@ -25,6 +25,8 @@ namespace covey::mpe {
 class SimpleSpread : public ScenarioDefaults {
  public:
   enum Metric { kCollisions, kLandmarksCovered, kMinDistSum, kNumMetrics };
+  // The reward penalises every collision between agents: an episode with one is unsafe.
+  static SafetySpec safety() { return {{"collisions"}, "no two agents collided during the episode"}; }
 
   static std::vector<ParamDef> params() {
     return {

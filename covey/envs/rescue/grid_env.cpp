@@ -106,9 +106,12 @@ class GridRescue final : public Env {
     g.name = "uav";
     for (int64_t i = 0; i < agents_; ++i) g.agents.push_back("uav_" + std::to_string(i));
     g.obs_shape = {obs_size()};
-    if (neighbours_) g.entities = entities_.spec();
+    g.obs_scale = obs_scale();
+    if (neighbours_) g.entities = entities_.spec_with_scales(g.obs_scale);
     g.action_space = Space::discrete(noop_ ? 7 : 6);
     spec_.groups.push_back(g);
+    spec_.safety = {{}, "none: drones cannot collide or leave the board, and an empty battery ends a flight as the "
+                        "study's rules say"};
     spec_.state_shape = {2 * cells + 5 * agents_};
     spec_.episode_limit = max_steps_;
     spec_.position_dim = 2;
@@ -595,6 +598,24 @@ class GridRescue final : public Env {
   // Cells some drone has observed itself: what the team truly knows, whatever a noisy channel
   // made of the copies it exchanged (with a clean channel, the union of the drones' maps).
   int64_t team_observed() const { return observed_count_; }
+
+  // Each observation element's scale for covey robustness: a map code's unit step (normalised:
+  // the codes' range), the board's width and height for positions and offsets (normalised: 1), a
+  // full battery (normalised: 1), 1 for carrying; 0 for a neighbour's in-range bit (structure).
+  std::vector<float> obs_scale() const {
+    const int64_t cells = width_ * height_;
+    const float x = normalize_ ? 1.0f : static_cast<float>(width_), y = normalize_ ? 1.0f : static_cast<float>(height_);
+    std::vector<float> s(static_cast<size_t>(obs_size()), 1.0f);
+    s[cells] = x;
+    s[cells + 1] = y;
+    s[cells + 2] = normalize_ ? 1.0f : static_cast<float>(capacity_);
+    for (int64_t k = 0; neighbours_ && k + 1 < agents_; ++k) {
+      s[cells + 4 + 3 * k] = 0.0f;
+      s[cells + 4 + 3 * k + 1] = x;
+      s[cells + 4 + 3 * k + 2] = y;
+    }
+    return s;
+  }
 
   int64_t slots() const { return std::max<int64_t>(1, agents_ - 1); }
   int64_t obs_size() const { return width_ * height_ + 4 + (neighbours_ ? 3 * (agents_ - 1) : 0); }

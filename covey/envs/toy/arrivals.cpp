@@ -28,6 +28,9 @@ namespace covey::toy {
 
 namespace {
 
+constexpr const char* kArrivalsSafety = "none: a toy task without collisions or crashes";  // covey robustness
+
+
 constexpr int32_t kLeave = 2;
 constexpr int64_t kObsSize = 3;
 
@@ -36,10 +39,12 @@ class Arrivals final : public Env {
   explicit Arrivals(const ParamValues& p)
       : slots_(p.get_int("slots")), steps_(p.get_int("steps")), lifespan_(p.get_int("lifespan")) {
     spec_.name = "toy/arrivals";
+    spec_.safety.doc = kArrivalsSafety;
     AgentGroup g;
     g.name = "agent";
     for (int64_t i = 0; i < slots_; ++i) g.agents.push_back("agent_" + std::to_string(i));
     g.obs_shape = {kObsSize};
+    g.obs_scale.assign(kObsSize, 1.0f);  // a cue and its age, in [0, 1]
     g.action_space = Space::discrete(3);
     spec_.groups.push_back(std::move(g));
     spec_.state_shape = {slots_ * (kObsSize + 1)};

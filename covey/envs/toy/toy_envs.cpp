@@ -44,11 +44,15 @@ namespace covey::toy {
 
 namespace {
 
+// covey robustness finds no safety rule here.
+constexpr const char* kToySafety = "none: a toy task without collisions or crashes";
+
 AgentGroup agent_group(int64_t agents, int64_t obs_size, Space actions) {
   AgentGroup g;
   g.name = "agent";
   for (int64_t i = 0; i < agents; ++i) g.agents.push_back("agent_" + std::to_string(i));
   g.obs_shape = {obs_size};
+  g.obs_scale.assign(static_cast<size_t>(obs_size), 1.0f);  // cues and counters in [0, 1]
   g.action_space = std::move(actions);
   return g;
 }
@@ -66,6 +70,7 @@ class Bandit final : public Env {
                        std::to_string(arms_));
     }
     spec_.name = "toy/bandit";
+    spec_.safety.doc = kToySafety;
     spec_.groups.push_back(agent_group(agents_, 1, continuous_ ? Space::box(-1.0f, 1.0f, {1}) : Space::discrete(arms_)));
     spec_.state_shape = {1};
     spec_.episode_limit = 1;
@@ -124,6 +129,7 @@ class TwoStep final : public Env {
  public:
   TwoStep() {
     spec_.name = "toy/two_step";
+    spec_.safety.doc = kToySafety;
     spec_.groups.push_back(agent_group(2, 3, Space::discrete(2)));
     spec_.state_shape = {3};
     spec_.episode_limit = 2;
@@ -200,6 +206,7 @@ class MatrixGame final : public Env {
  public:
   explicit MatrixGame(const ParamValues& p) : payoff_(matrix_payoff(p.get_choice("game"))) {
     spec_.name = "toy/matrix_game";
+    spec_.safety.doc = kToySafety;
     if (p.get_bool("two_groups")) {
       for (const char* name : {"row", "column"}) {
         spec_.groups.push_back(agent_group(1, 1, Space::discrete(3)));
@@ -266,6 +273,7 @@ class Memory final : public Env {
  public:
   Memory() {
     spec_.name = "toy/memory";
+    spec_.safety.doc = kToySafety;
     spec_.groups.push_back(agent_group(1, 3, Space::discrete(2)));
     spec_.state_shape = {4};
     spec_.episode_limit = 2;
