@@ -19,6 +19,15 @@ def interval(xs):
     return m, T95.get(len(xs) - 1, 1.96) * statistics.stdev(xs) / math.sqrt(len(xs))
 
 
+def interval_text(xs, digits=2):
+    """XS's mean with the half-width of its 95% interval over seeds, as 'm ± h' ('m' with one seed,
+    '' with none)."""
+    m, h = interval(xs)
+    if m is None:
+        return ''
+    return f'{m:.{digits}f}' + ('' if h is None else f' ± {h:.{digits}f}')
+
+
 def write_csv(out, name, fields, rows):
     """OUT/NAME with a header of FIELDS and one line per dict of ROWS."""
     path = os.path.join(out, name)

@@ -17,7 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
-from study_tables import interval, write_csv, write_text  # noqa: E402
+from study_tables import interval_text as fmt, write_csv, write_text  # noqa: E402
 
 grid, out = sys.argv[1], sys.argv[2]
 rows = []
@@ -27,13 +27,6 @@ for line in open(grid):
         continue
     rid, config, sizes, overrides = [x.strip() for x in line.split('|')]
     rows.append((rid, config, [int(n) for n in sizes.split()], overrides))
-
-
-def fmt(xs, digits=2):
-    m, h = interval(xs)
-    if m is None:
-        return ''
-    return f'{m:.{digits}f}' + ('' if h is None else f' ± {h:.{digits}f}')
 
 
 def read_metrics(path):

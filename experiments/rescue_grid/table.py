@@ -20,7 +20,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
-from study_tables import interval, write_csv, write_text  # noqa: E402
+from study_tables import interval_text as fmt, write_csv, write_text  # noqa: E402
 
 BLOCK = 25
 
@@ -32,13 +32,6 @@ for line in open(grid):
         continue
     sid, agents, share, overrides = [x.strip() for x in line.split('|')]
     settings.append((sid, int(agents), share))
-
-
-def fmt(xs, digits=2):
-    m, h = interval(xs)
-    if m is None:
-        return ''
-    return f'{m:.{digits}f}' + ('' if h is None else f' ± {h:.{digits}f}')
 
 
 def read_csv(path):

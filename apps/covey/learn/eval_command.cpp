@@ -66,12 +66,7 @@ void run(const EvalCommandOptions& o) {
   options.threads = o.threads;
 
   const std::map<std::string, std::string> overrides = parse_params(o.params);
-  if (o.targets.empty() == o.env.empty()) {
-    throw InputError(o.targets.empty() ? "eval: name the run or checkpoint directories to evaluate, or --env with "
-                                         "--policy GROUP=POLICY for fixed policies"
-                                       : "eval: --env evaluates fixed policies and takes no targets");
-  }
-  if (!o.policies.empty() && o.env.empty()) throw InputError("eval: --policy needs --env (and no targets)");
+  require_targets_or_env("eval", "evaluate", !o.targets.empty(), o.env, o.policies);
   if (!o.env.empty()) {
     const EnvFactory factory(o.env, overrides);
     auto report = eval::eval_report(factory.spec(), eval::evaluate(factory, fixed_actors(factory.spec(), o.policies), options),

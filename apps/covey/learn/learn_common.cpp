@@ -80,6 +80,16 @@ std::vector<std::shared_ptr<policy::Actor>> fixed_actors(const EnvSpec& spec, co
 }
 
 
+void require_targets_or_env(const std::string& command, const std::string& verb, bool has_targets,
+                            const std::string& env, const std::vector<std::string>& policies) {
+  if (has_targets == !env.empty()) {
+    throw InputError(has_targets ? command + ": --env " + verb + "s fixed policies and takes no targets"
+                                 : command + ": name the runs, checkpoints or policy files to " + verb +
+                                       ", or --env with --policy GROUP=POLICY for fixed policies");
+  }
+  if (!policies.empty() && env.empty()) throw InputError(command + ": --policy needs --env (and no targets)");
+}
+
 void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_given, const std::string& episode_seeds) {
   options.episodes = episodes;
   if (episode_seeds.empty()) return;

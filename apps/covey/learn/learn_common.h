@@ -34,6 +34,11 @@ void set_episodes(eval::EvalOptions& options, int64_t episodes, bool episodes_gi
 // as covey/policy/fixed_policy.h names them); InputError for a group the env does not have, one
 // named twice, or a policy that does not fit it.
 std::vector<std::shared_ptr<policy::Actor>> fixed_actors(const EnvSpec& spec, const std::vector<std::string>& policies);
+// A command over trained policies (targets) or fixed ones (--env, with --policy): InputError,
+// naming `command` and what it does to them (`verb`: "evaluate"), unless exactly one is given
+// and --policy comes with --env.
+void require_targets_or_env(const std::string& command, const std::string& verb, bool has_targets,
+                            const std::string& env, const std::vector<std::string>& policies);
 // The policy each group acts by under that list, in spec order ("random" where none is named);
 // the same InputErrors for the list's form and its groups.
 std::vector<std::string> fixed_policy_names(const EnvSpec& spec, const std::vector<std::string>& policies);

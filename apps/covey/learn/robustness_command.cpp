@@ -77,12 +77,7 @@ void run(const RobustnessCommandOptions& o) {
   options.eval.num_envs = o.num_envs;
   options.eval.threads = o.threads;
   const std::map<std::string, std::string> overrides = parse_params(o.params);
-  if (o.target.empty() == o.env.empty()) {
-    throw InputError(o.target.empty() ? "robustness: name the run, checkpoint or policy file to perturb, or --env "
-                                        "with --policy GROUP=POLICY for fixed policies"
-                                      : "robustness: --env measures fixed policies and takes no target");
-  }
-  if (!o.policies.empty() && o.env.empty()) throw InputError("robustness: --policy needs --env (and no target)");
+  require_targets_or_env("robustness", "measure", !o.target.empty(), o.env, o.policies);
 
   nlohmann::ordered_json report;
   std::string path = o.out;
