@@ -99,5 +99,44 @@ TEST_F(ReportCli, BadInputExitsWithTwoAndWritesNoPage) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST_F(ReportCli, RunsMeasuredByRobustnessDrawTheirShareOfSafeEpisodes) {
+  const std::string config = write("c.toml", std::string(kReportConfig));
+  std::string runs;
+  for (const std::string seed : {"0", "1"}) {
+    const std::string dir = (dir_ / ("s" + seed)).string();
+    ASSERT_EQ(covey("train " + config + " --run-dir " + dir + " --set seed=" + seed + " --quiet").code, 0);
+    const auto r = covey("robustness " + dir + " --rho 0,0.5,1 --safe any_positive --episodes 40");
+    ASSERT_EQ(r.code, 0) << r.err;
+    runs += " " + dir;
+  }
+  const std::string out = (dir_ / "report.html").string();
+  ASSERT_EQ(covey("report" + runs + " --out " + out).code, 0);
+  const std::string html = slurp(out);
+  const auto at = html.find("const REPORT = ");
+  const auto report = nlohmann::json::parse(html.substr(at + 15, html.find(";</script>", at) - at - 15));
+  nlohmann::json robustness;
+  for (const auto& ch : report["charts"]) {
+    if (ch["x"] == "rho (perturbation size)") robustness = ch;
+  }
+  ASSERT_FALSE(robustness.is_null());
+  EXPECT_EQ(robustness["title"], "safety robustness: share of safe episodes (actions perturbed; safe by any_positive)");
+  const auto& line = robustness["lines"][0];
+  EXPECT_EQ(line["runs"], 2);
+  EXPECT_EQ(line["x"], nlohmann::json({0.0, 0.5, 1.0}));
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_LE(line["low"][i].get<double>(), line["mean"][i].get<double>());
+    EXPECT_GE(line["high"][i].get<double>(), line["mean"][i].get<double>());
+    EXPECT_GE(line["low"][i].get<double>(), 0.0);
+    EXPECT_LE(line["high"][i].get<double>(), 1.0);
+  }
+  // A damaged file names itself and its field, and no page is written.
+  std::ofstream(dir_ / "s1" / "robustness.json") << R"({"on": "actions", "safety": {"rule": "env"}, "levels": [{"rho": 0}]})";
+  const std::string none = (dir_ / "none.html").string();
+  const auto r = covey("report" + runs + " --out " + none);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("robustness.json: levels[0].safe_rate is missing"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(none));
+}
+
 }  // namespace
 }  // namespace covey::testing

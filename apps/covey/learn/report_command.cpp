@@ -7,12 +7,15 @@
 // band against env-steps and against training seconds: each run's curve interpolated onto a
 // common grid of N points (covey/eval/curves.h). Below the charts: the final evaluation of every
 // run that has one (eval.json) summarised per configuration, the return's definition, each
-// configuration's resolved keys and what sets it apart, and each run's throughput.
+// configuration's resolved keys and what sets it apart, and each run's throughput. Runs with a
+// robustness.json (covey robustness) add a chart of SR against the perturbation's size.
 // docs/cli.md#covey-report says how to read it.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +25,7 @@
 #include "apps/covey/learn/learn_common.h"
 #include "covey/core/error.h"
 #include "covey/core/files.h"
+#include "covey/core/json_fields.h"
 #include "covey/env/registry.h"
 #include "covey/eval/curves.h"
 #include "covey/eval/evaluate.h"
@@ -46,6 +50,13 @@ struct LoadedRun {
   train::MetricsTable metrics;
   train::MetricsTable episodes;  // episodes.csv's means over blocks of episodes; no rows without it
   nlohmann::json eval;           // null without eval.json
+  // robustness.json (covey robustness) read back: its perturbation, rule and SR per rho; the
+  // chart reads runs that have one.
+  struct Robustness {
+    std::string on, rule;
+    std::vector<double> rho, safe_rate, low, high;
+  };
+  std::optional<Robustness> robustness{};
 };
 
 // episodes.csv (train.episode_log) in consecutive blocks of `block` episodes: per whole block, the
@@ -97,6 +108,62 @@ std::vector<Series> episode_series(const EnvSpec& spec) {
   out.push_back({"team_return_sum", "team return, summed over agents (training episodes)"});
   for (const auto& m : spec.metrics) out.push_back({m.name, m.name + " (training episodes)"});
   return out;
+}
+
+// A run's robustness.json, validated field by field (InputError naming the file and the field).
+LoadedRun::Robustness read_robustness(const std::string& file) {
+  const nlohmann::json j = read_json_file(file);
+  LoadedRun::Robustness r;
+  try {
+    r.on = json_string(json_field(j, "on", ""), "on");
+    r.rule = json_string(json_field(json_field(j, "safety", ""), "rule", "safety"), "safety.rule");
+    const auto& levels = json_array(json_field(j, "levels", ""), "levels");
+    if (levels.empty()) throw InputError("levels is empty");
+    for (size_t i = 0; i < levels.size(); ++i) {
+      const std::string at = "levels[" + std::to_string(i) + "]";
+      r.rho.push_back(json_number(json_field(levels[i], "rho", at), at + ".rho"));
+      r.safe_rate.push_back(json_number(json_field(levels[i], "safe_rate", at), at + ".safe_rate"));
+      const auto ci = json_numbers(json_field(levels[i], "safe_ci95", at), at + ".safe_ci95", 2);
+      r.low.push_back(ci[0]);
+      r.high.push_back(ci[1]);
+    }
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  return r;
+}
+
+// SR against rho: per configuration, the mean over its runs measured the same way (the first
+// run's perturbation, rule and rhos) with its 95% band over runs, or one run's Wilson interval.
+nlohmann::json robustness_chart(const std::vector<train::ConfigGroup>& configs, const std::vector<LoadedRun>& runs) {
+  nlohmann::json lines = nlohmann::json::array();
+  std::string what;
+  for (const auto& c : configs) {
+    std::vector<const LoadedRun::Robustness*> same;
+    for (size_t i : c.runs) {
+      const auto& r = runs[i].robustness;
+      if (!r) continue;
+      if (same.empty() || (r->on == same[0]->on && r->rule == same[0]->rule && r->rho == same[0]->rho)) {
+        same.push_back(&*r);
+      }
+    }
+    if (same.empty()) continue;
+    if (what.empty()) what = same[0]->on + " perturbed; safe by " + same[0]->rule;
+    std::vector<std::vector<double>> curves;
+    for (const auto* r : same) curves.push_back(r->safe_rate);
+    eval::Band b = eval::band(curves);
+    for (auto* bound : {&b.low, &b.high}) {
+      for (double& v : *bound) v = std::clamp(v, 0.0, 1.0);  // a share: the band stays in [0, 1]
+    }
+    const bool one = same.size() == 1;
+    lines.push_back({{"config", c.label}, {"runs", same.size()}, {"x", numbers(same[0]->rho)},
+                     {"mean", numbers(b.mean)}, {"low", numbers(one ? same[0]->low : b.low)},
+                     {"high", numbers(one ? same[0]->high : b.high)}});
+  }
+  if (lines.empty()) return nullptr;
+  return {{"title", "safety robustness: share of safe episodes (" + what + ")"},
+          {"x", "rho (perturbation size)"},
+          {"lines", lines}};
 }
 
 // One chart: per configuration, the band of `column` against `x` ("env_steps" or "wall_s" of
@@ -312,6 +379,7 @@ void run(const ReportOptions& o) {
       r.episodes = episode_blocks(episodes.string(), o.episode_block);
     }
     if (auto e = train::read_final_eval(dir)) r.eval = std::move(*e);
+    if (const fs::path rob = fs::path(dir) / "robustness.json"; fs::exists(rob)) r.robustness = read_robustness(rob.string());
     records.push_back(r.record);
     runs.push_back(std::move(r));
   }
@@ -340,6 +408,8 @@ void run(const ReportOptions& o) {
     auto ch = chart(s, "episode", configs, runs, o.points, o.episode_block);
     if (!ch.is_null()) report["charts"].push_back(std::move(ch));
   }
+  // Runs measured by covey robustness draw SR against the perturbation's size.
+  if (auto ch = robustness_chart(configs, runs); !ch.is_null()) report["charts"].push_back(std::move(ch));
   report["final"] = final_table(configs, runs);
   report["throughput"] = throughput(configs, runs);
   write_file_atomically(o.out, page(report, chartjs_source("covey report")));
